@@ -1,0 +1,51 @@
+//! Grunwald-Letnikov fractional operators of order 0 <= alpha <= 1 (section 6 of DESIGN.md).
+//!
+//! `y_k = h^{-a} sum_{j=0..k} w_j u_{k-j}`, `w_0 = 1`, `w_j = w_{j-1} (1 - (a + 1)/j)`, with
+//! `a = alpha` for the derivative D^alpha and `a = -alpha` for the integral I^alpha.
+//!
+//! Two engines with the same interface:
+//! - [`FullGl`]: the exact full-memory sum, the test oracle (cost and memory grow with k);
+//! - [`BoundedGl`]: fixed-size state, the engine the controllers use.
+
+mod bounded;
+mod full_gl;
+
+pub use bounded::BoundedGl;
+pub use full_gl::FullGl;
+
+/// Which fractional operator: derivative D^alpha or integral I^alpha.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Kind {
+    Derivative,
+    Integral,
+}
+
+/// Signed GL exponent `a`: `+alpha` for D^alpha, `-alpha` for I^alpha.
+pub fn gl_exponent(kind: Kind, order: f64) -> f64 {
+    match kind {
+        Kind::Derivative => order,
+        Kind::Integral => -order,
+    }
+}
+
+/// Error for an operator that cannot be built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OperatorError(pub String);
+
+impl std::fmt::Display for OperatorError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for OperatorError {}
+
+/// Checks the order and the sample period shared by both engines.
+pub(crate) fn check_order_and_step(order: f64, h: f64) -> Result<(), OperatorError> {
+    if !(0.0..=1.0).contains(&order) {
+        return Err(OperatorError(format!("fractional order must be in [0, 1], got {order}")));
+    }
+    if !(h.is_finite() && h > 0.0) {
+        return Err(OperatorError(format!("sample period h must be finite and > 0, got {h}")));
+    }
+    Ok(())
+}

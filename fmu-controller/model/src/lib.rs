@@ -1,0 +1,3 @@
+//! Control laws (FOFTSMC, FTSMC, PID) and the fractional-order operators they use.
+
+pub mod fractional;

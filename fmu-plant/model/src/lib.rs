@@ -1,0 +1,1 @@
+//! Aerial-manipulator plant: quadrotor + 4-DOF arm.
