@@ -1,0 +1,232 @@
+//! The interface of a model as data: everything modelDescription.xml holds, derived from the
+//! model's variable table. The packager writes it as XML; the GUID is a UUID v5 of its
+//! canonical text, so it changes exactly when the interface changes.
+
+use std::fmt::Write;
+
+use crate::{Accessor, BaseType, Causality, Initial, LOG_CATEGORIES, Model, ModelInfo, Variability, Variable};
+
+/// A start value as it appears in modelDescription.xml.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StartValue {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+impl StartValue {
+    /// The XML text: shortest representation that round-trips exactly.
+    pub fn xml(&self) -> String {
+        match self {
+            StartValue::Real(v) => format!("{v:?}"),
+            StartValue::Integer(v) => v.to_string(),
+            StartValue::Boolean(v) => v.to_string(),
+        }
+    }
+}
+
+/// One `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableDescription {
+    pub name: &'static str,
+    pub value_reference: u32,
+    pub description: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub base_type: BaseType,
+    /// Empty when the variable has no unit.
+    pub unit: &'static str,
+    pub min: Option<StartValue>,
+    pub max: Option<StartValue>,
+    pub start: Option<StartValue>,
+}
+
+/// A `<Unit>` with its SI base-unit exponents (kg, m, s, A, K, mol, cd, rad).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnitDefinition {
+    pub name: &'static str,
+    pub exponents: [i8; 8],
+}
+
+/// Units our models may use. Exponent order: kg, m, s, A, K, mol, cd, rad.
+pub const KNOWN_UNITS: &[UnitDefinition] = &[
+    UnitDefinition { name: "s", exponents: [0, 0, 1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "1/s", exponents: [0, 0, -1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "1/s2", exponents: [0, 0, -2, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "m", exponents: [0, 1, 0, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "m/s", exponents: [0, 1, -1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "m/s2", exponents: [0, 1, -2, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "kg", exponents: [1, 0, 0, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "kg.m2", exponents: [1, 2, 0, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N", exponents: [1, 1, -2, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N.m", exponents: [1, 2, -2, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N.s", exponents: [1, 1, -1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N.m.s", exponents: [1, 2, -1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N/m", exponents: [1, 0, -2, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "N.s/m", exponents: [1, 0, -1, 0, 0, 0, 0, 0] },
+    UnitDefinition { name: "rad", exponents: [0, 0, 0, 0, 0, 0, 0, 1] },
+    UnitDefinition { name: "rad/s", exponents: [0, 0, -1, 0, 0, 0, 0, 1] },
+    UnitDefinition { name: "rad/s2", exponents: [0, 0, -2, 0, 0, 0, 0, 1] },
+];
+
+/// Everything modelDescription.xml holds about one FMU.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription {
+    pub info: ModelInfo,
+    pub guid: String,
+    pub variables: Vec<VariableDescription>,
+    /// The units used by the variables, in order of first use.
+    pub units: Vec<UnitDefinition>,
+    pub log_categories: &'static [(&'static str, &'static str)],
+    /// 1-based indices (into `variables`) of the outputs: `ModelStructure/Outputs`.
+    pub outputs: Vec<usize>,
+    /// 1-based indices of `ModelStructure/InitialUnknowns`: outputs and calculated
+    /// parameters with `initial="calculated"` or `"approx"`.
+    pub initial_unknowns: Vec<usize>,
+}
+
+/// Describes model `M`. Fails when a variable is declared inconsistently (duplicate name,
+/// unknown unit, start value outside its range, ...): the packager reports it.
+pub fn describe<M: Model>() -> Result<ModelDescription, String> {
+    let variables_table = M::variables();
+    let defaults = M::default();
+    let mut variables = Vec::with_capacity(variables_table.len());
+    let mut units: Vec<UnitDefinition> = Vec::new();
+    for (index, variable) in variables_table.iter().enumerate() {
+        if variables_table[..index].iter().any(|v| v.name == variable.name) {
+            return Err(format!("variable '{}' is declared twice", variable.name));
+        }
+        let description = describe_variable(variable, index as u32, &defaults)?;
+        if !description.unit.is_empty() && !units.iter().any(|u| u.name == description.unit) {
+            let unit = KNOWN_UNITS
+                .iter()
+                .find(|u| u.name == description.unit)
+                .ok_or_else(|| format!("variable '{}' has unknown unit '{}'", variable.name, description.unit))?;
+            units.push(*unit);
+        }
+        variables.push(description);
+    }
+    let outputs: Vec<usize> =
+        variables.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
+    let initial_unknowns: Vec<usize> = variables
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+                && matches!(v.initial, Some(Initial::Calculated | Initial::Approx))
+        })
+        .map(|(i, _)| i + 1)
+        .collect();
+    let mut description = ModelDescription {
+        info: M::info(),
+        guid: String::new(),
+        variables,
+        units,
+        log_categories: &LOG_CATEGORIES,
+        outputs,
+        initial_unknowns,
+    };
+    description.guid = interface_guid(&description);
+    Ok(description)
+}
+
+fn describe_variable<M>(
+    variable: &Variable<M>,
+    value_reference: u32,
+    defaults: &M,
+) -> Result<VariableDescription, String> {
+    let (unit, min, max, current) = match &variable.accessor {
+        Accessor::Real { unit, min, max, get, .. } => {
+            let v = get(defaults);
+            (*unit, min.map(StartValue::Real), max.map(StartValue::Real), StartValue::Real(v))
+        }
+        Accessor::Integer { min, max, get, .. } => {
+            ("", min.map(StartValue::Integer), max.map(StartValue::Integer), StartValue::Integer(get(defaults)))
+        }
+        Accessor::Boolean { get, .. } => ("", None, None, StartValue::Boolean(get(defaults))),
+    };
+    let start = variable.has_start().then_some(current);
+    if let Some(start) = start {
+        check_start(variable.name, start, min, max)?;
+    }
+    if variable.has_start() && !variable.is_settable() {
+        return Err(format!("variable '{}' is a {} but has no setter", variable.name, variable.causality.xml()));
+    }
+    Ok(VariableDescription {
+        name: variable.name,
+        value_reference,
+        description: variable.description,
+        causality: variable.causality,
+        variability: variable.variability,
+        initial: variable.initial(),
+        base_type: variable.base_type(),
+        unit,
+        min,
+        max,
+        start,
+    })
+}
+
+fn check_start(name: &str, start: StartValue, min: Option<StartValue>, max: Option<StartValue>) -> Result<(), String> {
+    let out_of_range = match (start, min, max) {
+        (StartValue::Real(v), lo, hi) => {
+            !v.is_finite()
+                || matches!(lo, Some(StartValue::Real(lo)) if v < lo)
+                || matches!(hi, Some(StartValue::Real(hi)) if v > hi)
+        }
+        (StartValue::Integer(v), lo, hi) => {
+            matches!(lo, Some(StartValue::Integer(lo)) if v < lo)
+                || matches!(hi, Some(StartValue::Integer(hi)) if v > hi)
+        }
+        (StartValue::Boolean(_), _, _) => false,
+    };
+    if out_of_range {
+        return Err(format!("start value {} of '{name}' is not finite or outside its declared range", start.xml()));
+    }
+    Ok(())
+}
+
+/// Namespace of our interface GUIDs (a fixed random UUID).
+const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f2c_41d3_9a8e_4c57_b1e0_3d7a_5c92_e814);
+
+/// `{uuid-v5}` of the canonical text of everything in the description except the GUID.
+fn interface_guid(description: &ModelDescription) -> String {
+    let mut canonical = String::new();
+    let info = &description.info;
+    let e = &info.default_experiment;
+    let _ = writeln!(
+        canonical,
+        "fmi2|{}|{}|{}|{}|{}|{:?}|{:?}|{:?}",
+        info.model_identifier,
+        info.model_name,
+        info.description,
+        info.author,
+        info.version,
+        e.start_time,
+        e.stop_time,
+        e.step_size
+    );
+    for v in &description.variables {
+        let opt = |s: &Option<StartValue>| s.map(|s| s.xml()).unwrap_or_default();
+        let _ = writeln!(
+            canonical,
+            "{}|{}|{}|{}|{}|{}|{}|{}|{}|{}|{}",
+            v.value_reference,
+            v.name,
+            v.base_type.xml(),
+            v.causality.xml(),
+            v.variability.xml(),
+            v.initial.map(Initial::xml).unwrap_or(""),
+            v.unit,
+            opt(&v.min),
+            opt(&v.max),
+            opt(&v.start),
+            v.description
+        );
+    }
+    for (name, _) in description.log_categories {
+        let _ = writeln!(canonical, "log|{name}");
+    }
+    format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, canonical.as_bytes()))
+}

@@ -1,0 +1,181 @@
+//! A small example model that exercises every feature of the layer: a driven, damped
+//! mass-spring oscillator `m x'' + c x' + k x = F(t)`, integrated with classic RK4 at a
+//! fixed internal step. It also has a fault-injection parameter, so tests can check that a
+//! panic or a non-finite state inside model code is contained by the layer.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable, substeps};
+
+/// What the oscillator does wrong on purpose, from `fault_time` on (a test hook).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FaultInjection {
+    None = 0,
+    /// Panics inside `do_step`.
+    Panic = 1,
+    /// Makes the state NaN.
+    NotFinite = 2,
+    /// Returns a model error.
+    Error = 3,
+}
+
+/// The oscillator: parameters, input, state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Oscillator {
+    /// Mass [kg].
+    pub mass: f64,
+    /// Spring stiffness [N/m].
+    pub stiffness: f64,
+    /// Damping [N.s/m].
+    pub damping: f64,
+    /// Initial position [m].
+    pub x0: f64,
+    /// Initial velocity [m/s].
+    pub v0: f64,
+    /// Internal RK4 step [s].
+    pub max_internal_step: f64,
+    /// External force [N] (input).
+    pub force: f64,
+    /// When true, the damping doubles (Boolean input).
+    pub brake: bool,
+    pub fault: FaultInjection,
+    /// Time from which the fault is injected [s].
+    pub fault_time: f64,
+    /// Position [m].
+    pub x: f64,
+    /// Velocity [m/s].
+    pub v: f64,
+    /// Number of internal RK4 steps taken.
+    pub internal_steps: i32,
+}
+
+impl Default for Oscillator {
+    fn default() -> Self {
+        Self {
+            mass: 1.0,
+            stiffness: 4.0,
+            damping: 0.0,
+            x0: 1.0,
+            v0: 0.0,
+            max_internal_step: 1e-3,
+            force: 0.0,
+            brake: false,
+            fault: FaultInjection::None,
+            fault_time: 0.0,
+            x: 0.0,
+            v: 0.0,
+            internal_steps: 0,
+        }
+    }
+}
+
+impl Oscillator {
+    fn effective_damping(&self) -> f64 {
+        if self.brake { 2.0 * self.damping } else { self.damping }
+    }
+
+    /// Acceleration [m/s^2] at position `x`, velocity `v`.
+    pub fn acceleration(&self, x: f64, v: f64) -> f64 {
+        (self.force - self.effective_damping() * v - self.stiffness * x) / self.mass
+    }
+
+    /// One classic RK4 step of length `dt` on (x, v).
+    fn rk4_step(&mut self, dt: f64) {
+        let (x, v) = (self.x, self.v);
+        let (k1x, k1v) = (v, self.acceleration(x, v));
+        let (k2x, k2v) = (v + 0.5 * dt * k1v, self.acceleration(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v));
+        let (k3x, k3v) = (v + 0.5 * dt * k2v, self.acceleration(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v));
+        let (k4x, k4v) = (v + dt * k3v, self.acceleration(x + dt * k3x, v + dt * k3v));
+        self.x += dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        self.v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        self.internal_steps = self.internal_steps.wrapping_add(1);
+    }
+}
+
+impl Model for Oscillator {
+    fn info() -> ModelInfo {
+        ModelInfo {
+            model_identifier: "Oscillator",
+            model_name: "Oscillator",
+            description: "Driven damped mass-spring oscillator (example model of the fmi2 export layer)",
+            author: "aerial-manipulator-fmu project",
+            version: env!("CARGO_PKG_VERSION"),
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 10.0, step_size: 1e-2 },
+        }
+    }
+
+    fn variables() -> Vec<Variable<Self>> {
+        type V = Variable<Oscillator>;
+        vec![
+            V::parameter("mass", "kg", "Mass", |m| m.mass, |m, v| m.mass = v).min(1e-9),
+            V::parameter("stiffness", "N/m", "Spring stiffness", |m| m.stiffness, |m, v| m.stiffness = v).min(0.0),
+            V::parameter("damping", "N.s/m", "Damping coefficient", |m| m.damping, |m, v| m.damping = v)
+                .min(0.0)
+                .tunable(),
+            V::parameter("x0", "m", "Initial position", |m| m.x0, |m, v| m.x0 = v),
+            V::parameter("v0", "m/s", "Initial velocity", |m| m.v0, |m, v| m.v0 = v),
+            V::parameter(
+                "max_internal_step",
+                "s",
+                "Longest internal RK4 step",
+                |m| m.max_internal_step,
+                |m, v| m.max_internal_step = v,
+            )
+            .range(1e-6, 1.0),
+            V::integer_parameter(
+                "fault_injection",
+                "Test hook: 0 none, 1 panic in doStep, 2 non-finite state, 3 model error (from fault_time on)",
+                |m| m.fault as i32,
+                |m, v| {
+                    m.fault = match v {
+                        1 => FaultInjection::Panic,
+                        2 => FaultInjection::NotFinite,
+                        3 => FaultInjection::Error,
+                        _ => FaultInjection::None,
+                    }
+                },
+            )
+            .int_range(0, 3),
+            V::parameter(
+                "fault_time",
+                "s",
+                "Time from which the fault is injected",
+                |m| m.fault_time,
+                |m, v| m.fault_time = v,
+            ),
+            V::input("force", "N", "External force", |m| m.force, |m, v| m.force = v),
+            V::boolean_input("brake", "Doubles the damping while true", |m| m.brake, |m, v| m.brake = v),
+            V::output("x", "m", "Position", |m| m.x),
+            V::output("v", "m/s", "Velocity", |m| m.v),
+            V::output("a", "m/s2", "Acceleration", |m| m.acceleration(m.x, m.v)),
+            V::integer_output("internal_steps", "Number of internal RK4 steps taken", |m| m.internal_steps),
+            V::local("energy", "N.m", "Mechanical energy", |m| {
+                0.5 * m.mass * m.v * m.v + 0.5 * m.stiffness * m.x * m.x
+            }),
+        ]
+    }
+
+    fn exit_initialization_mode(&mut self, _start_time: f64, _log: &Logger) -> Result<(), ModelError> {
+        self.x = self.x0;
+        self.v = self.v0;
+        self.internal_steps = 0;
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
+        if t + h > self.fault_time {
+            match self.fault {
+                FaultInjection::None => {}
+                FaultInjection::Panic => panic!("injected panic at t = {t}"),
+                FaultInjection::NotFinite => self.v = f64::NAN,
+                FaultInjection::Error => return Err(ModelError::new(format!("injected model error at t = {t}"))),
+            }
+        }
+        let (n, dt) = substeps::split(h, self.max_internal_step);
+        for _ in 0..n {
+            self.rk4_step(dt);
+        }
+        log.log(crate::Status::Ok, "logModel", &format!("t = {}: x = {}", t + h, self.x));
+        Ok(())
+    }
+}

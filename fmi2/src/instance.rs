@@ -1,0 +1,408 @@
+//! One FMU instance: the safe implementation of every FMI function for a model `M`.
+//! No `unsafe` here: the C boundary (`ffi.rs`) hands in checked slices and strings.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::{
+    Accessor, Causality, Fault, FmiResult, FmiState, Function, Logger, Model, Status, Variable, serialization,
+};
+
+/// Tolerance for matching `currentCommunicationPoint` with the instance's time: importers
+/// accumulate `t += h`, which drifts by a few ulps per step.
+fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// Everything an FMU state holds: the model and the instance's place in the calling sequence.
+/// Nothing of the instance's identity (name, logger, callbacks).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "M: Model")]
+pub(crate) struct Core<M: Model> {
+    model: M,
+    state: FmiState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+}
+
+impl<M: Model> Core<M> {
+    fn new(model: M) -> Self {
+        Self { model, state: FmiState::Instantiated, time: 0.0, start_time: 0.0, stop_time: None }
+    }
+}
+
+/// An FMU instance of model `M`.
+pub struct Instance<M: Model> {
+    guid: String,
+    logger: Logger,
+    #[allow(dead_code)]
+    resource_directory: Option<PathBuf>,
+    variables: Vec<Variable<M>>,
+    core: Core<M>,
+    /// FMU states handed out to the importer, keyed by the address the importer holds. The
+    /// importer's pointer is only ever used as a key, never dereferenced.
+    fmu_states: HashMap<usize, Box<Core<M>>>,
+}
+
+impl<M: Model> std::fmt::Debug for Instance<M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Instance").field("name", &self.logger.instance_name()).field("guid", &self.guid).finish()
+    }
+}
+
+/// A handle to an FMU state: the address the importer sees as `fmi2FMUstate`.
+pub type StateHandle = usize;
+
+/// The FMI functions of an instance, independent of its model type, so one library can
+/// export several models.
+pub trait AnyInstance: Send {
+    fn logger(&self) -> &Logger;
+    fn fmi_state(&self) -> FmiState;
+    /// Records the outcome of a failed call: logs it and moves to the state the standard
+    /// prescribes (Error, StepFailed after a discarded step, Fatal).
+    fn record_fault(&mut self, function: Function, fault: &Fault);
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult;
+    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult;
+    fn enter_initialization_mode(&mut self) -> FmiResult;
+    fn exit_initialization_mode(&mut self) -> FmiResult;
+    fn terminate(&mut self) -> FmiResult;
+    fn reset(&mut self) -> FmiResult;
+    fn get_real(&self, vr: &[u32], values: &mut [f64]) -> FmiResult;
+    fn get_integer(&self, vr: &[u32], values: &mut [i32]) -> FmiResult;
+    fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> FmiResult;
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> FmiResult;
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> FmiResult;
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> FmiResult;
+    /// Copies the current state into `reuse` (a handle previously returned) or a new state.
+    fn get_fmu_state(&mut self, reuse: Option<StateHandle>) -> FmiResult<StateHandle>;
+    fn set_fmu_state(&mut self, handle: StateHandle) -> FmiResult;
+    fn free_fmu_state(&mut self, handle: StateHandle) -> FmiResult;
+    fn serialize_fmu_state(&self, handle: StateHandle) -> FmiResult<Vec<u8>>;
+    fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: Option<StateHandle>) -> FmiResult<StateHandle>;
+    fn do_step(&mut self, current_communication_point: f64, communication_step_size: f64) -> FmiResult;
+    fn last_successful_time(&self) -> f64;
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(guid: String, logger: Logger, resource_directory: Option<PathBuf>) -> Self {
+        Self {
+            guid,
+            logger,
+            resource_directory,
+            variables: M::variables(),
+            core: Core::new(M::default()),
+            fmu_states: HashMap::new(),
+        }
+    }
+
+    fn variable(&self, vr: u32) -> FmiResult<&Variable<M>> {
+        self.variables.get(vr as usize).ok_or_else(|| {
+            Fault::error(format!("unknown value reference {vr} (this FMU has {} variables)", self.variables.len()))
+        })
+    }
+
+    /// Checks that every variable in `vr` may be set now, before anything is written.
+    fn check_settable(&self, vr: &[u32], n_values: usize) -> FmiResult {
+        if vr.len() != n_values {
+            return Err(Fault::error(format!("{} value references but {n_values} values", vr.len())));
+        }
+        for &r in vr {
+            let v = self.variable(r)?;
+            if !v.is_settable() {
+                return Err(Fault::error(format!(
+                    "variable '{}' (vr {r}) is a {} and cannot be set",
+                    v.name,
+                    v.causality.xml()
+                )));
+            }
+            if self.core.state == FmiState::StepComplete && !v.settable_during_simulation() {
+                return Err(Fault::error(format!(
+                    "variable '{}' (vr {r}) is a {} {} and can only be set before fmi2ExitInitializationMode",
+                    v.name,
+                    v.variability.xml(),
+                    v.causality.xml()
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every Real output and local must be finite after initialization and after each step.
+    fn check_finite(&self) -> FmiResult {
+        for v in &self.variables {
+            if let Accessor::Real { get, .. } = v.accessor
+                && matches!(v.causality, Causality::Output | Causality::Local)
+            {
+                let value = get(&self.core.model);
+                if !value.is_finite() {
+                    return Err(Fault::error(format!(
+                        "model state is not finite at t = {}: {} = {value}",
+                        self.core.time, v.name
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn type_mismatch(v: &Variable<M>, vr: u32, expected: &str) -> Fault {
+        Fault::error(format!("value reference {vr} is {} variable '{}', not {expected}", v.base_type().xml(), v.name))
+    }
+
+    fn state_entry(&mut self, handle: StateHandle) -> FmiResult<&mut Box<Core<M>>> {
+        self.fmu_states
+            .get_mut(&handle)
+            .ok_or_else(|| Fault::error(format!("FMU state {handle:#x} was not created by this instance or was freed")))
+    }
+
+    fn store_state(&mut self, core: Core<M>, reuse: Option<StateHandle>) -> FmiResult<StateHandle> {
+        match reuse {
+            Some(handle) => {
+                **self.state_entry(handle)? = core;
+                Ok(handle)
+            }
+            None => {
+                let boxed = Box::new(core);
+                let handle = &*boxed as *const Core<M> as usize;
+                self.fmu_states.insert(handle, boxed);
+                Ok(handle)
+            }
+        }
+    }
+}
+
+impl<M: Model> AnyInstance for Instance<M> {
+    fn logger(&self) -> &Logger {
+        &self.logger
+    }
+
+    fn fmi_state(&self) -> FmiState {
+        self.core.state
+    }
+
+    fn record_fault(&mut self, function: Function, fault: &Fault) {
+        self.logger.log(
+            fault.status,
+            fault.status.log_category(),
+            &format!("{}: {}", function.c_name(), fault.message),
+        );
+        match fault.status {
+            Status::Error => self.core.state = FmiState::Error,
+            Status::Fatal => self.core.state = FmiState::Fatal,
+            Status::Discard if function == Function::DoStep => self.core.state = FmiState::StepFailed,
+            _ => {}
+        }
+    }
+
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult {
+        self.logger.set_debug_logging(on, categories).map_err(Fault::error)
+    }
+
+    fn setup_experiment(&mut self, _tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult {
+        if !start_time.is_finite() {
+            return Err(Fault::error(format!("startTime must be finite, got {start_time}")));
+        }
+        if let Some(stop) = stop_time
+            && !(stop.is_finite() && stop >= start_time)
+        {
+            return Err(Fault::error(format!("stopTime {stop} must be finite and >= startTime {start_time}")));
+        }
+        self.core.start_time = start_time;
+        self.core.time = start_time;
+        self.core.stop_time = stop_time;
+        Ok(())
+    }
+
+    fn enter_initialization_mode(&mut self) -> FmiResult {
+        self.core.state = FmiState::InitializationMode;
+        Ok(())
+    }
+
+    fn exit_initialization_mode(&mut self) -> FmiResult {
+        let start_time = self.core.start_time;
+        self.core.model.exit_initialization_mode(start_time, &self.logger)?;
+        self.core.time = start_time;
+        self.core.state = FmiState::StepComplete;
+        self.check_finite()
+    }
+
+    fn terminate(&mut self) -> FmiResult {
+        self.core.state = FmiState::Terminated;
+        Ok(())
+    }
+
+    fn reset(&mut self) -> FmiResult {
+        self.core = Core::new(M::default());
+        Ok(())
+    }
+
+    fn get_real(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+        for &r in vr {
+            let v = self.variable(r)?;
+            if !matches!(v.accessor, Accessor::Real { .. }) {
+                return Err(Self::type_mismatch(v, r, "Real"));
+            }
+        }
+        for (&r, out) in vr.iter().zip(values.iter_mut()) {
+            if let Accessor::Real { get, .. } = self.variables[r as usize].accessor {
+                *out = get(&self.core.model);
+            }
+        }
+        Ok(())
+    }
+
+    fn get_integer(&self, vr: &[u32], values: &mut [i32]) -> FmiResult {
+        for &r in vr {
+            let v = self.variable(r)?;
+            if !matches!(v.accessor, Accessor::Integer { .. }) {
+                return Err(Self::type_mismatch(v, r, "Integer"));
+            }
+        }
+        for (&r, out) in vr.iter().zip(values.iter_mut()) {
+            if let Accessor::Integer { get, .. } = self.variables[r as usize].accessor {
+                *out = get(&self.core.model);
+            }
+        }
+        Ok(())
+    }
+
+    fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> FmiResult {
+        for &r in vr {
+            let v = self.variable(r)?;
+            if !matches!(v.accessor, Accessor::Boolean { .. }) {
+                return Err(Self::type_mismatch(v, r, "Boolean"));
+            }
+        }
+        for (&r, out) in vr.iter().zip(values.iter_mut()) {
+            if let Accessor::Boolean { get, .. } = self.variables[r as usize].accessor {
+                *out = get(&self.core.model);
+            }
+        }
+        Ok(())
+    }
+
+    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
+        self.check_settable(vr, values.len())?;
+        for (&r, &value) in vr.iter().zip(values) {
+            let v = &self.variables[r as usize];
+            let Accessor::Real { min, max, .. } = v.accessor else { return Err(Self::type_mismatch(v, r, "Real")) };
+            if !value.is_finite() {
+                return Err(Fault::error(format!("value of '{}' must be finite, got {value}", v.name)));
+            }
+            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                return Err(Fault::error(format!(
+                    "value {value} of '{}' is outside its range [{}, {}]",
+                    v.name,
+                    min.unwrap_or(f64::NEG_INFINITY),
+                    max.unwrap_or(f64::INFINITY)
+                )));
+            }
+        }
+        for (&r, &value) in vr.iter().zip(values) {
+            if let Accessor::Real { set: Some(set), .. } = self.variables[r as usize].accessor {
+                set(&mut self.core.model, value);
+            }
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> FmiResult {
+        self.check_settable(vr, values.len())?;
+        for (&r, &value) in vr.iter().zip(values) {
+            let v = &self.variables[r as usize];
+            let Accessor::Integer { min, max, .. } = v.accessor else {
+                return Err(Self::type_mismatch(v, r, "Integer"));
+            };
+            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                return Err(Fault::error(format!(
+                    "value {value} of '{}' is outside its range [{}, {}]",
+                    v.name,
+                    min.unwrap_or(i32::MIN),
+                    max.unwrap_or(i32::MAX)
+                )));
+            }
+        }
+        for (&r, &value) in vr.iter().zip(values) {
+            if let Accessor::Integer { set: Some(set), .. } = self.variables[r as usize].accessor {
+                set(&mut self.core.model, value);
+            }
+        }
+        Ok(())
+    }
+
+    fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> FmiResult {
+        self.check_settable(vr, values.len())?;
+        for &r in vr {
+            let v = &self.variables[r as usize];
+            if !matches!(v.accessor, Accessor::Boolean { .. }) {
+                return Err(Self::type_mismatch(v, r, "Boolean"));
+            }
+        }
+        for (&r, &value) in vr.iter().zip(values) {
+            if let Accessor::Boolean { set: Some(set), .. } = self.variables[r as usize].accessor {
+                set(&mut self.core.model, value);
+            }
+        }
+        Ok(())
+    }
+
+    fn get_fmu_state(&mut self, reuse: Option<StateHandle>) -> FmiResult<StateHandle> {
+        let core = self.core.clone();
+        self.store_state(core, reuse)
+    }
+
+    fn set_fmu_state(&mut self, handle: StateHandle) -> FmiResult {
+        let core = (**self.state_entry(handle)?).clone();
+        self.core = core;
+        Ok(())
+    }
+
+    fn free_fmu_state(&mut self, handle: StateHandle) -> FmiResult {
+        self.fmu_states.remove(&handle).map(drop).ok_or_else(|| {
+            Fault::error(format!("FMU state {handle:#x} was not created by this instance or was already freed"))
+        })
+    }
+
+    fn serialize_fmu_state(&self, handle: StateHandle) -> FmiResult<Vec<u8>> {
+        let core = self.fmu_states.get(&handle).ok_or_else(|| {
+            Fault::error(format!("FMU state {handle:#x} was not created by this instance or was freed"))
+        })?;
+        serialization::encode(&self.guid, &**core).map_err(Fault::error)
+    }
+
+    fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: Option<StateHandle>) -> FmiResult<StateHandle> {
+        let core: Core<M> = serialization::decode(&self.guid, bytes).map_err(Fault::error)?;
+        if !core.time.is_finite() || !core.start_time.is_finite() || core.state == FmiState::Fatal {
+            return Err(Fault::error("serialized FMU state rejected: invalid time or state"));
+        }
+        core.model
+            .validate_restored_state()
+            .map_err(|e| Fault::error(format!("serialized FMU state rejected: {e}")))?;
+        self.store_state(core, reuse)
+    }
+
+    fn do_step(&mut self, current_communication_point: f64, communication_step_size: f64) -> FmiResult {
+        let (t, h) = (current_communication_point, communication_step_size);
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Fault::error(format!("communicationStepSize must be finite and > 0, got {h}")));
+        }
+        if !t.is_finite() || (t - self.core.time).abs() > time_tolerance(self.core.time) {
+            return Err(Fault::error(format!("expected currentCommunicationPoint {} but got {t}", self.core.time)));
+        }
+        if let Some(stop) = self.core.stop_time
+            && t + h > stop + time_tolerance(stop)
+        {
+            return Err(Fault::error(format!("step to {} would pass stopTime {stop}", t + h)));
+        }
+        self.core.model.do_step(t, h, &self.logger)?;
+        self.core.time = t + h;
+        self.check_finite()
+    }
+
+    fn last_successful_time(&self) -> f64 {
+        self.core.time
+    }
+}

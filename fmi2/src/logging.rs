@@ -1,0 +1,120 @@
+//! Logging through the importer's callback, with declared categories.
+
+use std::ffi::CString;
+
+use crate::{
+    Status,
+    types::{fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment},
+};
+
+/// The log categories declared in modelDescription.xml and accepted by `fmi2SetDebugLogging`.
+pub const LOG_CATEGORIES: [(&str, &str); 6] = [
+    ("logStatusWarning", "Warnings"),
+    ("logStatusDiscard", "Discarded calls"),
+    ("logStatusError", "Errors: illegal calls, bad arguments, model failures"),
+    ("logStatusFatal", "Fatal errors: the instance is unusable"),
+    ("logCalls", "Every FMI function call with its arguments"),
+    ("logModel", "Messages from the model"),
+];
+
+/// Sends messages to the importer's logger. Errors and fatal errors are always sent; other
+/// messages only when their category is enabled.
+#[derive(Debug)]
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+// SAFETY: the environment pointer is an opaque token handed back to the importer's own
+// callback; the importer owns its thread-safety (FMI: one instance is used by one thread at
+// a time). We never dereference it.
+#[allow(unsafe_code)]
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub(crate) fn new(callbacks: Option<&fmi2CallbackFunctions>, instance_name: &str, logging_on: bool) -> Self {
+        Self {
+            callback: callbacks.and_then(|c| c.logger),
+            environment: callbacks.map_or(std::ptr::null_mut(), |c| c.componentEnvironment),
+            instance_name: to_c_string(instance_name),
+            enabled: [logging_on; LOG_CATEGORIES.len()],
+        }
+    }
+
+    /// A logger that discards everything (for running models outside an importer).
+    pub fn silent() -> Self {
+        Self::new(None, "silent", false)
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("")
+    }
+
+    /// `fmi2SetDebugLogging`: with no categories, switch all; unknown categories are an error.
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        if categories.is_empty() {
+            self.enabled = [on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        let mut indices = Vec::with_capacity(categories.len());
+        for name in categories {
+            match LOG_CATEGORIES.iter().position(|(c, _)| c == name) {
+                Some(i) => indices.push(i),
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
+                    return Err(format!("unknown log category '{name}' (known: {})", known.join(", ")));
+                }
+            }
+        }
+        for i in indices {
+            self.enabled[i] = on;
+        }
+        Ok(())
+    }
+
+    fn is_enabled(&self, category: &str) -> bool {
+        LOG_CATEGORIES.iter().zip(self.enabled).any(|((c, _), on)| on && *c == category)
+    }
+
+    /// Logs `message` with `status` under `category`.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        let always = matches!(status, Status::Error | Status::Fatal);
+        if !(always || self.is_enabled(category)) {
+            return;
+        }
+        let Some(callback) = self.callback else { return };
+        let category = to_c_string(category);
+        let message = to_c_string(message);
+        // SAFETY: the callback is the importer's fmi2CallbackLogger; every string is a valid
+        // NUL-terminated C string that outlives the call; the format "%s" consumes exactly
+        // one `char*` argument, so a '%' inside the message is printed, not interpreted.
+        #[allow(unsafe_code)]
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status.to_c(),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
+
+    /// Logs an informational model message (category `logModel`).
+    pub fn info(&self, message: &str) {
+        self.log(Status::Ok, "logModel", message);
+    }
+
+    /// Logs a warning (category `logStatusWarning`).
+    pub fn warning(&self, message: &str) {
+        self.log(Status::Warning, "logStatusWarning", message);
+    }
+}
+
+/// A C string from any Rust string: interior NULs are replaced, never a reason to fail.
+fn to_c_string(text: &str) -> CString {
+    CString::new(text.replace('\0', "\u{FFFD}")).unwrap_or_default()
+}

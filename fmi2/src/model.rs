@@ -1,0 +1,56 @@
+//! What a model implements to become an FMU: a variable table and a few step functions.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+use crate::{ModelError, Variable, logging::Logger};
+
+/// The `<DefaultExperiment>` of modelDescription.xml.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    /// The default communication step size [s] (FMPy uses it as output interval).
+    pub step_size: f64,
+}
+
+/// The identity of a model: the `fmiModelDescription` attributes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelInfo {
+    /// `modelIdentifier`: the FMU's file name and the shared library's name.
+    pub model_identifier: &'static str,
+    pub model_name: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub default_experiment: DefaultExperiment,
+}
+
+/// A Co-Simulation model.
+///
+/// All dynamic data lives in the model's fields, so FMU state is a clone and serialization
+/// is serde. Parameters and inputs are written through the variable table's setters.
+pub trait Model: Clone + Default + Send + Serialize + DeserializeOwned + 'static {
+    /// The model's identity and default experiment.
+    fn info() -> ModelInfo;
+
+    /// The variable table. The value reference of a variable is its index in this table.
+    fn variables() -> Vec<Variable<Self>>;
+
+    /// Leaves InitializationMode: compute the initial state and outputs from the parameters
+    /// and start values. Called once, with the experiment's start time.
+    fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError>;
+
+    /// Advances the model from `current_communication_point` by `communication_step_size`,
+    /// with inputs held at the values set before the call.
+    fn do_step(
+        &mut self,
+        current_communication_point: f64,
+        communication_step_size: f64,
+        log: &Logger,
+    ) -> Result<(), ModelError>;
+
+    /// Checks a state that was deserialized from bytes (beyond what its type guarantees).
+    fn validate_restored_state(&self) -> Result<(), ModelError> {
+        Ok(())
+    }
+}

@@ -1,0 +1,304 @@
+//! Each model variable is declared once, as a [`Variable`]: name, causality, variability,
+//! initial, unit, range, description and accessors. Value references (the table index),
+//! get/set dispatch, the modelDescription.xml entries, ModelStructure and the GUID all derive
+//! from that one declaration. Start values are the accessor applied to `M::default()`.
+
+/// `causality` of the standard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+}
+
+/// `variability` of the standard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// `initial` of the standard.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+impl Causality {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+        }
+    }
+}
+
+impl Variability {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+impl Initial {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Approx => "approx",
+            Initial::Calculated => "calculated",
+        }
+    }
+}
+
+/// The typed accessors of a variable.
+#[derive(Debug)]
+pub enum Accessor<M> {
+    Real { unit: &'static str, min: Option<f64>, max: Option<f64>, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)> },
+    Integer { min: Option<i32>, max: Option<i32>, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)> },
+    Boolean { get: fn(&M) -> bool, set: Option<fn(&mut M, bool)> },
+}
+
+impl<M> Clone for Accessor<M> {
+    fn clone(&self) -> Self {
+        match *self {
+            Accessor::Real { unit, min, max, get, set } => Accessor::Real { unit, min, max, get, set },
+            Accessor::Integer { min, max, get, set } => Accessor::Integer { min, max, get, set },
+            Accessor::Boolean { get, set } => Accessor::Boolean { get, set },
+        }
+    }
+}
+
+/// The FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BaseType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl BaseType {
+    pub const fn xml(self) -> &'static str {
+        match self {
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Boolean => "Boolean",
+        }
+    }
+}
+
+/// One model variable, declared once.
+#[derive(Debug)]
+pub struct Variable<M> {
+    pub name: &'static str,
+    pub description: &'static str,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub accessor: Accessor<M>,
+}
+
+impl<M> Clone for Variable<M> {
+    fn clone(&self) -> Self {
+        Self {
+            name: self.name,
+            description: self.description,
+            causality: self.causality,
+            variability: self.variability,
+            accessor: self.accessor.clone(),
+        }
+    }
+}
+
+impl<M> Variable<M> {
+    /// A fixed Real parameter (`initial="exact"`): set before initialization.
+    pub fn parameter(
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        Self::real(name, unit, description, Causality::Parameter, Variability::Fixed, get, Some(set))
+    }
+
+    /// A continuous Real input.
+    pub fn input(
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+        get: fn(&M) -> f64,
+        set: fn(&mut M, f64),
+    ) -> Self {
+        Self::real(name, unit, description, Causality::Input, Variability::Continuous, get, Some(set))
+    }
+
+    /// A continuous Real output (`initial="calculated"`).
+    pub fn output(name: &'static str, unit: &'static str, description: &'static str, get: fn(&M) -> f64) -> Self {
+        Self::real(name, unit, description, Causality::Output, Variability::Continuous, get, None)
+    }
+
+    /// A continuous Real local variable (readable, not settable).
+    pub fn local(name: &'static str, unit: &'static str, description: &'static str, get: fn(&M) -> f64) -> Self {
+        Self::real(name, unit, description, Causality::Local, Variability::Continuous, get, None)
+    }
+
+    /// A fixed Integer parameter (enumerations are Integer parameters with a range).
+    pub fn integer_parameter(
+        name: &'static str,
+        description: &'static str,
+        get: fn(&M) -> i32,
+        set: fn(&mut M, i32),
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            accessor: Accessor::Integer { min: None, max: None, get, set: Some(set) },
+        }
+    }
+
+    /// A discrete Integer output.
+    pub fn integer_output(name: &'static str, description: &'static str, get: fn(&M) -> i32) -> Self {
+        Self {
+            name,
+            description,
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            accessor: Accessor::Integer { min: None, max: None, get, set: None },
+        }
+    }
+
+    /// A fixed Boolean parameter.
+    pub fn boolean_parameter(
+        name: &'static str,
+        description: &'static str,
+        get: fn(&M) -> bool,
+        set: fn(&mut M, bool),
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            accessor: Accessor::Boolean { get, set: Some(set) },
+        }
+    }
+
+    /// A discrete Boolean input.
+    pub fn boolean_input(
+        name: &'static str,
+        description: &'static str,
+        get: fn(&M) -> bool,
+        set: fn(&mut M, bool),
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality: Causality::Input,
+            variability: Variability::Discrete,
+            accessor: Accessor::Boolean { get, set: Some(set) },
+        }
+    }
+
+    fn real(
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        get: fn(&M) -> f64,
+        set: Option<fn(&mut M, f64)>,
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality,
+            variability,
+            accessor: Accessor::Real { unit, min: None, max: None, get, set },
+        }
+    }
+
+    /// Makes a parameter tunable: settable between communication steps.
+    pub fn tunable(mut self) -> Self {
+        debug_assert_eq!(self.causality, Causality::Parameter);
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Declares the allowed range `[min, max]` of a Real variable (checked on every set).
+    pub fn range(mut self, lower: f64, upper: f64) -> Self {
+        if let Accessor::Real { min, max, .. } = &mut self.accessor {
+            *min = Some(lower);
+            *max = Some(upper);
+        }
+        self
+    }
+
+    /// Declares a lower bound of a Real variable.
+    pub fn min(mut self, lower: f64) -> Self {
+        if let Accessor::Real { min, .. } = &mut self.accessor {
+            *min = Some(lower);
+        }
+        self
+    }
+
+    /// Declares the allowed range of an Integer variable.
+    pub fn int_range(mut self, lower: i32, upper: i32) -> Self {
+        if let Accessor::Integer { min, max, .. } = &mut self.accessor {
+            *min = Some(lower);
+            *max = Some(upper);
+        }
+        self
+    }
+
+    pub fn base_type(&self) -> BaseType {
+        match self.accessor {
+            Accessor::Real { .. } => BaseType::Real,
+            Accessor::Integer { .. } => BaseType::Integer,
+            Accessor::Boolean { .. } => BaseType::Boolean,
+        }
+    }
+
+    /// `initial` as the standard's table of allowed combinations defines it for our variables:
+    /// parameters and inputs are exact, outputs and locals calculated.
+    pub fn initial(&self) -> Option<Initial> {
+        match self.causality {
+            Causality::Parameter => Some(Initial::Exact),
+            Causality::Input => None,
+            Causality::CalculatedParameter | Causality::Output | Causality::Local => Some(Initial::Calculated),
+        }
+    }
+
+    /// Whether the variable carries a start value in modelDescription.xml.
+    pub fn has_start(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+
+    pub fn is_settable(&self) -> bool {
+        match self.accessor {
+            Accessor::Real { set, .. } => set.is_some(),
+            Accessor::Integer { set, .. } => set.is_some(),
+            Accessor::Boolean { set, .. } => set.is_some(),
+        }
+    }
+
+    /// Whether the variable may be set in StepComplete (inputs and tunable parameters).
+    pub fn settable_during_simulation(&self) -> bool {
+        self.causality == Causality::Input || self.variability == Variability::Tunable
+    }
+}
