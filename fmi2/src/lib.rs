@@ -8,6 +8,7 @@
 //! This is the only crate of the workspace with `unsafe` code, all of it in `ffi.rs` and
 //! `logging.rs`.
 
+pub mod api;
 pub mod description;
 pub mod example;
 mod export;
@@ -22,6 +23,7 @@ pub mod substeps;
 pub mod types;
 mod variables;
 
+pub use api::Api;
 pub use description::{ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
 pub use ffi::ModelEntry;
 pub use instance::AnyInstance;

@@ -20,14 +20,14 @@ pub type fmi2Byte = c_char;
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
-/// `fmi2Status` (a C enum, passed as int).
-pub type fmi2Status = c_int;
+/// `fmi2Status`: a C enum; without negative values GCC (and bindgen) make it `unsigned int`.
+pub type fmi2Status = c_uint;
 /// `fmi2Type`: 0 = fmi2ModelExchange, 1 = fmi2CoSimulation.
-pub type fmi2Type = c_int;
+pub type fmi2Type = c_uint;
 pub const fmi2ModelExchange: fmi2Type = 0;
 pub const fmi2CoSimulation: fmi2Type = 1;
 /// `fmi2StatusKind`: DoStepStatus, PendingStatus, LastSuccessfulTime, Terminated.
-pub type fmi2StatusKind = c_int;
+pub type fmi2StatusKind = c_uint;
 pub const fmi2DoStepStatus: fmi2StatusKind = 0;
 pub const fmi2PendingStatus: fmi2StatusKind = 1;
 pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;

@@ -1,0 +1,94 @@
+//! Example-specific checks through the C ABI: model faults are contained, and the model is
+//! accurate against its closed form.
+
+use fmi2::{BaseType, describe, example::Oscillator};
+use fmi2_conformance::{ERROR, Fmu, OK};
+
+fn fmu() -> Fmu {
+    Fmu::new(fmu_example::fmi2_api(), describe::<Oscillator>().unwrap())
+}
+
+fn vr(fmu: &Fmu, name: &str) -> u32 {
+    fmu.description.variables.iter().find(|v| v.name == name).unwrap().value_reference
+}
+
+fn instance_with_fault(fmu: &Fmu, fault: i32) -> fmi2_conformance::Instance<'_> {
+    let i = fmu.instantiate("faulty");
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.set_integer(&[vr(fmu, "fault_injection")], &[fault]), OK);
+    assert_eq!(i.set_real(&[vr(fmu, "fault_time")], &[0.045]), OK);
+    assert_eq!(i.exit_initialization(), OK);
+    i
+}
+
+#[test]
+fn a_panic_in_model_code_is_an_error_and_the_host_survives() {
+    let fmu = fmu();
+    let i = instance_with_fault(&fmu, 1);
+    i.run(0.0, 0.01, 4);
+    assert_eq!(i.do_step(0.04, 0.01), ERROR);
+    assert!(i.logged("panic in model code: injected panic"), "{:?}", i.log_entries());
+    // The instance is unusable from now on, but every call still returns, with an error.
+    assert_eq!(i.do_step(0.05, 0.01), ERROR);
+    assert_eq!(i.get_real(&[vr(&fmu, "x")]), Err(ERROR));
+    assert_eq!(i.reset(), ERROR);
+    // A second instance in the same process is unaffected.
+    let healthy = fmu.instantiate("healthy");
+    healthy.initialize();
+    assert_eq!(healthy.do_step(0.0, 0.01), OK);
+}
+
+#[test]
+fn a_non_finite_state_is_an_error_with_a_message() {
+    let fmu = fmu();
+    let i = instance_with_fault(&fmu, 2);
+    i.run(0.0, 0.01, 4);
+    assert_eq!(i.do_step(0.04, 0.01), ERROR);
+    assert!(i.logged("not finite"), "{:?}", i.log_entries());
+    // fmi2Reset recovers from the Error state.
+    assert_eq!(i.reset(), OK);
+}
+
+#[test]
+fn a_model_error_is_reported_and_rollback_recovers() {
+    let fmu = fmu();
+    let i = instance_with_fault(&fmu, 3);
+    let mut state = std::ptr::null_mut();
+    assert_eq!(i.get_state(&mut state), OK);
+    i.run(0.0, 0.01, 4);
+    assert_eq!(i.do_step(0.04, 0.01), ERROR);
+    assert!(i.logged("injected model error at t = 0.04"), "{:?}", i.log_entries());
+    assert_eq!(i.set_state(state), OK, "fmi2SetFMUstate is allowed in the Error state");
+    assert_eq!(i.do_step(0.0, 0.01), OK);
+}
+
+#[test]
+fn undamped_oscillation_matches_the_closed_form() {
+    // m = 1, k = 4, x0 = 1: x(t) = cos(2 t), v(t) = -2 sin(2 t).
+    let fmu = fmu();
+    let i = fmu.instantiate("closed-form");
+    i.initialize();
+    let h = 0.01;
+    let mut t = 0.0;
+    let (x, v) = (vr(&fmu, "x"), vr(&fmu, "v"));
+    for _ in 0..500 {
+        assert_eq!(i.do_step(t, h), OK);
+        t += h;
+        let state = i.get_real(&[x, v]).unwrap();
+        assert!((state[0] - (2.0 * t).cos()).abs() < 1e-11, "x({t}) = {}", state[0]);
+        assert!((state[1] + 2.0 * (2.0 * t).sin()).abs() < 1e-11, "v({t}) = {}", state[1]);
+    }
+    let steps = i.get_integer(&fmu.value_references(BaseType::Integer, Some(fmi2::Causality::Output))).unwrap();
+    assert_eq!(steps, vec![5000], "10 internal RK4 steps of 1 ms per 10 ms communication step");
+}
+
+#[test]
+fn resource_locations_are_decoded() {
+    use fmi2::ffi::resource_directory;
+    use std::path::PathBuf;
+    assert_eq!(resource_directory("file:///tmp/a%20b/res"), Some(PathBuf::from("/tmp/a b/res")));
+    assert_eq!(resource_directory("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));
+    assert_eq!(resource_directory("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));
+    assert_eq!(resource_directory("http://example.org/x"), None);
+}
