@@ -1,23 +1,483 @@
-//! Bounded-memory GL engine: exact short window + sum-of-exponentials tail. (To be implemented:
-//! for now it delegates to the full sum so that callers compile against the final interface.)
+//! Bounded-memory Grunwald-Letnikov engine: exact short window + sum-of-exponentials tail.
+//!
+//! # The representation
+//!
+//! With the signed exponent `a` (`+alpha` for D^alpha, `-alpha` for I^alpha) the GL weights
+//! are `w_j = (-1)^j binom(a, j) = Gamma(j - a) / (Gamma(-a) Gamma(j + 1))`. Euler's Beta
+//! integral `B(x, y) = Gamma(x) Gamma(y) / Gamma(x + y) = int_0^1 t^{x-1} (1-t)^{y-1} dt`
+//! with `x = j - a`, `y = 1 + a`, the substitution `t = e^{-s}` and the reflection formula
+//! `Gamma(-a) Gamma(1 + a) = -pi / sin(pi a)` give, for 0 < |a| < 1,
+//!
+//! ```text
+//! w_j = -(sin(pi a)/pi) B(j - a, 1 + a)
+//!     = -(sin(pi a)/pi) int_0^inf e^{-s j} e^{a s} (1 - e^{-s})^a ds,
+//! ```
+//!
+//! valid whenever `j - a > 0` and `1 + a > 0`:
+//! - derivative (0 < a < 1): for j >= 1; `-sin(pi a) < 0`, so every w_j (j >= 1) is negative;
+//!   the integrand is bounded (`~ s^a` at 0);
+//! - integral (a = -mu, 0 < mu < 1): for every j >= 0; `-sin(pi a) = sin(pi mu) > 0`, so the
+//!   weights are positive, `w_j = (sin(pi mu)/pi) B(j + mu, 1 - mu)`; `(1 - e^{-s})^{-mu}` is
+//!   real and positive for s > 0 (no branch issue) and the integrand has the integrable
+//!   singularity `s^{-mu}` at 0, whose slow decay in log s is handled by the lumped mode below.
+//!
+//! The tail only uses j >= W >= 1, so one formula serves both signs. The integer limits
+//! (a = 0, a = +1, a = -1, where `sin(pi a) = 0` and the Beta integral degenerates) are exact
+//! special cases: identity, backward difference, rectangle (running) sum.
+//!
+//! # The discretisation
+//!
+//! In `x = ln s` the integrand `e^{(1+a) x} e^{a s} ((1 - e^{-s})/s)^a e^{-j e^x}` is analytic
+//! in a strip around the real axis and decays on both sides, so the trapezoid rule with step
+//! `dx` converges geometrically, error ~ `exp(-c / dx)` (Trefethen & Weideman, "The
+//! exponentially convergent trapezoidal rule", SIAM Review 56(3), 2014; the same construction
+//! for the continuous kernel `t^{-beta}` is W. McLean, "Exponential sum approximations for
+//! t^{-beta}", Contemporary Computational Mathematics, Springer 2018). Each node `s_n` becomes
+//! one mode, a first-order recursion, so
+//!
+//! ```text
+//! y_k = h^{-a} [ sum_{j<W} w_j u_{k-j}  +  sum_n b_n Z_{n,k} ],
+//! Z_{n,k} = e^{-s_n} Z_{n,k-1} + u_{k-W} = sum_{j>=W} e^{-s_n (j-W)} u_{k-j},
+//! b_n = c_n e^{-s_n W},   c_n = -(sin(pi a)/pi) dx s_n e^{a s_n} (1 - e^{-s_n})^a.
+//! ```
+//!
+//! - The first W weights are the exact GL weights (the same recurrence as [`super::FullGl`]).
+//! - Nodes `x_n = ln s_min + n dx`, n = 0, 1, ... up to where `|b_n|` falls below
+//!   `1e-17 max |b_m|` (about `s = 3` for W = 16).
+//! - `s_min = 1e-4 / N`, `N = max(horizon / h, 1e6)` steps. Every node below `s_min` (the
+//!   infinite left end of the trapezoid sum, summed exactly as a geometric series once
+//!   `s < 1e-30`) is lumped into one mode whose weight and rate match the zeroth and first
+//!   moments of the lumped nodes, `C = sum c_n`, `sigma = sum c_n s_n / C`: the error of that is
+//!   second order in `j s_min` and stays below the trapezoid error for j <= 10 N; beyond the
+//!   horizon the accuracy degrades gracefully (measured: ~1e-6 at 100 N, ~1e-4 at 1000 N for
+//!   integrals) instead of failing abruptly.
+//!
+//! With the defaults (W = 16, dx = 0.4, horizon 1e5 s) at h = 1 ms there are 72 modes + 1
+//! lumped mode and 89 floats of state; the tail weights match the exact ones to a few 1e-9
+//! relative for all j up to the horizon.
 
-use super::{FullGl, Kind, OperatorError};
+use super::{Kind, OperatorError, check_order_and_step, gl_exponent};
 
-/// Bounded-memory fractional operator (interface fixed; engine pending).
-#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+/// Upper bound on the dynamic state (ring buffer + modal sums) of one operator, in f64.
+pub const MAX_STATE_FLOATS: usize = 128;
+
+/// Largest exact window accepted by [`BoundedConfig`].
+pub const MAX_WINDOW: usize = 64;
+
+/// Lumping threshold: nodes with `s < LUMP_TAU / N` form the single lumped mode.
+const LUMP_TAU: f64 = 1e-4;
+/// Minimum accuracy horizon in steps, whatever `horizon / h` is.
+const MIN_HORIZON_STEPS: f64 = 1e6;
+/// Fast modes (s > 1) are dropped once `|b_n| <= DROP_REL max_m |b_m|`.
+const DROP_REL: f64 = 1e-17;
+/// Modal sums below this magnitude are flushed to zero (see [`flush_tiny`]).
+const FLUSH_BELOW: f64 = 1e-200;
+/// Below this node value the remaining trapezoid nodes are summed as a geometric series.
+const GEOMETRIC_BELOW: f64 = 1e-30;
+
+/// Discretisation parameters of [`BoundedGl`]. Coefficients depend only on
+/// (kind, order, h, config); the defaults give ~1e-9 weight accuracy up to the horizon.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct BoundedConfig {
+    /// Exact window W: the weights w_0..w_{W-1} are applied to stored samples (1..=64).
+    pub window: usize,
+    /// Trapezoid node spacing dx in `ln s` (0.05..=2). Error ~ `exp(-c/dx)`.
+    pub log_spacing: f64,
+    /// Accuracy horizon, s: the sum-of-exponentials tail is accurate for `t <= horizon`
+    /// (at least 1e6 steps), degrading slowly beyond it.
+    pub horizon: f64,
+}
+
+impl Default for BoundedConfig {
+    fn default() -> Self {
+        Self { window: 16, log_spacing: 0.4, horizon: 1e5 }
+    }
+}
+
+impl BoundedConfig {
+    /// Checks the ranges documented on the fields.
+    pub fn validate(&self) -> Result<(), OperatorError> {
+        if !(1..=MAX_WINDOW).contains(&self.window) {
+            return Err(OperatorError(format!("bounded GL window must be in 1..={MAX_WINDOW}, got {}", self.window)));
+        }
+        if !(0.05..=2.0).contains(&self.log_spacing) {
+            return Err(OperatorError(format!(
+                "bounded GL log_spacing must be in [0.05, 2], got {}",
+                self.log_spacing
+            )));
+        }
+        if !(self.horizon.is_finite() && self.horizon > 0.0) {
+            return Err(OperatorError(format!("bounded GL horizon must be finite and > 0 s, got {}", self.horizon)));
+        }
+        Ok(())
+    }
+}
+
+/// How a given (kind, order) is evaluated. Integer orders are exact special cases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Method {
+    /// Order 0: `y_k = u_k`.
+    Identity,
+    /// Derivative of order 1: `y_k = (u_k - u_{k-1}) / h`; ring holds u_{k-1}.
+    BackwardDifference,
+    /// Integral of order 1: `y_k = h sum_{j<=k} u_j`; modal[0] holds the sum.
+    RunningSum,
+    /// 0 < order < 1: exact window + sum-of-exponentials tail.
+    WindowTail,
+}
+
+/// Everything derived from (kind, order, h, config); recomputed, never serialized.
+#[derive(Debug, Clone)]
+struct Coefficients {
+    method: Method,
+    /// `h^{-a}`.
+    scale: f64,
+    /// Exact GL weights w_0..w_{W-1}.
+    window_weights: Vec<f64>,
+    /// Per-mode decay `q_n = e^{-s_n}` (the lumped mode last).
+    decay: Vec<f64>,
+    /// Per-mode output gain `b_n = c_n e^{-s_n W}`.
+    gain: Vec<f64>,
+}
+
+/// Dynamic state: fixed length once constructed.
+#[derive(Debug, Clone, PartialEq)]
+struct Dynamic {
+    /// Last W samples; `ring[head]` is the oldest (u_{k-W} before the next push).
+    ring: Vec<f64>,
+    head: usize,
+    /// Modal sums Z_n (or the running sum for `Method::RunningSum`).
+    modal: Vec<f64>,
+    /// Number of samples pushed since construction or reset (informative only).
+    steps: u64,
+}
+
+/// Bounded-memory fractional operator: D^alpha or I^alpha, GL convention, fixed-size state.
+///
+/// Serialized form: (kind, order, h, config, ring, head, modal, steps); the coefficients are
+/// recomputed on deserialize and the state is checked against them (lengths, finite values).
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(try_from = "BoundedGlState")]
 pub struct BoundedGl {
-    inner: FullGl,
+    kind: Kind,
+    order: f64,
+    h: f64,
+    config: BoundedConfig,
+    coef: Coefficients,
+    state: Dynamic,
 }
 
 impl BoundedGl {
+    /// Builds D^order (`Kind::Derivative`) or I^order (`Kind::Integral`) sampled every `h`
+    /// seconds, with the default [`BoundedConfig`].
     pub fn new(kind: Kind, order: f64, h: f64) -> Result<Self, OperatorError> {
-        Ok(Self { inner: FullGl::new(kind, order, h)? })
+        Self::with_config(kind, order, h, BoundedConfig::default())
     }
-    /// Pushes sample u_k and returns y_k.
+
+    /// As [`BoundedGl::new`] with explicit discretisation parameters.
+    pub fn with_config(kind: Kind, order: f64, h: f64, config: BoundedConfig) -> Result<Self, OperatorError> {
+        check_order_and_step(order, h)?;
+        config.validate()?;
+        let coef = Coefficients::build(kind, order, h, &config)?;
+        let (ring_len, modal_len) = coef.state_lengths(&config);
+        let state = Dynamic { ring: vec![0.0; ring_len], head: 0, modal: vec![0.0; modal_len], steps: 0 };
+        Ok(Self { kind, order, h, config, coef, state })
+    }
+
+    /// Pushes sample u_k and returns y_k. No allocation; cost independent of k.
     pub fn step(&mut self, u: f64) -> f64 {
-        self.inner.step(u)
+        let st = &mut self.state;
+        st.steps = st.steps.saturating_add(1);
+        match self.coef.method {
+            Method::Identity => u,
+            Method::BackwardDifference => {
+                let previous = st.ring[0];
+                st.ring[0] = u;
+                (u - previous) / self.h
+            }
+            Method::RunningSum => {
+                st.modal[0] += u;
+                self.h * st.modal[0]
+            }
+            Method::WindowTail => self.coef.scale * window_tail_step(&self.coef, st, u),
+        }
     }
+
+    /// Forgets all past samples (as if freshly constructed).
     pub fn reset(&mut self) {
-        self.inner.reset()
+        self.state.ring.fill(0.0);
+        self.state.modal.fill(0.0);
+        self.state.head = 0;
+        self.state.steps = 0;
+    }
+
+    pub fn kind(&self) -> Kind {
+        self.kind
+    }
+    pub fn order(&self) -> f64 {
+        self.order
+    }
+    /// Sample period h, s.
+    pub fn sample_period(&self) -> f64 {
+        self.h
+    }
+    pub fn config(&self) -> BoundedConfig {
+        self.config
+    }
+    /// Floats of dynamic state (ring buffer + modal sums); at most [`MAX_STATE_FLOATS`].
+    pub fn state_len(&self) -> usize {
+        self.state.ring.len() + self.state.modal.len()
+    }
+    /// Number of exponential modes of the tail, the lumped one included (0 for integer orders,
+    /// except the running sum of I^1 which counts as one).
+    pub fn mode_count(&self) -> usize {
+        self.state.modal.len()
+    }
+    /// Samples pushed since construction or the last reset.
+    pub fn steps(&self) -> u64 {
+        self.state.steps
+    }
+}
+
+/// One step of the window + tail engine; returns `sum_{j<W} w_j u_{k-j} + sum_n b_n Z_n`
+/// (without the `h^{-a}` factor).
+fn window_tail_step(coef: &Coefficients, st: &mut Dynamic, u: f64) -> f64 {
+    let w_len = st.ring.len();
+    // u_{k-W} leaves the window and enters the tail.
+    let leaving = st.ring[st.head];
+    st.ring[st.head] = u;
+    st.head += 1;
+    if st.head == w_len {
+        st.head = 0;
+    }
+    // Window, summed in j order whatever the ring rotation: ring[..head] reversed holds
+    // u_k, u_{k-1}, ...; then ring[head..] reversed holds the older ones.
+    let (recent, older) = st.ring.split_at(st.head);
+    let weights = &coef.window_weights;
+    let (w_recent, w_older) = weights.split_at(st.head);
+    let mut window = 0.0;
+    for (w, x) in w_recent.iter().zip(recent.iter().rev()) {
+        window += w * x;
+    }
+    for (w, x) in w_older.iter().zip(older.iter().rev()) {
+        window += w * x;
+    }
+    // Tail: update each mode, accumulate in 4 fixed lanes (independent chains, fixed order).
+    let mut lanes = [0.0f64; 4];
+    let mut z_chunks = st.modal.chunks_exact_mut(4);
+    let mut q_chunks = coef.decay.chunks_exact(4);
+    let mut b_chunks = coef.gain.chunks_exact(4);
+    for ((z, q), b) in (&mut z_chunks).zip(&mut q_chunks).zip(&mut b_chunks) {
+        for l in 0..4 {
+            z[l] = flush_tiny(q[l] * z[l] + leaving);
+            lanes[l] += b[l] * z[l];
+        }
+    }
+    let mut rest = 0.0;
+    for ((z, q), b) in z_chunks.into_remainder().iter_mut().zip(q_chunks.remainder()).zip(b_chunks.remainder()) {
+        *z = flush_tiny(q * *z + leaving);
+        rest += b * *z;
+    }
+    window + (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest)
+}
+
+/// Sets |z| < [`FLUSH_BELOW`] to 0. A decaying mode fed zeros would otherwise reach the
+/// subnormal range and stay there (`q z` rounds back to `z` for a subnormal z and q > 1/2),
+/// making every later step ~20x slower. Inputs are assumed to be far above 1e-150 in magnitude,
+/// so the flushed contributions (< 1e-200 |b_n|) are far below round-off.
+#[inline(always)]
+fn flush_tiny(z: f64) -> f64 {
+    if z.abs() < FLUSH_BELOW { 0.0 } else { z }
+}
+
+/// `sin(pi a)` accurate near the integers (uses `1 - |a|`, exact for |a| in [0.5, 1]).
+fn sin_pi(a: f64) -> f64 {
+    let r = a.abs();
+    let s = if r > 0.5 { (std::f64::consts::PI * (1.0 - r)).sin() } else { (std::f64::consts::PI * r).sin() };
+    s.copysign(a)
+}
+
+impl Coefficients {
+    fn build(kind: Kind, order: f64, h: f64, config: &BoundedConfig) -> Result<Self, OperatorError> {
+        let a = gl_exponent(kind, order);
+        let method = if order == 0.0 {
+            Method::Identity
+        } else if order == 1.0 {
+            match kind {
+                Kind::Derivative => Method::BackwardDifference,
+                Kind::Integral => Method::RunningSum,
+            }
+        } else {
+            Method::WindowTail
+        };
+        if method != Method::WindowTail {
+            let scale = match method {
+                Method::Identity => 1.0,
+                Method::BackwardDifference => 1.0 / h,
+                _ => h,
+            };
+            return Ok(Self { method, scale, window_weights: Vec::new(), decay: Vec::new(), gain: Vec::new() });
+        }
+
+        // Exact window weights, the same recurrence (and rounding) as FullGl.
+        let w_len = config.window;
+        let mut window_weights = Vec::with_capacity(w_len);
+        window_weights.push(1.0);
+        let mut w_last = 1.0;
+        for j in 1..=w_len {
+            w_last *= 1.0 - (a + 1.0) / j as f64;
+            if j < w_len {
+                window_weights.push(w_last);
+            }
+        }
+
+        let dx = config.log_spacing;
+        let k = -sin_pi(a) / std::f64::consts::PI;
+        // Trapezoid weight of node s (ds = s dx).
+        let node_weight = |s: f64| k * dx * s * (a * s).exp() * (-(-s).exp_m1()).powf(a);
+
+        let horizon_steps = (config.horizon / h).max(MIN_HORIZON_STEPS);
+        let x_min = (LUMP_TAU / horizon_steps).ln();
+        let max_modes = MAX_STATE_FLOATS - w_len - 1;
+        let mut decay = Vec::new();
+        let mut gain = Vec::new();
+        let mut peak_gain = 0.0f64;
+        for n in 0.. {
+            let s = (x_min + n as f64 * dx).exp();
+            let b = node_weight(s) * (-s * w_len as f64).exp();
+            peak_gain = peak_gain.max(b.abs());
+            if s > 1.0 && b.abs() <= DROP_REL * peak_gain {
+                break;
+            }
+            if decay.len() == max_modes {
+                return Err(OperatorError(format!(
+                    "bounded GL needs more than {max_modes} modes (window {w_len}, log_spacing {dx}, \
+                     horizon {} s = {horizon_steps:e} steps at h = {h} s) but the state is limited to \
+                     {MAX_STATE_FLOATS} floats: reduce the horizon or the window, or increase log_spacing",
+                    config.horizon
+                )));
+            }
+            decay.push((-s).exp());
+            gain.push(b);
+        }
+
+        // Lumped mode: all trapezoid nodes below s_min, moment-matched.
+        let (mut m0, mut m1) = (0.0, 0.0);
+        for m in 1.. {
+            let s = (x_min - m as f64 * dx).exp();
+            let c = node_weight(s);
+            m0 += c;
+            m1 += c * s;
+            if s < GEOMETRIC_BELOW {
+                // c(s) ~ s^{1+a}: the remaining nodes form geometric series.
+                let r0 = (-(1.0 + a) * dx).exp();
+                let r1 = (-(2.0 + a) * dx).exp();
+                m0 += c * r0 / -(-(1.0 + a) * dx).exp_m1();
+                m1 += c * s * r1 / -(-(2.0 + a) * dx).exp_m1();
+                break;
+            }
+        }
+        let sigma = m1 / m0;
+        decay.push((-sigma).exp());
+        gain.push(m0 * (-sigma * w_len as f64).exp());
+
+        let all_finite = window_weights.iter().chain(&decay).chain(&gain).all(|v| v.is_finite());
+        let scale = h.powf(-a);
+        if !all_finite || !scale.is_finite() {
+            return Err(OperatorError(format!("bounded GL coefficients are not finite for order {order}, h = {h} s")));
+        }
+        Ok(Self { method, scale, window_weights, decay, gain })
+    }
+
+    /// (ring length, modal length) of the dynamic state for this method.
+    fn state_lengths(&self, config: &BoundedConfig) -> (usize, usize) {
+        match self.method {
+            Method::Identity => (0, 0),
+            Method::BackwardDifference => (1, 0),
+            Method::RunningSum => (0, 1),
+            Method::WindowTail => (config.window, self.decay.len()),
+        }
+    }
+}
+
+/// Serialized form of [`BoundedGl`]: parameters + dynamic state, no coefficients.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(super) struct BoundedGlState {
+    pub(super) kind: Kind,
+    pub(super) order: f64,
+    pub(super) h: f64,
+    pub(super) config: BoundedConfig,
+    /// Ring buffer as stored (oldest sample at `head`).
+    pub(super) ring: Vec<f64>,
+    pub(super) head: u32,
+    pub(super) modal: Vec<f64>,
+    pub(super) steps: u64,
+}
+
+/// Borrowed twin of [`BoundedGlState`] (same field order and types on the wire), so that
+/// serializing needs no clone.
+#[derive(serde::Serialize)]
+struct BoundedGlStateRef<'a> {
+    kind: Kind,
+    order: f64,
+    h: f64,
+    config: BoundedConfig,
+    ring: &'a [f64],
+    head: u32,
+    modal: &'a [f64],
+    steps: u64,
+}
+
+impl serde::Serialize for BoundedGl {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        BoundedGlStateRef {
+            kind: self.kind,
+            order: self.order,
+            h: self.h,
+            config: self.config,
+            ring: &self.state.ring,
+            // head < window <= MAX_WINDOW, so it fits.
+            head: self.state.head as u32,
+            modal: &self.state.modal,
+            steps: self.state.steps,
+        }
+        .serialize(serializer)
+    }
+}
+
+impl TryFrom<BoundedGlState> for BoundedGl {
+    type Error = OperatorError;
+
+    fn try_from(s: BoundedGlState) -> Result<Self, Self::Error> {
+        let mut op = BoundedGl::with_config(s.kind, s.order, s.h, s.config)
+            .map_err(|e| OperatorError(format!("invalid BoundedGl state: {e}")))?;
+        let (ring_len, modal_len) = (op.state.ring.len(), op.state.modal.len());
+        if s.ring.len() != ring_len {
+            return Err(OperatorError(format!(
+                "invalid BoundedGl state: expected ring length {ring_len} but got {}",
+                s.ring.len()
+            )));
+        }
+        if s.modal.len() != modal_len {
+            return Err(OperatorError(format!(
+                "invalid BoundedGl state: expected {modal_len} modal sums but got {}",
+                s.modal.len()
+            )));
+        }
+        let head = s.head as usize;
+        if head >= ring_len.max(1) {
+            return Err(OperatorError(format!(
+                "invalid BoundedGl state: expected ring head < {} but got {head}",
+                ring_len.max(1)
+            )));
+        }
+        if let Some(i) = s.ring.iter().position(|v| !v.is_finite()) {
+            return Err(OperatorError(format!("invalid BoundedGl state: ring[{i}] is not finite ({})", s.ring[i])));
+        }
+        if let Some(i) = s.modal.iter().position(|v| !v.is_finite()) {
+            return Err(OperatorError(format!("invalid BoundedGl state: modal[{i}] is not finite ({})", s.modal[i])));
+        }
+        op.state = Dynamic { ring: s.ring, head, modal: s.modal, steps: s.steps };
+        Ok(op)
     }
 }

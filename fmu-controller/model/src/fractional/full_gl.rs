@@ -33,10 +33,10 @@ impl FullGl {
             let w = self.weights[self.weights.len() - 1] * (1.0 - (a + 1.0) / j);
             self.weights.push(w);
         }
-        let sum: f64 = self.weights[..=k].iter().zip(self.history.iter().rev()).map(|(w, u)| w * u).sum();
-        self.scale * sum
+        self.scale * dot_reversed(&self.weights[..=k], &self.history)
     }
 
+    /// Forgets all past samples.
     pub fn reset(&mut self) {
         self.history.clear();
     }
@@ -50,4 +50,24 @@ impl FullGl {
     pub fn sample_period(&self) -> f64 {
         self.h
     }
+}
+
+/// `sum_j w_j u_{n-1-j}` for `n = u.len() = w.len()`, in four fixed lanes (independent
+/// dependency chains, so about four times faster than a serial sum; the order is fixed, so
+/// the result is deterministic).
+fn dot_reversed(w: &[f64], u: &[f64]) -> f64 {
+    debug_assert_eq!(w.len(), u.len());
+    let mut lanes = [0.0f64; 4];
+    let mut wc = w.chunks_exact(4);
+    let mut uc = u.rchunks_exact(4);
+    for (w4, u4) in (&mut wc).zip(&mut uc) {
+        for l in 0..4 {
+            lanes[l] += w4[l] * u4[3 - l];
+        }
+    }
+    let mut rest = 0.0;
+    for (wi, ui) in wc.remainder().iter().zip(uc.remainder().iter().rev()) {
+        rest += wi * ui;
+    }
+    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest
 }

@@ -3,14 +3,24 @@
 //! `y_k = h^{-a} sum_{j=0..k} w_j u_{k-j}`, `w_0 = 1`, `w_j = w_{j-1} (1 - (a + 1)/j)`, with
 //! `a = alpha` for the derivative D^alpha and `a = -alpha` for the integral I^alpha.
 //!
+//! The sample u_k is the input at t_k = k h, u_j = 0 for j < 0 (the operator starts at t = 0),
+//! so y_k approximates the Riemann-Liouville D^alpha / I^alpha at t_k to O(h). The integer
+//! limits are exact: order 0 is the identity, D^1 the backward difference
+//! `(u_k - u_{k-1})/h`, I^1 the rectangle sum `h sum_{j<=k} u_j`.
+//!
 //! Two engines with the same interface:
 //! - [`FullGl`]: the exact full-memory sum, the test oracle (cost and memory grow with k);
-//! - [`BoundedGl`]: fixed-size state, the engine the controllers use.
+//! - [`BoundedGl`]: fixed-size state (at most [`MAX_STATE_FLOATS`] floats), the engine the
+//!   controllers use: exact window of the last 16 samples + a sum-of-exponentials tail from
+//!   the Beta-integral representation of the weights (see `bounded.rs`), matching [`FullGl`]
+//!   to ~1e-9 relative over the accuracy horizon ([`BoundedConfig::horizon`]).
 
 mod bounded;
 mod full_gl;
+#[cfg(test)]
+mod tests;
 
-pub use bounded::BoundedGl;
+pub use bounded::{BoundedConfig, BoundedGl, MAX_STATE_FLOATS, MAX_WINDOW};
 pub use full_gl::FullGl;
 
 /// Which fractional operator: derivative D^alpha or integral I^alpha.

@@ -1,0 +1,82 @@
+//! Per-step cost of the fractional operators.
+//!
+//! `cargo run --release --example fractional_bench -p controllers`
+//!
+//! Bounded engine: ns per step at t = 1 s and at t = 600 s (h = 1 ms; the ratio should be ~1,
+//! since the cost does not depend on the step count), next to the full GL sum at t = 60 s.
+//! Each figure times a batch of steps starting from a clone of the operator at that time
+//! (clones are made outside the timed region), best of several repetitions.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use controllers::fractional::{BoundedGl, FullGl, Kind};
+
+const H: f64 = 1e-3;
+
+fn input(k: usize) -> f64 {
+    let t = k as f64 * H;
+    (2.0 * std::f64::consts::PI * 0.2 * t).sin() + 0.5 * (1.3 * t).cos()
+}
+
+/// Best-of-`reps` ns per step over `batch` steps, each repetition from a fresh clone of `op`.
+fn time_bounded(op: &BoundedGl, k0: usize, batch: usize, reps: usize) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps {
+        let mut op = op.clone();
+        let start = Instant::now();
+        let mut acc = 0.0;
+        for k in k0..k0 + batch {
+            acc += op.step(black_box(input(k)));
+        }
+        black_box(acc);
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / batch as f64);
+    }
+    best
+}
+
+fn time_full(op: &FullGl, k0: usize, batch: usize, reps: usize) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps {
+        let mut op = op.clone();
+        let start = Instant::now();
+        let mut acc = 0.0;
+        for k in k0..k0 + batch {
+            acc += op.step(black_box(input(k)));
+        }
+        black_box(acc);
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / batch as f64);
+    }
+    best
+}
+
+fn main() {
+    println!("h = {H} s; ns per step (best of 7 repetitions)");
+    println!(
+        "{:<14} {:>6} {:>12} {:>12} {:>8} {:>14}",
+        "operator", "floats", "bounded@1s", "bounded@600s", "ratio", "fullGL@60s"
+    );
+    for (kind, order) in
+        [(Kind::Derivative, 0.2), (Kind::Derivative, 0.8), (Kind::Integral, 0.4), (Kind::Integral, 0.6)]
+    {
+        let mut op = BoundedGl::new(kind, order, H).unwrap();
+        let mut at_1s = None;
+        for k in 0..600_000 {
+            if k == 1_000 {
+                at_1s = Some(op.clone());
+            }
+            op.step(input(k));
+        }
+        let at_1s = at_1s.unwrap();
+        let t1 = time_bounded(&at_1s, 1_000, 100_000, 7);
+        let t600 = time_bounded(&op, 600_000, 100_000, 7);
+
+        let mut full = FullGl::new(kind, order, H).unwrap();
+        for k in 0..60_000 {
+            full.step(input(k));
+        }
+        let tf = time_full(&full, 60_000, 200, 7);
+        let name = format!("{kind:?}^{order}");
+        println!("{name:<14} {:>6} {t1:>12.1} {t600:>12.1} {:>8.3} {tf:>14.0}", op.state_len(), t600 / t1);
+    }
+}

@@ -1,0 +1,501 @@
+//! Fractional-order fast terminal sliding mode control (paper section 3) and, with
+//! `gamma1 = 1, gamma2 = 0`, its integer-order limit FTSMC.
+//!
+//! Per axis, with tracking error `e = x - x^r` and `edot = xdot - xdot^r` (10)/(22),
+//! `g1 = c1 sig^D(e)` and `g2 = c2 |e|^I` (or `c2 sig^I(e)`, see [`SurfaceReading`]):
+//!
+//! ```text
+//! S  = edot + I^{1-g1}[g1] + sign(e) I^{g2}[c2 |e|^I]          (9)/(21), SignOutside
+//! S  = edot + I^{1-g1}[g1] +         I^{g2}[c2 sig^I(e)]       (9)/(21), SignInside
+//! u  = xddot^r - D^{g1}[g1] - T2 - (h1 + rho + h2 |S|) sign(S)  (12)-(14)/(23)
+//! T2 = edot I^{g2}[c2 I |e|^{I-1}]                              (12) AsPrinted
+//! T2 = d/dt of the third term of S                              (12) ExactDerivative:
+//!      sign(e) D^{1-g2}[c2 |e|^I]  or  D^{1-g2}[c2 sig^I(e)]
+//! ```
+//!
+//! All operators are Grunwald-Letnikov at the sample period h (`D^{g}` is exactly the backward
+//! difference of `I^{1-g}` in GL, so (9) and (11) agree). In the integer-order limit `I^0` is the
+//! identity and `D^1` the backward difference, and S becomes the classical fast terminal surface
+//! `edot + c1 sig^D(e) + c2 sig^I(e)`.
+//!
+//! Position loop: `u_p` (world NED, m/s^2) goes through [`crate::allocation`] to thrust and
+//! `(phi_d, theta_d)`, which a [`CommandFilter`] turns into `Phi^r, Phidot^r, Phiddot^r`;
+//! `psi^r` and its derivatives come from the reference. Attitude loop (21)-(23): `u_Phi` is an
+//! Euler-angle acceleration (rad/s^2), mapped to torque with the exact kinematics
+//! `tau = J_b (W u_Phi + Wdot Phidot) + omega x J_b omega` ([`crate::attitude`]); this is the
+//! paper's `/lambda_a` in (23) done exactly.
+//!
+//! The singular factor `|e|^{I-1}` (I < 1) of the printed T2 is evaluated as
+//! `max(|e|, singular_floor)^{I-1}`: bounded by `singular_floor^{I-1}`, identical to the
+//! printed law whenever `|e| >= singular_floor`. The exact reading has no singular factor.
+
+use crate::allocation::{AllocationParams, allocate};
+use crate::attitude::{euler_rates_from_body_rates, torque_from_euler_acceleration};
+use crate::command_filter::{CommandFilter, CommandFilterParams};
+use crate::fractional::{BoundedGl, Kind};
+use crate::{
+    Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, Reference, check_nonnegative, check_positive, sig,
+    sign, wrap_angle,
+};
+
+/// Reading of the third term of the surface (9)/(21): where the `e^chi = sign(e)` factor sits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SurfaceReading {
+    /// As printed: `sign(e) I^{gamma2}[c2 |e|^I]` (the integral has a sign-free integrand;
+    /// the term jumps when e changes sign).
+    SignOutside,
+    /// `I^{gamma2}[c2 sig^I(e)]`: continuous in time, odd in e.
+    SignInside,
+}
+
+/// Reading of `T2`, the derivative of the third term of S, in (11)-(12) and (23).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum T2Reading {
+    /// As printed: `edot I^{gamma2}[c2 I |e|^{I-1}]` (exact only for gamma2 = 0).
+    AsPrinted,
+    /// The GL derivative of the surface term: `D^{1-gamma2}` of its integrand (times sign(e)
+    /// for [`SurfaceReading::SignOutside`], whose jumps at e = 0 are not differentiated).
+    ExactDerivative,
+}
+
+/// Where the switching gain `rho` of (13)/(23) comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum RhoSource {
+    /// `rho = rho_scale * |coupling disturbance as acceleration| + rho_constant` per axis:
+    /// `|F_cd,i| / m_UAM` (position) and `|(W^{-1} J_b^{-1} tau_cd)_i|` (attitude), where the
+    /// signed disturbance inputs first pass a first-order low-pass (time constant
+    /// `disturbance_filter_time_constant`).
+    ///
+    /// Why the low-pass: the plant's `F_cd`/`tau_cd` contain acceleration-dependent terms
+    /// (`-I_m^o omegadot`, `m_m omegadot x r_oc1`, ...) evaluated with the previous command.
+    /// Fed back unfiltered as the switching gain they close an algebraic loop through the
+    /// sign-switching command: on the exact plant this gave +-52 N m step-to-step torque
+    /// chatter and 0.26 m altitude error. The chatter alternates in sign every sample, so
+    /// filtering the *signed* values (then taking |.|) removes it while keeping the slowly
+    /// varying physical coupling (the arm's gravity moment).
+    Disturbance,
+    /// `rho = rho_constant` (a known bound; the disturbance input is ignored).
+    Constant,
+}
+
+/// Gains of one loop (three axes). Units are given for the position loop (e in m); for the
+/// attitude loop read rad for m.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SurfaceGains {
+    /// `gamma1` in [0, 1]: order of `D^{gamma1}` in (11)-(12) (the surface integrates
+    /// `I^{1-gamma1}`), dimensionless. Paper: 0.4 (position), 0.2 (attitude); FTSMC: 1.
+    pub gamma1: f64,
+    /// `gamma2` in [0, 1]: order of `I^{gamma2}` in (9), dimensionless. Paper: 0.6 (position),
+    /// 0.8 (attitude); FTSMC: 0.
+    pub gamma2: f64,
+    /// `c1` per axis, in `m^(1-D) s^(gamma1-2)` (so that its term of S is in m/s).
+    pub c1: [f64; 3],
+    /// `c2` per axis, in `m^(1-I) s^(-1-gamma2)`.
+    pub c2: [f64; 3],
+    /// Exponent `D` of `sig^D(e)` (paper: D in (1, 2)), dimensionless.
+    pub d_exp: f64,
+    /// Exponent `I` of `|e|^I` (I in (0, 1) gives the terminal behaviour), dimensionless.
+    pub i_exp: f64,
+    /// Constant reaching gain `h1 > 0` per axis, m/s^2.
+    pub h1: [f64; 3],
+    /// Proportional reaching gain `h2 > 0` per axis, 1/s.
+    pub h2: [f64; 3],
+    /// Constant part of the switching gain `rho` per axis, m/s^2.
+    pub rho_constant: [f64; 3],
+    /// Boundary-layer width `phi_b` of `sat(S/phi_b)` in place of `sign(S)` in the reaching law,
+    /// m/s; 0 = the paper's `sign(S)`.
+    pub boundary_layer: f64,
+    /// Floor on `|e|` in the singular factor `|e|^{I-1}` of the printed T2, m.
+    pub singular_floor: f64,
+}
+
+impl SurfaceGains {
+    /// Position loop defaults: DESIGN.md section 5 starting values and the paper's orders,
+    /// except `h1` (see the comment in the body).
+    pub fn position_default() -> Self {
+        Self {
+            gamma1: 0.4,
+            gamma2: 0.6,
+            c1: [1.5; 3],
+            c2: [1.0; 3],
+            d_exp: 1.5,
+            i_exp: 0.7,
+            // DESIGN.md suggests 0.2; lowered by closed-loop evidence: with sign(S) the
+            // position relay and the inner-loop lag form a limit cycle whose tilt amplitude is
+            // about h1/g (0.2 -> 20 mrad square wave in theta_d). 0.02 keeps finite-time
+            // reaching and cut the attitude errors 3-7x on both plants.
+            h1: [0.02; 3],
+            h2: [2.0; 3],
+            rho_constant: [0.0; 3],
+            boundary_layer: 0.0,
+            singular_floor: 1e-3,
+        }
+    }
+
+    /// Attitude loop starting values (DESIGN.md section 5, paper orders).
+    pub fn attitude_default() -> Self {
+        Self {
+            gamma1: 0.2,
+            gamma2: 0.8,
+            c1: [10.0; 3],
+            c2: [5.0; 3],
+            d_exp: 1.5,
+            i_exp: 0.7,
+            h1: [1.0; 3],
+            h2: [10.0; 3],
+            rho_constant: [0.0; 3],
+            boundary_layer: 0.0,
+            singular_floor: 1e-3,
+        }
+    }
+
+    fn validate(&self, name: &str) -> Result<(), String> {
+        for (field, v) in [("gamma1", self.gamma1), ("gamma2", self.gamma2)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(format!("{name}.{field} must be in [0, 1], got {v}"));
+            }
+        }
+        check_positive(&format!("{name}.d_exp"), self.d_exp)?;
+        check_positive(&format!("{name}.i_exp"), self.i_exp)?;
+        for i in 0..3 {
+            check_nonnegative(&format!("{name}.c1[{i}]"), self.c1[i])?;
+            check_nonnegative(&format!("{name}.c2[{i}]"), self.c2[i])?;
+            check_nonnegative(&format!("{name}.h1[{i}]"), self.h1[i])?;
+            check_nonnegative(&format!("{name}.h2[{i}]"), self.h2[i])?;
+            check_nonnegative(&format!("{name}.rho_constant[{i}]"), self.rho_constant[i])?;
+        }
+        check_nonnegative(&format!("{name}.boundary_layer"), self.boundary_layer)?;
+        check_positive(&format!("{name}.singular_floor"), self.singular_floor)?;
+        Ok(())
+    }
+}
+
+/// Parameters of [`Foftsmc`]. `Default` = the paper's FOFTSMC; [`FoftsmcParams::ftsmc`] = FTSMC.
+///
+/// Default readings: [`SurfaceReading::SignInside`] with [`T2Reading::ExactDerivative`].
+/// Evidence (tests `paper_scenario_readings_of_eq9_and_eq12` and
+/// `readings_of_eq9_and_eq12_on_minimal_plant`, 40 s paper scenario on the exact plant):
+/// SignOutside/Exact is the worst (sign(e) jumps are not differentiated: 105 mrad pitch,
+/// 8 mm x); SignOutside/AsPrinted has 11 mrad pitch; the two SignInside readings are close
+/// (about 0.7 mrad, 0.01 mm), Exact having the lower x/z RMS. Exact is also the consistent
+/// one: in GL, `D^{1-g2}` is exactly the backward difference of `I^{g2}`, so (12) is the true
+/// derivative of (9); it has no singular `|e|^{I-1}` factor, and it avoids the printed T2's
+/// memory `I^{g2}[|e|^{I-1}]` of a positive quantity, which grows like `t^{g2}` forever.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FoftsmcParams {
+    /// Position loop (9)-(14), axes x, y, z (world NED).
+    pub position: SurfaceGains,
+    /// Attitude loop (21)-(23), axes phi, theta, psi.
+    pub attitude: SurfaceGains,
+    /// Reading of the sign factor in (9)/(21).
+    pub surface_reading: SurfaceReading,
+    /// Reading of T2 in (12)/(23).
+    pub t2_reading: T2Reading,
+    /// Source of `rho` in (13)/(23).
+    pub rho_source: RhoSource,
+    /// Factor on the measured disturbance in `rho` (>= 1 adds margin), dimensionless.
+    pub rho_scale: f64,
+    /// Time constant of the first-order low-pass on the disturbance inputs before they
+    /// become `rho` ([`RhoSource::Disturbance`]), s; 0 = unfiltered.
+    pub disturbance_filter_time_constant: f64,
+    /// Diagonal of the UAV inertia `J_b` used by the controller, kg m^2.
+    pub inertia_body: [f64; 3],
+    /// Mass, gravity, tilt and thrust limits.
+    pub allocation: AllocationParams,
+    /// Command filter producing `Phi^r, Phidot^r, Phiddot^r` from `(phi_d, theta_d)`.
+    pub command_filter: CommandFilterParams,
+}
+
+impl Default for FoftsmcParams {
+    fn default() -> Self {
+        Self {
+            position: SurfaceGains::position_default(),
+            attitude: SurfaceGains::attitude_default(),
+            surface_reading: SurfaceReading::SignInside,
+            t2_reading: T2Reading::ExactDerivative,
+            rho_source: RhoSource::Disturbance,
+            rho_scale: 1.0,
+            disturbance_filter_time_constant: 0.05,
+            inertia_body: J_BODY_NOMINAL,
+            allocation: AllocationParams::default(),
+            command_filter: CommandFilterParams::default(),
+        }
+    }
+}
+
+impl FoftsmcParams {
+    /// The FTSMC baseline: the same law and gains with integer orders `gamma1 = 1, gamma2 = 0`.
+    pub fn ftsmc() -> Self {
+        Self::default().with_integer_orders()
+    }
+
+    /// These parameters with `gamma1 = 1, gamma2 = 0` in both loops (everything else kept).
+    pub fn with_integer_orders(mut self) -> Self {
+        for g in [&mut self.position, &mut self.attitude] {
+            g.gamma1 = 1.0;
+            g.gamma2 = 0.0;
+        }
+        self
+    }
+
+    /// Checks every field; the error names the field and its value.
+    pub fn validate(&self) -> Result<(), String> {
+        self.position.validate("position")?;
+        self.attitude.validate("attitude")?;
+        check_nonnegative("rho_scale", self.rho_scale)?;
+        check_nonnegative("disturbance_filter_time_constant", self.disturbance_filter_time_constant)?;
+        for i in 0..3 {
+            check_positive(&format!("inertia_body[{i}]"), self.inertia_body[i])?;
+        }
+        self.allocation.validate()
+    }
+}
+
+/// The fractional operators of one axis of a sliding surface.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct SurfaceAxis {
+    /// `I^{1-gamma1}[g1]`, the second term of S (9).
+    int_g1: BoundedGl,
+    /// `D^{gamma1}[g1]`, in the equivalent control (12).
+    der_g1: BoundedGl,
+    /// `I^{gamma2}[g2]`, the third term of S (9).
+    int_g2: BoundedGl,
+    /// For T2 (12): `I^{gamma2}[c2 I |e|^{I-1}]` (AsPrinted) or `D^{1-gamma2}[g2]` (Exact).
+    t2_op: BoundedGl,
+}
+
+/// What one axis of a surface returns.
+struct SurfaceOutput {
+    /// Sliding variable S (9).
+    s: f64,
+    /// `D^{gamma1}[g1] + T2`, the fractional part of the equivalent control (12).
+    fractional_terms: f64,
+}
+
+impl SurfaceAxis {
+    fn new(g: &SurfaceGains, t2: T2Reading, h: f64) -> Result<Self, String> {
+        let op = |kind, order: f64| BoundedGl::new(kind, order, h).map_err(|e| e.to_string());
+        Ok(Self {
+            int_g1: op(Kind::Integral, 1.0 - g.gamma1)?,
+            der_g1: op(Kind::Derivative, g.gamma1)?,
+            int_g2: op(Kind::Integral, g.gamma2)?,
+            t2_op: match t2 {
+                T2Reading::AsPrinted => op(Kind::Integral, g.gamma2)?,
+                T2Reading::ExactDerivative => op(Kind::Derivative, 1.0 - g.gamma2)?,
+            },
+        })
+    }
+
+    fn reset(&mut self) {
+        self.int_g1.reset();
+        self.der_g1.reset();
+        self.int_g2.reset();
+        self.t2_op.reset();
+    }
+
+    /// One sample of axis `i` with error `e` and its rate `edot`.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        g: &SurfaceGains,
+        i: usize,
+        surface: SurfaceReading,
+        t2: T2Reading,
+        e: f64,
+        edot: f64,
+    ) -> SurfaceOutput {
+        let g1 = g.c1[i] * sig(e, g.d_exp);
+        let g2 = match surface {
+            SurfaceReading::SignOutside => g.c2[i] * e.abs().powf(g.i_exp),
+            SurfaceReading::SignInside => g.c2[i] * sig(e, g.i_exp),
+        };
+        let sign_factor = match surface {
+            SurfaceReading::SignOutside => sign(e),
+            SurfaceReading::SignInside => 1.0,
+        };
+        // (9): S = edot + I^{1-gamma1}[g1] + (sign(e)) I^{gamma2}[g2]
+        let s = edot + self.int_g1.step(g1) + sign_factor * self.int_g2.step(g2);
+        // (12): D^{gamma1}[g1] + T2
+        let d_g1 = self.der_g1.step(g1);
+        let t2_value = match t2 {
+            T2Reading::AsPrinted => {
+                let singular = e.abs().max(g.singular_floor).powf(g.i_exp - 1.0);
+                edot * self.t2_op.step(g.c2[i] * g.i_exp * singular)
+            }
+            T2Reading::ExactDerivative => sign_factor * self.t2_op.step(g2),
+        };
+        SurfaceOutput { s, fractional_terms: d_g1 + t2_value }
+    }
+}
+
+/// Reaching law (13)/(23): `-(h1 + rho + h2 |S|) sign(S)`, or `sat(S / boundary_layer)`.
+#[inline]
+fn reaching(g: &SurfaceGains, i: usize, s: f64, rho: f64) -> f64 {
+    let switch = if g.boundary_layer > 0.0 { (s / g.boundary_layer).clamp(-1.0, 1.0) } else { sign(s) };
+    -(g.h1[i] + rho + g.h2[i] * s.abs()) * switch
+}
+
+/// The FOFTSMC / FTSMC controller. All dynamic state is in fields (fractional memories and
+/// command filters), so a clone or a serde round trip is a complete snapshot.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct Foftsmc {
+    params: FoftsmcParams,
+    /// Sample period h, s.
+    h: f64,
+    /// Position surfaces, x/y/z (world NED).
+    position: [SurfaceAxis; 3],
+    /// Attitude surfaces, phi/theta/psi.
+    attitude: [SurfaceAxis; 3],
+    /// Command filters for `phi_d` and `theta_d`.
+    filter_roll: CommandFilter,
+    filter_pitch: CommandFilter,
+    /// Low-passed disturbance inputs used for `rho`.
+    disturbance_filter: DisturbanceFilter,
+}
+
+/// First-order low-pass `y_k = y_{k-1} + a (x_k - y_{k-1})`, `a = h / (T + h)` (backward
+/// Euler), on the six signed disturbance components; the first sample initialises `y = x`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct DisturbanceFilter {
+    /// `a = h / (T + h)`, dimensionless.
+    gain: f64,
+    /// Filtered `F_cd` (world), N.
+    f_cd_world: [f64; 3],
+    /// Filtered `tau_cd` (body), N m.
+    tau_cd_body: [f64; 3],
+    initialized: bool,
+}
+
+impl DisturbanceFilter {
+    fn new(time_constant: f64, h: f64) -> Self {
+        Self { gain: h / (time_constant + h), f_cd_world: [0.0; 3], tau_cd_body: [0.0; 3], initialized: false }
+    }
+
+    fn step(&mut self, d: &Disturbance) -> Disturbance {
+        if !self.initialized {
+            self.f_cd_world = d.f_cd_world;
+            self.tau_cd_body = d.tau_cd_body;
+            self.initialized = true;
+        } else {
+            for i in 0..3 {
+                self.f_cd_world[i] += self.gain * (d.f_cd_world[i] - self.f_cd_world[i]);
+                self.tau_cd_body[i] += self.gain * (d.tau_cd_body[i] - self.tau_cd_body[i]);
+            }
+        }
+        Disturbance { f_cd_world: self.f_cd_world, tau_cd_body: self.tau_cd_body }
+    }
+
+    fn reset(&mut self) {
+        self.f_cd_world = [0.0; 3];
+        self.tau_cd_body = [0.0; 3];
+        self.initialized = false;
+    }
+}
+
+impl Foftsmc {
+    /// Builds the controller for sample period `h` (s); `update` must then be called every h.
+    pub fn new(params: FoftsmcParams, h: f64) -> Result<Self, String> {
+        params.validate()?;
+        check_positive("sample period h", h)?;
+        let axes = |g: &SurfaceGains| -> Result<[SurfaceAxis; 3], String> {
+            let axis = || SurfaceAxis::new(g, params.t2_reading, h);
+            Ok([axis()?, axis()?, axis()?])
+        };
+        Ok(Self {
+            position: axes(&params.position)?,
+            attitude: axes(&params.attitude)?,
+            filter_roll: CommandFilter::new(params.command_filter, h)?,
+            filter_pitch: CommandFilter::new(params.command_filter, h)?,
+            disturbance_filter: DisturbanceFilter::new(params.disturbance_filter_time_constant, h),
+            params,
+            h,
+        })
+    }
+
+    pub fn params(&self) -> &FoftsmcParams {
+        &self.params
+    }
+
+    /// Sample period h, s.
+    pub fn sample_period(&self) -> f64 {
+        self.h
+    }
+
+    /// Back to the state right after `new`.
+    pub fn reset(&mut self) {
+        for a in self.position.iter_mut().chain(self.attitude.iter_mut()) {
+            a.reset();
+        }
+        self.filter_roll.reset();
+        self.filter_pitch.reset();
+        self.disturbance_filter.reset();
+    }
+
+    /// One control sample at time `t` (s).
+    pub fn update(&mut self, _t: f64, m: &Measurement, r: &Reference, d: &Disturbance) -> Command {
+        let d = &self.disturbance_filter.step(d);
+        let p = &self.params;
+        let mass = p.allocation.mass;
+        let j = p.inertia_body;
+        let disturbance_on = p.rho_source == RhoSource::Disturbance;
+
+        // ---- position loop, eqs. (9)-(14), world NED ----
+        let mut u_p = [0.0; 3];
+        let mut s_p = [0.0; 3];
+        for i in 0..3 {
+            let e = m.position_world[i] - r.position[i]; // (10)
+            let edot = m.velocity_world[i] - r.velocity[i];
+            let out = self.position[i].step(&p.position, i, p.surface_reading, p.t2_reading, e, edot);
+            let rho = p.position.rho_constant[i]
+                + if disturbance_on { p.rho_scale * d.f_cd_world[i].abs() / mass } else { 0.0 };
+            let u_c = r.acceleration[i] - out.fractional_terms; // (12)
+            let u_r = reaching(&p.position, i, out.s, rho); // (13)
+            u_p[i] = u_c + u_r; // (14)
+            s_p[i] = out.s;
+        }
+
+        // ---- allocation and command filter ----
+        let alloc = allocate(&p.allocation, u_p, r.yaw);
+        let roll = self.filter_roll.step(alloc.phi_d);
+        let pitch = self.filter_pitch.step(alloc.theta_d);
+        let euler_r = [roll.value, pitch.value, r.yaw];
+        let euler_rate_r = [roll.rate, pitch.rate, r.yaw_rate];
+        let euler_acc_r = [roll.acc, pitch.acc, r.yaw_acc];
+
+        // ---- attitude loop, eqs. (21)-(23) ----
+        let euler_rate = euler_rates_from_body_rates(m.euler, m.omega_body);
+        let rho_a = if disturbance_on {
+            // Euler-acceleration disturbance W^{-1} J_b^{-1} tau_cd
+            let body_acc = [d.tau_cd_body[0] / j[0], d.tau_cd_body[1] / j[1], d.tau_cd_body[2] / j[2]];
+            euler_rates_from_body_rates(m.euler, body_acc).map(|v| p.rho_scale * v.abs())
+        } else {
+            [0.0; 3]
+        };
+        let mut u_a = [0.0; 3];
+        let mut s_a = [0.0; 3];
+        for i in 0..3 {
+            let e = wrap_angle(m.euler[i] - euler_r[i]); // (22)
+            let edot = euler_rate[i] - euler_rate_r[i];
+            let out = self.attitude[i].step(&p.attitude, i, p.surface_reading, p.t2_reading, e, edot);
+            let rho = p.attitude.rho_constant[i] + rho_a[i];
+            u_a[i] = euler_acc_r[i] - out.fractional_terms + reaching(&p.attitude, i, out.s, rho); // (23)
+            s_a[i] = out.s;
+        }
+        // (23) divided by lambda_a, done exactly: tau = J_b (W u + Wdot Phidot) + w x J_b w
+        let torque_body = torque_from_euler_acceleration(j, m.euler, m.omega_body, u_a);
+
+        Command {
+            thrust: alloc.thrust,
+            torque_body,
+            diagnostics: Diagnostics {
+                euler_desired: [alloc.phi_d, alloc.theta_d, r.yaw],
+                euler_reference: euler_r,
+                u_position_world: u_p,
+                s_position: s_p,
+                s_attitude: s_a,
+                tilt_limited: alloc.tilt_limited,
+                thrust_limited: alloc.thrust_limited,
+            },
+        }
+    }
+}
