@@ -1,1 +1,332 @@
-//! Aerial-manipulator plant: quadrotor + 4-DOF arm.
+//! Aerial-manipulator plant: quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion,
+//! coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26, with
+//! the corrections of DESIGN.md section 4). Plain Rust, no FMI types.
+//!
+//! # API
+//!
+//! - [`Params`] (`Default` = paper values; includes the arm source [`ArmSource`] with
+//!   [`ArmTrajectory`] / [`StartMode`], and the RK4 step `dt_internal`).
+//! - [`InitialState`], [`BaseState`] (position/velocity world NED, quaternion
+//!   `world_from_body`, `omega_body`), [`Inputs`] (thrust [N] along body -e3, body torque
+//!   [N m]), [`JointMotion`] (`q, qd, qdd` of the 4 joints).
+//! - [`Plant::new`]`(Params, InitialState) -> Result<Plant, PlantError>`
+//! - [`Plant::step`]`(&mut self, t, h, &Inputs, Option<&JointMotion>) -> Result<(), PlantError>`
+//!   advances from communication point `t` by `h` with `n = ceil(h / dt_internal)` equal
+//!   classic RK4 sub-steps (split at trajectory breakpoints). `Some(joints)` exactly when
+//!   the arm source is [`ArmSource::External`]. On error the plant is unchanged.
+//! - Getters: [`Plant::position_world`], [`Plant::velocity_world`], [`Plant::euler_zyx`],
+//!   [`Plant::omega_body`], [`Plant::joint_angles`], [`Plant::f_cd_world`],
+//!   [`Plant::tau_cd_body`], [`Plant::r_oc_body`], [`Plant::momentum`], ... The
+//!   dynamics-derived outputs are evaluated at the current state with the last inputs.
+//! - Free functions: [`dynamics`] (the single dynamics evaluation: accelerations, `F_cd`,
+//!   `tau_cd`, [`MutableInertia`]), [`momentum`], [`momentum_conserving_jump`],
+//!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
+//!   [`quaternion_from_euler_zyx`].
+//!
+//! All types are `Clone + PartialEq + serde`: the FMU state is a clone of [`Plant`]. The
+//! step path does not allocate (fixed-size nalgebra types only).
+
+#![deny(unsafe_code)]
+
+pub mod attitude;
+pub mod dynamics;
+pub mod inertia;
+pub mod integrator;
+pub mod kinematics;
+pub mod params;
+pub mod trajectory;
+
+pub use attitude::{euler_zyx_from_quaternion, quaternion_from_euler_zyx};
+pub use dynamics::{BaseState, Derivatives, Inputs, Momentum, dynamics, momentum, momentum_conserving_jump};
+pub use inertia::{MutableInertia, mutable_inertia};
+pub use kinematics::{ArmKinematics, JointMotion, LinkKinematics, arm_kinematics};
+pub use params::{DhRow, Link, N_LINKS, Params};
+pub use trajectory::{ArmSource, ArmTrajectory, JointSine, Piece, StartMode};
+
+use nalgebra::{UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Error of the plant; the message names the offending quantity and its value.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlantError(pub String);
+
+impl std::fmt::Display for PlantError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// Initial condition of the plant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InitialState {
+    /// Start time [s].
+    pub time: f64,
+    /// Base state at the start time.
+    pub base: BaseState,
+    /// Initial joint motion in [`ArmSource::External`] mode (ignored with a trajectory, whose
+    /// joint motion follows from the time).
+    pub external_joints: JointMotion,
+}
+
+impl Default for InitialState {
+    /// `t = 0`, at rest at the origin, level; external joints at the nominal pose.
+    fn default() -> Self {
+        InitialState { time: 0.0, base: BaseState::default(), external_joints: JointMotion::nominal() }
+    }
+}
+
+/// Largest number of RK4 sub-steps accepted in one call of [`Plant::step`].
+const MAX_SUBSTEPS: f64 = 1e8;
+
+/// The plant. All dynamic state lives in its fields; cloning it is saving the FMU state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    params: Params,
+    /// Current time [s].
+    time: f64,
+    base: BaseState,
+    /// Joint motion at `time`.
+    joints: JointMotion,
+    /// Inputs of the last step (zero initially).
+    inputs: Inputs,
+    /// Dynamics evaluated at (`base`, `joints`, `inputs`).
+    derivatives: Derivatives,
+}
+
+impl Plant {
+    /// Creates the plant after validating parameters and initial state.
+    pub fn new(params: Params, init: InitialState) -> Result<Self, PlantError> {
+        params.validate()?;
+        if !init.time.is_finite() {
+            return Err(PlantError(format!("initial time must be finite, got {}", init.time)));
+        }
+        if !init.base.is_finite() {
+            return Err(PlantError(format!("initial base state must be finite, got {:?}", init.base)));
+        }
+        let joints = match &params.arm {
+            ArmSource::Trajectory(tr) => tr.eval(init.time),
+            ArmSource::External => {
+                if !init.external_joints.is_finite() {
+                    return Err(PlantError(format!(
+                        "initial external joint motion must be finite, got {:?}",
+                        init.external_joints
+                    )));
+                }
+                init.external_joints
+            }
+        };
+        let mut base = init.base;
+        base.world_from_body.renormalize();
+        let inputs = Inputs::default();
+        let derivatives = dynamics(&params, &base, &joints, &inputs);
+        Ok(Plant { params, time: init.time, base, joints, inputs, derivatives })
+    }
+
+    /// Advances the plant from communication point `t` [s] by `h` [s] > 0 with the inputs
+    /// held constant over the step, using classic RK4 with `n = ceil(h / dt_internal)` equal
+    /// sub-steps (see [`integrator::substeps`]); a step that crosses a trajectory breakpoint
+    /// is split there. In [`StartMode::Impulse`] the momentum-conserving base velocity jump
+    /// is applied when a step crosses `t0` (`t < t0 <= t + h`).
+    ///
+    /// `arm` must be `Some` exactly in [`ArmSource::External`] mode: the joint motion at `t`,
+    /// extrapolated with constant `qdd` over the step.
+    ///
+    /// Errors (plant left unchanged): non-finite `t`, `h`, inputs or joint motion; `h <= 0`;
+    /// mismatch between `arm` and the arm source; a state that becomes non-finite or exceeds
+    /// the divergence guards of [`Params`].
+    pub fn step(&mut self, t: f64, h: f64, inputs: &Inputs, arm: Option<&JointMotion>) -> Result<(), PlantError> {
+        if !t.is_finite() {
+            return Err(PlantError(format!("currentCommunicationPoint must be finite, got {t}")));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PlantError(format!("communicationStepSize must be finite and > 0, got {h}")));
+        }
+        if h / self.params.dt_internal > MAX_SUBSTEPS {
+            return Err(PlantError(format!(
+                "communicationStepSize {h} needs more than {MAX_SUBSTEPS} sub-steps of \
+                 dt_internal {}",
+                self.params.dt_internal
+            )));
+        }
+        inputs.check()?;
+        let params = &self.params;
+        let t_end = t + h;
+        let mut base = self.base;
+        let joints_end = match (&params.arm, arm) {
+            (ArmSource::Trajectory(tr), None) => {
+                // Segment ends: breakpoints strictly inside (t, t_end), then t_end.
+                let mut ends = [t_end; 3];
+                let mut n_ends = 0;
+                for bp in tr.breakpoints().into_iter().flatten() {
+                    if t < bp && bp < t_end {
+                        ends[n_ends] = bp;
+                        n_ends += 1;
+                    }
+                }
+                ends[..n_ends].sort_unstable_by(f64::total_cmp);
+                ends[n_ends] = t_end;
+                let mut ta = t;
+                for &tb in &ends[..=n_ends] {
+                    let piece = tr.piece_at(0.5 * (ta + tb));
+                    base = integrate(params, &base, ta, tb, inputs, |s| tr.eval_piece(s, piece));
+                    // eq. (26) start with a momentum-consistent impulse.
+                    if tr.start == StartMode::Impulse && t < tr.t0 && tr.t0 == tb {
+                        base = momentum_conserving_jump(
+                            params,
+                            &base,
+                            &tr.eval_piece(tr.t0, Piece::Before),
+                            &tr.eval_piece(tr.t0, Piece::After),
+                        );
+                    }
+                    ta = tb;
+                }
+                tr.eval(t_end)
+            }
+            (ArmSource::External, Some(jm)) => {
+                if !jm.is_finite() {
+                    return Err(PlantError(format!("input joint motion must be finite, got {jm:?}")));
+                }
+                base = integrate(params, &base, t, t_end, inputs, |s| jm.extrapolate(s - t));
+                jm.extrapolate(h)
+            }
+            (ArmSource::Trajectory(_), Some(_)) => {
+                return Err(PlantError("joint motion given but the arm source is Trajectory (expected None)".into()));
+            }
+            (ArmSource::External, None) => {
+                return Err(PlantError("arm source is External but no joint motion was given".into()));
+            }
+        };
+        base.world_from_body.renormalize();
+        check_state(params, &base, t_end)?;
+        let derivatives = dynamics(params, &base, &joints_end, inputs);
+        if !(derivatives.accel_world.iter().chain(&derivatives.omega_dot_body)).all(|x| x.is_finite()) {
+            return Err(PlantError(format!("accelerations became non-finite at t = {t_end}")));
+        }
+        self.time = t_end;
+        self.base = base;
+        self.joints = joints_end;
+        self.inputs = *inputs;
+        self.derivatives = derivatives;
+        Ok(())
+    }
+
+    /// Dynamics at the current state with other inputs (does not change the plant).
+    pub fn evaluate(&self, inputs: &Inputs) -> Derivatives {
+        dynamics(&self.params, &self.base, &self.joints, inputs)
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Base state.
+    pub fn base_state(&self) -> &BaseState {
+        &self.base
+    }
+    /// Position of `O`, world NED [m].
+    pub fn position_world(&self) -> Vector3<f64> {
+        self.base.position_world
+    }
+    /// Velocity of `O`, world NED [m/s].
+    pub fn velocity_world(&self) -> Vector3<f64> {
+        self.base.velocity_world
+    }
+    /// Attitude world_from_body.
+    pub fn world_from_body(&self) -> UnitQuaternion<f64> {
+        self.base.world_from_body
+    }
+    /// Euler ZYX `[phi, theta, psi]` (roll, pitch, yaw) [rad].
+    pub fn euler_zyx(&self) -> Vector3<f64> {
+        euler_zyx_from_quaternion(&self.base.world_from_body)
+    }
+    /// Body angular velocity `[p, q, r]`, body FRD [rad/s].
+    pub fn omega_body(&self) -> Vector3<f64> {
+        self.base.omega_body
+    }
+    /// Joint motion at the current time.
+    pub fn joints(&self) -> &JointMotion {
+        &self.joints
+    }
+    /// Joint angles `q1..q4` [rad].
+    pub fn joint_angles(&self) -> [f64; N_LINKS] {
+        self.joints.q
+    }
+    /// Inputs of the last step.
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+    /// Dynamics at the current state (last inputs).
+    pub fn derivatives(&self) -> &Derivatives {
+        &self.derivatives
+    }
+    /// Coupling force `F_cd`, world [N] (form 8).
+    pub fn f_cd_world(&self) -> Vector3<f64> {
+        self.derivatives.f_cd_world
+    }
+    /// Coupling torque `^B tau_cd`, body [N m] (form 8).
+    pub fn tau_cd_body(&self) -> Vector3<f64> {
+        self.derivatives.tau_cd_body
+    }
+    /// `^B r_oc`: `O` -> system COM, body [m].
+    pub fn r_oc_body(&self) -> Vector3<f64> {
+        self.derivatives.inertia.r_oc_body
+    }
+    /// Mutable inertia parameters at the current state.
+    pub fn mutable_inertia(&self) -> &MutableInertia {
+        &self.derivatives.inertia
+    }
+    /// Total linear momentum (world) and angular momentum about the world origin of UAV + arm.
+    pub fn momentum(&self) -> Momentum {
+        momentum(&self.params, &self.base, &self.joints)
+    }
+}
+
+/// Integrates `[ta, tb]` with `substeps(tb - ta, dt_internal)` equal RK4 steps; `joints(s)`
+/// gives the prescribed joint motion at time `s`.
+fn integrate(
+    params: &Params,
+    base: &BaseState,
+    ta: f64,
+    tb: f64,
+    inputs: &Inputs,
+    joints: impl Fn(f64) -> JointMotion,
+) -> BaseState {
+    let n = integrator::substeps(tb - ta, params.dt_internal);
+    let dt = (tb - ta) / n as f64;
+    let mut x = *base;
+    for k in 0..n {
+        let ts = ta + k as f64 * dt;
+        x = integrator::rk4_step(&x, ts, dt, |s, b| {
+            let d = dynamics(params, b, &joints(s), inputs);
+            (d.accel_world, d.omega_dot_body)
+        });
+    }
+    x
+}
+
+/// Finite and within the divergence guards.
+fn check_state(params: &Params, base: &BaseState, t: f64) -> Result<(), PlantError> {
+    let checks: [(&str, f64, f64); 3] = [
+        ("|omega_body| [rad/s]", base.omega_body.norm(), params.max_rate),
+        ("|velocity_world| [m/s]", base.velocity_world.norm(), params.max_speed),
+        ("|position_world| [m]", base.position_world.norm(), params.max_distance),
+    ];
+    for (name, value, limit) in checks {
+        if !value.is_finite() {
+            return Err(PlantError(format!("state {name} became non-finite ({value}) at t = {t}")));
+        }
+        if value > limit {
+            return Err(PlantError(format!("state {name} = {value} exceeds the divergence limit {limit} at t = {t}")));
+        }
+    }
+    if !base.world_from_body.coords.iter().all(|x| x.is_finite()) {
+        return Err(PlantError(format!("state world_from_body became non-finite at t = {t}")));
+    }
+    Ok(())
+}

@@ -1,0 +1,93 @@
+//! Mutable inertia parameters (paper eqs. 6-7, corrected as in DESIGN.md section 4).
+//!
+//! All quantities are in body axes and their derivatives are taken in the body frame
+//! (they depend only on the arm's motion relative to the UAV).
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::kinematics::ArmKinematics;
+use crate::params::Params;
+
+/// The mutable inertia parameters and the arm's internal angular momentum.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct MutableInertia {
+    /// Arm mass `m_m` [kg].
+    pub arm_mass: f64,
+    /// Total mass `m_UAM` [kg].
+    pub total_mass: f64,
+    /// `^B r_oc1`: `O` -> arm COM `c1` [m]; `r_oc1 = sum m_j p_cj / m_m` (eq. 6).
+    pub r_oc1_body: Vector3<f64>,
+    /// Body-frame derivative of `r_oc1` [m/s].
+    pub r_oc1_dot_body: Vector3<f64>,
+    /// Second body-frame derivative of `r_oc1` [m/s^2].
+    pub r_oc1_ddot_body: Vector3<f64>,
+    /// `^B r_oc`: `O` -> system COM `c` [m]; `r_oc = m_m r_oc1 / m_UAM` (eq. 6).
+    pub r_oc_body: Vector3<f64>,
+    /// Body-frame derivative of `r_oc` [m/s].
+    pub r_oc_dot_body: Vector3<f64>,
+    /// `^B I_m^o`: arm inertia about `O`, body axes [kg m^2]
+    /// `= sum [R_j I_j R_j^T + m_j (|p_cj|^2 E - p_cj p_cj^T)]` (eqs. 6-7).
+    pub inertia_arm_o_body: Matrix3<f64>,
+    /// Body-frame derivative `dI_m^o/dt` [kg m^2/s]
+    /// `= sum [S(w_j) I_j^B - I_j^B S(w_j) + m_j (2 p.v E - p v^T - v p^T)]` (eqs. 6-7).
+    pub inertia_arm_o_dot_body: Matrix3<f64>,
+    /// Internal angular momentum of the arm about `O` due to its motion relative to the body
+    /// `h_int = sum (m_j p_cj x v_cj + I_j^B w_j)` [kg m^2/s]. Correction to eqs. (2)-(5):
+    /// the arm's internal angular momentum is not that of a point mass at its COM.
+    pub h_int_body: Vector3<f64>,
+    /// Body-frame derivative of `h_int` [kg m^2/s^2]
+    /// `= sum (m_j p_cj x a_cj + w_j x I_j^B w_j + I_j^B wdot_j)`.
+    pub h_int_dot_body: Vector3<f64>,
+}
+
+/// Computes the mutable inertia parameters from the arm kinematics.
+pub fn mutable_inertia(params: &Params, kin: &ArmKinematics) -> MutableInertia {
+    let arm_mass = params.arm_mass();
+    let total_mass = params.base_mass + arm_mass;
+    let mut first_moment = Vector3::zeros();
+    let mut first_moment_dot = Vector3::zeros();
+    let mut first_moment_ddot = Vector3::zeros();
+    let mut inertia = Matrix3::zeros();
+    let mut inertia_dot = Matrix3::zeros();
+    let mut h_int = Vector3::zeros();
+    let mut h_int_dot = Vector3::zeros();
+    for (link, k) in params.links.iter().zip(&kin.links) {
+        let m = link.mass;
+        let (p, v, a) = (k.com, k.com_vel, k.com_acc);
+        first_moment += p * m;
+        first_moment_dot += v * m;
+        first_moment_ddot += a * m;
+        // eq. (7) "perp p": |p|^2 E - p p^T
+        inertia += k.inertia_body + (Matrix3::identity() * p.norm_squared() - p * p.transpose()) * m;
+        // eq. (6)-(7): d/dt(R I R^T) = S(w) I^B - I^B S(w); "perp pv" = 2 p.v E - p v^T - v p^T
+        // S(w) I^B column by column; since I^B is symmetric, -I^B S(w) = (S(w) I^B)^T.
+        let w = &k.omega;
+        let ib = &k.inertia_body;
+        let s_i = Matrix3::from_columns(&[
+            w.cross(&ib.column(0).into_owned()),
+            w.cross(&ib.column(1).into_owned()),
+            w.cross(&ib.column(2).into_owned()),
+        ]);
+        inertia_dot += s_i
+            + s_i.transpose()
+            + (Matrix3::identity() * (2.0 * p.dot(&v)) - p * v.transpose() - v * p.transpose()) * m;
+        let iw = k.inertia_body * k.omega;
+        h_int += p.cross(&v) * m + iw;
+        h_int_dot += p.cross(&a) * m + k.omega.cross(&iw) + k.inertia_body * k.omega_dot;
+    }
+    let r_oc1 = first_moment / arm_mass;
+    MutableInertia {
+        arm_mass,
+        total_mass,
+        r_oc1_body: r_oc1,
+        r_oc1_dot_body: first_moment_dot / arm_mass,
+        r_oc1_ddot_body: first_moment_ddot / arm_mass,
+        r_oc_body: first_moment / total_mass,
+        r_oc_dot_body: first_moment_dot / total_mass,
+        inertia_arm_o_body: inertia,
+        inertia_arm_o_dot_body: inertia_dot,
+        h_int_body: h_int,
+        h_int_dot_body: h_int_dot,
+    }
+}

@@ -1,0 +1,143 @@
+//! Arm kinematics relative to the UAV body: modified DH link frames, link COM positions,
+//! velocities and accelerations, link angular velocities and accelerations (all in body
+//! axes, derivatives taken in the body frame, i.e. as seen by an observer fixed to the UAV).
+//!
+//! Standard outward recursion (Craig ch. 6) with the body as a fixed base; the joint axis of
+//! link `i` is `z_i = R_i e3`.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::params::{N_LINKS, Params};
+
+/// Joint positions, velocities and accelerations of the 4 arm joints.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct JointMotion {
+    /// Joint angles `q` [rad] (the DH angle is `theta = q + offset`).
+    pub q: [f64; N_LINKS],
+    /// Joint rates `qd` [rad/s].
+    pub qd: [f64; N_LINKS],
+    /// Joint accelerations `qdd` [rad/s^2].
+    pub qdd: [f64; N_LINKS],
+}
+
+impl JointMotion {
+    /// Joints at rest at angles `q`.
+    pub fn at_rest(q: [f64; N_LINKS]) -> Self {
+        JointMotion { q, qd: [0.0; N_LINKS], qdd: [0.0; N_LINKS] }
+    }
+
+    /// The paper's nominal pose `q = (0, 0, -pi/2, 0)` (eq. 26 for t < t0), at rest.
+    pub fn nominal() -> Self {
+        Self::at_rest([0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.0])
+    }
+
+    /// Constant-acceleration extrapolation by `s` seconds (keeps q, qd, qdd consistent).
+    pub fn extrapolate(&self, s: f64) -> Self {
+        let mut out = *self;
+        for j in 0..N_LINKS {
+            out.q[j] = self.q[j] + self.qd[j] * s + 0.5 * self.qdd[j] * s * s;
+            out.qd[j] = self.qd[j] + self.qdd[j] * s;
+        }
+        out
+    }
+
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.q.iter().chain(&self.qd).chain(&self.qdd).all(|x| x.is_finite())
+    }
+}
+
+/// Kinematics of one link relative to the body (body axes, body-frame derivatives).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct LinkKinematics {
+    /// `^B R_j`: rotation body_from_link.
+    pub body_from_link: Matrix3<f64>,
+    /// Origin `o_j` of DH frame `j` [m].
+    pub origin: Vector3<f64>,
+    /// Joint axis `z_j = R_j e3` (unit).
+    pub axis: Vector3<f64>,
+    /// COM position `^B p_cj = o_j + R_j r_cj` [m] (eq. 6, corrected: the paper drops `o_j`).
+    pub com: Vector3<f64>,
+    /// COM velocity `^B v_cj` relative to the body [m/s].
+    pub com_vel: Vector3<f64>,
+    /// COM acceleration relative to the body [m/s^2].
+    pub com_acc: Vector3<f64>,
+    /// Link angular velocity relative to the body `^B w_j = J_wj qd` [rad/s].
+    pub omega: Vector3<f64>,
+    /// Its body-frame derivative [rad/s^2].
+    pub omega_dot: Vector3<f64>,
+    /// Link inertia about its COM in body axes, `R_j I_j R_j^T` [kg m^2].
+    pub inertia_body: Matrix3<f64>,
+}
+
+/// Kinematics of the whole arm.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ArmKinematics {
+    /// Links 1..4.
+    pub links: [LinkKinematics; N_LINKS],
+}
+
+/// `RotX(alpha) RotZ(theta)` in closed form.
+fn rot_x_rot_z(alpha: f64, theta: f64) -> Matrix3<f64> {
+    // alpha = 0 is the common case (Table 2): skip its sin_cos (the result is exact anyway).
+    let (sa, ca) = if alpha == 0.0 { (0.0, 1.0) } else { alpha.sin_cos() };
+    let (st, ct) = theta.sin_cos();
+    Matrix3::new(
+        ct,
+        -st,
+        0.0, //
+        ca * st,
+        ca * ct,
+        -sa, //
+        sa * st,
+        sa * ct,
+        ca,
+    )
+}
+
+/// Forward kinematics of the arm relative to the body from the modified DH table.
+pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
+    let mut out = ArmKinematics::default();
+    // Frame 0 = body frame: R_0 = E, o_0 = 0, at rest relative to the body.
+    let mut r_prev: Matrix3<f64> = Matrix3::identity();
+    let mut o_prev: Vector3<f64> = Vector3::zeros();
+    let mut vo_prev = Vector3::zeros();
+    let mut ao_prev = Vector3::zeros();
+    let mut w_prev = Vector3::zeros();
+    let mut wd_prev = Vector3::zeros();
+    for j in 0..N_LINKS {
+        let dh = &params.dh[j];
+        let link = &params.links[j];
+        let theta = joints.q[j] + dh.theta_offset;
+        let r_j: Matrix3<f64> = r_prev * rot_x_rot_z(dh.alpha_prev, theta);
+        let axis: Vector3<f64> = r_j.column(2).into();
+        // o_j = o_{j-1} + R_{j-1} [a, 0, 0] + R_j [0, 0, d]; this lever is fixed in frame j-1.
+        let lever = r_prev.column(0) * dh.a_prev + axis * dh.d;
+        let o_j = o_prev + lever;
+        let vo_j = vo_prev + w_prev.cross(&lever);
+        let ao_j = ao_prev + wd_prev.cross(&lever) + w_prev.cross(&w_prev.cross(&lever));
+        // Revolute joint about z_j.
+        let w_j = w_prev + axis * joints.qd[j];
+        let wd_j = wd_prev + axis * joints.qdd[j] + w_prev.cross(&axis) * joints.qd[j];
+        let rc = r_j * link.com_link;
+        out.links[j] = LinkKinematics {
+            body_from_link: r_j,
+            origin: o_j,
+            axis,
+            com: o_j + rc,
+            com_vel: vo_j + w_j.cross(&rc),
+            com_acc: ao_j + wd_j.cross(&rc) + w_j.cross(&w_j.cross(&rc)),
+            omega: w_j,
+            omega_dot: wd_j,
+            inertia_body: r_j * link.inertia_com_link * r_j.transpose(),
+        };
+        r_prev = r_j;
+        o_prev = o_j;
+        vo_prev = vo_j;
+        ao_prev = ao_j;
+        w_prev = w_j;
+        wd_prev = wd_j;
+    }
+    out
+}
