@@ -45,6 +45,9 @@ pub struct Oscillator {
     pub x: f64,
     /// Velocity [m/s].
     pub v: f64,
+    /// Acceleration at the end of the last step [m/s^2] (an output: it changes only in
+    /// doStep, not when an input is set).
+    pub a: f64,
     /// Number of internal RK4 steps taken.
     pub internal_steps: i32,
 }
@@ -64,6 +67,7 @@ impl Default for Oscillator {
             fault_time: 0.0,
             x: 0.0,
             v: 0.0,
+            a: 0.0,
             internal_steps: 0,
         }
     }
@@ -147,7 +151,7 @@ impl Model for Oscillator {
             V::boolean_input("brake", "Doubles the damping while true", |m| m.brake, |m, v| m.brake = v),
             V::output("x", "m", "Position", |m| m.x),
             V::output("v", "m/s", "Velocity", |m| m.v),
-            V::output("a", "m/s2", "Acceleration", |m| m.acceleration(m.x, m.v)),
+            V::output("a", "m/s2", "Acceleration at the end of the last step", |m| m.a),
             V::integer_output("internal_steps", "Number of internal RK4 steps taken", |m| m.internal_steps),
             V::local("energy", "N.m", "Mechanical energy", |m| {
                 0.5 * m.mass * m.v * m.v + 0.5 * m.stiffness * m.x * m.x
@@ -158,6 +162,7 @@ impl Model for Oscillator {
     fn exit_initialization_mode(&mut self, _start_time: f64, _log: &Logger) -> Result<(), ModelError> {
         self.x = self.x0;
         self.v = self.v0;
+        self.a = self.acceleration(self.x, self.v);
         self.internal_steps = 0;
         Ok(())
     }
@@ -175,6 +180,7 @@ impl Model for Oscillator {
         for _ in 0..n {
             self.rk4_step(dt);
         }
+        self.a = self.acceleration(self.x, self.v);
         log.log(crate::Status::Ok, "logModel", &format!("t = {}: x = {}", t + h, self.x));
         Ok(())
     }

@@ -1,0 +1,15 @@
+//! `fmu-pack`: writes the modelDescription.xml of every FMU of the workspace and zips the FMUs.
+//!
+//! - [`registry`]: which FMUs the workspace produces (library crate + model types);
+//! - [`xml`]: modelDescription.xml from `fmi2::describe`;
+//! - [`fmu`]: the reproducible FMU zip archive;
+//! - [`descriptions`]: the committed `modelDescription/` folder (write, drift check);
+//! - [`workspace`]: workspace root, cargo build, target directory.
+//!
+//! The command line is in `main.rs`.
+
+pub mod descriptions;
+pub mod fmu;
+pub mod registry;
+pub mod workspace;
+pub mod xml;

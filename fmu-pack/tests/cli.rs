@@ -1,0 +1,189 @@
+//! The command line, through the built binary.
+
+use std::fs;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn fmu_pack(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fmu-pack")).args(args).output().expect("fmu-pack runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn arg(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn help_exits_0() {
+    for args in [&["--help"][..], &["-h"], &["help"], &["help", "build"]] {
+        let o = fmu_pack(args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        assert!(stdout(&o).contains("Usage: fmu-pack"), "{args:?}");
+    }
+    for command in ["build", "descriptions", "list"] {
+        for help in ["--help", "-h"] {
+            let o = fmu_pack(&[command, help]);
+            assert_eq!(o.status.code(), Some(0), "{command} {help}");
+            assert!(stdout(&o).contains(&format!("Usage: fmu-pack {command}")), "{command} {help}: {}", stdout(&o));
+        }
+    }
+    let build = stdout(&fmu_pack(&["build", "--help"]));
+    for option in ["--out", "--debug", "--no-cargo", "--target-dir"] {
+        assert!(build.contains(option), "{option}");
+    }
+}
+
+#[test]
+fn usage_errors_exit_2_with_a_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (&[], "no command given"),
+        (&["frobnicate"], "unknown command 'frobnicate'"),
+        (&["--frobnicate"], "unknown option '--frobnicate'"),
+        (&["build", "--frobnicate"], "unknown option '--frobnicate'"),
+        (&["build", "-x"], "unknown option '-x'"),
+        (&["build", "--out"], "option '--out' needs a value"),
+        (&["build", "--debug=yes"], "option '--debug' takes no value"),
+        (&["build", "--no-cargo", "NoSuchFmu"], "unknown FMU 'NoSuchFmu'"),
+        (&["descriptions", "--check", "--bogus"], "unknown option '--bogus'"),
+        (&["descriptions", "extra"], "unexpected argument 'extra'"),
+        (&["list", "--all"], "unknown option '--all'"),
+        (&["help", "nope"], "unknown command 'nope'"),
+    ];
+    for (args, message) in cases {
+        let o = fmu_pack(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains(message), "{args:?}: expected {message:?} in {err:?}");
+        assert!(err.contains("--help"), "{args:?}: points to the help: {err:?}");
+        assert!(stdout(&o).is_empty(), "{args:?}");
+    }
+    // The unknown FMU message lists the known ones.
+    assert!(stderr(&fmu_pack(&["build", "NoSuchFmu"])).contains("Oscillator"));
+}
+
+#[test]
+fn list_shows_the_example() {
+    let o = fmu_pack(&["list"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = stdout(&o);
+    let guid = fmi2::describe::<fmi2::example::Oscillator>().unwrap().guid;
+    let line = text.lines().find(|l| l.starts_with("Oscillator ")).expect("a line for Oscillator");
+    assert!(line.contains("fmu-example") && line.contains("libfmu_example.so"), "{line}");
+    assert!(line.contains(&guid), "{line}");
+    assert!(line.trim_end().ends_with(" 15"), "{line}");
+    assert!(text.lines().next().unwrap().starts_with("modelIdentifier"));
+}
+
+#[test]
+fn descriptions_check_passes_on_fresh_write_and_reports_drift() {
+    let dir = tempfile::tempdir().unwrap();
+    let md = dir.path().join("md");
+
+    let o = fmu_pack(&["descriptions", "--dir", arg(&md), "--check"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains(&format!("missing: {}", md.join("Oscillator.xml").display())), "{}", stderr(&o));
+    assert!(!md.exists(), "--check writes nothing");
+
+    let o = fmu_pack(&["descriptions", "--dir", arg(&md)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("created: "));
+    let file = md.join("Oscillator.xml");
+    let written = fs::read_to_string(&file).unwrap();
+    let expected =
+        fmu_pack::xml::model_description_xml(&fmi2::describe::<fmi2::example::Oscillator>().unwrap()).unwrap();
+    assert_eq!(written, expected);
+
+    let o = fmu_pack(&["descriptions", &format!("--dir={}", arg(&md))]);
+    assert!(stdout(&o).contains("unchanged: "), "{}", stdout(&o));
+
+    let o = fmu_pack(&["descriptions", "--check", "--dir", arg(&md)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("up to date"));
+
+    // Modify a start value on line 47 (or wherever): the message names file, line, both texts.
+    let modified = written.replacen("start=\"4.0\"", "start=\"5.0\"", 1);
+    assert_ne!(modified, written);
+    let line = written.lines().position(|l| l.contains("start=\"4.0\"")).unwrap() + 1;
+    fs::write(&file, &modified).unwrap();
+    fs::write(md.join("Stale.xml"), "<x/>").unwrap();
+    fs::write(md.join("README.md"), "not an xml file: ignored").unwrap();
+    let o = fmu_pack(&["descriptions", "--check", "--dir", arg(&md)]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains(&format!("differs: {}:{line}: expected `", file.display())), "{err}");
+    assert!(err.contains("start=\"4.0\"") && err.contains("start=\"5.0\""), "{err}");
+    assert!(err.contains(&format!("extra: {}", md.join("Stale.xml").display())), "{err}");
+    assert!(!err.contains("README"), "{err}");
+    assert!(err.contains("2 problem(s)"), "{err}");
+    assert_eq!(fs::read_to_string(&file).unwrap(), modified, "--check writes nothing");
+
+    // Truncation is reported at the first missing line.
+    fs::remove_file(md.join("Stale.xml")).unwrap();
+    let half: String = written.lines().take(10).map(|l| format!("{l}\n")).collect();
+    fs::write(&file, half).unwrap();
+    let err = stderr(&fmu_pack(&["descriptions", "--check", "--dir", arg(&md)]));
+    assert!(err.contains(":11: expected `") && err.contains("but found <end of file>"), "{err}");
+
+    // Writing repairs it (and warns about stale files without deleting them).
+    fs::write(md.join("Stale.xml"), "<x/>").unwrap();
+    let o = fmu_pack(&["descriptions", "--dir", arg(&md)]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stdout(&o).contains("updated: "));
+    assert!(stderr(&o).contains("Stale.xml belongs to no registered FMU"));
+    assert_eq!(fs::read_to_string(&file).unwrap(), expected);
+}
+
+/// The committed `modelDescription/` folder is what the packager writes.
+#[test]
+fn committed_descriptions_are_up_to_date() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+    let o = fmu_pack(&["descriptions", "--check", "--dir", arg(&root.join("modelDescription"))]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "modelDescription/ is stale; run `cargo run -p fmu-pack -- descriptions`:\n{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn build_without_cargo_packages_the_built_library() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("target");
+    let out = dir.path().join("out");
+    fs::create_dir_all(target.join("debug")).unwrap();
+    let library = b"\x7fELF stand-in for the cdylib".repeat(100);
+    fs::write(target.join("debug/libfmu_example.so"), &library).unwrap();
+
+    let o =
+        fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out), "Oscillator"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let fmu = out.join("Oscillator.fmu");
+    let size = fs::metadata(&fmu).unwrap().len();
+    let guid = fmi2::describe::<fmi2::example::Oscillator>().unwrap().guid;
+    assert_eq!(stdout(&o), format!("{}  {size} bytes  {guid}\n", fmu.display()));
+
+    let mut zip = zip::ZipArchive::new(fs::File::open(&fmu).unwrap()).unwrap();
+    let mut so = Vec::new();
+    std::io::Read::read_to_end(&mut zip.by_name("binaries/linux64/Oscillator.so").unwrap(), &mut so).unwrap();
+    assert_eq!(so, library);
+
+    // Same inputs, same bytes.
+    let first = fs::read(&fmu).unwrap();
+    let o = fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(fs::read(&fmu).unwrap(), first);
+
+    // A library that was not built is an error (exit 1) that names the FMU and the path.
+    let o = fmu_pack(&["build", "--no-cargo", "--target-dir", arg(&target), "--out", arg(&out)]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("FMU 'Oscillator'") && err.contains("release/libfmu_example.so"), "{err}");
+}
