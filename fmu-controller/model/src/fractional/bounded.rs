@@ -49,8 +49,9 @@
 //!   `s < 1e-30`) is lumped into one mode whose weight and rate match the zeroth and first
 //!   moments of the lumped nodes, `C = sum c_n`, `sigma = sum c_n s_n / C`: the error of that is
 //!   second order in `j s_min` and stays below the trapezoid error for j <= 10 N; beyond the
-//!   horizon the accuracy degrades gracefully (measured: ~1e-6 at 100 N, ~1e-4 at 1000 N for
-//!   integrals) instead of failing abruptly.
+//!   horizon the accuracy degrades gracefully (measured on the weights with a numpy prototype
+//!   of the same construction: ~1e-6 at 100 N, ~1e-4 at 1000 N for integrals) instead of
+//!   failing abruptly.
 //!
 //! With the defaults (W = 16, dx = 0.4, horizon 1e5 s) at h = 1 ms there are 72 modes + 1
 //! lumped mode and 89 floats of state; the tail weights match the exact ones to a few 1e-9
@@ -262,23 +263,39 @@ fn window_tail_step(coef: &Coefficients, st: &mut Dynamic, u: f64) -> f64 {
     for (w, x) in w_older.iter().zip(older.iter().rev()) {
         window += w * x;
     }
-    // Tail: update each mode, accumulate in 4 fixed lanes (independent chains, fixed order).
+    // Tail. Only a zero input can drive the modal sums towards the subnormal range, so only
+    // then are tiny sums flushed (see `flush_tiny`); both variants give the same result
+    // whenever nothing is flushed.
+    let tail = if leaving == 0.0 {
+        modal_update::<true>(&mut st.modal, &coef.decay, &coef.gain, leaving)
+    } else {
+        modal_update::<false>(&mut st.modal, &coef.decay, &coef.gain, leaving)
+    };
+    window + tail
+}
+
+/// `Z_n <- q_n Z_n + u_{k-W}` for every mode; returns `sum_n b_n Z_n`, accumulated in 4 fixed
+/// lanes (independent dependency chains; the order is fixed, so the result is deterministic).
+#[inline(always)]
+fn modal_update<const FLUSH: bool>(modal: &mut [f64], decay: &[f64], gain: &[f64], leaving: f64) -> f64 {
     let mut lanes = [0.0f64; 4];
-    let mut z_chunks = st.modal.chunks_exact_mut(4);
-    let mut q_chunks = coef.decay.chunks_exact(4);
-    let mut b_chunks = coef.gain.chunks_exact(4);
+    let mut z_chunks = modal.chunks_exact_mut(4);
+    let mut q_chunks = decay.chunks_exact(4);
+    let mut b_chunks = gain.chunks_exact(4);
     for ((z, q), b) in (&mut z_chunks).zip(&mut q_chunks).zip(&mut b_chunks) {
         for l in 0..4 {
-            z[l] = flush_tiny(q[l] * z[l] + leaving);
+            let v = q[l] * z[l] + leaving;
+            z[l] = if FLUSH { flush_tiny(v) } else { v };
             lanes[l] += b[l] * z[l];
         }
     }
     let mut rest = 0.0;
     for ((z, q), b) in z_chunks.into_remainder().iter_mut().zip(q_chunks.remainder()).zip(b_chunks.remainder()) {
-        *z = flush_tiny(q * *z + leaving);
+        let v = q * *z + leaving;
+        *z = if FLUSH { flush_tiny(v) } else { v };
         rest += b * *z;
     }
-    window + (((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest)
+    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest
 }
 
 /// Sets |z| < [`FLUSH_BELOW`] to 0. A decaying mode fed zeros would otherwise reach the

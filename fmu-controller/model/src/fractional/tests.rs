@@ -275,6 +275,12 @@ fn fractional_closed_forms_converge_first_order() {
                 let errs: Vec<f64> =
                     [1000, 2000, 4000, 8000].iter().map(|&n| power_law_error(kind, order, b, n, false)).collect();
                 let rates: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+                let exact = power_law_exact(gl_exponent(kind, order), b, 1.0);
+                if kind == Kind::Derivative && order == 1.0 && b <= 1.0 {
+                    // The backward difference is exact on 1 and t at t = 1 (k >= 1).
+                    assert!(errs.iter().all(|e| *e < 1e-9), "{errs:?}");
+                    continue;
+                }
                 println!(
                     "closed form {}^{order} t^{b}: errors {:.3e} {:.3e} {:.3e} {:.3e}, observed orders {:.3} {:.3} {:.3}",
                     kind_name(kind),
@@ -286,22 +292,15 @@ fn fractional_closed_forms_converge_first_order() {
                     rates[1],
                     rates[2]
                 );
-                let exact = power_law_exact(gl_exponent(kind, order), b, 1.0);
-                if kind == Kind::Derivative && order == 1.0 && b <= 1.0 {
-                    // The backward difference is exact on 1 and t at t = 1 (k >= 1).
-                    assert!(errs.iter().all(|e| *e < 1e-9), "{errs:?}");
-                    continue;
-                }
                 assert!(
                     errs[3] < 0.05 * exact.abs().max(1.0),
                     "{}^{order} t^{b}: error {:e}",
                     kind_name(kind),
                     errs[3]
                 );
-                let last = rates[2];
                 assert!(
-                    (0.9..=1.1).contains(&last),
-                    "{}^{order} t^{b}: observed order {last} (errors {errs:?})",
+                    rates.iter().all(|r| (0.95..=1.05).contains(r)),
+                    "{}^{order} t^{b}: observed orders {rates:?} (errors {errs:?})",
                     kind_name(kind)
                 );
                 // Full GL gives the same value (bounded engine error far below the O(h) error).
@@ -552,5 +551,21 @@ fn fractional_config_variants() {
             prev = e;
         }
         assert!(prev < 1e-7);
+    }
+}
+
+/// After an impulse and a long run of zero input, no modal sum is left in the (slow)
+/// subnormal range: decaying sums are flushed to zero.
+#[test]
+fn fractional_zero_input_leaves_no_subnormal_state() {
+    for kind in KINDS {
+        let mut op = BoundedGl::new(kind, 0.5, 1e-3).unwrap();
+        op.step(1.0);
+        for _ in 0..300_000 {
+            op.step(0.0);
+        }
+        let state: BoundedGlState = postcard::from_bytes(&postcard::to_allocvec(&op).unwrap()).unwrap();
+        assert!(state.modal.iter().all(|z| !z.is_subnormal()), "{:?}", state.modal);
+        assert!(state.modal.contains(&0.0), "fast modes should have been flushed");
     }
 }
