@@ -99,10 +99,22 @@ pub struct Library {
 /// - a new library: one more `Library { .. }` line.
 pub const LIBRARIES: &[Library] = &[
     Library { package: "fmu-example", file_name: "libfmu_example.so", models: &[fmu::<fmi2::example::Oscillator>()] },
-    // The plant (needs `aerial-manipulator.workspace = true` in Cargo.toml):
-    // Library { package: "fmu-plant", file_name: "libfmu_plant.so", models: &[fmu::<aerial_manipulator::fmu::AerialManipulatorFmu>()] },
+    // The plant.
+    Library {
+        package: "fmu-plant",
+        file_name: "libfmu_plant.so",
+        models: &[fmu::<aerial_manipulator::fmu::AerialManipulatorFmu>()],
+    },
     // The three controllers from one library: the law is picked from the GUID.
-    Library { package: "fmu-controller", file_name: "libfmu_controller.so", models: &[fmu::<controllers::fmu::FoftsmcFmu>(), fmu::<controllers::fmu::FtsmcFmu>(), fmu::<controllers::fmu::PidFmu>()] },
+    Library {
+        package: "fmu-controller",
+        file_name: "libfmu_controller.so",
+        models: &[
+            fmu::<controllers::fmu::FoftsmcFmu>(),
+            fmu::<controllers::fmu::FtsmcFmu>(),
+            fmu::<controllers::fmu::PidFmu>(),
+        ],
+    },
 ];
 
 /// An FMU of the registry together with the library that provides it.

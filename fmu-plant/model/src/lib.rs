@@ -23,6 +23,8 @@
 //!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
 //!   [`quaternion_from_euler_zyx`].
 //!
+//! The FMI 2.0 Co-Simulation adapter is [`fmu::AerialManipulatorFmu`] (an [`fmi2::Model`]).
+//!
 //! All types are `Clone + PartialEq + serde`: the FMU state is a clone of [`Plant`]. The
 //! step path does not allocate (fixed-size nalgebra types only).
 
@@ -30,6 +32,7 @@
 
 pub mod attitude;
 pub mod dynamics;
+pub mod fmu;
 pub mod inertia;
 pub mod integrator;
 pub mod kinematics;
