@@ -391,6 +391,7 @@ pub fn call(instance: &Instance<'_>, function: Function) -> fmi2Status {
     }
 }
 
+pub mod bench;
 pub mod checks;
 
 /// Generates the standard `#[test]`s for an FMU library crate (one set for every model it
