@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerialManipulator" guid="{b4aa8cc9-6402-58e7-83e6-8f818e91b62d}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerialManipulator" guid="{3a2a5163-20a1-5464-9d24-d29b4710fa25}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="AerialManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -301,37 +301,37 @@
     <ScalarVariable name="arm_q1_bias" valueReference="82" description="Eq. (26): constant part of q1 (also its value before arm_t0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q1_amplitude" valueReference="83" description="Eq. (26): amplitude of the sine of q1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q1_amplitude" valueReference="83" description="Eq. (26): amplitude of the sine of q1 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" start="0.6283185307179586"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q1_omega" valueReference="84" description="Eq. (26): angular frequency of the sine of q1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q1_omega" valueReference="84" description="Eq. (26): angular frequency of the sine of q1 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s" start="0.20943951023931953"/>
     </ScalarVariable>
     <ScalarVariable name="arm_q2_bias" valueReference="85" description="Eq. (26): constant part of q2 (also its value before arm_t0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q2_amplitude" valueReference="86" description="Eq. (26): amplitude of the sine of q2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q2_amplitude" valueReference="86" description="Eq. (26): amplitude of the sine of q2 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" start="1.0471975511965976"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q2_omega" valueReference="87" description="Eq. (26): angular frequency of the sine of q2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q2_omega" valueReference="87" description="Eq. (26): angular frequency of the sine of q2 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s" start="0.3141592653589793"/>
     </ScalarVariable>
     <ScalarVariable name="arm_q3_bias" valueReference="88" description="Eq. (26): constant part of q3 (also its value before arm_t0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q3_amplitude" valueReference="89" description="Eq. (26): amplitude of the sine of q3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q3_amplitude" valueReference="89" description="Eq. (26): amplitude of the sine of q3 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q3_omega" valueReference="90" description="Eq. (26): angular frequency of the sine of q3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q3_omega" valueReference="90" description="Eq. (26): angular frequency of the sine of q3 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="arm_q4_bias" valueReference="91" description="Eq. (26): constant part of q4 (also its value before arm_t0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q4_amplitude" valueReference="92" description="Eq. (26): amplitude of the sine of q4" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q4_amplitude" valueReference="92" description="Eq. (26): amplitude of the sine of q4 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="arm_q4_omega" valueReference="93" description="Eq. (26): angular frequency of the sine of q4" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="arm_q4_omega" valueReference="93" description="Eq. (26): angular frequency of the sine of q4 (tunable until arm_t0)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="F" valueReference="94" description="Total rotor thrust along body -e3 (start: hover thrust m_UAM g)" causality="input" variability="continuous">

@@ -325,3 +325,47 @@ fn external_mode_starts_from_the_joint_inputs() {
     assert_eq!(i.do_step(0.0, H), OK);
     assert_eq!(i.get_real(&[vr(&fmu, "q1")]).unwrap()[0], 0.1 + 0.5 * H);
 }
+
+/// Runs from `t0` for `n` steps with thrust slightly above hover, returning all outputs.
+fn run_outputs(i: &Instance<'_>, fmu: &Fmu, t0: f64, n: usize) -> Vec<Vec<u64>> {
+    let outputs = vrs(fmu, &OUTPUTS);
+    let (f, tau_y) = (vr(fmu, "F"), vr(fmu, "tau_y"));
+    let mut t = t0;
+    let mut trace = Vec::with_capacity(n);
+    for _ in 0..n {
+        assert_eq!(i.set_real(&[f, tau_y], &[33.0, 1e-3 * (t * 3.0).sin()]), OK);
+        assert_eq!(i.do_step(t, H), OK, "{:?}", i.log_entries());
+        t += H;
+        trace.push(i.get_real(&outputs).unwrap().iter().map(|v| v.to_bits()).collect());
+    }
+    trace
+}
+
+#[test]
+fn arm_sines_retuned_before_t0_equal_a_run_that_had_them_from_the_start() {
+    let fmu = fmu();
+    let tuned = [("arm_q1_amplitude", 0.3), ("arm_q2_omega", 0.5)];
+    let names: Vec<u32> = tuned.iter().map(|(n, _)| vr(&fmu, n)).collect();
+    let values: Vec<f64> = tuned.iter().map(|(_, v)| *v).collect();
+    let (prefix, rest) = (2000, 10_000); // arm_t0 = 10 s; 2 s prefix, then to 12 s
+    let cold = fmu.instantiate("cold");
+    assert_eq!(cold.setup(0.0, None), OK);
+    assert_eq!(cold.enter_initialization(), OK);
+    assert_eq!(cold.set_real(&names, &values), OK);
+    assert_eq!(cold.exit_initialization(), OK);
+    let cold_trace = run_outputs(&cold, &fmu, 0.0, prefix + rest);
+
+    let warm = fmu.instantiate("warm");
+    warm.initialize();
+    run_outputs(&warm, &fmu, 0.0, prefix);
+    let t_prefix = (0..prefix).fold(0.0, |t, _| t + H);
+    assert_eq!(warm.set_real(&names, &values), OK, "tunable in StepComplete: {:?}", warm.log_entries());
+    let warm_trace = run_outputs(&warm, &fmu, t_prefix, rest);
+    assert_eq!(warm_trace, cold_trace[prefix..], "retuned run differs from the cold run");
+
+    // After the motion has started, a retune is an error at the next step.
+    assert_eq!(warm.set_real(&names[..1], &[0.1]), OK);
+    let t_end = (0..prefix + rest).fold(0.0, |t, _| t + H);
+    assert_eq!(warm.do_step(t_end, H), ERROR);
+    assert!(warm.logged("before the motion starts"), "{:?}", warm.log_entries());
+}

@@ -327,20 +327,26 @@ macro_rules! trajectory_variables {
             |m| m.arm.joints[J].bias,
             |m, v| m.arm.joints[J].bias = v,
         ));
-        $vars.push(V::parameter(
-            concat!("arm_q", $j, "_amplitude"),
-            "rad",
-            concat!("Eq. (26): amplitude of the sine of q", $j),
-            |m| m.arm.joints[J].amplitude,
-            |m, v| m.arm.joints[J].amplitude = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("arm_q", $j, "_omega"),
-            "rad/s",
-            concat!("Eq. (26): angular frequency of the sine of q", $j),
-            |m| m.arm.joints[J].omega,
-            |m, v| m.arm.joints[J].omega = v,
-        ));
+        $vars.push(
+            V::parameter(
+                concat!("arm_q", $j, "_amplitude"),
+                "rad",
+                concat!("Eq. (26): amplitude of the sine of q", $j, " (tunable until arm_t0)"),
+                |m| m.arm.joints[J].amplitude,
+                |m, v| m.arm.joints[J].amplitude = v,
+            )
+            .tunable(),
+        );
+        $vars.push(
+            V::parameter(
+                concat!("arm_q", $j, "_omega"),
+                "rad/s",
+                concat!("Eq. (26): angular frequency of the sine of q", $j, " (tunable until arm_t0)"),
+                |m| m.arm.joints[J].omega,
+                |m, v| m.arm.joints[J].omega = v,
+            )
+            .tunable(),
+        );
     }};
 }
 
@@ -638,6 +644,13 @@ impl Model for AerialManipulatorFmu {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         let plant = self.plant.as_mut().ok_or_else(|| ModelError::new("doStep before initialization"))?;
+        // Tunable arm sines (set since the last step) take effect now, if the motion has not started.
+        if let ArmSource::Trajectory(trajectory) = &plant.params().arm {
+            let wanted = (self.arm.joints.map(|j| j.amplitude), self.arm.joints.map(|j| j.omega));
+            if wanted != (trajectory.joints.map(|j| j.amplitude), trajectory.joints.map(|j| j.omega)) {
+                plant.retune_arm_sines(wanted.0, wanted.1).map_err(|e| ModelError::new(e.0))?;
+            }
+        }
         let arm = matches!(plant.params().arm, ArmSource::External).then_some(&self.joint_inputs);
         plant
             .step(t, h, &self.inputs, arm)

@@ -221,6 +221,29 @@ impl Plant {
     }
 
     /// Parameters.
+    /// Changes the amplitudes and frequencies of the eq. (26) sines before the motion starts
+    /// (`time < t0`): the past of the simulation does not depend on them, so the result equals
+    /// a run that had them from the start. Anything else is an error.
+    pub fn retune_arm_sines(&mut self, amplitudes: [f64; 4], omegas: [f64; 4]) -> Result<(), PlantError> {
+        let ArmSource::Trajectory(trajectory) = &mut self.params.arm else {
+            return Err(PlantError("the arm sines can only be changed in trajectory mode".into()));
+        };
+        if self.time >= trajectory.t0 {
+            return Err(PlantError(format!(
+                "the arm sines can only be changed before the motion starts at t0 = {} (time is {})",
+                trajectory.t0, self.time
+            )));
+        }
+        if amplitudes.iter().chain(&omegas).any(|v| !v.is_finite()) {
+            return Err(PlantError(format!("arm amplitudes {amplitudes:?} and omegas {omegas:?} must be finite")));
+        }
+        for (joint, (a, w)) in trajectory.joints.iter_mut().zip(amplitudes.into_iter().zip(omegas)) {
+            joint.amplitude = a;
+            joint.omega = w;
+        }
+        Ok(())
+    }
+
     pub fn params(&self) -> &Params {
         &self.params
     }
