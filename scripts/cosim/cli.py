@@ -1,0 +1,298 @@
+"""Command line: ``python -m cosim {run,report,reference} ...`` (PYTHONPATH=scripts).
+
+Exit codes: 0 success; 1 the co-simulation failed (missing FMU, an FMU call returned Error);
+2 bad request (unknown option, controller, variable or target; non-numeric value; bad mapping).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from . import metrics as metrics_mod
+from . import report, scenario
+from .errors import ConfigError, CosimError
+from .master import ALGORITHMS, Result
+
+REPO = report.REPO  # defaults are relative to the repository, whatever the working directory
+
+EPILOG_SET = """\
+start values:
+  --set plant.NAME=VALUE        a plant parameter/input start value (e.g. plant.arm_t0=12)
+  --set controller.NAME=VALUE   every selected controller that declares NAME (e.g. controller.h1_x=0.05)
+  --set Foftsmc.NAME=VALUE      one controller only (Foftsmc, Ftsmc, Pid)
+  --config FILE.toml            tables [plant], [controller], [Foftsmc]/[Ftsmc]/[Pid], and
+                                [master] (stop_time, step, record_every, algorithm,
+                                connections = ["src.var->dst.var"], auto_connect);
+                                the command line overrides the file.
+connections:
+  outputs and inputs of the same name are connected automatically (plant.x->controller.x,
+  controller.F->plant.F, ...); --connect SRC.VAR->DST.VAR adds or replaces one (units are
+  'plant' and 'controller'); --no-auto-connect keeps only the explicit ones.
+"""
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {v}")
+    return v
+
+
+def _positive_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {v}")
+    return v
+
+
+def _controllers(text: str) -> list[str]:
+    names = [c.strip() for c in text.split(",") if c.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError("expected a comma-separated list, e.g. Foftsmc,Ftsmc,Pid")
+    return names
+
+
+def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | None) -> None:
+    p.add_argument("--controllers", type=_controllers, default=list(scenario.CONTROLLERS),
+                   help="comma-separated controller FMUs to run (default: Foftsmc,Ftsmc,Pid)")
+    p.add_argument("--stop-time", type=_positive_float, default=None, help="stop time in s (default: 40)")
+    p.add_argument("--step", type=_positive_float, default=None, help="communication step in s (default: 1e-3)")
+    p.add_argument("--dist", type=Path, default=REPO / "dist", help="folder of the .fmu files (default: %(default)s)")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="TARGET.NAME=VALUE",
+                   help="start value of a parameter or input (repeatable; see below)")
+    p.add_argument("--config", type=Path, default=None, metavar="FILE.toml", help="TOML file of start values and master options")
+    p.add_argument("--connect", action="append", default=[], metavar="SRC.VAR->DST.VAR",
+                   help="explicit connection (repeatable)")
+    p.add_argument("--no-auto-connect", action="store_true", help="connect only what --connect/[master] lists")
+    p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
+                   help="gauss-seidel (default: controller, then plant with the fresh command) or jacobi "
+                        "(both from the previous point: one step of delay)")
+    if record_every_default is not None:
+        p.add_argument("--record-every", type=_positive_int, default=None,
+                       help=f"record every N communication steps (default: {record_every_default})")
+    prog = p.add_mutually_exclusive_group()
+    prog.add_argument("--progress", dest="progress", action="store_true", default=None,
+                      help="show a progress bar on stderr (default: when stderr is a terminal)")
+    prog.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="cosim",
+        description="Closed-loop co-simulation of the aerial-manipulator plant FMU with the Foftsmc, "
+                    "Ftsmc and Pid controller FMUs (the paper's section 4 scenario) through FMPy.",
+        epilog="Run 'cosim COMMAND --help' for the options of a command. Exit codes: 0 ok, "
+               "1 co-simulation failed, 2 bad request.",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    fmt = argparse.RawDescriptionHelpFormatter
+
+    p = sub.add_parser("run", help="run the scenario per controller; write CSVs, Table 3, Figure 3, metrics",
+                       description="Runs the scenario for each controller and writes out/<controller>.csv, "
+                                   "out/table3.md, out/figure3.png, out/metrics.json; prints Table 3.",
+                       epilog=EPILOG_SET, formatter_class=fmt)
+    _add_sim_options(p, 1)
+    p.add_argument("--out", type=Path, default=REPO / "out", help="output folder (default: %(default)s)")
+    p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER,
+                   help="the paper's Markdown file (for Table 3's values; default: %(default)s)")
+    p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
+
+    p = sub.add_parser("report", help="Table 3, Figure 3 and metrics from CSVs written by 'run'",
+                       description="Reads <dir>/<controller>.csv and writes table3.md, figure3.png, metrics.json there.")
+    p.add_argument("--controllers", type=_controllers, default=list(scenario.CONTROLLERS))
+    p.add_argument("--out", type=Path, default=REPO / "out", help="folder of the CSVs and the outputs (default: %(default)s)")
+    p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER, help="the paper's Markdown file")
+    p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
+
+    p = sub.add_parser("reference", help="write the decimated reference CSVs of the tests",
+                       description="Runs the default scenario for each controller and writes "
+                                   "<out>/<controller>.csv every 50 ms with the plant outputs, the command "
+                                   "and the tracked reference (the files tests/python/test_closed_loop.py "
+                                   "compares against).",
+                       epilog=EPILOG_SET, formatter_class=fmt)
+    _add_sim_options(p, None)
+    p.add_argument("--out", type=Path, default=REPO / "tests" / "reference", help="folder (default: %(default)s)")
+    return parser
+
+
+class ProgressBar:
+    """A one-line bar on stderr, redrawn in place with a carriage return."""
+
+    def __init__(self, label: str, enabled: bool, width: int = 30):
+        self.label, self.enabled, self.width = label, enabled, width
+        self.t0 = time.perf_counter()
+        self.last = -1.0
+
+    def __call__(self, t: float, stop: float) -> None:
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if now - self.last < 0.1 and t < stop:  # redraw at most 10 times a second
+            return
+        self.last = now
+        frac = min(1.0, t / stop if stop > 0 else 1.0)
+        n = int(round(frac * self.width))
+        wall = time.perf_counter() - self.t0
+        sys.stderr.write(f"\r{self.label:<8} [{'#' * n}{'.' * (self.width - n)}] {frac * 100:5.1f}%  "
+                         f"t = {t:6.2f} / {stop:g} s  {wall:6.1f} s wall")
+        sys.stderr.flush()
+
+    def done(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+def _settings(args) -> scenario.Settings:
+    settings = scenario.Settings()
+    if args.config is not None:
+        scenario.load_config(args.config, settings)
+    scenario.parse_set(args.sets, settings)
+    settings.connections += args.connect
+    if args.no_auto_connect:
+        settings.auto_connect = False
+    if args.algorithm is not None:
+        settings.algorithm = args.algorithm
+    return settings
+
+
+def _master_option(args, settings, name, default, cast):
+    v = getattr(args, name, None)
+    if v is not None:
+        return v
+    if name in settings.master:
+        try:
+            v = cast(settings.master[name])
+        except (TypeError, ValueError):
+            raise ConfigError(f"[master] {name}: invalid value {settings.master[name]!r}") from None
+        if not v > 0:
+            raise ConfigError(f"[master] {name}: must be positive, got {v}")
+        return v
+    return default
+
+
+def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
+    settings = _settings(args)
+    stop = _master_option(args, settings, "stop_time", scenario.STOP_TIME, float)
+    step = _master_option(args, settings, "step", scenario.STEP, float)
+    paths = scenario.fmu_paths(args.dist, args.controllers)
+    for name, p in paths.items():
+        if not p.is_file():
+            raise CosimError(f"FMU not found: {p} (build them with: cargo run --release -p fmu-pack -- build)")
+    values = scenario.resolve_start_values(settings, paths)
+    # Build (and so check) every co-simulation before running the first one.
+    sims = {c: scenario.build(c, paths, values[c], settings.connections, settings.auto_connect,
+                              settings.algorithm, record) for c in args.controllers}
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    results = {}
+    for c, sim in sims.items():
+        bar = ProgressBar(c, show)
+        r = sim.run(stop, step, record_every=record_every, progress=bar, instance_prefix=f"{c}.")
+        bar.done()
+        r.info["controller"] = c
+        results[c] = r
+        print(f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
+              f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}", file=sys.stderr)
+    return results
+
+
+def _paper(path: Path):
+    try:
+        return report.paper_table3(path)
+    except CosimError as e:
+        print(f"cosim: warning: {e}; Table 3 without the paper's values", file=sys.stderr)
+        return None
+
+
+def _write_reports(results: dict[str, Result], out: Path, paper_path: Path, figure: bool) -> str:
+    m = metrics_mod.compute_all(results)
+    first = next(iter(results.values()))
+    info = (f"Co-simulation through FMPy: {first.info.get('algorithm', '?')}, step {first.info.get('step', '?')} s, "
+            f"t in [0, {first['time'][-1]:g}] s, {len(first.time)} recorded points.") if first.info else ""
+    table = report.table3_markdown(m, _paper(paper_path), list(results), info=info)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "table3.md").write_text(table, encoding="utf-8")
+    runs = {c: r.info for c, r in results.items()}
+    doc = {
+        "definitions": {
+            "error": "x - x_r, y - y_r, z - z_r, phi - 0, theta - 0, wrap(psi - psi_r)",
+            "max": "signed error of largest magnitude", "rms": "sqrt(mean(e^2)) over the samples",
+            "l2": "sqrt(integral e^2 dt), trapezoid", "t_max": "time of max", "units": metrics_mod.UNITS,
+        },
+        "metrics": m,
+        "runs": runs,
+    }
+    (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=str) + "\n", encoding="utf-8")
+    if figure:
+        report.figure3(results, out / "figure3.png")
+    return table
+
+
+def cmd_run(args) -> int:
+    settings_probe = _settings(args)
+    record_every = _master_option(args, settings_probe, "record_every", 1, int)
+    results = _simulate(args, record_every)
+    args.out.mkdir(parents=True, exist_ok=True)
+    for c, r in results.items():
+        r.write_csv(args.out / f"{c}.csv")
+    table = _write_reports(results, args.out, args.paper, not args.no_figure)
+    print(table)
+    written = [f"{c}.csv" for c in results] + ["table3.md", "metrics.json"] + ([] if args.no_figure else ["figure3.png"])
+    print(f"cosim: wrote {', '.join(str(args.out / w) for w in written)}", file=sys.stderr)
+    return 0
+
+
+def cmd_report(args) -> int:
+    results = {}
+    for c in args.controllers:
+        if c not in scenario.CONTROLLERS:
+            from .errors import unknown_name_message
+
+            raise ConfigError(unknown_name_message("controller", c, "this scenario", scenario.CONTROLLERS))
+        p = args.out / f"{c}.csv"
+        if not p.is_file():
+            raise CosimError(f"{p} not found: run 'cosim run --out {args.out}' first")
+        results[c] = Result.read_csv(p)
+    print(_write_reports(results, args.out, args.paper, not args.no_figure))
+    return 0
+
+
+def cmd_reference(args) -> int:
+    step = args.step or scenario.STEP
+    every = round(scenario.REFERENCE_EVERY / step)
+    if every < 1 or abs(every * step - scenario.REFERENCE_EVERY) > 1e-12:
+        raise ConfigError(f"the reference grid ({scenario.REFERENCE_EVERY} s) must be a multiple of the step ({step})")
+    record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [
+        f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS + scenario.CONTROLLER_REFERENCE]
+    results = _simulate(args, every, record)
+    for c, r in results.items():
+        r.write_csv(args.out / f"{c}.csv")
+        print(f"cosim: wrote {args.out / f'{c}.csv'} ({len(r.time)} rows)", file=sys.stderr)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return {"run": cmd_run, "report": cmd_report, "reference": cmd_reference}[args.command](args)
+    except ConfigError as e:
+        print(f"cosim: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except CosimError as e:
+        print(f"cosim: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print("\ncosim: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,37 @@
+"""Exceptions of the co-simulation package and the exit codes the CLI maps them to."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+class CosimError(Exception):
+    """A failure while running a co-simulation (FMU call failed, file missing): exit code 1."""
+
+    exit_code = 1
+
+
+class ConfigError(CosimError):
+    """A bad request: unknown FMU or variable name, non-numeric value, bad mapping: exit code 2."""
+
+    exit_code = 2
+
+
+def close_matches(word: str, candidates: Iterable[str], n: int = 5) -> list[str]:
+    """Up to `n` candidates close to `word` (difflib ratio >= 0.5; case-insensitive fallback)."""
+    candidates = list(candidates)
+    found = difflib.get_close_matches(word, candidates, n=n, cutoff=0.5)
+    if not found:
+        lower = {c.lower(): c for c in candidates}
+        found = [lower[m] for m in difflib.get_close_matches(word.lower(), list(lower), n=n, cutoff=0.5)]
+    if not found:
+        found = [c for c in candidates if word.lower() in c.lower()][:n]
+    return found
+
+
+def unknown_name_message(kind: str, name: str, where: str, candidates: Iterable[str]) -> str:
+    """"unknown variable 'h1_q' in controller (Foftsmc); close matches: 'h1_x', ..."."""
+    matches = close_matches(name, candidates)
+    hint = "; close matches: " + ", ".join(f"'{m}'" for m in matches) if matches else "; no close match"
+    return f"unknown {kind} '{name}' in {where}{hint}"

@@ -1,0 +1,208 @@
+"""Closed loop through FMPy: plant AerialManipulator.fmu + each controller FMU, the paper's
+scenario (take-off to z = -1 m, arm motion by eq. (26) from 10 s, t in [0, 40] s, h = 1 ms,
+Gauss-Seidel controller first), with the master in scripts/cosim.
+
+* Reproduction: the run is compared with tests/reference/<controller>.csv (every 50 ms:
+  plant outputs, command F/tau, tracked reference x_r..psi_r) within 1e-9 absolute +
+  1e-9 relative. The run is deterministic (fixed steps, fixed-step RK4 inside the plant, no
+  threads, no wall-clock input): two builds of the FMUs from different checkouts reproduced
+  the references bit for bit. The tolerance leaves room only for last-digit differences of
+  libm / compiler versions (transcendental functions are not correctly rounded), which the
+  closed loop would carry but, being stable, not blow up. Any real change of the physics,
+  the law, the initialisation or the master's ordering fails it: Jacobi instead of
+  Gauss-Seidel (one step of delay) moves z by 1e-3 m and theta by 1.4e-3 rad. Regenerate after an intended change with
+      PYTHONPATH=scripts .venv/bin/python -m cosim reference --dist dist --out tests/reference
+* Error ordering (RMS over the arm-motion window [10, 40] s): the paper's FOFTSMC < FTSMC <
+  PID holds on this plant in y, phi and theta, and is asserted there. In x, z and psi both
+  sliding-mode laws sit at micrometre / microradian level and their order is not a property
+  of the physics (FTSMC is the better one in this run), so there only "both SMCs beat PID"
+  is asserted. FOFTSMC beats PID by at least 5x on every axis; FTSMC beats PID by at least
+  5x on every axis except roll (phi), where its integer-order attitude law sustains a limit
+  cycle of a few mrad (see Figure 3 (d)) and is only ~20 % better than PID.
+* Master options: an explicit mapping that lists the automatic connections reproduces the
+  automatic run exactly; Jacobi runs and stays close.
+* CLI error paths: unknown variable / target / controller, non-numeric value, bad mapping
+  -> exit 2 with a message naming close matches; missing FMU folder -> exit 1.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "scripts"))
+
+from cosim import metrics, scenario  # noqa: E402
+from cosim.master import Result  # noqa: E402
+
+DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+REFERENCE = REPO / "tests" / "reference"
+RTOL = 1e-9
+ATOL = 1e-9
+REF_EVERY = round(scenario.REFERENCE_EVERY / scenario.STEP)
+WINDOW = "10-40"
+
+
+def _require_fmus():
+    missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
+    if missing:
+        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict[str, Result]:
+    """One full-resolution 40 s run per controller (about 1 s each)."""
+    _require_fmus()
+    return {c: scenario.run(c, DIST) for c in scenario.CONTROLLERS}
+
+
+@pytest.fixture(scope="module")
+def table(runs):
+    return metrics.compute_all(runs)
+
+
+@pytest.mark.parametrize("controller", scenario.CONTROLLERS)
+def test_matches_reference(runs, controller):
+    ref = Result.read_csv(REFERENCE / f"{controller}.csv")
+    assert ref.names == ["time"] + scenario.REFERENCE_COLUMNS
+    ours = runs[controller].select(scenario.REFERENCE_COLUMNS, every=REF_EVERY)
+    assert ours.names == ref.names
+    assert ours.units == ref.units
+    assert ours.data.shape == ref.data.shape
+    diff = np.abs(ours.data - ref.data) - (ATOL + RTOL * np.abs(ref.data))
+    if (diff > 0).any():
+        i, j = np.unravel_index(np.argmax(diff), diff.shape)
+        pytest.fail(
+            f"{controller}: {int((diff > 0).sum())} values off; worst {ref.names[j]} at t = {ref.data[i, 0]:g} s: "
+            f"{ours.data[i, j]!r} vs reference {ref.data[i, j]!r} (tolerance {ATOL:g} + {RTOL:g} |ref|)"
+        )
+
+
+def test_hover_reached(runs):
+    for c, r in runs.items():
+        t = r.time
+        sel = (t >= 6.0) & (t <= 10.0)
+        assert np.all(np.abs(r["z"][sel] + 1.0) < 5e-3), c
+        assert abs(r["z_r"][-1] + 1.0) < 1e-12, c
+
+
+@pytest.mark.parametrize("axis", ["y", "phi", "theta"])
+def test_paper_ordering_where_it_holds(table, axis):
+    rms = {c: table[c][WINDOW][axis]["rms"] for c in scenario.CONTROLLERS}
+    assert rms["Foftsmc"] < rms["Ftsmc"] < rms["Pid"], rms
+
+
+@pytest.mark.parametrize("axis", metrics.AXES)
+def test_both_smcs_beat_pid(table, axis):
+    rms = {c: table[c][WINDOW][axis]["rms"] for c in scenario.CONTROLLERS}
+    assert rms["Foftsmc"] * 5 < rms["Pid"], rms
+    margin = 1.0 if axis == "phi" else 5.0  # FTSMC roll limit cycle: see the module docstring
+    assert rms["Ftsmc"] * margin < rms["Pid"], rms
+
+
+def test_explicit_mapping_equals_automatic():
+    _require_fmus()
+    paths = scenario.fmu_paths(DIST, ["Foftsmc"])
+    auto = scenario.build("Foftsmc", paths)
+    mapping = [str(c) for c in auto.connections]
+    explicit = scenario.build("Foftsmc", paths, connections=mapping, auto_connect=False)
+    assert sorted(map(str, explicit.connections)) == sorted(mapping)
+    a = auto.run(1.0, 1e-3)
+    b = explicit.run(1.0, 1e-3)
+    assert np.array_equal(a.data, b.data)
+
+
+def test_jacobi_runs_and_stays_close():
+    _require_fmus()
+    settings = scenario.Settings(algorithm="jacobi")
+    gs = scenario.run("Foftsmc", DIST, stop_time=6.0, record_every=10)
+    ja = scenario.run("Foftsmc", DIST, stop_time=6.0, record_every=10, settings=settings)
+    assert ja.info["algorithm"] == "jacobi"
+    assert not np.array_equal(gs["z"], ja["z"])  # one step of delay changes the trajectory
+    assert np.max(np.abs(gs["z"] - ja["z"])) < 1e-2
+
+
+def test_start_value_reaches_the_fmu():
+    _require_fmus()
+    s = scenario.parse_set(["plant.arm_t0=1.0", "controller.takeoff_duration=2.0"])
+    r = scenario.run("Pid", DIST, stop_time=3.0, record_every=100, settings=s)
+    assert r.info["start_values"] == {"plant": {"arm_t0": 1.0}, "controller": {"takeoff_duration": 2.0}}
+    i = np.searchsorted(r.time, 2.0)
+    assert abs(r["z_r"][i] + 1.0) < 1e-12  # 2 s take-off: at the target at t = 2 s
+    assert abs(r["q1"][-1]) > 0.1  # arm moving since t = 1 s
+
+
+# ---- CLI ------------------------------------------------------------------------------------
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(REPO / "scripts"))
+    return subprocess.run([sys.executable, "-m", "cosim", *args], cwd=REPO, env=env, capture_output=True, text=True)
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["--set", "controller.h1_q=0.05"], ["unknown variable 'h1_q'", "'h1_x'"]),
+        (["--set", "plant.arm_t=12"], ["unknown variable 'arm_t'", "'arm_t0'"]),
+        (["--set", "plan.arm_t0=12"], ["unknown target 'plan'", "'plant'"]),
+        (["--set", "plant.arm_t0=soon"], ["plant.arm_t0", "expected a number", "'soon'"]),
+        (["--set", "plant.arm_start_mode=1.5"], ["arm_start_mode", "expected an integer"]),
+        (["--set", "plant.x=1"], ["cannot be set", "output"]),
+        (["--set", "plant.arm_t0"], ["expected TARGET.NAME=VALUE"]),
+        (["--controllers", "Foftsmc,Smc"], ["unknown controller 'Smc'", "'Ftsmc'"]),
+        (["--connect", "plant.x=>controller.x"], ["expected 'src.var->dst.var'"]),
+        (["--connect", "plant.xx->controller.x"], ["unknown output variable 'xx'", "'x'"]),
+    ],
+)
+def test_cli_errors_exit_2(tmp_path, args, expected):
+    _require_fmus()
+    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path), "--no-progress", *args)
+    assert r.returncode == 2, r.stderr
+    for text in expected:
+        assert text in r.stderr, r.stderr
+    assert not list(tmp_path.iterdir()), "nothing is written on a bad request"
+
+
+def test_cli_config_errors(tmp_path):
+    _require_fmus()
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[plant]\narm_t0 = 'late'\n")
+    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path / "o"), "--config", str(bad))
+    assert r.returncode == 2 and "expected a number" in r.stderr, r.stderr
+    bad.write_text("[plant\n")
+    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path / "o"), "--config", str(bad))
+    assert r.returncode == 2 and "invalid TOML" in r.stderr, r.stderr
+
+
+def test_cli_missing_fmus_exit_1(tmp_path):
+    r = cli("run", "--dist", str(tmp_path / "nowhere"), "--out", str(tmp_path / "o"), "--no-progress")
+    assert r.returncode == 1 and "FMU not found" in r.stderr, r.stderr
+
+
+def test_cli_help():
+    for args in (["--help"], ["run", "--help"], ["report", "--help"], ["reference", "--help"]):
+        r = cli(*args)
+        assert r.returncode == 0 and "usage:" in r.stdout, args
+    r = cli("run", "--bogus")
+    assert r.returncode == 2 and "unrecognized arguments" in r.stderr
+
+
+def test_cli_run_writes_everything(tmp_path):
+    _require_fmus()
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[master]\nstop_time = 12.0\nrecord_every = 10\n[plant]\narm_t0 = 10.0\n")
+    out = tmp_path / "out"
+    r = cli("run", "--dist", str(DIST), "--out", str(out), "--config", str(cfg), "--no-progress")
+    assert r.returncode == 0, r.stderr
+    for name in ["Foftsmc.csv", "Ftsmc.csv", "Pid.csv", "table3.md", "figure3.png", "metrics.json"]:
+        assert (out / name).is_file(), name
+    assert "| x (10^-3 m) | FOFTSMC | 0.97 | 0.39 |" in r.stdout
+    res = Result.read_csv(out / "Pid.csv")
+    assert res.time[-1] == 12.0 and len(res.time) == 1201
