@@ -130,11 +130,12 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Every Real output and local must be finite after initialization and after each step.
+    /// Every Real output must be finite after initialization and after each step (outputs
+    /// carry the model's state; locals are diagnostics and may be costly to compute).
     fn check_finite(&self) -> FmiResult {
         for v in &self.variables {
             if let Accessor::Real { get, .. } = v.accessor
-                && matches!(v.causality, Causality::Output | Causality::Local)
+                && v.causality == Causality::Output
             {
                 let value = get(&self.core.model);
                 if !value.is_finite() {

@@ -113,16 +113,11 @@ pub struct Outputs {
     pub tau_cd_body: Vector3<f64>,
     /// `O` -> system COM, body [m] (eq. 6).
     pub r_oc_body: Vector3<f64>,
-    /// Total linear momentum, world [kg m/s].
-    pub momentum_linear_world: Vector3<f64>,
-    /// Total angular momentum about the world origin, world [kg m^2/s].
-    pub momentum_angular_world: Vector3<f64>,
 }
 
 impl Outputs {
     /// The outputs of `plant` with its coupling terms taken from `derivatives`.
     fn of(plant: &Plant, derivatives: &crate::Derivatives) -> Self {
-        let momentum = plant.momentum();
         Outputs {
             position_world: plant.position_world(),
             velocity_world: plant.velocity_world(),
@@ -132,8 +127,6 @@ impl Outputs {
             f_cd_world: derivatives.f_cd_world,
             tau_cd_body: derivatives.tau_cd_body,
             r_oc_body: derivatives.inertia.r_oc_body,
-            momentum_linear_world: momentum.linear_world,
-            momentum_angular_world: momentum.angular_world,
         }
     }
 }
@@ -563,9 +556,10 @@ impl Model for AerialManipulatorFmu {
                 vars.push(V::output($name, $unit, $desc, |m| m.outputs.$field[$i]))
             };
         }
+        // Locals are computed from the plant's state when read (not on every step).
         macro_rules! local {
             ($name:literal, $unit:literal, $desc:literal, $field:ident, $i:literal) => {
-                vars.push(V::local($name, $unit, $desc, |m| m.outputs.$field[$i]))
+                vars.push(V::local($name, $unit, $desc, |m| m.plant.as_ref().map_or(0.0, |p| p.momentum().$field[$i])))
             };
         }
         output!("x", "m", "Position of O, world north (NED)", position_world, 0);
@@ -595,30 +589,12 @@ impl Model for AerialManipulatorFmu {
         output!("r_oc_z", "m", "O to system COM, body z (eq. 6)", r_oc_body, 2);
 
         // ---- Locals: total momentum (a conservation check) ----
-        local!("momentum_x", "N.s", "Total linear momentum, world north", momentum_linear_world, 0);
-        local!("momentum_y", "N.s", "Total linear momentum, world east", momentum_linear_world, 1);
-        local!("momentum_z", "N.s", "Total linear momentum, world down", momentum_linear_world, 2);
-        local!(
-            "angular_momentum_x",
-            "N.m.s",
-            "Total angular momentum about the world origin, north",
-            momentum_angular_world,
-            0
-        );
-        local!(
-            "angular_momentum_y",
-            "N.m.s",
-            "Total angular momentum about the world origin, east",
-            momentum_angular_world,
-            1
-        );
-        local!(
-            "angular_momentum_z",
-            "N.m.s",
-            "Total angular momentum about the world origin, down",
-            momentum_angular_world,
-            2
-        );
+        local!("momentum_x", "N.s", "Total linear momentum, world north", linear_world, 0);
+        local!("momentum_y", "N.s", "Total linear momentum, world east", linear_world, 1);
+        local!("momentum_z", "N.s", "Total linear momentum, world down", linear_world, 2);
+        local!("angular_momentum_x", "N.m.s", "Total angular momentum about the world origin, north", angular_world, 0);
+        local!("angular_momentum_y", "N.m.s", "Total angular momentum about the world origin, east", angular_world, 1);
+        local!("angular_momentum_z", "N.m.s", "Total angular momentum about the world origin, down", angular_world, 2);
         vars
     }
 

@@ -252,16 +252,25 @@ impl FoftsmcParams {
 }
 
 /// The fractional operators of one axis of a sliding surface.
+///
+/// The derivatives in (12) come from the integrals of (9) without operators of their own: in
+/// Grunwald-Letnikov form the binomial series compose exactly, `(1 - z^-1)^g1 =
+/// (1 - z^-1) (1 - z^-1)^-(1-g1)`, so `D^{gamma1}[g1]` is the backward difference of
+/// `I^{1-gamma1}[g1]` divided by h, and `D^{1-gamma2}[g2]` (exact T2) that of `I^{gamma2}[g2]`.
+/// This makes (12) the exact discrete derivative of (9) and halves the cost.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct SurfaceAxis {
     /// `I^{1-gamma1}[g1]`, the second term of S (9).
     int_g1: BoundedGl,
-    /// `D^{gamma1}[g1]`, in the equivalent control (12).
-    der_g1: BoundedGl,
     /// `I^{gamma2}[g2]`, the third term of S (9).
     int_g2: BoundedGl,
-    /// For T2 (12): `I^{gamma2}[c2 I |e|^{I-1}]` (AsPrinted) or `D^{1-gamma2}[g2]` (Exact).
-    t2_op: BoundedGl,
+    /// For the printed T2 (12) only: `I^{gamma2}[c2 I |e|^{I-1}]`.
+    t2_as_printed: Option<BoundedGl>,
+    /// The previous outputs of `int_g1` and `int_g2` (0 before the first sample).
+    previous_int_g1: f64,
+    previous_int_g2: f64,
+    /// Sample period h [s].
+    h: f64,
 }
 
 /// What one axis of a surface returns.
@@ -277,20 +286,25 @@ impl SurfaceAxis {
         let op = |kind, order: f64| BoundedGl::new(kind, order, h).map_err(|e| e.to_string());
         Ok(Self {
             int_g1: op(Kind::Integral, 1.0 - g.gamma1)?,
-            der_g1: op(Kind::Derivative, g.gamma1)?,
             int_g2: op(Kind::Integral, g.gamma2)?,
-            t2_op: match t2 {
-                T2Reading::AsPrinted => op(Kind::Integral, g.gamma2)?,
-                T2Reading::ExactDerivative => op(Kind::Derivative, 1.0 - g.gamma2)?,
+            t2_as_printed: match t2 {
+                T2Reading::AsPrinted => Some(op(Kind::Integral, g.gamma2)?),
+                T2Reading::ExactDerivative => None,
             },
+            previous_int_g1: 0.0,
+            previous_int_g2: 0.0,
+            h,
         })
     }
 
     fn reset(&mut self) {
         self.int_g1.reset();
-        self.der_g1.reset();
         self.int_g2.reset();
-        self.t2_op.reset();
+        if let Some(op) = self.t2_as_printed.as_mut() {
+            op.reset();
+        }
+        self.previous_int_g1 = 0.0;
+        self.previous_int_g2 = 0.0;
     }
 
     /// One sample of axis `i` with error `e` and its rate `edot`.
@@ -313,17 +327,21 @@ impl SurfaceAxis {
             SurfaceReading::SignOutside => sign(e),
             SurfaceReading::SignInside => 1.0,
         };
+        let int_g1 = self.int_g1.step(g1);
+        let int_g2 = self.int_g2.step(g2);
         // (9): S = edot + I^{1-gamma1}[g1] + (sign(e)) I^{gamma2}[g2]
-        let s = edot + self.int_g1.step(g1) + sign_factor * self.int_g2.step(g2);
-        // (12): D^{gamma1}[g1] + T2
-        let d_g1 = self.der_g1.step(g1);
-        let t2_value = match t2 {
-            T2Reading::AsPrinted => {
+        let s = edot + int_g1 + sign_factor * int_g2;
+        // (12): D^{gamma1}[g1] + T2, the derivatives as backward differences of the integrals.
+        let d_g1 = (int_g1 - self.previous_int_g1) / self.h;
+        let t2_value = match (t2, self.t2_as_printed.as_mut()) {
+            (T2Reading::AsPrinted, Some(op)) => {
                 let singular = e.abs().max(g.singular_floor).powf(g.i_exp - 1.0);
-                edot * self.t2_op.step(g.c2[i] * g.i_exp * singular)
+                edot * op.step(g.c2[i] * g.i_exp * singular)
             }
-            T2Reading::ExactDerivative => sign_factor * self.t2_op.step(g2),
+            _ => sign_factor * (int_g2 - self.previous_int_g2) / self.h,
         };
+        self.previous_int_g1 = int_g1;
+        self.previous_int_g2 = int_g2;
         SurfaceOutput { s, fractional_terms: d_g1 + t2_value }
     }
 }
