@@ -1,0 +1,238 @@
+//! The `fmu-master` command line.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::error::Error;
+use crate::master::{Config, Setting};
+
+pub const HELP: &str = "\
+fmu-master: a native FMI 2.0 Co-Simulation master (fixed-step Gauss-Seidel: controller, then plant)
+
+USAGE:
+    fmu-master run --plant FILE.fmu [--controller FILE.fmu] [OPTIONS]
+    fmu-master bench [--plant FILE.fmu] [--controllers A.fmu,B.fmu,...] [OPTIONS]
+    fmu-master --help
+
+RUN OPTIONS:
+    --plant FILE.fmu         the plant FMU (stepped alone when no --controller is given)
+    --controller FILE.fmu    the controller FMU; its inputs are fed from the plant outputs of
+                             the same name, the plant inputs from its outputs of the same name
+    --stop-time T            stop time in s [default: 40]
+    --step H                 communication step size in s [default: 1e-3]
+    --record-every K         record a row every K steps (and at the stop time) [default: 1]
+    --set plant.NAME=VALUE   start value of a parameter or input (repeatable; also controller.NAME=VALUE)
+    --out FILE.csv           write the recorded Real outputs of both FMUs (exact floats)
+
+BENCH OPTIONS:
+    --plant FILE.fmu         [default: dist/AerialManipulator.fmu]
+    --controllers LIST       comma-separated controller FMUs [default: dist/Foftsmc.fmu,dist/Ftsmc.fmu,dist/Pid.fmu]
+    --repeat N               runs per controller, the fastest is reported [default: 3]
+    --stop-time, --step, --record-every as for run
+
+Each step k = 0..N-1 (t accumulated as t += h from 0): controller inputs <- plant outputs;
+controller.doStep(t, h); plant inputs <- controller outputs; plant.doStep(t, h); record at t + h.
+
+EXIT CODES: 0 success, 1 failure while loading or running (e.g. missing file), 2 bad request
+(unknown option or variable, bad value).
+";
+
+/// Runs the command line `args` (without the program name); returns the exit code.
+pub fn main(args: &[String]) -> i32 {
+    match dispatch(args) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("fmu-master: error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn dispatch(args: &[String]) -> Result<(), Error> {
+    match args.first().map(String::as_str) {
+        None | Some("-h" | "--help" | "help") => {
+            print!("{HELP}");
+            Ok(())
+        }
+        Some("run") => run_cmd(&args[1..]),
+        Some("bench") => bench_cmd(&args[1..]),
+        Some(other) => Err(Error::config(format!("unknown command '{other}' (expected run or bench; see --help)"))),
+    }
+}
+
+/// Options of `run` and `bench`.
+#[derive(Debug, Default)]
+struct Options {
+    plant: Option<PathBuf>,
+    controller: Option<PathBuf>,
+    controllers: Option<Vec<PathBuf>>,
+    out: Option<PathBuf>,
+    repeat: usize,
+    help: bool,
+    config: Config,
+}
+
+fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
+    let mut o = Options { repeat: 3, ..Options::default() };
+    let mut it = args.iter();
+    while let Some(arg) = it.next() {
+        let (key, inline) = match arg.split_once('=') {
+            Some((k, v)) if k.starts_with("--") => (k, Some(v.to_owned())),
+            _ => (arg.as_str(), None),
+        };
+        if key == "-h" || key == "--help" {
+            o.help = true;
+            continue;
+        }
+        let mut value = || -> Result<String, Error> {
+            inline.clone().or_else(|| it.next().cloned()).ok_or_else(|| Error::config(format!("{key} needs a value")))
+        };
+        match (key, bench) {
+            ("--plant", _) => o.plant = Some(value()?.into()),
+            ("--controller", false) => o.controller = Some(value()?.into()),
+            ("--controllers", true) => {
+                o.controllers = Some(value()?.split(',').filter(|s| !s.is_empty()).map(PathBuf::from).collect())
+            }
+            ("--out", false) => o.out = Some(value()?.into()),
+            ("--set", false) => o.config.settings.push(Setting::parse(&value()?)?),
+            ("--stop-time", _) => o.config.stop_time = number(key, &value()?)?,
+            ("--step", _) => o.config.step = number(key, &value()?)?,
+            ("--record-every", _) => o.config.record_every = count(key, &value()?)?,
+            ("--repeat", true) => o.repeat = count(key, &value()?)?,
+            _ => {
+                let cmd = if bench { "bench" } else { "run" };
+                return Err(Error::config(format!("unknown option '{arg}' for {cmd} (see --help)")));
+            }
+        }
+    }
+    Ok(o)
+}
+
+fn number(key: &str, s: &str) -> Result<f64, Error> {
+    s.trim().parse().map_err(|_| Error::config(format!("{key} expects a number but got '{s}'")))
+}
+
+fn count(key: &str, s: &str) -> Result<usize, Error> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(Error::config(format!("{key} expects a whole number >= 1 but got '{s}'"))),
+    }
+}
+
+fn run_cmd(args: &[String]) -> Result<(), Error> {
+    let o = parse_options(args, false)?;
+    if o.help {
+        print!("{HELP}");
+        return Ok(());
+    }
+    let plant = o.plant.ok_or_else(|| Error::config("run needs --plant FILE.fmu (see --help)"))?;
+    let wall = Instant::now();
+    let rec = crate::master::run_files(&plant, o.controller.as_deref(), &o.config)?;
+    let sim_wall = wall.elapsed();
+    if let Some(out) = &o.out {
+        crate::csv::write_csv(&rec, out)?;
+    }
+    let total = wall.elapsed().as_secs_f64();
+    let sim = sim_wall.as_secs_f64();
+    println!(
+        "{} steps of {:?} s to t = {:?} s; {} connections; {} rows x {} columns{}",
+        rec.n_steps,
+        o.config.step,
+        o.config.stop_time,
+        rec.connections.len(),
+        rec.n_rows(),
+        rec.n_cols(),
+        o.out.as_ref().map(|p| format!(" -> {}", p.display())).unwrap_or_default()
+    );
+    println!(
+        "wall time {sim:.3} s (load+init {:.3} s, loop {:.3} s; {total:.3} s with CSV); \
+         real-time factor {:.0}x (loop only {:.0}x)",
+        sim - rec.loop_time.as_secs_f64(),
+        rec.loop_time.as_secs_f64(),
+        o.config.stop_time / sim,
+        o.config.stop_time / rec.loop_time.as_secs_f64()
+    );
+    Ok(())
+}
+
+fn bench_cmd(args: &[String]) -> Result<(), Error> {
+    let o = parse_options(args, true)?;
+    if o.help {
+        print!("{HELP}");
+        return Ok(());
+    }
+    let plant_path = o.plant.unwrap_or_else(|| "dist/AerialManipulator.fmu".into());
+    let controllers = o
+        .controllers
+        .unwrap_or_else(|| ["Foftsmc", "Ftsmc", "Pid"].iter().map(|n| format!("dist/{n}.fmu").into()).collect());
+    let plant = crate::fmu::Fmu::load(&plant_path)?;
+    let n_steps = o.config.n_steps()?;
+    println!(
+        "plant {} ({}), {n_steps} steps of {:?} s to {:?} s, record every {}, best of {}",
+        plant.model_name(),
+        plant_path.display(),
+        o.config.step,
+        o.config.stop_time,
+        o.config.record_every,
+        o.repeat
+    );
+    println!(
+        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12}",
+        "controller", "load [s]", "init [s]", "loop [s]", "wall [s]", "RTF [x]"
+    );
+    for path in &controllers {
+        let t_load = Instant::now();
+        let controller = crate::fmu::Fmu::load(path)?;
+        let load = t_load.elapsed().as_secs_f64();
+        let mut best: Option<(f64, f64)> = None;
+        for _ in 0..o.repeat {
+            let rec = crate::master::run(&plant, Some(&controller), &o.config)?;
+            let (init, lp) = (rec.init_time.as_secs_f64(), rec.loop_time.as_secs_f64());
+            if best.is_none_or(|(bi, bl)| init + lp < bi + bl) {
+                best = Some((init, lp));
+            }
+        }
+        let (init, lp) = best.expect("repeat >= 1");
+        let wall = init + lp;
+        println!(
+            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0}",
+            controller.model_name(),
+            o.config.stop_time / wall
+        );
+    }
+    println!("wall = init + loop (instantiate .. last doStep, in memory); RTF = stop time / wall");
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(s: &str) -> Vec<String> {
+        s.split_whitespace().map(str::to_owned).collect()
+    }
+
+    #[test]
+    fn parses_run_options() {
+        let o = parse_options(
+            &args("--plant p.fmu --controller c.fmu --stop-time=2 --step 0.01 --record-every 10 --set plant.m=1.5 --out r.csv"),
+            false,
+        )
+        .unwrap();
+        assert_eq!(o.plant.unwrap(), PathBuf::from("p.fmu"));
+        assert_eq!(o.controller.unwrap(), PathBuf::from("c.fmu"));
+        assert_eq!(o.config.stop_time, 2.0);
+        assert_eq!(o.config.step, 0.01);
+        assert_eq!(o.config.record_every, 10);
+        assert_eq!(o.config.settings[0].name, "m");
+        assert_eq!(o.out.unwrap(), PathBuf::from("r.csv"));
+    }
+
+    #[test]
+    fn bad_options_are_config_errors() {
+        for bad in ["--bogus 1", "--step", "--step abc", "--record-every 0", "--set m=1", "--set motor.m=1"] {
+            let e = parse_options(&args(bad), false).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{bad}: {e}");
+        }
+    }
+}

@@ -1,0 +1,70 @@
+"""The native Rust master (`fmu-master run`, crate master/) against the FMPy master
+(scripts/cosim) on the same packaged FMUs: the same algorithm call for call (Gauss-Seidel,
+controller first, t = k h, the same initialization and recording), so every common column of
+the 40 s scenario must agree to 1e-12 (relative and absolute); in practice they are equal.
+
+The binary is built here (`cargo build --release -p fmu-master`, honouring CARGO_TARGET_DIR,
+default <repo>/target); a build failure fails the test.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "scripts"))
+
+from cosim import master, scenario  # noqa: E402
+
+DIST = REPO / "dist"
+TOL = 1e-12
+
+
+@pytest.fixture(scope="module")
+def master_bin() -> pathlib.Path:
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    if not target.is_absolute():
+        target = REPO / target
+    proc = subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, f"cargo build -p fmu-master failed:\n{proc.stderr}"
+    exe = target / "release" / "fmu-master"
+    assert exe.is_file(), f"{exe} not found after cargo build (CARGO_TARGET_DIR={target})"
+    return exe
+
+
+@pytest.mark.parametrize("controller", scenario.CONTROLLERS)
+def test_rust_master_equals_fmpy_master(master_bin, controller, tmp_path):
+    out = tmp_path / f"{controller}.csv"
+    proc = subprocess.run(
+        [str(master_bin), "run", "--plant", str(DIST / "AerialManipulator.fmu"),
+         "--controller", str(DIST / f"{controller}.fmu"), "--stop-time", "40", "--step", "1e-3", "--out", str(out)],
+        capture_output=True, text=True, cwd=REPO)
+    assert proc.returncode == 0, proc.stderr
+    rust = master.Result.read_csv(out)
+    fmpy = scenario.run(controller, dist=DIST)
+    common = [n for n in fmpy.names if n in rust]
+    assert len(common) >= 30, f"too few common columns: {common}"
+    assert len(rust.time) == len(fmpy.time), (len(rust.time), len(fmpy.time))
+    worst = 0.0
+    for name in common:
+        a, b = rust[name], fmpy[name]
+        assert rust.unit(name) == fmpy.unit(name), (name, rust.unit(name), fmpy.unit(name))
+        err = np.abs(a - b)
+        assert np.all(err <= TOL * (1.0 + np.abs(b))), f"{controller}.{name}: max difference {err.max()}"
+        worst = max(worst, float(err.max()))
+    print(f"{controller}: {len(common)} columns x {len(rust.time)} rows, largest difference {worst}")
+
+
+def test_unknown_variable_is_a_usage_error(master_bin):
+    proc = subprocess.run(
+        [str(master_bin), "run", "--plant", str(DIST / "AerialManipulator.fmu"), "--controller",
+         str(DIST / "Pid.fmu"), "--set", "plant.m_bb=3"], capture_output=True, text=True, cwd=REPO)
+    assert proc.returncode == 2, proc
+    assert "m_bb" in proc.stderr and "m_b" in proc.stderr, proc.stderr
