@@ -1,0 +1,1 @@
+"""Batch co-simulation sweeps of the closed loop on dask.distributed (see README.md)."""

@@ -1,0 +1,89 @@
+"""The results file: one CSV row per case, appended and flushed as each case completes.
+
+Columns: case_id, index, status (ok | error), error, warm_start, wall_time_s, worker, pid, then
+the swept parameters (their full names, e.g. plant.arm_q1_amplitude), then the metrics
+'<axis>.<kind>@<window>' (axis x y z phi theta psi; kind max rms l2 t_max; window '0-T' and
+'10-T', see cosim.metrics). Floats are written with repr (shortest round-trip form), so a value
+read back is bit-identical to the computed one. An error row leaves the metrics empty.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+from cosim import metrics
+from cosim.errors import ConfigError
+
+BASE = ["case_id", "index", "status", "error", "warm_start", "wall_time_s", "worker", "pid"]
+KINDS = ("max", "rms", "l2", "t_max")
+
+
+def metric_columns(stop_time: float) -> list[str]:
+    windows = [(0.0, stop_time)] + ([(10.0, stop_time)] if stop_time > 10.0 else [])
+    return [f"{axis}.{kind}@{metrics.window_label(a, b)}"
+            for a, b in windows for axis in metrics.AXES for kind in KINDS]
+
+
+def columns(parameter_names: list[str], stop_time: float) -> list[str]:
+    return BASE + list(parameter_names) + metric_columns(stop_time)
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def read(path: str | os.PathLike) -> tuple[list[str] | None, list[dict]]:
+    """(header, rows) of an existing results file; rows of a torn last line are dropped."""
+    path = Path(path)
+    if not path.is_file() or path.stat().st_size == 0:
+        return None, []
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader, None)
+        rows = []
+        for rec in reader:
+            if header is not None and len(rec) == len(header):
+                rows.append(dict(zip(header, rec)))
+    return header, rows
+
+
+class Writer:
+    """Appends rows to `path`, writing the header when the file is new; checks that an existing
+    file has the same columns (else ConfigError: a different sweep)."""
+
+    def __init__(self, path: str | os.PathLike, cols: list[str]):
+        self.path = Path(path)
+        self.cols = cols
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        header, _ = read(self.path)
+        if header is not None and header != cols:
+            raise ConfigError(f"{self.path} holds results with other columns (another sweep?); "
+                              "choose another --out or delete the file")
+        if self.path.is_file() and self.path.stat().st_size:
+            # A torn last line (the process died mid-write): cut it before appending.
+            with open(self.path, "rb+") as f:
+                data = f.read()
+                if not data.endswith(b"\n"):
+                    f.truncate(data.rfind(b"\n") + 1)
+        new = not self.path.is_file() or self.path.stat().st_size == 0
+        self.f = open(self.path, "a", newline="")
+        self.w = csv.writer(self.f, lineterminator="\n")
+        if new:
+            self.w.writerow(cols)
+            self.f.flush()
+
+    def write(self, row: dict) -> None:
+        self.w.writerow([_fmt(row.get(c)) for c in self.cols])
+        self.f.flush()
+        os.fsync(self.f.fileno())
+
+    def close(self) -> None:
+        self.f.close()

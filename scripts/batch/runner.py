@@ -1,0 +1,489 @@
+"""Worker side: FMU assets, per-process cached FMU instances, cold and warm-started cases.
+
+Everything here runs in the process that simulates (a dask worker, or the client itself in
+serial mode). A worker process keeps one `Session` (plant + controller instances) per pair of
+FMU files, keyed by the files' sha256; between cases the instances are `fmi2Reset` and every
+start value of the case is set again (fmi2Reset returns all variables to their defaults). A
+case that fails discards its session (the instances may be in Error), the next case
+instantiates afresh.
+
+The loop is the same Gauss-Seidel, controller-first step as cosim.master (the row at t_k is
+recorded just before the plant steps), with t_k = k * h computed from the *global* step index
+k, also after a warm start: a restored case sees exactly the communication points of a cold
+one, which keeps warm == cold bit for bit.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import hashlib
+import math
+import os
+import sys
+import time
+import traceback
+from collections import deque
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cosim import metrics
+from cosim.errors import ConfigError, CosimError
+from cosim.master import Result, load_fmu
+from cosim.scenario import PLANT_OUTPUTS
+
+_STATUS = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+ORDER = ("controller", "plant")
+
+# ---------------------------------------------------------------------------------------
+# Assets: FMU files and warm-start states, shipped as bytes (no shared file system)
+# ---------------------------------------------------------------------------------------
+
+_FMU_PATHS: dict[str, Path] = {}       # sha256 -> local .fmu path in this process
+_WARM: dict[str, "WarmStart"] = {}      # warm-start key -> state
+
+
+def sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+@dataclass
+class WarmStart:
+    """The common prefix [0, t_w]: both serialized FMU states at t_w = k0 h and the rows
+    0..k0-1 recorded on the way (so traces and [0, T] metrics of a warm case are complete)."""
+
+    key: str
+    k0: int
+    states: dict[str, bytes]      # role -> fmi2SerializeFMUstate bytes
+    prefix: np.ndarray            # rows 0..k0-1, columns as the Session records them
+    names: list[str]
+
+
+def install_assets(fmus: dict[str, bytes], warm: dict[str, WarmStart], directory: str | os.PathLike) -> None:
+    """Writes each FMU under `directory` (once per process and hash) and registers the warm states."""
+    d = Path(directory) / "batch-fmus"
+    d.mkdir(parents=True, exist_ok=True)
+    for sha, data in fmus.items():
+        if sha in _FMU_PATHS and _FMU_PATHS[sha].is_file():
+            continue
+        if sha256(data) != sha:
+            raise CosimError(f"FMU bytes do not match their hash {sha[:12]}")
+        path = d / f"{sha}.fmu"
+        if not path.is_file():
+            tmp = path.with_suffix(f".tmp{os.getpid()}")
+            tmp.write_bytes(data)
+            tmp.replace(path)
+        _FMU_PATHS[sha] = path
+    _WARM.update(warm)
+
+
+try:
+    from distributed.diagnostics.plugin import WorkerPlugin
+except ImportError:  # pragma: no cover - serial use without distributed
+    WorkerPlugin = object
+
+
+class BatchAssets(WorkerPlugin):
+    """Ships the FMU bytes and warm states to every worker, including workers that join or are
+    restarted later (the scheduler re-sends registered plugins to new workers)."""
+
+    def __init__(self, fmus: dict[str, bytes], warm: dict[str, WarmStart]):
+        self.fmus = fmus
+        self.warm = warm
+        self.name = "batch-assets-" + sha256("".join(sorted(fmus) + sorted(warm)).encode())[:12]
+
+    def setup(self, worker):
+        install_assets(self.fmus, self.warm, worker.local_directory)
+
+
+# ---------------------------------------------------------------------------------------
+# Logging: one immortal logger per process
+# ---------------------------------------------------------------------------------------
+# FMPy's native logger proxy (fmpy/logging: `static fmi2CallbackLogger s_logger`) formats the
+# variadic message and forwards it to ONE process-global Python callback: the one passed to
+# the latest addLoggerProxy call. If that callback is garbage-collected (e.g. a cosim master
+# run in the same process freed its units) while another instance still logs, the process
+# segfaults (seen here: SIGSEGV in fmi2DoStep when the plant logged an error). So this module
+# uses one logger that is never freed, dispatching by instance name, and re-asserts it before
+# every case (another library may have registered its own logger meanwhile).
+
+_LOGS: dict[str, deque] = {}
+
+
+def _log_message(env, instance, status, category, message):
+    name = instance.decode("utf-8", "replace") if instance else ""
+    text = message.decode("utf-8", "replace") if message else ""
+    log = _LOGS.get(name)
+    if log is not None:
+        log.append(f"[{name.split('.')[1] if name.count('.') >= 2 else name}] {_STATUS.get(status, status)}: {text}")
+
+
+_LOGGER = None
+_CALLBACKS = []
+
+
+def process_callbacks(keep: bool = True):
+    """A fresh fmi2CallbackFunctions whose logger is the immortal `_log_message`; kept alive
+    when an instance will hold its pointer."""
+    global _LOGGER
+    from fmpy.fmi2 import calloc, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free
+    from fmpy.logging import addLoggerProxy
+
+    if _LOGGER is None:
+        _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
+    cb = fmi2CallbackFunctions()
+    cb.logger = _LOGGER
+    cb.allocateMemory = type(cb.allocateMemory)(calloc)
+    cb.freeMemory = type(cb.freeMemory)(free)
+    addLoggerProxy(ctypes.byref(cb))
+    if keep:
+        _CALLBACKS.append(cb)  # the FMU may keep the pointer: never free it (one per instance)
+    return cb
+
+
+def reassert_logger() -> None:
+    """Points FMPy's global proxy at our logger again (cheap: one small struct)."""
+    if _LOGGER is not None:
+        process_callbacks(keep=False)
+
+
+# ---------------------------------------------------------------------------------------
+# One FMU instance
+# ---------------------------------------------------------------------------------------
+
+
+class Unit:
+    def __init__(self, role: str, path: Path):
+        self.role = role
+        self.file = load_fmu(path)
+        self.slave = None
+        self.log: deque[str] = deque(maxlen=20)
+        self.out_names: list[str] = []
+        self.in_names: list[str] = []
+        self._states: dict[str, object] = {}  # warm key -> fmi2FMUstate of this instance
+
+    def _callbacks(self):
+        return process_callbacks()
+
+    def instantiate(self, name: str) -> None:
+        from fmpy.fmi2 import FMU2Slave
+
+        md = self.file.model_description
+        _LOGS[name] = self.log
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self.file.unzipdir,
+                               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave.instantiate(callbacks=self._callbacks())
+        f = self.slave._functions
+        self.c = self.slave.component
+        self.get_real, self.set_real, self.do_step = f["fmi2GetReal"], f["fmi2SetReal"], f["fmi2DoStep"]
+
+    def buffers(self) -> None:
+        v = self.file.variables
+        self.n_out = len(self.out_names)
+        self.out_vr = (ctypes.c_uint * self.n_out)(*[v[n].valueReference for n in self.out_names])
+        self.out_buf = (ctypes.c_double * self.n_out)()
+        self.out_np = np.frombuffer(self.out_buf, dtype=np.float64)
+        self.n_in = len(self.in_names)
+        self.in_vr = (ctypes.c_uint * self.n_in)(*[v[n].valueReference for n in self.in_names])
+        self.in_buf = (ctypes.c_double * self.n_in)()
+        self.in_np = np.frombuffer(self.in_buf, dtype=np.float64)
+
+    def fail(self, what: str, t: float | None = None) -> CosimError:
+        at = f" at t = {t!r}" if t is not None else ""
+        tail = " | ".join(list(self.log)[-3:])
+        return CosimError(f"{self.role} ({self.file.model_identifier}): {what}{at}" + (f" | {tail}" if tail else ""))
+
+    def call(self, what: str, fn, *args):
+        try:
+            return fn(*args)
+        except Exception as e:  # noqa: BLE001 - FMPy raises FMICallException
+            raise self.fail(f"{what} failed: {e}") from e
+
+    def set_values(self, values: dict) -> None:
+        for name, value in values.items():
+            var = self.file.variables[name]
+            vr = [var.valueReference]
+            setter = {"Real": self.slave.setReal, "Integer": self.slave.setInteger,
+                      "Enumeration": self.slave.setInteger, "Boolean": self.slave.setBoolean}.get(var.type,
+                                                                                                   self.slave.setString)
+            self.call(f"setting {name} = {value!r}", setter, vr, [value])
+
+    def get(self, t: float) -> None:
+        if self.n_out and self.get_real(self.c, self.out_vr, self.n_out, self.out_buf) > 1:
+            raise self.fail("fmi2GetReal returned Error", t)
+
+    def set(self, t: float) -> None:
+        if self.n_in and self.set_real(self.c, self.in_vr, self.n_in, self.in_buf) > 1:
+            raise self.fail("fmi2SetReal returned Error", t)
+
+    def free(self) -> None:
+        if self.slave is None:
+            return
+        for st in self._states.values():
+            try:
+                self.slave.freeFMUstate(st)
+            except Exception:  # noqa: BLE001
+                pass
+        self._states.clear()
+        for fn in (self.slave.terminate, self.slave.freeInstance):
+            try:
+                fn()
+            except Exception:  # noqa: BLE001 - in Error already: free anyway
+                pass
+        self.slave = None
+
+
+# ---------------------------------------------------------------------------------------
+# A plant + controller pair, instantiated once per process and reused
+# ---------------------------------------------------------------------------------------
+
+
+class Session:
+    def __init__(self, paths: dict[str, Path]):
+        self.units = {role: Unit(role, paths[role]) for role in ORDER}
+        ctrl, plant = self.units["controller"], self.units["plant"]
+        # Automatic connections (as cosim): Real output -> Real input of the same name.
+        self.conn: dict[str, tuple[list[int], list[int]]] = {}
+        for dst, src in (("controller", "plant"), ("plant", "controller")):
+            d, s = self.units[dst], self.units[src]
+            for v in d.file.model_description.modelVariables:
+                sv = s.file.variables.get(v.name)
+                if v.causality == "input" and v.type == "Real" and sv is not None \
+                        and sv.causality == "output" and sv.type == "Real":
+                    d.in_names.append(v.name)
+                    if v.name not in s.out_names:
+                        s.out_names.append(v.name)
+        # Recorded columns: the scenario's default (plant outputs, then controller outputs).
+        self.columns = [("plant", n) for n in PLANT_OUTPUTS] + [
+            ("controller", v.name) for v in ctrl.file.model_description.modelVariables
+            if v.causality == "output" and v.type == "Real"]
+        for role, n in self.columns:
+            if n not in self.units[role].out_names:
+                self.units[role].out_names.append(n)
+        for u in self.units.values():
+            u.buffers()
+        for dst, src in (("controller", "plant"), ("plant", "controller")):
+            d, s = self.units[dst], self.units[src]
+            self.conn[dst] = (np.array([s.out_names.index(n) for n in d.in_names], dtype=np.intp),
+                              np.arange(len(d.in_names)))
+        count: dict[str, int] = {}
+        for _, n in self.columns:
+            count[n] = count.get(n, 0) + 1
+        self.names = ["time"] + [n if count[n] == 1 else f"{r}.{n}" for r, n in self.columns]
+        self.units_of = ["s"] + [self.units[r].file.variables[n].unit or "1" for r, n in self.columns]
+        self.rec = []
+        for role in ("plant", "controller"):
+            u = self.units[role]
+            si = [u.out_names.index(n) for r, n in self.columns if r == role]
+            di = [1 + j for j, (r, _) in enumerate(self.columns) if r == role]
+            self.rec.append((u.out_np, np.array(si, dtype=np.intp), np.array(di, dtype=np.intp)))
+        self.live = False
+        self.cases_run = 0
+
+    def _ready(self) -> None:
+        """Fresh instances the first time, fmi2Reset afterwards."""
+        reassert_logger()
+        if not self.live:
+            for role in ORDER:
+                self.units[role].instantiate(f"batch.{role}.{os.getpid()}")
+            self.live = True
+        else:
+            for role in ORDER:
+                u = self.units[role]
+                u.call("fmi2Reset", u.slave.reset)
+
+    def close(self) -> None:
+        for u in self.units.values():
+            u.free()
+        self.live = False
+
+    def _init(self, values: dict[str, dict], stop_time: float) -> None:
+        order = [self.units[r] for r in ORDER]
+        for u in order:
+            u.call("fmi2SetupExperiment", u.slave.setupExperiment, None, 0.0, stop_time)
+            u.set_values(values.get(u.role, {}))
+            u.call("fmi2EnterInitializationMode", u.slave.enterInitializationMode)
+        for u in order:
+            u.get(0.0)
+        for u in order:
+            si, di = self.conn[u.role]
+            u.in_np[di] = self.units["plant" if u.role == "controller" else "controller"].out_np[si]
+            u.set(0.0)
+        for u in order:
+            u.call("fmi2ExitInitializationMode", u.slave.exitInitializationMode)
+            u.get(0.0)
+
+    def _loop(self, data: np.ndarray, k0: int, k1: int, h: float, row: int) -> int:
+        """Steps k0..k1-1 (t_k = k h), recording row (k - k0 + row) before the plant steps."""
+        ctrl, plant = self.units["controller"], self.units["plant"]
+        c_si, c_di = self.conn["controller"]
+        p_si, p_di = self.conn["plant"]
+        c_c, c_set, c_vr, c_n, c_buf, c_step, c_get, c_ovr, c_on, c_obuf, c_in = (
+            ctrl.c, ctrl.set_real, ctrl.in_vr, ctrl.n_in, ctrl.in_buf, ctrl.do_step, ctrl.get_real,
+            ctrl.out_vr, ctrl.n_out, ctrl.out_buf, ctrl.in_np)
+        p_c, p_set, p_vr, p_n, p_buf, p_step, p_get, p_ovr, p_on, p_obuf, p_in = (
+            plant.c, plant.set_real, plant.in_vr, plant.n_in, plant.in_buf, plant.do_step, plant.get_real,
+            plant.out_vr, plant.n_out, plant.out_buf, plant.in_np)
+        p_out, c_out = plant.out_np, ctrl.out_np
+        rec = self.rec
+        for k in range(k0, k1):
+            t = k * h
+            c_in[c_di] = p_out[c_si]
+            if c_set(c_c, c_vr, c_n, c_buf) > 1:
+                raise ctrl.fail("fmi2SetReal returned Error", t)
+            if c_step(c_c, t, h, 1) > 1:
+                raise ctrl.fail("fmi2DoStep returned Error", t)
+            if c_get(c_c, c_ovr, c_on, c_obuf) > 1:
+                raise ctrl.fail("fmi2GetReal returned Error", t)
+            p_in[p_di] = c_out[p_si]
+            if p_set(p_c, p_vr, p_n, p_buf) > 1:
+                raise plant.fail("fmi2SetReal returned Error", t)
+            r = data[row]
+            r[0] = t
+            for src, si, di in rec:
+                r[di] = src[si]
+            row += 1
+            if p_step(p_c, t, h, 1) > 1:
+                raise plant.fail("fmi2DoStep returned Error", t)
+            if p_get(p_c, p_ovr, p_on, p_obuf) > 1:
+                raise plant.fail("fmi2GetReal returned Error", t)
+        return row
+
+    def _final_row(self, data: np.ndarray, row: int, t: float) -> None:
+        r = data[row]
+        r[0] = t
+        for src, si, di in self.rec:
+            r[di] = src[si]
+
+    def cold(self, values: dict[str, dict], stop_time: float, step: float) -> Result:
+        n = round(stop_time / step)
+        self._ready()
+        data = np.empty((n + 1, len(self.names)))
+        self._init(values, stop_time)
+        row = self._loop(data, 0, n, step, 0)
+        self._final_row(data, row, stop_time)
+        self.cases_run += 1
+        return Result(list(self.names), list(self.units_of), data)
+
+    def prefix(self, key: str, values: dict[str, dict], stop_time: float, step: float, until: float) -> WarmStart:
+        """Simulates [0, until] once and serializes both states."""
+        k0 = round(until / step)
+        self._ready()
+        data = np.empty((k0, len(self.names)))
+        self._init(values, stop_time)
+        self._loop(data, 0, k0, step, 0)
+        states = {}
+        for role in ORDER:
+            u = self.units[role]
+            st = u.call("fmi2GetFMUstate", u.slave.getFMUstate)
+            states[role] = u.call("fmi2SerializeFMUstate", u.slave.serializeFMUstate, st)
+            u.call("fmi2FreeFMUstate", u.slave.freeFMUstate, st)
+        self.cases_run += 1
+        return WarmStart(key, k0, states, data, list(self.names))
+
+    def warm(self, ws: WarmStart, values: dict[str, dict], stop_time: float, step: float) -> Result:
+        """Restores the prefix state (fmi2SetFMUstate on a reset instance: the restored state is
+        StepComplete at t_w), sets the case's tunable values, continues to stop_time."""
+        n = round(stop_time / step)
+        if ws.names != self.names:
+            raise CosimError("warm-start state was recorded with other columns")
+        self._ready()
+        for role in ORDER:
+            u = self.units[role]
+            st = u._states.get(ws.key)
+            if st is None:  # deserialize once per instance, reuse the handle for every case
+                st = u.call("fmi2DeSerializeFMUstate", u.slave.deSerializeFMUstate, ws.states[role])
+                u._states[ws.key] = st
+            u.call("fmi2SetFMUstate", u.slave.setFMUstate, st)
+        for role in ORDER:
+            self.units[role].set_values(values.get(role, {}))
+        t0 = ws.k0 * step
+        for role in ORDER:
+            self.units[role].get(t0)
+        data = np.empty((n + 1, len(self.names)))
+        data[: ws.k0] = ws.prefix
+        row = self._loop(data, ws.k0, n, step, ws.k0)
+        self._final_row(data, row, stop_time)
+        self.cases_run += 1
+        return Result(list(self.names), list(self.units_of), data)
+
+
+_SESSIONS: dict[tuple[str, str], Session] = {}
+
+
+def session(plant_sha: str, ctrl_sha: str) -> Session:
+    key = (plant_sha, ctrl_sha)
+    s = _SESSIONS.get(key)
+    if s is None:
+        try:
+            paths = {"plant": _FMU_PATHS[plant_sha], "controller": _FMU_PATHS[ctrl_sha]}
+        except KeyError:
+            raise CosimError("FMU assets are not installed in this process (worker plugin missing)") from None
+        s = _SESSIONS[key] = Session(paths)
+    return s
+
+
+def drop_session(plant_sha: str, ctrl_sha: str) -> None:
+    s = _SESSIONS.pop((plant_sha, ctrl_sha), None)
+    if s is not None:
+        s.close()
+
+
+# ---------------------------------------------------------------------------------------
+# One case
+# ---------------------------------------------------------------------------------------
+
+
+def flat_metrics(result: Result) -> dict[str, float]:
+    """metrics.compute as flat columns '<axis>.<kind>@<window>' (kind max, rms, l2, t_max)."""
+    out = {}
+    for window, axes in metrics.compute(result).items():
+        for axis, m in axes.items():
+            for kind in ("max", "rms", "l2", "t_max"):
+                out[f"{axis}.{kind}@{window}"] = m[kind]
+    return out
+
+
+def worker_name() -> str:
+    try:
+        from distributed import get_worker
+
+        return get_worker().address
+    except Exception:  # noqa: BLE001 - not in a dask worker
+        return f"local:{os.getpid()}"
+
+
+def run_case(task: dict) -> dict:
+    """Runs one case; never raises for a failing simulation: the row carries status/error.
+
+    task: {id, index, values: {role: {NAME: checked value}}, stop_time, step, plant_sha, ctrl_sha, warm: key or None, trace: bool}"""
+    t_start = time.perf_counter()
+    row = {"case_id": task["id"], "index": task["index"], "status": "ok", "error": "",
+           "warm_start": bool(task.get("warm")), "worker": worker_name(), "pid": os.getpid()}
+    trace = None
+    try:
+        values = task["values"]
+        s = session(task["plant_sha"], task["ctrl_sha"])
+        try:
+            if task.get("warm"):
+                ws = _WARM.get(task["warm"])
+                if ws is None:
+                    raise CosimError(f"warm-start state {task['warm']} is not installed in this process")
+                result = s.warm(ws, values, task["stop_time"], task["step"])
+            else:
+                result = s.cold(values, task["stop_time"], task["step"])
+        except Exception:
+            drop_session(task["plant_sha"], task["ctrl_sha"])  # instances may be in Error: start afresh
+            raise
+        if not np.all(np.isfinite(result.data)):
+            raise CosimError("diverged: non-finite values in the recorded outputs")
+        row.update(flat_metrics(result))
+        if task.get("trace"):
+            trace = result
+    except (CosimError, ConfigError) as e:
+        row["status"], row["error"] = "error", str(e)
+    except Exception as e:  # noqa: BLE001 - failures are data
+        row["status"], row["error"] = "error", f"{type(e).__name__}: {e} ({traceback.format_exc(limit=2)!r})"
+    row["wall_time_s"] = time.perf_counter() - t_start
+    return {"row": row, "trace": trace}
