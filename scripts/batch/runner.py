@@ -28,12 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
-from cosim import metrics
+from cosim import fmpy_logging, metrics
 from cosim.errors import ConfigError, CosimError
 from cosim.master import Result, load_fmu
 from cosim.scenario import PLANT_OUTPUTS
 
-_STATUS = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+from cosim.master import _STATUS_NAMES as _STATUS
 ORDER = ("controller", "plant")
 
 # ---------------------------------------------------------------------------------------
@@ -98,57 +98,6 @@ class BatchAssets(WorkerPlugin):
 
 
 # ---------------------------------------------------------------------------------------
-# Logging: one immortal logger per process
-# ---------------------------------------------------------------------------------------
-# FMPy's native logger proxy (fmpy/logging: `static fmi2CallbackLogger s_logger`) formats the
-# variadic message and forwards it to ONE process-global Python callback: the one passed to
-# the latest addLoggerProxy call. If that callback is garbage-collected (e.g. a cosim master
-# run in the same process freed its units) while another instance still logs, the process
-# segfaults (seen here: SIGSEGV in fmi2DoStep when the plant logged an error). So this module
-# uses one logger that is never freed, dispatching by instance name, and re-asserts it before
-# every case (another library may have registered its own logger meanwhile).
-
-_LOGS: dict[str, deque] = {}
-
-
-def _log_message(env, instance, status, category, message):
-    name = instance.decode("utf-8", "replace") if instance else ""
-    text = message.decode("utf-8", "replace") if message else ""
-    log = _LOGS.get(name)
-    if log is not None:
-        log.append(f"[{name.split('.')[1] if name.count('.') >= 2 else name}] {_STATUS.get(status, status)}: {text}")
-
-
-_LOGGER = None
-_CALLBACKS = []
-
-
-def process_callbacks(keep: bool = True):
-    """A fresh fmi2CallbackFunctions whose logger is the immortal `_log_message`; kept alive
-    when an instance will hold its pointer."""
-    global _LOGGER
-    from fmpy.fmi2 import calloc, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, free
-    from fmpy.logging import addLoggerProxy
-
-    if _LOGGER is None:
-        _LOGGER = fmi2CallbackLoggerTYPE(_log_message)
-    cb = fmi2CallbackFunctions()
-    cb.logger = _LOGGER
-    cb.allocateMemory = type(cb.allocateMemory)(calloc)
-    cb.freeMemory = type(cb.freeMemory)(free)
-    addLoggerProxy(ctypes.byref(cb))
-    if keep:
-        _CALLBACKS.append(cb)  # the FMU may keep the pointer: never free it (one per instance)
-    return cb
-
-
-def reassert_logger() -> None:
-    """Points FMPy's global proxy at our logger again (cheap: one small struct)."""
-    if _LOGGER is not None:
-        process_callbacks(keep=False)
-
-
-# ---------------------------------------------------------------------------------------
 # One FMU instance
 # ---------------------------------------------------------------------------------------
 
@@ -163,17 +112,15 @@ class Unit:
         self.in_names: list[str] = []
         self._states: dict[str, object] = {}  # warm key -> fmi2FMUstate of this instance
 
-    def _callbacks(self):
-        return process_callbacks()
-
     def instantiate(self, name: str) -> None:
         from fmpy.fmi2 import FMU2Slave
 
         md = self.file.model_description
-        _LOGS[name] = self.log
+        role = name.split(".")[1] if name.count(".") >= 2 else name
+        fmpy_logging.register(name, lambda status, _cat, text: self.log.append(f"[{role}] {_STATUS.get(status, status)}: {text}"))
         self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self.file.unzipdir,
                                modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
-        self.slave.instantiate(callbacks=self._callbacks())
+        self.slave.instantiate(callbacks=fmpy_logging.callbacks())
         f = self.slave._functions
         self.c = self.slave.component
         self.get_real, self.set_real, self.do_step = f["fmi2GetReal"], f["fmi2SetReal"], f["fmi2DoStep"]
@@ -283,7 +230,7 @@ class Session:
 
     def _ready(self) -> None:
         """Fresh instances the first time, fmi2Reset afterwards."""
-        reassert_logger()
+        fmpy_logging.reassert()
         if not self.live:
             for role in ORDER:
                 self.units[role].instantiate(f"batch.{role}.{os.getpid()}")

@@ -52,6 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import fmpy_logging
 from .errors import ConfigError, CosimError, unknown_name_message
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
@@ -303,26 +304,11 @@ class _Unit:
         self.out_names: list[str] = []
         self.in_names: list[str] = []
 
-    # The logger must stay alive as long as the instance: keep a reference on the unit.
-    def _make_callbacks(self):
-        from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, calloc, free
-        from fmpy.logging import addLoggerProxy
-
-        def logger(env, instance, status, category, message):
-            text = message.decode("utf-8", "replace") if message else ""
-            cat = category.decode("utf-8", "replace") if category else ""
-            line = f"[{self.name}] {_STATUS_NAMES.get(status, status)} {cat}: {text}"
-            self.log.append(line)
-            if status >= _FMI2_WARNING:
-                print(line, file=sys.stderr)
-
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
-        cb.allocateMemory = type(cb.allocateMemory)(calloc)
-        cb.freeMemory = type(cb.freeMemory)(free)
-        addLoggerProxy(ctypes.byref(cb))
-        self._logger_ref = logger
-        return cb
+    def _log(self, status: int, category: str, text: str) -> None:
+        line = f"[{self.name}] {_STATUS_NAMES.get(status, status)} {category}: {text}"
+        self.log.append(line)
+        if status >= _FMI2_WARNING:
+            print(line, file=sys.stderr)
 
     def instantiate(self, instance_name: str, logging_on: bool = False) -> None:
         from fmpy.fmi2 import FMU2Slave
@@ -335,7 +321,8 @@ class _Unit:
                 modelIdentifier=md.coSimulation.modelIdentifier,
                 instanceName=instance_name,
             )
-            self.slave.instantiate(callbacks=self._make_callbacks(), loggingOn=logging_on)
+            fmpy_logging.register(instance_name, self._log)
+            self.slave.instantiate(callbacks=fmpy_logging.callbacks(), loggingOn=logging_on)
         except Exception as e:  # noqa: BLE001
             raise CosimError(self._failure(f"cannot instantiate {self.file.path.name}: {e}")) from e
         self.component = self.slave.component
