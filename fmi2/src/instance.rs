@@ -149,6 +149,33 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// A restored state must hold what the setters would have accepted: every parameter and
+    /// input within its declared range (and Reals finite), so no edited blob can smuggle in,
+    /// say, a negative sample period.
+    fn check_declared_ranges(&self, model: &M) -> FmiResult {
+        for v in self.variables.iter().filter(|v| v.is_settable()) {
+            let bad = match v.accessor {
+                Accessor::Real { min, max, get, .. } => {
+                    let x = get(model);
+                    (!x.is_finite() || min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
+                        .then(|| x.to_string())
+                }
+                Accessor::Integer { min, max, get, .. } => {
+                    let x = get(model);
+                    (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi)).then(|| x.to_string())
+                }
+                Accessor::Boolean { .. } => None,
+            };
+            if let Some(value) = bad {
+                return Err(Fault::error(format!(
+                    "serialized FMU state rejected: '{}' = {value} is not finite or outside its declared range",
+                    v.name
+                )));
+            }
+        }
+        Ok(())
+    }
+
     fn type_mismatch(v: &Variable<M>, vr: u32, expected: &str) -> Fault {
         Fault::error(format!("value reference {vr} is {} variable '{}', not {expected}", v.base_type().xml(), v.name))
     }
@@ -379,6 +406,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         if !core.time.is_finite() || !core.start_time.is_finite() || core.state == FmiState::Fatal {
             return Err(Fault::error("serialized FMU state rejected: invalid time or state"));
         }
+        self.check_declared_ranges(&core.model)?;
         core.model
             .validate_restored_state()
             .map_err(|e| Fault::error(format!("serialized FMU state rejected: {e}")))?;

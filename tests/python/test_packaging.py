@@ -1,8 +1,9 @@
 """The packaged FMUs through third-party checkers: FMPy's validation (XSD + ModelStructure
 rules), fmu-manipulation-toolbox's `fmutool -check`, and an FMPy simulation.
 
-The FMUs are built here with `cargo run -p fmu-pack -- build --out <tmp>` (a build failure
-fails the test), so the test checks what the packager writes now, not a stale dist/.
+The FMUs are built once per session by the `dist` fixture in conftest.py (`cargo run -p fmu-pack
+-- build --out <tmp>`; a build failure fails the test), and every test taking `fmu_name` runs
+for each FMU that `fmu-pack list` reports.
 Run from the repository root:
     .venv/bin/python -m pytest tests/python/test_packaging.py -q
 """
@@ -16,45 +17,26 @@ import sys
 import zipfile
 
 import fmpy
-import pytest
 from fmpy.validation import validate_fmu
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 FMUTOOL = pathlib.Path(sys.executable).with_name("fmutool")
 
 
-def registered_fmus() -> list[str]:
-    out = subprocess.run(
-        ["cargo", "run", "-q", "-p", "fmu-pack", "--", "list"],
-        cwd=REPO, check=True, capture_output=True, text=True,
-    ).stdout
-    return [line.split()[0] for line in out.splitlines()[1:] if line.strip()]
-
-
-@pytest.fixture(scope="module")
-def dist(tmp_path_factory) -> pathlib.Path:
-    out = tmp_path_factory.mktemp("dist")
-    subprocess.run(["cargo", "run", "-q", "-p", "fmu-pack", "--", "build", "--out", str(out)], cwd=REPO, check=True)
-    return out
-
-
-@pytest.mark.parametrize("name", registered_fmus())
-def test_layout(dist, name):
-    with zipfile.ZipFile(dist / f"{name}.fmu") as z:
-        assert z.namelist() == ["modelDescription.xml", f"binaries/linux64/{name}.so"]
-        committed = (REPO / "modelDescription" / f"{name}.xml").read_bytes()
+def test_layout(dist, fmu_name):
+    with zipfile.ZipFile(dist / f"{fmu_name}.fmu") as z:
+        assert z.namelist() == ["modelDescription.xml", f"binaries/linux64/{fmu_name}.so"]
+        committed = (REPO / "modelDescription" / f"{fmu_name}.xml").read_bytes()
         assert z.read("modelDescription.xml") == committed, "modelDescription/ is stale"
 
 
-@pytest.mark.parametrize("name", registered_fmus())
-def test_fmpy_validation(dist, name):
-    assert validate_fmu(str(dist / f"{name}.fmu")) == []
+def test_fmpy_validation(dist, fmu_name):
+    assert validate_fmu(str(dist / f"{fmu_name}.fmu")) == []
 
 
-@pytest.mark.parametrize("name", registered_fmus())
-def test_fmutool_check(dist, name):
+def test_fmutool_check(dist, fmu_name):
     result = subprocess.run(
-        [str(FMUTOOL), "-input", str(dist / f"{name}.fmu"), "-check"], capture_output=True, text=True
+        [str(FMUTOOL), "-input", str(dist / f"{fmu_name}.fmu"), "-check"], capture_output=True, text=True
     )
     log = result.stdout + result.stderr
     assert result.returncode == 0, log
@@ -62,9 +44,8 @@ def test_fmutool_check(dist, name):
     assert "No semantic error" in log, log
 
 
-@pytest.mark.parametrize("name", registered_fmus())
-def test_fmpy_simulates(dist, name):
-    result = fmpy.simulate_fmu(str(dist / f"{name}.fmu"), stop_time=1.0)
+def test_fmpy_simulates(dist, fmu_name):
+    result = fmpy.simulate_fmu(str(dist / f"{fmu_name}.fmu"), stop_time=1.0)
     assert math.isclose(result["time"][-1], 1.0)
     for field in result.dtype.names:
         assert all(math.isfinite(v) for v in result[field]), field

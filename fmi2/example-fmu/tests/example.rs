@@ -92,3 +92,40 @@ fn resource_locations_are_decoded() {
     assert_eq!(resource_directory("file://localhost/tmp/x"), Some(PathBuf::from("/tmp/x")));
     assert_eq!(resource_directory("http://example.org/x"), None);
 }
+
+#[test]
+fn a_well_formed_state_with_an_out_of_range_parameter_is_rejected() {
+    // An edited blob with a valid checksum: max_internal_step = -1 (declared range [1e-6, 1]).
+    let fmu = fmu();
+    let i = fmu.instantiate("tamper");
+    i.initialize();
+    let mut state = std::ptr::null_mut();
+    assert_eq!(i.get_state(&mut state), OK);
+    let mut bytes = i.serialize(state).unwrap();
+    let pattern = 1e-3f64.to_le_bytes();
+    let at = bytes.windows(8).position(|w| w == pattern).expect("max_internal_step in the blob");
+    bytes[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
+    let body = bytes.len() - 4;
+    let crc = crc32(&bytes[..body]);
+    bytes[body..].copy_from_slice(&crc.to_le_bytes());
+    let checker = fmu.instantiate("checker");
+    assert_eq!(checker.deserialize(&bytes), Err(ERROR));
+    assert!(
+        checker.logged("'max_internal_step' = -1 is not finite or outside its declared range"),
+        "{:?}",
+        checker.log_entries()
+    );
+}
+
+/// CRC-32 (IEEE), bitwise: the checksum of the serialized-state format, written out here
+/// independently of the layer.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}

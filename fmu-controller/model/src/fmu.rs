@@ -282,6 +282,14 @@ impl<K: ControllerKind> ControllerFmu<K> {
             return Err(ModelError::new("internal error: controller used before exitInitializationMode"));
         };
         let end = t + h;
+        // The sample clock must be at this step (it is, unless a state was tampered with).
+        let first = self.next_sample as f64 * self.sample_period;
+        if !(self.sample_period > 0.0 && first >= t - self.sample_period && first < end + self.sample_period) {
+            return Err(ModelError::new(format!(
+                "sample clock at {first} s does not match the step [{t}, {end}) s (sample_period {})",
+                self.sample_period
+            )));
+        }
         loop {
             let t_k = self.next_sample as f64 * self.sample_period;
             // Sample instants within a round-off of the step's end belong to the next step.
