@@ -1,5 +1,6 @@
-//! Benchmark: ns per dynamics evaluation and per 1 ms `Plant::step` (4 RK4 stages + the
-//! output evaluation), median of several batches, in wall-clock time and, on Linux, in the
+//! Benchmark: ns per dynamics evaluation (and its two parts: the configuration-dependent
+//! [`arm_terms`] and one RK4 stage with cached arm terms, [`stage_accelerations`]) and per
+//! 1 ms `Plant::step` (4 RK4 stages + the output evaluation, 2 new arm configurations), median of several batches, in wall-clock time and, on Linux, in the
 //! thread's on-CPU time (`/proc/thread-self/schedstat`), which is robust to other processes
 //! sharing the cores.
 //!
@@ -10,7 +11,7 @@ use std::time::Instant;
 
 use aerial_manipulator::{
     ArmSource, ArmTrajectory, BaseState, InitialState, Inputs, JointMotion, Params, Plant, StartMode, arm_kinematics,
-    dynamics, mutable_inertia, quaternion_from_euler_zyx,
+    arm_terms, dynamics, dynamics_with_arm_terms, mutable_inertia, quaternion_from_euler_zyx, stage_accelerations,
 };
 use nalgebra::Vector3;
 
@@ -87,6 +88,28 @@ fn main() {
             sink += black_box(m).h_int_body.x;
         }),
     );
+    report(
+        "  arm_terms (config only)  ",
+        measure(n_eval, |_| {
+            let a = arm_terms(black_box(&params), black_box(&joints));
+            sink += black_box(a).first_moment_body.x;
+        }),
+    );
+    let arm = arm_terms(&params, &joints);
+    report(
+        "RK4 stage, cached arm terms",
+        measure(n_eval, |_| {
+            let (a, _) = stage_accelerations(black_box(&params), black_box(&arm), black_box(&base), black_box(&inputs));
+            sink += black_box(a).x;
+        }),
+    );
+    report(
+        "output eval, cached arm    ",
+        measure(n_eval, |_| {
+            let d = dynamics_with_arm_terms(black_box(&params), black_box(&arm), black_box(&base), black_box(&inputs));
+            sink += black_box(d).tau_cd_body.x;
+        }),
+    );
 
     let params =
         Params { arm: ArmSource::Trajectory(ArmTrajectory::paper(0.0, StartMode::Paper)), ..Params::default() };
@@ -100,6 +123,9 @@ fn main() {
             t += h;
         }),
     );
-    println!("  (dt_internal = 1 ms: one RK4 step = 4 dynamics evaluations, + 1 for the outputs)");
+    println!(
+        "  (dt_internal = 1 ms: one RK4 step = 4 stages + 1 output evaluation, with arm terms at 2 new \
+         configurations: t + h/2 and t + h)"
+    );
     black_box(sink);
 }

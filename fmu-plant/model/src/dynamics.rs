@@ -17,8 +17,15 @@
 //! general, so it is kept here.) The system is solved exactly by block elimination: the
 //! Schur complement `J + S S / m = J - m(|r_oc|^2 E - r_oc r_oc^T)` is the system inertia
 //! about its centre of mass (SPD), factorised by a 3x3 Cholesky.
+//!
+//! Split for the integrator: everything that depends only on the arm configuration
+//! (`rho_k, v_k, a_k, I_k^B`, the mutable inertia parameters of eqs. 6-7, `h_int`, the system
+//! matrix and its factorisation) is [`ArmTerms`] ([`arm_terms`]); one stage
+//! ([`stage_accelerations`], [`dynamics_with_arm_terms`]) then needs only the `w`-, `g^B`-
+//! and input-dependent right-hand sides and two triangular solves. [`dynamics`] is the
+//! composition of the two.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::inertia::{MutableInertia, mutable_inertia};
@@ -111,56 +118,188 @@ pub struct Momentum {
     pub angular_world: Vector3<f64>,
 }
 
-/// Solves the 6x6 system `[[m E, -S], [S, J]] [a; wd] = [b1; b2]`, `S = [m r_oc]x`, by
-/// block elimination (exact). Returns `None` if the COM inertia is not positive definite.
-fn solve_mass_matrix(
-    total_mass: f64,
-    r_oc: &Vector3<f64>,
-    j_o: &Matrix3<f64>,
-    b1: &Vector3<f64>,
-    b2: &Vector3<f64>,
-) -> Option<(Vector3<f64>, Vector3<f64>)> {
-    let c = r_oc * total_mass;
-    // J + S S / m, with S S = c c^T - |c|^2 E.
-    let j_com = j_o + (c * c.transpose() - Matrix3::identity() * c.norm_squared()) / total_mass;
-    let wd = j_com.cholesky()?.solve(&(b2 - c.cross(b1) / total_mass));
-    let a = (b1 + c.cross(&wd)) / total_mass;
-    Some((a, wd))
+/// Everything in the dynamics that depends only on the arm configuration `(q, qd, qdd)`
+/// (and the constant parameters), not on the base state or the inputs.
+///
+/// With prescribed joint motion the arm configuration is a function of time only, so within
+/// one RK4 step the stages at `t + dt/2` (twice) and `t + dt` (also the end-of-step output
+/// evaluation and the next step's first stage) share it: [`Plant::step`](crate::Plant::step)
+/// computes these terms twice per step instead of five times and evaluates each stage with
+/// [`stage_accelerations`]. The terms are a deterministic function of `(params, joints)`, so
+/// a cached value and a recomputed one have the same bits.
+///
+/// In the notation of the module docs (DESIGN.md section 4) they are: the mutable inertia
+/// parameters `r_oc, I_m^o, dI_m^o/dt, h_int, dh_int/dt` (eqs. 6-7), the first moment
+/// `c = m_UAM r_oc = sum m_k rho_k` and its body-frame derivatives `sum m_k v_k`,
+/// `sum m_k a_k`, `J_o = J_b + I_m^o`, and the Cholesky factor of the Schur complement
+/// `J_com = J_o + S S / m_UAM` of the 6x6 system (the same matrix for every stage).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ArmTerms {
+    /// Mutable inertia parameters (eqs. 6-7) and the arm's internal angular momentum.
+    pub inertia: MutableInertia,
+    /// `c = m_UAM r_oc = m_m r_oc1`, body [kg m] (`S = [c]x`).
+    pub first_moment_body: Vector3<f64>,
+    /// `m_m rdot_oc1 = sum m_k v_k`, body [kg m/s].
+    pub first_moment_dot_body: Vector3<f64>,
+    /// `m_m rddot_oc1 = sum m_k a_k`, body [kg m/s^2].
+    pub first_moment_ddot_body: Vector3<f64>,
+    /// `J_o = J_b + I_m^o`: system inertia about `O` with the arm frozen, body [kg m^2].
+    pub inertia_o_body: Matrix3<f64>,
+    /// `1 / m_UAM` [1/kg].
+    inv_total_mass: f64,
+    /// Lower Cholesky factor `L` of `J_com = J_o - m_UAM (|r_oc|^2 E - r_oc r_oc^T)` (the
+    /// system inertia about its COM, SPD), with the reciprocals of its diagonal on the
+    /// diagonal. NaN if `J_com` is not positive definite (only with non-finite or non-SPD
+    /// data), so that the solve propagates NaN to the caller's finiteness check.
+    com_inertia_factor: Matrix3<f64>,
 }
 
-/// The single "dynamics evaluation": accelerations of the base given its state, the
-/// prescribed joint motion and the inputs, plus `F_cd`, `tau_cd` (form 8) and the mutable
-/// inertia parameters, all from the same exact solve (never lagged).
-///
-/// Only orientation, velocity and angular velocity of `base` matter (not the position).
-/// Allocation free. Non-finite inputs give non-finite outputs (checked by the caller).
-pub fn dynamics(params: &Params, base: &BaseState, joints: &JointMotion, inputs: &Inputs) -> Derivatives {
+/// Cholesky factor of a 3x3 SPD matrix (lower triangle), with the reciprocal of each
+/// diagonal entry stored on the diagonal; all NaN if `a` is not positive definite.
+#[inline]
+fn cholesky3_inv_diag(a: &Matrix3<f64>) -> Matrix3<f64> {
+    let nan = Matrix3::repeat(f64::NAN);
+    let d0 = a[(0, 0)];
+    if d0.is_nan() || d0 <= 0.0 {
+        return nan;
+    }
+    let i00 = 1.0 / d0.sqrt();
+    let l10 = a[(1, 0)] * i00;
+    let l20 = a[(2, 0)] * i00;
+    let d1 = a[(1, 1)] - l10 * l10;
+    if d1.is_nan() || d1 <= 0.0 {
+        return nan;
+    }
+    let i11 = 1.0 / d1.sqrt();
+    let l21 = (a[(2, 1)] - l20 * l10) * i11;
+    let d2 = a[(2, 2)] - l20 * l20 - l21 * l21;
+    if d2.is_nan() || d2 <= 0.0 {
+        return nan;
+    }
+    Matrix3::new(
+        i00,
+        0.0,
+        0.0, //
+        l10,
+        i11,
+        0.0, //
+        l20,
+        l21,
+        1.0 / d2.sqrt(),
+    )
+}
+
+/// Solves `L L^T x = b` with the factor of [`cholesky3_inv_diag`].
+#[inline]
+fn cholesky3_solve(l: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    let y0 = b.x * l[(0, 0)];
+    let y1 = (b.y - l[(1, 0)] * y0) * l[(1, 1)];
+    let y2 = (b.z - l[(2, 0)] * y0 - l[(2, 1)] * y1) * l[(2, 2)];
+    let x2 = y2 * l[(2, 2)];
+    let x1 = (y1 - l[(2, 1)] * x2) * l[(1, 1)];
+    let x0 = (y0 - l[(1, 0)] * x1 - l[(2, 0)] * x2) * l[(0, 0)];
+    Vector3::new(x0, x1, x2)
+}
+
+/// The configuration-dependent terms [`ArmTerms`] of the dynamics (arm kinematics, mutable
+/// inertia parameters, the factorised Schur complement of the 6x6 system).
+#[inline]
+pub fn arm_terms(params: &Params, joints: &JointMotion) -> ArmTerms {
     let kin = arm_kinematics(params, joints);
     let mi = mutable_inertia(params, &kin);
     let m = mi.total_mass;
+    let inv_total_mass = 1.0 / m;
+    let c = mi.r_oc_body * m;
+    let inertia_o_body = params.base_inertia_body + mi.inertia_arm_o_body;
+    // J_com = J_o + S S / m with S S = c c^T - |c|^2 E, i.e. J_o + r_oc c^T - (r_oc . c) E.
+    let mut j_com = inertia_o_body + mi.r_oc_body * c.transpose();
+    let c_r = c.dot(&mi.r_oc_body);
+    for i in 0..3 {
+        j_com[(i, i)] -= c_r;
+    }
+    ArmTerms {
+        first_moment_body: c,
+        first_moment_dot_body: mi.r_oc1_dot_body * mi.arm_mass,
+        first_moment_ddot_body: mi.r_oc1_ddot_body * mi.arm_mass,
+        inertia_o_body,
+        inv_total_mass,
+        com_inertia_factor: cholesky3_inv_diag(&j_com),
+        inertia: mi,
+    }
+}
+
+impl ArmTerms {
+    /// Solves the 6x6 system `[[m E, -S], [S, J_o]] [a; wd] = [b1; b2]`, `S = [c]x`, by block
+    /// elimination (exact): `wd = J_com^-1 (b2 - c x b1 / m)`, `a = (b1 + c x wd) / m`.
+    #[inline]
+    fn solve(&self, b1: &Vector3<f64>, b2: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let c = &self.first_moment_body;
+        let wd = cholesky3_solve(&self.com_inertia_factor, &(b2 - c.cross(b1) * self.inv_total_mass));
+        let a = (b1 + c.cross(&wd)) * self.inv_total_mass;
+        (a, wd)
+    }
+}
+
+/// The base-state-dependent part of one dynamics evaluation.
+struct Stage {
+    rot: Rotation3<f64>,
+    g_body: Vector3<f64>,
+    accel_body: Vector3<f64>,
+    omega_dot: Vector3<f64>,
+}
+
+/// Right-hand sides and solve of the 6x6 system for given arm terms.
+///
+/// The arm sums of the module docs are regrouped with the mutable inertia parameters (the
+/// same identities that turn them into `tau_cd` in form 8, exact up to round-off):
+///
+/// ```text
+/// sum m_k c_k = w x (w x c) + 2 w x cdot + cddot                      (c = sum m_k rho_k)
+/// sum [m_k rho_k x c_k + I_k^B (wdot_k + w x w_k) + (w + w_k) x I_k^B (w + w_k)]
+///     = w x (I_m^o w) + dI_m^o/dt w + w x h_int + dh_int/dt
+/// b1 = -F e3 + m g^B - (w x (w x c) + 2 w x cdot + cddot)
+/// b2 = tau + c x g^B - w x (J_o w + h_int) - dI_m^o/dt w - dh_int/dt   (J_o = J_b + I_m^o)
+/// ```
+///
+/// so a stage costs a few cross products and matrix-vector products plus the cached solve.
+#[inline]
+fn stage(params: &Params, arm: &ArmTerms, base: &BaseState, inputs: &Inputs) -> Stage {
+    let mi = &arm.inertia;
     let w = base.omega_body;
     let rot = base.world_from_body.to_rotation_matrix();
-    let e3 = Vector3::z();
-    let g_body = rot.inverse_transform_vector(&(e3 * params.gravity)); // g^B = R^T g e3
-    let j_b = &params.base_inertia_body;
+    // g^B = R^T g e3 = g (third row of R)^T.
+    let g_body = rot.matrix().row(2).transpose() * params.gravity;
+    let c = &arm.first_moment_body;
+    let mut b1 = g_body * mi.total_mass
+        - (w.cross(&w.cross(c)) + w.cross(&arm.first_moment_dot_body) * 2.0 + arm.first_moment_ddot_body);
+    b1.z -= inputs.thrust;
+    let b2 = inputs.torque_body + c.cross(&g_body)
+        - w.cross(&(arm.inertia_o_body * w + mi.h_int_body))
+        - mi.inertia_arm_o_dot_body * w
+        - mi.h_int_dot_body;
+    let (accel_body, omega_dot) = arm.solve(&b1, &b2);
+    Stage { rot, g_body, accel_body, omega_dot }
+}
 
-    // Right-hand sides b1 (force, body axes) and b2 (moment about O, body axes).
-    let mut b1 = -e3 * inputs.thrust + g_body * m;
-    let mut b2 = inputs.torque_body + mi.r_oc_body.cross(&g_body) * m - w.cross(&(j_b * w));
-    for (link, k) in params.links.iter().zip(&kin.links) {
-        let c_k = w.cross(&w.cross(&k.com)) + w.cross(&k.com_vel) * 2.0 + k.com_acc;
-        let w_abs = w + k.omega;
-        b1 -= c_k * link.mass;
-        b2 -= k.com.cross(&c_k) * link.mass
-            + k.inertia_body * (k.omega_dot + w.cross(&k.omega))
-            + w_abs.cross(&(k.inertia_body * w_abs));
-    }
-    let j_o = j_b + mi.inertia_arm_o_body;
-    let (accel_body, omega_dot) = solve_mass_matrix(m, &mi.r_oc_body, &j_o, &b1, &b2).unwrap_or_else(|| {
-        // Only reachable with non-finite state/inputs or non-SPD parameters (validated
-        // in Plant::new): propagate NaN so the caller's finiteness check reports it.
-        (Vector3::repeat(f64::NAN), Vector3::repeat(f64::NAN))
-    });
+/// One RK4 stage: `(accel_world, omega_dot_body)` of [`dynamics`] with precomputed
+/// [`ArmTerms`] (no `F_cd`, `tau_cd`). Same arithmetic as [`dynamics`] (identical bits).
+#[inline]
+pub fn stage_accelerations(
+    params: &Params,
+    arm: &ArmTerms,
+    base: &BaseState,
+    inputs: &Inputs,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let s = stage(params, arm, base, inputs);
+    (s.rot * s.accel_body, s.omega_dot)
+}
+
+/// [`dynamics`] with precomputed [`ArmTerms`] (`arm` must be [`arm_terms`] of the joint
+/// motion meant; identical bits to [`dynamics`] then).
+pub fn dynamics_with_arm_terms(params: &Params, arm: &ArmTerms, base: &BaseState, inputs: &Inputs) -> Derivatives {
+    let Stage { rot, g_body, accel_body, omega_dot } = stage(params, arm, base, inputs);
+    let mi = &arm.inertia;
+    let w = base.omega_body;
     let accel_world = rot * accel_body;
 
     // Coupling force, form (8). Correction to eq. (5): the factor is m_m, not m_UAM (taken
@@ -181,9 +320,23 @@ pub fn dynamics(params: &Params, base: &BaseState, joints: &JointMotion, inputs:
         - w.cross(&(i_m * w))
         - mi.h_int_dot_body
         - w.cross(&mi.h_int_body)
-        + mi.r_oc_body.cross(&(g_body - accel_body)) * m;
+        + mi.r_oc_body.cross(&(g_body - accel_body)) * mi.total_mass;
 
-    Derivatives { accel_world, omega_dot_body: omega_dot, f_cd_world, tau_cd_body, inertia: mi }
+    Derivatives { accel_world, omega_dot_body: omega_dot, f_cd_world, tau_cd_body, inertia: *mi }
+}
+
+/// The single "dynamics evaluation": accelerations of the base given its state, the
+/// prescribed joint motion and the inputs, plus `F_cd`, `tau_cd` (form 8) and the mutable
+/// inertia parameters, all from the same exact solve (never lagged).
+///
+/// Implemented as [`arm_terms`] (configuration only) followed by the base-state-dependent
+/// stage [`dynamics_with_arm_terms`]; the integrator uses the same two parts with the arm
+/// terms cached per stage time.
+///
+/// Only orientation, velocity and angular velocity of `base` matter (not the position).
+/// Allocation free. Non-finite inputs give non-finite outputs (checked by the caller).
+pub fn dynamics(params: &Params, base: &BaseState, joints: &JointMotion, inputs: &Inputs) -> Derivatives {
+    dynamics_with_arm_terms(params, &arm_terms(params, joints), base, inputs)
 }
 
 /// Body-axes momentum bias of the arm's relative motion: `(m_m rdot_oc1, h_int)`, i.e. the
@@ -221,12 +374,10 @@ pub fn momentum_conserving_jump(
     after: &JointMotion,
 ) -> BaseState {
     let mi_before = mutable_inertia(params, &arm_kinematics(params, before));
-    let mi_after = mutable_inertia(params, &arm_kinematics(params, after));
+    let after_terms = arm_terms(params, after);
     let (p0, h0) = arm_momentum_bias(&mi_before);
-    let (p1, h1) = arm_momentum_bias(&mi_after);
-    let j_o = params.base_inertia_body + mi_after.inertia_arm_o_body;
-    let (dv_body, dw) = solve_mass_matrix(mi_after.total_mass, &mi_after.r_oc_body, &j_o, &(p0 - p1), &(h0 - h1))
-        .unwrap_or((Vector3::repeat(f64::NAN), Vector3::repeat(f64::NAN)));
+    let (p1, h1) = arm_momentum_bias(&after_terms.inertia);
+    let (dv_body, dw) = after_terms.solve(&(p0 - p1), &(h0 - h1));
     let mut out = *base;
     out.velocity_world += base.world_from_body * dv_body;
     out.omega_body += dw;

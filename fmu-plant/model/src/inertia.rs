@@ -42,49 +42,67 @@ pub struct MutableInertia {
 }
 
 /// Computes the mutable inertia parameters from the arm kinematics.
+///
+/// The `E`-multiples and outer products of eqs. (6)-(7) are accumulated as sums over the
+/// links first (`sum m_j |p_j|^2`, `sum m_j p_j p_j^T`, `sum m_j p_j . v_j`,
+/// `sum m_j p_j v_j^T`, `sum S(w_j) I_j^B`) and combined once at the end.
+#[inline]
 pub fn mutable_inertia(params: &Params, kin: &ArmKinematics) -> MutableInertia {
     let arm_mass = params.arm_mass();
     let total_mass = params.base_mass + arm_mass;
     let mut first_moment = Vector3::zeros();
     let mut first_moment_dot = Vector3::zeros();
     let mut first_moment_ddot = Vector3::zeros();
-    let mut inertia = Matrix3::zeros();
-    let mut inertia_dot = Matrix3::zeros();
+    let mut inertia_com_sum = Matrix3::zeros(); // sum I_j^B
+    let mut pp = Matrix3::zeros(); // sum m_j p p^T
+    let mut p2 = 0.0; // sum m_j |p|^2
+    let mut pv = Matrix3::zeros(); // sum m_j p v^T
+    let mut p_dot_v = 0.0; // sum m_j p . v
+    let mut s_i = Matrix3::zeros(); // sum S(w_j) I_j^B
     let mut h_int = Vector3::zeros();
     let mut h_int_dot = Vector3::zeros();
     for (link, k) in params.links.iter().zip(&kin.links) {
         let m = link.mass;
         let (p, v, a) = (k.com, k.com_vel, k.com_acc);
-        first_moment += p * m;
+        let mp = p * m;
+        first_moment += mp;
         first_moment_dot += v * m;
         first_moment_ddot += a * m;
-        // eq. (7) "perp p": |p|^2 E - p p^T
-        inertia += k.inertia_body + (Matrix3::identity() * p.norm_squared() - p * p.transpose()) * m;
-        // eq. (6)-(7): d/dt(R I R^T) = S(w) I^B - I^B S(w); "perp pv" = 2 p.v E - p v^T - v p^T
-        // S(w) I^B column by column; since I^B is symmetric, -I^B S(w) = (S(w) I^B)^T.
+        inertia_com_sum += k.inertia_body;
+        pp += mp * p.transpose();
+        p2 += mp.dot(&p);
+        pv += mp * v.transpose();
+        p_dot_v += mp.dot(&v);
+        // S(w) I^B column by column.
         let w = &k.omega;
         let ib = &k.inertia_body;
-        let s_i = Matrix3::from_columns(&[
+        s_i += Matrix3::from_columns(&[
             w.cross(&ib.column(0).into_owned()),
             w.cross(&ib.column(1).into_owned()),
             w.cross(&ib.column(2).into_owned()),
         ]);
-        inertia_dot += s_i
-            + s_i.transpose()
-            + (Matrix3::identity() * (2.0 * p.dot(&v)) - p * v.transpose() - v * p.transpose()) * m;
-        let iw = k.inertia_body * k.omega;
-        h_int += p.cross(&v) * m + iw;
-        h_int_dot += p.cross(&a) * m + k.omega.cross(&iw) + k.inertia_body * k.omega_dot;
+        let iw = ib * w;
+        h_int += mp.cross(&v) + iw;
+        h_int_dot += mp.cross(&a) + w.cross(&iw) + ib * k.omega_dot;
     }
-    let r_oc1 = first_moment / arm_mass;
+    // eq. (7) "perp p": sum [I_j^B + m_j (|p|^2 E - p p^T)].
+    let mut inertia = inertia_com_sum - pp;
+    // eqs. (6)-(7): d/dt(R I R^T) = S(w) I^B - I^B S(w) = S(w) I^B + (S(w) I^B)^T (I^B is
+    // symmetric); "perp pv" = 2 p.v E - p v^T - v p^T.
+    let mut inertia_dot = s_i + s_i.transpose() - pv - pv.transpose();
+    for i in 0..3 {
+        inertia[(i, i)] += p2;
+        inertia_dot[(i, i)] += 2.0 * p_dot_v;
+    }
+    let (inv_arm_mass, inv_total_mass) = (1.0 / arm_mass, 1.0 / total_mass);
     MutableInertia {
         arm_mass,
         total_mass,
-        r_oc1_body: r_oc1,
-        r_oc1_dot_body: first_moment_dot / arm_mass,
-        r_oc1_ddot_body: first_moment_ddot / arm_mass,
-        r_oc_body: first_moment / total_mass,
-        r_oc_dot_body: first_moment_dot / total_mass,
+        r_oc1_body: first_moment * inv_arm_mass,
+        r_oc1_dot_body: first_moment_dot * inv_arm_mass,
+        r_oc1_ddot_body: first_moment_ddot * inv_arm_mass,
+        r_oc_body: first_moment * inv_total_mass,
+        r_oc_dot_body: first_moment_dot * inv_total_mass,
         inertia_arm_o_body: inertia,
         inertia_arm_o_dot_body: inertia_dot,
         h_int_body: h_int,

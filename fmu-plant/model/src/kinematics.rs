@@ -78,25 +78,35 @@ pub struct ArmKinematics {
     pub links: [LinkKinematics; N_LINKS],
 }
 
-/// `RotX(alpha) RotZ(theta)` in closed form.
-fn rot_x_rot_z(alpha: f64, theta: f64) -> Matrix3<f64> {
-    // alpha = 0 is the common case (Table 2): skip its sin_cos (the result is exact anyway).
-    let (sa, ca) = if alpha == 0.0 { (0.0, 1.0) } else { alpha.sin_cos() };
+/// `r_prev RotX(alpha) RotZ(theta)` in closed form (column combinations: 12 or 24
+/// multiplications instead of a 27-multiplication 3x3 product).
+#[inline]
+fn times_rot_x_rot_z(r_prev: &Matrix3<f64>, alpha: f64, theta: f64) -> Matrix3<f64> {
     let (st, ct) = theta.sin_cos();
-    Matrix3::new(
-        ct,
-        -st,
-        0.0, //
-        ca * st,
-        ca * ct,
-        -sa, //
-        sa * st,
-        sa * ct,
-        ca,
-    )
+    // alpha = 0 is the common case (Table 2): skip its sin_cos and the RotX product.
+    let (c1, c2) = if alpha == 0.0 {
+        (r_prev.column(1).into_owned(), r_prev.column(2).into_owned())
+    } else {
+        // RotX(alpha) columns: e1, (0, ca, sa), (0, -sa, ca).
+        let (sa, ca) = alpha.sin_cos();
+        (r_prev.column(1) * ca + r_prev.column(2) * sa, r_prev.column(2) * ca - r_prev.column(1) * sa)
+    };
+    let c0 = r_prev.column(0);
+    // RotZ(theta) columns: (ct, st, 0), (-st, ct, 0), e3.
+    Matrix3::from_columns(&[c0 * ct + c1 * st, c1 * ct - c0 * st, c2])
+}
+
+/// `R I R^T` for a symmetric `I`, computing the 6 distinct entries only.
+#[inline]
+fn rotate_symmetric(r: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
+    let ri = r * i;
+    let e = |a: usize, b: usize| ri.row(a).dot(&r.row(b));
+    let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
 }
 
 /// Forward kinematics of the arm relative to the body from the modified DH table.
+#[inline]
 pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
     let mut out = ArmKinematics::default();
     // Frame 0 = body frame: R_0 = E, o_0 = 0, at rest relative to the body.
@@ -110,7 +120,7 @@ pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
         let dh = &params.dh[j];
         let link = &params.links[j];
         let theta = joints.q[j] + dh.theta_offset;
-        let r_j: Matrix3<f64> = r_prev * rot_x_rot_z(dh.alpha_prev, theta);
+        let r_j = times_rot_x_rot_z(&r_prev, dh.alpha_prev, theta);
         let axis: Vector3<f64> = r_j.column(2).into();
         // o_j = o_{j-1} + R_{j-1} [a, 0, 0] + R_j [0, 0, d]; this lever is fixed in frame j-1.
         let lever = r_prev.column(0) * dh.a_prev + axis * dh.d;
@@ -130,7 +140,7 @@ pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
             com_acc: ao_j + wd_j.cross(&rc) + w_j.cross(&w_j.cross(&rc)),
             omega: w_j,
             omega_dot: wd_j,
-            inertia_body: r_j * link.inertia_com_link * r_j.transpose(),
+            inertia_body: rotate_symmetric(&r_j, &link.inertia_com_link),
         };
         r_prev = r_j;
         o_prev = o_j;

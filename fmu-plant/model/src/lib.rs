@@ -19,7 +19,9 @@
 //!   [`Plant::tau_cd_body`], [`Plant::r_oc_body`], [`Plant::momentum`], ... The
 //!   dynamics-derived outputs are evaluated at the current state with the last inputs.
 //! - Free functions: [`dynamics`] (the single dynamics evaluation: accelerations, `F_cd`,
-//!   `tau_cd`, [`MutableInertia`]), [`momentum`], [`momentum_conserving_jump`],
+//!   `tau_cd`, [`MutableInertia`]), built from [`arm_terms`] (configuration-only part,
+//!   [`ArmTerms`]) and [`dynamics_with_arm_terms`] or [`stage_accelerations`] (base-state
+//!   part, one RK4 stage); [`momentum`], [`momentum_conserving_jump`],
 //!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
 //!   [`quaternion_from_euler_zyx`].
 //!
@@ -27,6 +29,13 @@
 //!
 //! All types are `Clone + PartialEq + serde`: the FMU state is a clone of [`Plant`]. The
 //! step path does not allocate (fixed-size nalgebra types only).
+//!
+//! Cost: the joint motion is a function of time only, so [`Plant::step`] computes the
+//! configuration-dependent [`ArmTerms`] once per distinct stage time (RK4: `t + dt/2` and
+//! `t + dt`; `t` is the previous step's end, kept in a derived-data cache that is not part of
+//! the state) and each RK4 stage only the base-state-dependent right-hand side and a solve
+//! with the cached factorisation. Results equal the per-stage [`dynamics`] evaluation up to
+//! round-off (same equations, regrouped sums; DESIGN.md section 4).
 
 #![deny(unsafe_code)]
 
@@ -40,7 +49,10 @@ pub mod params;
 pub mod trajectory;
 
 pub use attitude::{euler_zyx_from_quaternion, quaternion_from_euler_zyx};
-pub use dynamics::{BaseState, Derivatives, Inputs, Momentum, dynamics, momentum, momentum_conserving_jump};
+pub use dynamics::{
+    ArmTerms, BaseState, Derivatives, Inputs, Momentum, arm_terms, dynamics, dynamics_with_arm_terms, momentum,
+    momentum_conserving_jump, stage_accelerations,
+};
 pub use inertia::{MutableInertia, mutable_inertia};
 pub use kinematics::{ArmKinematics, JointMotion, LinkKinematics, arm_kinematics};
 pub use params::{DhRow, Link, N_LINKS, Params};
@@ -96,6 +108,66 @@ pub struct Plant {
     inputs: Inputs,
     /// Dynamics evaluated at (`base`, `joints`, `inputs`).
     derivatives: Derivatives,
+    /// Arm terms of the last arm configuration the integrator used (normally `joints`, for
+    /// the next step's first stage). Derived data, not state: see [`ArmCache`].
+    #[serde(skip)]
+    arm_cache: ArmCache,
+}
+
+/// One-entry cache of [`ArmTerms`], keyed by the bits of the [`JointMotion`] they were
+/// computed from.
+///
+/// The arm terms are a deterministic function of `(params, joints)` and the parameters they
+/// use (links, DH table, masses, `J_b`) never change after [`Plant::new`], so a hit returns
+/// exactly the bits a recomputation would give. The cache is therefore not part of the state:
+/// it is not serialized (a restored plant starts empty and recomputes on its first stage),
+/// it compares equal regardless of content, and a clone may carry it or not without
+/// changing any result; a restored state continues bit for bit.
+#[derive(Clone, Default)]
+struct ArmCache {
+    /// False until filled (and after deserialization).
+    valid: bool,
+    /// The joint motion `terms` were computed from.
+    key: JointMotion,
+    terms: ArmTerms,
+}
+
+impl PartialEq for ArmCache {
+    /// Derived data: never makes two plants differ.
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for ArmCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ArmCache").field("valid", &self.valid).field("key", &self.key).finish_non_exhaustive()
+    }
+}
+
+/// Bitwise equality (a hit must reproduce a recomputation exactly, so `-0.0 != 0.0` here).
+#[inline]
+fn same_bits(a: &JointMotion, b: &JointMotion) -> bool {
+    let eq = |x: &[f64; N_LINKS], y: &[f64; N_LINKS]| x.iter().zip(y).all(|(u, v)| u.to_bits() == v.to_bits());
+    eq(&a.q, &b.q) && eq(&a.qd, &b.qd) && eq(&a.qdd, &b.qdd)
+}
+
+impl ArmCache {
+    /// Arm terms at `joints`, recomputed only when they differ (in bits) from the cached key.
+    #[inline]
+    fn get(&mut self, params: &Params, joints: &JointMotion) -> &ArmTerms {
+        if !(self.valid && same_bits(&self.key, joints)) {
+            self.terms = arm_terms(params, joints);
+            self.key = *joints;
+            self.valid = true;
+        }
+        &self.terms
+    }
+
+    /// Arm terms at `joints` if cached.
+    fn peek(&self, joints: &JointMotion) -> Option<&ArmTerms> {
+        (self.valid && same_bits(&self.key, joints)).then_some(&self.terms)
+    }
 }
 
 impl Plant {
@@ -123,8 +195,9 @@ impl Plant {
         let mut base = init.base;
         base.world_from_body.renormalize();
         let inputs = Inputs::default();
-        let derivatives = dynamics(&params, &base, &joints, &inputs);
-        Ok(Plant { params, time: init.time, base, joints, inputs, derivatives })
+        let mut arm_cache = ArmCache::default();
+        let derivatives = dynamics_with_arm_terms(&params, arm_cache.get(&params, &joints), &base, &inputs);
+        Ok(Plant { params, time: init.time, base, joints, inputs, derivatives, arm_cache })
     }
 
     /// Advances the plant from communication point `t` [s] by `h` [s] > 0 with the inputs
@@ -155,6 +228,7 @@ impl Plant {
         }
         inputs.check()?;
         let params = &self.params;
+        let cache = &mut self.arm_cache;
         let t_end = t + h;
         let mut base = self.base;
         let joints_end = match (&params.arm, arm) {
@@ -173,7 +247,7 @@ impl Plant {
                 let mut ta = t;
                 for &tb in &ends[..=n_ends] {
                     let piece = tr.piece_at(0.5 * (ta + tb));
-                    base = integrate(params, &base, ta, tb, inputs, |s| tr.eval_piece(s, piece));
+                    base = integrate(params, cache, &base, ta, tb, inputs, |s| tr.eval_piece(s, piece));
                     // eq. (26) start with a momentum-consistent impulse.
                     if tr.start == StartMode::Impulse && t < tr.t0 && tr.t0 == tb {
                         base = momentum_conserving_jump(
@@ -191,8 +265,10 @@ impl Plant {
                 if !jm.is_finite() {
                     return Err(PlantError(format!("input joint motion must be finite, got {jm:?}")));
                 }
-                base = integrate(params, &base, t, t_end, inputs, |s| jm.extrapolate(s - t));
-                jm.extrapolate(h)
+                base = integrate(params, cache, &base, t, t_end, inputs, |s| jm.extrapolate(s - t));
+                // `t_end - t` (not `h`): the offset the last stage used, so that its cached
+                // arm terms serve the output evaluation below (they differ by round-off).
+                jm.extrapolate(t_end - t)
             }
             (ArmSource::Trajectory(_), Some(_)) => {
                 return Err(PlantError("joint motion given but the arm source is Trajectory (expected None)".into()));
@@ -201,9 +277,12 @@ impl Plant {
                 return Err(PlantError("arm source is External but no joint motion was given".into()));
             }
         };
-        base.world_from_body.renormalize();
+        // No renormalisation here: the last RK4 sub-step returns a normalised quaternion and
+        // the impulse changes only the velocities.
         check_state(params, &base, t_end)?;
-        let derivatives = dynamics(params, &base, &joints_end, inputs);
+        // Output evaluation at t_end: its arm configuration is normally the last stage's, so
+        // the cache hits (and keeps serving the next step's first stage).
+        let derivatives = dynamics_with_arm_terms(params, cache.get(params, &joints_end), &base, inputs);
         if !(derivatives.accel_world.iter().chain(&derivatives.omega_dot_body)).all(|x| x.is_finite()) {
             return Err(PlantError(format!("accelerations became non-finite at t = {t_end}")));
         }
@@ -217,7 +296,10 @@ impl Plant {
 
     /// Dynamics at the current state with other inputs (does not change the plant).
     pub fn evaluate(&self, inputs: &Inputs) -> Derivatives {
-        dynamics(&self.params, &self.base, &self.joints, inputs)
+        match self.arm_cache.peek(&self.joints) {
+            Some(arm) => dynamics_with_arm_terms(&self.params, arm, &self.base, inputs),
+            None => dynamics(&self.params, &self.base, &self.joints, inputs),
+        }
     }
 
     /// Parameters.
@@ -315,8 +397,18 @@ impl Plant {
 
 /// Integrates `[ta, tb]` with `substeps(tb - ta, dt_internal)` equal RK4 steps; `joints(s)`
 /// gives the prescribed joint motion at time `s`.
+///
+/// Arm-term cache: the joint motion depends on time only, so each stage looks its
+/// [`ArmTerms`] up by stage time. RK4 evaluates at `ts`, `ts + dt/2` (k2 and k3, the same
+/// bits), `ts + dt`; the next sub-step's `ts` is normally the same bits as this one's
+/// `ts + dt`, and the first stage of the step normally hits the plant's cache filled by the
+/// previous step's output evaluation (keyed by the joint motion itself, so a miss is only
+/// slower). Per sub-step that is two [`arm_terms`] and two trajectory evaluations instead of
+/// four of each; every stage still solves the exact 6x6 system (DESIGN.md section 4) with
+/// its own base state.
 fn integrate(
     params: &Params,
+    cache: &mut ArmCache,
     base: &BaseState,
     ta: f64,
     tb: f64,
@@ -326,11 +418,18 @@ fn integrate(
     let n = integrator::substeps(tb - ta, params.dt_internal);
     let dt = (tb - ta) / n as f64;
     let mut x = *base;
+    // Bits of the stage time whose arm terms are in `cache` (None: not known yet).
+    let mut cached_time: Option<u64> = None;
     for k in 0..n {
         let ts = ta + k as f64 * dt;
         x = integrator::rk4_step(&x, ts, dt, |s, b| {
-            let d = dynamics(params, b, &joints(s), inputs);
-            (d.accel_world, d.omega_dot_body)
+            let arm = if cached_time == Some(s.to_bits()) {
+                &cache.terms
+            } else {
+                cached_time = Some(s.to_bits());
+                cache.get(params, &joints(s))
+            };
+            stage_accelerations(params, arm, b, inputs)
         });
     }
     x

@@ -143,6 +143,7 @@ impl ArmTrajectory {
     }
 
     /// Joint motion at `t` from the analytic formula of `piece` (eq. 26).
+    #[inline]
     pub fn eval_piece(&self, t: f64, piece: Piece) -> JointMotion {
         let mut out = JointMotion::default();
         let tau = t - self.t0;
@@ -151,8 +152,11 @@ impl ArmTrajectory {
             (Piece::Ramp, StartMode::Blended { duration }) => smoothstep(tau / duration, duration),
             _ => (1.0, 0.0, 0.0),
         };
+        let still = s == 0.0 && sd == 0.0 && sdd == 0.0;
         for (j, js) in self.joints.iter().enumerate() {
-            if s == 0.0 && sd == 0.0 && sdd == 0.0 {
+            // A joint that does not move (no amplitude, e.g. q3, q4 of eq. 26) skips its
+            // sin_cos: the formula below would give `bias + 0`, `0`, `0` up to the sign of zero.
+            if still || js.amplitude == 0.0 {
                 out.q[j] = js.bias;
                 continue;
             }
