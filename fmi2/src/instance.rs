@@ -426,8 +426,12 @@ impl<M: Model> AnyInstance for Instance<M> {
         {
             return Err(Fault::error(format!("step to {} would pass stopTime {stop}", t + h)));
         }
-        self.core.model.do_step(t, h, &self.logger)?;
-        self.core.time = t + h;
+        // The model steps from the instance's own time (checked above to match the master's
+        // currentCommunicationPoint within round-off), as the Reference FMUs do: results do not
+        // depend on how a master computes its time points (t = k h, t += h, nanoseconds).
+        let own_time = self.core.time;
+        self.core.model.do_step(own_time, h, &self.logger)?;
+        self.core.time = own_time + h;
         self.check_finite()
     }
 

@@ -41,7 +41,9 @@ pub trait Model: Clone + Default + Send + Serialize + DeserializeOwned + 'static
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError>;
 
     /// Advances the model from `current_communication_point` by `communication_step_size`,
-    /// with inputs held at the values set before the call.
+    /// with inputs held at the values set before the call. The time passed is the instance's
+    /// own (start time plus the sum of the steps), which the layer has checked to match the
+    /// master's currentCommunicationPoint within round-off.
     fn do_step(
         &mut self,
         current_communication_point: f64,
