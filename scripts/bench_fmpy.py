@@ -85,21 +85,28 @@ def round_trip(dist: pathlib.Path, noop) -> tuple[float, float]:
     return high_level, raw
 
 
-def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop=None, repeats: int = 3) -> float:
-    """Median wall time of the 40 s scenario's loop; with `noop`, every doStep is replaced."""
+def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: int = 5) -> tuple[float, float]:
+    """Best wall time of the 40 s scenario's loop, as is and with every doStep replaced by
+    `noop` (FMPy's floor); the two are interleaved so that both see the same machine load."""
     original = master._Unit.instantiate
+    replace = False
 
     def instantiate(self, *args, **kwargs):
         original(self, *args, **kwargs)
-        if noop is not None:
+        if replace:
             self._do_step = noop
 
     master._Unit.instantiate = instantiate
+    real, floor = [], []
     try:
-        times = [scenario.run(controller, dist=dist, record_every=10).info["wall_time_loop_s"] for _ in range(repeats)]
+        for _ in range(repeats):
+            replace = False
+            real.append(scenario.run(controller, dist=dist, record_every=10).info["wall_time_loop_s"])
+            replace = True
+            floor.append(scenario.run(controller, dist=dist, record_every=10).info["wall_time_loop_s"])
     finally:
         master._Unit.instantiate = original
-    return statistics.median(times)
+    return min(real), min(floor)
 
 
 def main() -> int:
@@ -117,11 +124,10 @@ def main() -> int:
               f"{args.native_plant_ns / high_level:.3f} (FMU2Slave methods), {args.native_plant_ns / raw:.3f} (raw ctypes)")
 
     stop = scenario.STOP_TIME
-    print(f"\n40 s scenario through the FMPy master (scripts/cosim), h = 1 ms, loop wall time (median of 3):")
+    print(f"\n40 s scenario through the FMPy master (scripts/cosim), h = 1 ms, loop wall time (best of 5, interleaved):")
     print(f"{'controller':10} {'FMPy master':>12} {'FMPy floor':>11} {'FMU work':>9} {'share':>6} {'RTF':>6} {'RTF floor':>9}")
     for controller in scenario.CONTROLLERS:
-        total = scenario_loop_seconds(args.dist, controller)
-        floor = scenario_loop_seconds(args.dist, controller, noop)
+        total, floor = scenario_loop_seconds(args.dist, controller, noop)
         work = total - floor
         print(f"{controller:10} {total:11.3f}s {floor:10.3f}s {work:8.3f}s {work / total:6.1%} "
               f"{stop / total:5.0f}x {stop / floor:8.0f}x")

@@ -1,0 +1,213 @@
+"""Packs the closed loop (plant + one controller FMU) as an SSP 1.0 archive.
+
+    .venv/bin/python scripts/ssp_build.py Foftsmc                 # -> dist/FoftsmcLoop.ssp
+    .venv/bin/python scripts/ssp_build.py Pid --dist dist --out /tmp/PidLoop.ssp
+
+The archive holds
+
+    SystemStructure.ssd             SSP 1.0 (namespace http://ssp-standard.org/SSP1/...)
+    resources/AerialManipulator.fmu
+    resources/<Controller>.fmu
+
+`SystemStructure.ssd` has one System with two Components, ``controller`` (first) and
+``plant``, of type ``application/x-fmu-sharedlibrary``. Their Connectors are the connected Real
+inputs and every Real output (so that a master that records connectors, like fmpy.ssp, records
+them all), each with an ``ssc:Real`` type and its unit; the Units used are declared from the
+FMUs' UnitDefinitions. The Connections join every controller input to the plant output of the
+same name, and the plant inputs F, tau_x, tau_y, tau_z to the controller outputs of those
+names. A DefaultExperiment gives 0..40 s; its Annotation (``com.opensimulationplatform``)
+carries the fixed step of 1 ms for libcosim's SSP loader. The SSD is checked against fmpy's
+copy of the SSP 1.0 schema before it is written.
+
+What fmpy.ssp (0.3.32, ``fmpy.ssp.simulation.simulate_ssp``) makes of it, from its source:
+it reads Components (``source``), Connectors (name and kind only: types and units are not
+read), Connections (LinearTransformation parsed, not applied) and the Units; it does not read
+the DefaultExperiment (stop time and step come from the call: ``stop_time`` defaults to 1 s,
+``step_size`` to stop_time/100) nor ParameterBindings (only a ``parameter_set`` argument is
+applied). Hence: no parameter bindings here, and an input connector is written only when it is
+connected (fmpy.ssp sets every input connector on every step, and an unconnected one would be
+wired to the previous connection's source).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+PLANT = "AerialManipulator"
+CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
+#: Component names in the SSD (the same unit names as scripts/cosim).
+PLANT_COMPONENT = "plant"
+CONTROLLER_COMPONENT = "controller"
+START_TIME = 0.0
+STOP_TIME = 40.0
+STEP = 1e-3
+
+NS = {
+    "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
+    "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
+    "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
+}
+_BASE_UNIT_ATTRS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor", "offset")
+
+
+def _q(prefix: str, tag: str) -> str:
+    return f"{{{NS[prefix]}}}{tag}"
+
+
+def _real_ports(md):
+    """(inputs, outputs) of a modelDescription: lists of Real ScalarVariables."""
+    ins = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
+    outs = [v for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return ins, outs
+
+
+def connections_by_name(plant_md, controller_md) -> list[tuple[str, str, str, str]]:
+    """(startElement, startConnector, endElement, endConnector): every Real input of one unit fed
+    by the Real output of the same name of the other."""
+    p_in, p_out = _real_ports(plant_md)
+    c_in, c_out = _real_ports(controller_md)
+    p_out_names = {v.name for v in p_out}
+    c_out_names = {v.name for v in c_out}
+    cons = [(PLANT_COMPONENT, v.name, CONTROLLER_COMPONENT, v.name) for v in c_in if v.name in p_out_names]
+    cons += [(CONTROLLER_COMPONENT, v.name, PLANT_COMPONENT, v.name) for v in p_in if v.name in c_out_names]
+    return cons
+
+
+def system_structure(controller: str, plant_md, controller_md, stop_time: float = STOP_TIME,
+                     step: float = STEP) -> bytes:
+    """The SystemStructure.ssd document (UTF-8 bytes)."""
+    for p, uri in NS.items():
+        ET.register_namespace(p, uri)
+    cons = connections_by_name(plant_md, controller_md)
+    connected_inputs = {(e, c) for _, _, e, c in cons}
+
+    root = ET.Element(_q("ssd", "SystemStructureDescription"),
+                      {"version": "1.0", "name": f"{controller}Loop",
+                       "generationTool": "scripts/ssp_build.py"})
+    system = ET.SubElement(root, _q("ssd", "System"),
+                           {"name": f"{controller}Loop",
+                            "description": f"AerialManipulator closed loop with the {controller} controller"})
+    elements = ET.SubElement(system, _q("ssd", "Elements"))
+    units_used: dict[str, object] = {}
+    for comp_name, ident, md in ((CONTROLLER_COMPONENT, controller, controller_md),
+                                 (PLANT_COMPONENT, PLANT, plant_md)):
+        comp = ET.SubElement(elements, _q("ssd", "Component"),
+                             {"name": comp_name, "type": "application/x-fmu-sharedlibrary",
+                              "source": f"resources/{ident}.fmu"})
+        connectors = ET.SubElement(comp, _q("ssd", "Connectors"))
+        ins, outs = _real_ports(md)
+        unit_defs = {u.name: u for u in md.unitDefinitions}
+        for kind, vs in (("input", [v for v in ins if (comp_name, v.name) in connected_inputs]), ("output", outs)):
+            for v in vs:
+                c = ET.SubElement(connectors, _q("ssd", "Connector"), {"name": v.name, "kind": kind})
+                attrs = {}
+                if v.unit:
+                    attrs["unit"] = v.unit
+                    if v.unit in unit_defs:
+                        units_used.setdefault(v.unit, unit_defs[v.unit])
+                    else:  # no UnitDefinition: declared with an empty BaseUnit
+                        units_used.setdefault(v.unit, None)
+                ET.SubElement(c, _q("ssc", "Real"), attrs)
+    connections = ET.SubElement(system, _q("ssd", "Connections"))
+    for se, sc, ee, ec in cons:
+        ET.SubElement(connections, _q("ssd", "Connection"),
+                      {"startElement": se, "startConnector": sc, "endElement": ee, "endConnector": ec})
+
+    if units_used:
+        units = ET.SubElement(root, _q("ssd", "Units"))
+        for name in sorted(units_used):
+            u = ET.SubElement(units, _q("ssc", "Unit"), {"name": name})
+            base = {}
+            bu = getattr(units_used[name], "baseUnit", None)
+            if bu is not None:
+                for a in _BASE_UNIT_ATTRS:
+                    val = getattr(bu, a, None)
+                    default = 1.0 if a == "factor" else 0
+                    if val is not None and float(val) != float(default):
+                        base[a] = repr(float(val)) if a in ("factor", "offset") else str(int(val))
+            ET.SubElement(u, _q("ssc", "BaseUnit"), base)
+
+    de = ET.SubElement(root, _q("ssd", "DefaultExperiment"),
+                       {"startTime": repr(START_TIME), "stopTime": repr(float(stop_time))})
+    ann = ET.SubElement(ET.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"),
+                        {"type": "com.opensimulationplatform"})
+    alg = ET.SubElement(ann, _q("osp", "Algorithm"))
+    ET.SubElement(alg, _q("osp", "FixedStepAlgorithm"), {"baseStepSize": repr(float(step))})
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True) + b"\n"
+
+
+def validate_ssd(xml: bytes) -> None:
+    """Checks the SSD against the SSP 1.0 schema shipped with fmpy (what read_ssd validates)."""
+    from fmpy.ssp.ssd import validate_tree
+    from lxml import etree
+
+    validate_tree(etree.fromstring(xml), "SystemStructureDescription.xsd")
+
+
+def build_ssp(controller: str, dist: str | os.PathLike = REPO / "dist", out: str | os.PathLike | None = None,
+              stop_time: float = STOP_TIME, step: float = STEP) -> Path:
+    """Writes the SSP of `controller` + plant; returns its path (default dist/<controller>Loop.ssp)."""
+    import fmpy
+
+    if controller not in CONTROLLERS:
+        raise ValueError(f"unknown controller {controller!r}; expected one of {', '.join(CONTROLLERS)}")
+    dist = Path(dist)
+    fmus = {PLANT: dist / f"{PLANT}.fmu", controller: dist / f"{controller}.fmu"}
+    for p in fmus.values():
+        if not p.is_file():
+            raise FileNotFoundError(f"FMU not found: {p} (build: cargo run --release -p fmu-pack -- build)")
+    plant_md = fmpy.read_model_description(str(fmus[PLANT]), validate=False)
+    controller_md = fmpy.read_model_description(str(fmus[controller]), validate=False)
+    xml = system_structure(controller, plant_md, controller_md, stop_time, step)
+    validate_ssd(xml)
+    out = Path(out) if out is not None else dist / f"{controller}Loop.ssp"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    # Write next to the target, then rename: a reader never sees a half-written archive.
+    fd, tmp = tempfile.mkstemp(prefix=out.name + ".", suffix=".tmp", dir=out.parent)
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+            zf.writestr("SystemStructure.ssd", xml)
+            for ident, p in fmus.items():
+                # FMUs are zip archives already: store them without recompression.
+                zf.write(p, f"resources/{ident}.fmu", compress_type=zipfile.ZIP_STORED)
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description="Write dist/<Controller>Loop.ssp: plant + controller as an SSP 1.0 archive.")
+    ap.add_argument("controllers", nargs="*", default=list(CONTROLLERS), metavar="CONTROLLER",
+                    help=f"one or more of {', '.join(CONTROLLERS)} (default: all)")
+    ap.add_argument("--dist", default=str(REPO / "dist"), help="directory with the FMUs (default: dist/)")
+    ap.add_argument("--out", help="output .ssp path (only with one controller; default DIST/<Controller>Loop.ssp)")
+    ap.add_argument("--stop-time", type=float, default=STOP_TIME, help="DefaultExperiment stopTime (default 40)")
+    args = ap.parse_args(argv)
+    if args.out and len(args.controllers) != 1:
+        ap.error("--out needs exactly one controller")
+    for c in args.controllers:
+        if c not in CONTROLLERS:
+            ap.error(f"unknown controller {c!r}; expected one of {', '.join(CONTROLLERS)}")
+    try:
+        for c in args.controllers:
+            print(build_ssp(c, args.dist, args.out, args.stop_time))
+    except FileNotFoundError as e:
+        print(f"ssp_build: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,319 @@
+"""The closed loop in two other masters: fmpy.ssp (from the SSP archive of scripts/ssp_build.py)
+and libcosim (scripts/libcosim_loop.py), against the FMPy master scripts/cosim.
+
+What the two masters do (read from fmpy/ssp/simulation.py, and measured here):
+
+* fmpy.ssp (``simulate_ssp``) is Jacobi: every component steps with the connector values of
+  the previous step, then the connections are applied. It differs from
+  ``scripts/cosim --algorithm jacobi`` in two ways: (1) no initial exchange: every connector
+  starts at 0.0, so the first step runs with all inputs 0 (the master gives the units each
+  other's initial outputs); (2) time is accumulated, ``t += h``, while the master uses
+  ``t_k = k*h``: by 12 s the communication point has drifted by about 1e-12 s (not ulps).
+  Its row i is labelled t_i but holds the outputs after the step, at t_{i+1}.
+* libcosim's fixed-step algorithm is Jacobi too, with the same initial exchange as the master
+  (rows 0..8 agree bit for bit). It passes t_k = (k * 10^6 ns) converted to double seconds,
+  which is the double nearest k/1000 (not k*0.001), and h_k = t_{k+1} - t_k (the difference
+  of those doubles, not 0.001): both differ from the master in the last bits.
+
+So each comparison is made twice: bit for bit against an FMU2Slave Jacobi loop with exactly
+that master's initialisation and time values (which shows that the SSP / the libcosim wiring
+is the scenario's wiring and nothing else differs), and against scripts/cosim itself, to a
+tolerance. The loop amplifies last-bit differences of t and h, the sliding-mode controllers
+most (their switching terms turn a 1e-16 change into a different chattering sequence). Which
+master is hit depends on how the plant build uses t and h: with one build of the day fmpy.ssp
+(accumulated t) was the one that drifted and libcosim agreed to 1e-8 until 10 s; with the next
+build (rebuilt during this work) fmpy.ssp-PID became bit-identical to the master and libcosim
+(varying h_k) drifted instead, FOFTSMC by up to 7.6e-4 rad in theta from 7 s on. Up to 5 s
+both agree with the master within 1e-12 on every build; the tolerances below are per
+controller and window, set from those measurements.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+import zipfile
+
+import numpy as np
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "scripts"))
+
+from cosim import scenario  # noqa: E402
+from cosim.master import Result  # noqa: E402
+import ssp_build  # noqa: E402
+
+DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+PYTHON = sys.executable
+T = 12.0  # s: the arm motion starts at 10 s
+H = 1e-3
+N = round(T / H)
+COMMANDS = ["F", "tau_x", "tau_y", "tau_z"]
+COLUMNS = scenario.PLANT_OUTPUTS + COMMANDS
+STATES = ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r"]
+POSE = ["x", "y", "z", "phi", "theta", "psi"]  # m, rad
+RATES = ["vx", "vy", "vz", "p", "q", "r"]     # m/s, rad/s
+CONTROLLERS = ("Foftsmc", "Pid")
+
+
+def _require_fmus():
+    missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
+    if missing:
+        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+
+
+# ---------------------------------------------------------------------------------------
+# An independent Jacobi loop on FMU2Slave, with the initialisation and the (t_k, h_k) given
+# ---------------------------------------------------------------------------------------
+
+
+def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool) -> np.ndarray:
+    """Rows k = 0..n-1: COLUMNS after step k (plant outputs at t_{k+1}, the command computed in
+    step k). `times(k)`, `steps(k)`: the communication point and step size of step k."""
+    import fmpy
+    from fmpy.fmi2 import FMU2Slave
+
+    units = {}
+    for role, ident in (("controller", controller), ("plant", scenario.PLANT)):
+        path = str(DIST / f"{ident}.fmu")
+        md = fmpy.read_model_description(path, validate=False)
+        slave = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier=ident, instanceName=role)
+        var = {v.name: v for v in md.modelVariables}
+        units[role] = {"s": slave, "var": var,
+                       "ins": [v.name for v in md.modelVariables if v.causality == "input" and v.type == "Real"],
+                       "outs": [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]}
+    c, p = units["controller"], units["plant"]
+    c["ins"] = [x for x in c["ins"] if x in p["outs"]]
+    p["ins"] = [x for x in p["ins"] if x in c["outs"]]
+    for u in units.values():
+        u["ivr"] = [u["var"][x].valueReference for x in u["ins"]]
+        u["ovr"] = [u["var"][x].valueReference for x in u["outs"]]
+        u["s"].instantiate()
+        u["s"].setupExperiment(startTime=0.0)
+        u["s"].enterInitializationMode()
+
+    def outputs(u):
+        return dict(zip(u["outs"], u["s"].getReal(u["ovr"])))
+
+    if init_exchange:  # as scripts/cosim and libcosim: outputs -> inputs before exitInitializationMode
+        oc, op = outputs(c), outputs(p)
+        c["s"].setReal(c["ivr"], [op[x] for x in c["ins"]])
+        p["s"].setReal(p["ivr"], [oc[x] for x in p["ins"]])
+    for u in units.values():
+        u["s"].exitInitializationMode()
+    if init_exchange:
+        oc, op = outputs(c), outputs(p)
+    else:  # as fmpy.ssp: every connector starts at 0.0
+        oc, op = dict.fromkeys(c["outs"], 0.0), dict.fromkeys(p["outs"], 0.0)
+    rows = np.empty((n, len(COLUMNS)))
+    try:
+        for k in range(n):
+            c["s"].setReal(c["ivr"], [op[x] for x in c["ins"]])
+            p["s"].setReal(p["ivr"], [oc[x] for x in p["ins"]])
+            t, h = times(k), steps(k)
+            c["s"].doStep(t, h)
+            p["s"].doStep(t, h)
+            oc, op = outputs(c), outputs(p)
+            rows[k] = [op[x] for x in scenario.PLANT_OUTPUTS] + [oc[x] for x in COMMANDS]
+    finally:
+        for u in units.values():
+            u["s"].terminate()
+            u["s"].freeInstance()
+    return rows
+
+
+def _accumulated(n: int, h: float) -> list[float]:
+    t, out = 0.0, []
+    for _ in range(n + 1):
+        out.append(t)
+        t += h
+    return out
+
+
+def _libcosim_time(k: int) -> float:
+    """libcosim's double time of step k: k*10^6 ns as double seconds (nearest double to k/1000)."""
+    return (k * 1_000_000) / 1e9
+
+
+def assert_bit_identical(a: np.ndarray, b: np.ndarray, what: str) -> None:
+    diff = np.nonzero((a != b).any(axis=1))[0]
+    if len(diff):
+        k = int(diff[0])
+        j = int(np.argmax(a[k] != b[k]))
+        pytest.fail(f"{what}: first difference in row {k}, {COLUMNS[j]}: {a[k, j]!r} vs {b[k, j]!r}")
+
+
+def max_abs_diff(a: np.ndarray, b: np.ndarray, names, rows=slice(None)) -> dict[str, float]:
+    return {n: float(np.max(np.abs(a[rows, COLUMNS.index(n)] - b[rows, COLUMNS.index(n)]))) for n in names}
+
+
+def check_windows(a: np.ndarray, b: np.ndarray, windows, what: str) -> None:
+    """Rows k at t_{k+1}; per window (lo, hi, pose tolerance, rates tolerance)."""
+    t = (np.arange(len(a)) + 1) * H
+    for lo, hi, tol_pose, tol_rates in windows:
+        rows = (t > lo) & (t <= hi)
+        for names, tol in ((POSE, tol_pose), (RATES, tol_rates)):
+            d = max_abs_diff(a, b, names, rows)
+            worst = max(d, key=d.get)
+            assert d[worst] < tol, f"{what}, {lo}..{hi} s: {worst} differs by {d[worst]:.3g} (tolerance {tol:g})"
+
+
+@pytest.fixture(scope="module")
+def master_jacobi() -> dict[str, np.ndarray]:
+    """scripts/cosim, --algorithm jacobi, 12 s: rows 1..N (t_1..t_N), COLUMNS. Row k of the
+    master holds the plant at t_k and the command held over [t_k, t_k+h), computed in step k-1."""
+    _require_fmus()
+    out = {}
+    for c in CONTROLLERS:
+        r = scenario.run(c, DIST, stop_time=T, settings=scenario.Settings(algorithm="jacobi"))
+        out[c] = np.array([r[n][1:N + 1] for n in COLUMNS]).T
+    return out
+
+
+# ---------------------------------------------------------------------------------------
+# 1. The SSP archive
+# ---------------------------------------------------------------------------------------
+
+
+def test_ssp_archive_layout(tmp_path):
+    _require_fmus()
+    from fmpy.ssp.ssd import find_components, get_connections, read_ssd
+
+    path = ssp_build.build_ssp("Foftsmc", DIST, tmp_path / "FoftsmcLoop.ssp")
+    with zipfile.ZipFile(path) as zf:
+        assert sorted(zf.namelist()) == ["SystemStructure.ssd", "resources/AerialManipulator.fmu",
+                                         "resources/Foftsmc.fmu"]
+        assert zf.read("resources/Foftsmc.fmu") == (DIST / "Foftsmc.fmu").read_bytes()
+        xml = zf.read("SystemStructure.ssd").decode()
+    assert 'version="1.0"' in xml and 'stopTime="40.0"' in xml and 'baseStepSize="0.001"' in xml
+    ssd = read_ssd(str(path))  # validates against the SSP 1.0 schema
+    comps = find_components(ssd.system)
+    assert [(c.name, c.source) for c in comps] == [("controller", "resources/Foftsmc.fmu"),
+                                                   ("plant", "resources/AerialManipulator.fmu")]
+    cons = {(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)}
+    expected = {("plant", n, "controller", n) for n in STATES + [f"{k}_cd_{a}" for k in ("F", "tau") for a in "xyz"]}
+    expected |= {("controller", n, "plant", n) for n in COMMANDS}
+    assert cons == expected
+    plant = next(c for c in comps if c.name == "plant")
+    assert [x.name for x in plant.connectors if x.kind == "output"] == scenario.PLANT_OUTPUTS
+
+
+def test_ssp_build_cli(tmp_path):
+    out = tmp_path / "p.ssp"
+    r = subprocess.run([PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Pid", "--dist", str(DIST), "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert out.is_file() and r.stdout.strip() == str(out)
+    r = subprocess.run([PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Nope", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "Nope" in r.stderr
+
+
+# ---------------------------------------------------------------------------------------
+# 2. fmpy.ssp
+# ---------------------------------------------------------------------------------------
+
+# fmpy.ssp vs scripts/cosim (Jacobi), 12 s: max |difference| allowed per window. The cause is
+# the accumulated time (drift ~1e-12 s by 12 s, amplified by the loop); the zero first-step
+# inputs alone account for < 1e-9 (measured: replacing the accumulated time by k*h leaves
+# 5e-11 m in x, 5e-10 rad in theta for FOFTSMC).
+SSP_TOL = {
+    # controller: [(t_from, t_to, tolerance on POSE, tolerance on RATES)]. Measured maxima, on
+    # two FMU builds of the same day (the second integrates differently in time): up to 5 s
+    # pose <= 9e-14, rates <= 1.2e-12 for both; over 12 s PID 0 (bit-identical) or pose 4.8e-7,
+    # rates 2.0e-5 (q); FOFTSMC 1.3e-9 / 3.9e-8 or, when the chattering decorrelates,
+    # theta 7.6e-4 rad, q 3.9e-2 rad/s.
+    "Pid": [(0.0, 5.0, 1e-10, 1e-10), (0.0, T, 1e-5, 2e-4)],
+    "Foftsmc": [(0.0, 5.0, 1e-10, 1e-10), (0.0, T, 5e-3, 0.2)],
+}
+
+
+@pytest.fixture(scope="module")
+def ssp_runs(tmp_path_factory) -> dict[str, np.ndarray]:
+    """fmpy.ssp.simulation.simulate_ssp(stop_time=12, step_size=1e-3): rows 0..N-1 (after step
+    k, at t_{k+1}), COLUMNS."""
+    _require_fmus()
+    from fmpy.ssp.simulation import simulate_ssp
+
+    d = tmp_path_factory.mktemp("ssp")
+    out = {}
+    for c in CONTROLLERS:
+        path = ssp_build.build_ssp(c, DIST, d / f"{c}Loop.ssp")
+        r = simulate_ssp(str(path), stop_time=T, step_size=H)
+        # `while time < stop_time` with time accumulated: 12001 steps here (the last to 12.001).
+        assert len(r) >= N
+        out[c] = np.array([r[("plant." if n in scenario.PLANT_OUTPUTS else "controller.") + n][:N] for n in COLUMNS]).T
+    return out
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_fmpy_ssp_is_jacobi_with_zero_start_and_accumulated_time(ssp_runs, controller):
+    """Bit for bit: fmpy.ssp = a Jacobi loop with all inputs 0 on the first step and t += h."""
+    ts = _accumulated(N, H)
+    rows = jacobi_loop(controller, N, lambda k: ts[k], lambda k: H, init_exchange=False)
+    assert_bit_identical(ssp_runs[controller], rows, f"fmpy.ssp vs the Jacobi loop ({controller})")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_master_jacobi_is_the_same_loop_with_exchange_and_kh(master_jacobi, controller):
+    """Bit for bit: scripts/cosim --algorithm jacobi = that loop with the initial exchange and t_k = k*h."""
+    rows = jacobi_loop(controller, N, lambda k: k * H, lambda k: H, init_exchange=True)
+    assert_bit_identical(master_jacobi[controller], rows, f"scripts/cosim jacobi vs the Jacobi loop ({controller})")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_fmpy_ssp_agrees_with_master(ssp_runs, master_jacobi, controller):
+    check_windows(ssp_runs[controller], master_jacobi[controller], SSP_TOL[controller], f"fmpy.ssp vs scripts/cosim ({controller})")
+
+
+# ---------------------------------------------------------------------------------------
+# 3. libcosim (in a subprocess: a crash in libcosim or an FMU cannot take pytest down)
+# ---------------------------------------------------------------------------------------
+
+# libcosim vs scripts/cosim (Jacobi): max |difference| allowed on STATES per window.
+LIBCOSIM_TOL = {
+    # Measured on the same two FMU builds: up to 5 s pose <= 5.6e-13, rates <= 8.3e-12 for
+    # both; over 12 s PID pose 4.0e-14 / 4.8e-7, rates 1.3e-13 / 2.0e-5; FOFTSMC theta 7.6e-4
+    # rad, q 4.4e-2 rad/s (both builds: the chattering decorrelates, at 11 s or at 7 s).
+    "Pid": [(0.0, 5.0, 1e-10, 1e-10), (0.0, T, 1e-5, 2e-4)],
+    "Foftsmc": [(0.0, 5.0, 1e-10, 1e-10), (0.0, T, 5e-3, 0.2)],
+}
+
+
+@pytest.fixture(scope="module")
+def libcosim_runs(tmp_path_factory) -> dict[str, np.ndarray]:
+    """scripts/libcosim_loop.py, 12 s: rows 1..N (t_1..t_N), COLUMNS; also checks row 0."""
+    _require_fmus()
+    d = tmp_path_factory.mktemp("libcosim")
+    out = {}
+    for c in CONTROLLERS:
+        csv = d / f"{c}.csv"
+        cmd = [PYTHON, str(REPO / "scripts" / "libcosim_loop.py"), c, "--dist", str(DIST),
+               "--stop-time", str(T), "--out", str(csv)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 0, (
+            f"libcosim run failed with rc {proc.returncode} (negative = killed by signal)\n{proc.stderr[-3000:]}")
+        r = Result.read_csv(csv)
+        assert len(r.time) == N + 1 and r.time[-1] == T
+        out[c] = np.array([r[n][1:] for n in COLUMNS]).T
+    return out
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_libcosim_is_jacobi_with_nanosecond_time(libcosim_runs, controller):
+    """Bit for bit: libcosim = the Jacobi loop with the initial exchange, t_k = (k*10^6 ns)/1e9
+    and h_k = t_{k+1} - t_k."""
+    rows = jacobi_loop(controller, N, _libcosim_time, lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
+                       init_exchange=True)
+    assert_bit_identical(libcosim_runs[controller], rows, f"libcosim vs the Jacobi loop ({controller})")
+
+
+@pytest.mark.parametrize("controller", CONTROLLERS)
+def test_libcosim_agrees_with_master(libcosim_runs, master_jacobi, controller):
+    a, b = libcosim_runs[controller], master_jacobi[controller]
+    # The initial exchange and the first steps are the master's: identical up to t = 8 ms.
+    assert np.array_equal(a[:8], b[:8])
+    check_windows(a, b, LIBCOSIM_TOL[controller], f"libcosim vs scripts/cosim ({controller})")
