@@ -15,15 +15,6 @@ fn fmu(identifier: &str) -> Fmu {
     Fmu::new(fmu_controller::fmi2_api(), description)
 }
 
-fn vr(fmu: &Fmu, name: &str) -> u32 {
-    fmu.description
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
-}
-
 const MEASURED: [&str; 18] = [
     "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r", "F_cd_x", "F_cd_y", "F_cd_z", "tau_cd_x",
     "tau_cd_y", "tau_cd_z",
@@ -65,8 +56,8 @@ fn split(inputs: &[f64; 18]) -> (Measurement, Disturbance) {
 /// Runs the FMU for `n` communication steps of `h`, inputs refreshed every `input_period`
 /// steps; returns F, tau_x, tau_y, tau_z after each step.
 fn run_fmu(i: &Instance<'_>, h: f64, n: usize, input_period: usize) -> Vec<[f64; 4]> {
-    let inputs: Vec<u32> = MEASURED.iter().map(|name| vr(i.fmu, name)).collect();
-    let outputs: Vec<u32> = ["F", "tau_x", "tau_y", "tau_z"].iter().map(|name| vr(i.fmu, name)).collect();
+    let inputs: Vec<u32> = MEASURED.iter().map(|name| i.fmu.vr(name)).collect();
+    let outputs: Vec<u32> = ["F", "tau_x", "tau_y", "tau_z"].iter().map(|name| i.fmu.vr(name)).collect();
     let mut trace = Vec::new();
     let mut t = 0.0;
     for k in 0..n {
@@ -138,11 +129,11 @@ fn external_reference_mode_tracks_the_reference_inputs() {
     let i = fmu.instantiate("external");
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
-    assert_eq!(i.set_integer(&[vr(&fmu, "reference_mode")], &[1]), OK);
+    assert_eq!(i.set_integer(&[fmu.vr("reference_mode")], &[1]), OK);
     assert_eq!(i.exit_initialization(), OK);
-    assert_eq!(i.set_real(&[vr(&fmu, "x_ref_in"), vr(&fmu, "z_ref_in")], &[0.25, -2.0]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("x_ref_in"), fmu.vr("z_ref_in")], &[0.25, -2.0]), OK);
     assert_eq!(i.do_step(0.0, 1e-3), OK);
-    assert_eq!(i.get_real(&[vr(&fmu, "x_r"), vr(&fmu, "z_r")]).unwrap(), vec![0.25, -2.0]);
+    assert_eq!(i.get_real(&[fmu.vr("x_r"), fmu.vr("z_r")]).unwrap(), vec![0.25, -2.0]);
 }
 
 #[test]
@@ -150,13 +141,13 @@ fn invalid_parameters_are_rejected_with_a_message() {
     let fmu = fmu("Foftsmc");
     // Outside the declared range: refused when set.
     let i = fmu.instantiate("range");
-    assert_eq!(i.set_real(&[vr(&fmu, "gamma_p1")], &[1.5]), ERROR);
+    assert_eq!(i.set_real(&[fmu.vr("gamma_p1")], &[1.5]), ERROR);
     assert!(i.logged("outside its range"), "{:?}", i.log_entries());
     // Inconsistent values: refused when initialization ends, naming the parameter.
     let i = fmu.instantiate("inconsistent");
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
-    assert_eq!(i.set_real(&[vr(&fmu, "thrust_max")], &[0.0]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("thrust_max")], &[0.0]), OK);
     assert_eq!(i.exit_initialization(), ERROR);
     assert!(i.logged("thrust_max"), "{:?}", i.log_entries());
     // Each FMU lists only its own parameters.

@@ -15,19 +15,6 @@ fn fmu() -> Fmu {
     Fmu::new(fmu_plant::fmi2_api(), describe::<AerialManipulatorFmu>().unwrap())
 }
 
-fn vr(fmu: &Fmu, name: &str) -> u32 {
-    fmu.description
-        .variables
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable '{name}'"))
-        .value_reference
-}
-
-fn vrs(fmu: &Fmu, names: &[&str]) -> Vec<u32> {
-    names.iter().map(|n| vr(fmu, n)).collect()
-}
-
 /// The Real outputs, in the order of the variable table.
 const OUTPUTS: [&str; 25] = [
     "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r", "q1", "q2", "q3", "q4", "F_cd_x", "F_cd_y",
@@ -60,7 +47,7 @@ fn open_loop_inputs(t: f64) -> Inputs {
 fn set_inputs(i: &Instance<'_>, fmu: &Fmu, u: &Inputs) {
     let names = ["F", "tau_x", "tau_y", "tau_z"];
     let values = [u.thrust, u.torque_body.x, u.torque_body.y, u.torque_body.z];
-    assert_eq!(i.set_real(&vrs(fmu, &names), &values), OK, "{:?}", i.log_entries());
+    assert_eq!(i.set_real(&fmu.vrs(&names), &values), OK, "{:?}", i.log_entries());
 }
 
 /// Instantiated, in InitializationMode, with the integer parameters set.
@@ -69,14 +56,14 @@ fn instance_in_init<'a>(fmu: &'a Fmu, name: &str, integers: &[(&str, i32)]) -> I
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
     for &(n, v) in integers {
-        assert_eq!(i.set_integer(&[vr(fmu, n)], &[v]), OK, "{:?}", i.log_entries());
+        assert_eq!(i.set_integer(&[fmu.vr(n)], &[v]), OK, "{:?}", i.log_entries());
     }
     i
 }
 
 fn open_loop_matches_plant(start_mode: i32, start: StartMode) {
     let fmu = fmu();
-    let outputs = vrs(&fmu, &OUTPUTS);
+    let outputs = fmu.vrs(&OUTPUTS);
     assert_eq!(outputs, fmu.value_references(BaseType::Real, Some(Causality::Output)));
     let i = instance_in_init(&fmu, "open-loop", &[("arm_start_mode", start_mode)]);
     set_inputs(&i, &fmu, &open_loop_inputs(0.0));
@@ -101,7 +88,7 @@ fn open_loop_matches_plant(start_mode: i32, start: StartMode) {
     }
     assert!(t > 12.0 - 1e-9);
     // The arm has moved and is coupled to the base.
-    let q1 = i.get_real(&[vr(&fmu, "q1")]).unwrap()[0];
+    let q1 = i.get_real(&[fmu.vr("q1")]).unwrap()[0];
     assert!((q1 - std::f64::consts::PI / 5.0 * (std::f64::consts::PI / 15.0 * (t - 10.0)).sin()).abs() < 1e-12);
     assert!(q1 > 0.2, "q1 = {q1}");
 }
@@ -123,14 +110,14 @@ fn run_to_12s(external: bool, start_mode: i32, h: f64) -> Vec<f64> {
     let fmu = fmu();
     let source = if external { 1 } else { 0 };
     let i = instance_in_init(&fmu, "arm-source", &[("arm_source", source), ("arm_start_mode", start_mode)]);
-    assert_eq!(i.set_real(&[vr(&fmu, "dt_internal")], &[h]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("dt_internal")], &[h]), OK);
     let joint_vrs: Vec<u32> = (1..=4)
         .flat_map(|j| [format!("q{j}_in"), format!("qd{j}_in"), format!("qdd{j}_in")])
-        .map(|n| vr(&fmu, &n))
+        .map(|n| fmu.vr(&n))
         .collect();
     let start = match start_mode {
         0 => StartMode::Paper,
-        _ => StartMode::Blended { duration: i.get_real(&[vr(&fmu, "arm_blend_duration")]).unwrap()[0] },
+        _ => StartMode::Blended { duration: i.get_real(&[fmu.vr("arm_blend_duration")]).unwrap()[0] },
     };
     let trajectory = ArmTrajectory::paper(10.0, start);
     let set_joints = |t: f64| {
@@ -151,13 +138,13 @@ fn run_to_12s(external: bool, start_mode: i32, h: f64) -> Vec<f64> {
         assert_eq!(i.do_step(t, h), OK, "{:?}", i.log_entries());
         t += h;
     }
-    let q = i.get_real(&vrs(&fmu, &["q1", "q2", "q3", "q4"])).unwrap();
+    let q = i.get_real(&fmu.vrs(&["q1", "q2", "q3", "q4"])).unwrap();
     let expected = trajectory.eval(t);
     for (j, (q, expected)) in q.iter().zip(expected.q).enumerate() {
         // Constant-qdd extrapolation over one step: O(h^3) in q.
         assert!((q - expected).abs() < 1e-7, "q{}: {q} vs {expected}", j + 1);
     }
-    i.get_real(&vrs(&fmu, &OUTPUTS[..12])).unwrap()
+    i.get_real(&fmu.vrs(&OUTPUTS[..12])).unwrap()
 }
 
 /// Bit patterns of one row of values (NaN-safe, -0.0 distinct).
@@ -193,10 +180,10 @@ fn r_oc_after_init(link_mass_scale: f64) -> Vector3<f64> {
     let fmu = fmu();
     let i = instance_in_init(&fmu, "masses", &[]);
     let names = ["link1_mass", "link2_mass", "link3_mass", "link4_mass"];
-    let masses: Vec<f64> = i.get_real(&vrs(&fmu, &names)).unwrap().iter().map(|m| m * link_mass_scale).collect();
-    assert_eq!(i.set_real(&vrs(&fmu, &names), &masses), OK);
+    let masses: Vec<f64> = i.get_real(&fmu.vrs(&names)).unwrap().iter().map(|m| m * link_mass_scale).collect();
+    assert_eq!(i.set_real(&fmu.vrs(&names), &masses), OK);
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.log_entries());
-    Vector3::from_vec(i.get_real(&vrs(&fmu, &["r_oc_x", "r_oc_y", "r_oc_z"])).unwrap())
+    Vector3::from_vec(i.get_real(&fmu.vrs(&["r_oc_x", "r_oc_y", "r_oc_z"])).unwrap())
 }
 
 #[test]
@@ -218,15 +205,15 @@ fn bad_parameters_are_errors_with_a_message() {
     // Rejected at set time: outside the declared range.
     for (name, value) in [("m_b", -1.0), ("link2_mass", 0.0), ("dt_internal", 1.0), ("dt_internal", 1e-9)] {
         let i = instance_in_init(&fmu, "bad-set", &[]);
-        assert_eq!(i.set_real(&[vr(&fmu, name)], &[value]), ERROR, "{name} = {value} accepted");
+        assert_eq!(i.set_real(&[fmu.vr(name)], &[value]), ERROR, "{name} = {value} accepted");
         assert!(i.logged(&format!("of '{name}' is outside its range")), "{:?}", i.log_entries());
     }
     let i = instance_in_init(&fmu, "bad-set", &[]);
-    assert_eq!(i.set_integer(&[vr(&fmu, "arm_start_mode")], &[3]), ERROR);
+    assert_eq!(i.set_integer(&[fmu.vr("arm_start_mode")], &[3]), ERROR);
     // Rejected in fmi2ExitInitializationMode: inertia matrices that are not positive definite.
     for (name, value, needle) in [("link3_I_yy", 0.0, "link3_I_*"), ("J_b_xy", 0.1, "J_b_*")] {
         let i = instance_in_init(&fmu, "bad-exit", &[]);
-        assert_eq!(i.set_real(&[vr(&fmu, name)], &[value]), OK);
+        assert_eq!(i.set_real(&[fmu.vr(name)], &[value]), OK);
         assert_eq!(i.exit_initialization(), ERROR, "{name} = {value} accepted");
         assert!(i.logged(&format!("parameters {needle} must form a positive definite")), "{:?}", i.log_entries());
         assert_eq!(i.do_step(0.0, H), ERROR);
@@ -237,7 +224,7 @@ fn bad_parameters_are_errors_with_a_message() {
 fn a_diverging_state_is_an_error_naming_the_quantity() {
     let fmu = fmu();
     let i = instance_in_init(&fmu, "diverging", &[]);
-    assert_eq!(i.set_real(&[vr(&fmu, "F")], &[1e9]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("F")], &[1e9]), OK);
     assert_eq!(i.exit_initialization(), OK);
     let mut t = 0.0;
     let status = loop {
@@ -255,7 +242,7 @@ fn a_diverging_state_is_an_error_naming_the_quantity() {
 #[test]
 fn outputs_change_only_in_do_step() {
     let fmu = fmu();
-    let outputs = vrs(&fmu, &OUTPUTS);
+    let outputs = fmu.vrs(&OUTPUTS);
     let i = instance_in_init(&fmu, "no-feedthrough", &[]);
     assert_eq!(i.exit_initialization(), OK);
     let after_init = i.get_real(&outputs).unwrap();
@@ -276,10 +263,10 @@ fn an_unconnected_plant_hovers() {
     // Start value of F is the hover thrust m_UAM g, so the vertical acceleration of the system
     // COM is zero at first (the COM offset's gravity moment tilts the UAV only slowly; O itself
     // moves as the UAV starts to rotate about the COM).
-    let f = i.get_real(&[vr(&fmu, "F")]).unwrap()[0];
+    let f = i.get_real(&[fmu.vr("F")]).unwrap()[0];
     assert!((f - 3.353 * 9.81).abs() < 1e-12, "F start = {f}");
     i.run(0.0, H, 100);
-    let vz_com = i.get_real(&[vr(&fmu, "momentum_z")]).unwrap()[0] / 3.353;
+    let vz_com = i.get_real(&[fmu.vr("momentum_z")]).unwrap()[0] / 3.353;
     assert!(vz_com.abs() < 1e-5, "COM vertical velocity after 0.1 s = {vz_com}");
 }
 
@@ -288,11 +275,11 @@ fn momentum_jump(start_mode: i32) -> (f64, f64) {
     let fmu = fmu();
     let names =
         ["momentum_x", "momentum_y", "momentum_z", "angular_momentum_x", "angular_momentum_y", "angular_momentum_z"];
-    let momentum_vrs = vrs(&fmu, &names);
+    let momentum_vrs = fmu.vrs(&names);
     let i = instance_in_init(&fmu, "momentum", &[("arm_start_mode", start_mode)]);
     let zero = ["gravity", "F", "tau_x", "tau_y", "tau_z"];
-    assert_eq!(i.set_real(&vrs(&fmu, &zero), &[0.0; 5]), OK);
-    assert_eq!(i.set_real(&vrs(&fmu, &["arm_t0", "vx0", "q0"]), &[0.05, 0.3, 0.2]), OK);
+    assert_eq!(i.set_real(&fmu.vrs(&zero), &[0.0; 5]), OK);
+    assert_eq!(i.set_real(&fmu.vrs(&["arm_t0", "vx0", "q0"]), &[0.05, 0.3, 0.2]), OK);
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.log_entries());
     let before = i.get_real(&momentum_vrs).unwrap();
     i.run(0.0, H, 300);
@@ -317,19 +304,19 @@ fn external_mode_starts_from_the_joint_inputs() {
     let fmu = fmu();
     let i = instance_in_init(&fmu, "external-start", &[("arm_source", 1)]);
     let q_in = [0.1, -0.2, -1.0, 0.3];
-    assert_eq!(i.set_real(&vrs(&fmu, &["q1_in", "q2_in", "q3_in", "q4_in"]), &q_in), OK);
+    assert_eq!(i.set_real(&fmu.vrs(&["q1_in", "q2_in", "q3_in", "q4_in"]), &q_in), OK);
     assert_eq!(i.exit_initialization(), OK);
-    assert_eq!(i.get_real(&vrs(&fmu, &["q1", "q2", "q3", "q4"])).unwrap(), q_in);
+    assert_eq!(i.get_real(&fmu.vrs(&["q1", "q2", "q3", "q4"])).unwrap(), q_in);
     // Joint inputs held with qd: the angle advances by qd h.
-    assert_eq!(i.set_real(&[vr(&fmu, "qd1_in")], &[0.5]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("qd1_in")], &[0.5]), OK);
     assert_eq!(i.do_step(0.0, H), OK);
-    assert_eq!(i.get_real(&[vr(&fmu, "q1")]).unwrap()[0], 0.1 + 0.5 * H);
+    assert_eq!(i.get_real(&[fmu.vr("q1")]).unwrap()[0], 0.1 + 0.5 * H);
 }
 
 /// Runs from `t0` for `n` steps with thrust slightly above hover, returning all outputs.
 fn run_outputs(i: &Instance<'_>, fmu: &Fmu, t0: f64, n: usize) -> Vec<Vec<u64>> {
-    let outputs = vrs(fmu, &OUTPUTS);
-    let (f, tau_y) = (vr(fmu, "F"), vr(fmu, "tau_y"));
+    let outputs = fmu.vrs(&OUTPUTS);
+    let (f, tau_y) = (fmu.vr("F"), fmu.vr("tau_y"));
     let mut t = t0;
     let mut trace = Vec::with_capacity(n);
     for _ in 0..n {
@@ -345,7 +332,7 @@ fn run_outputs(i: &Instance<'_>, fmu: &Fmu, t0: f64, n: usize) -> Vec<Vec<u64>> 
 fn arm_sines_retuned_before_t0_equal_a_run_that_had_them_from_the_start() {
     let fmu = fmu();
     let tuned = [("arm_q1_amplitude", 0.3), ("arm_q2_omega", 0.5)];
-    let names: Vec<u32> = tuned.iter().map(|(n, _)| vr(&fmu, n)).collect();
+    let names: Vec<u32> = tuned.iter().map(|(n, _)| fmu.vr(n)).collect();
     let values: Vec<f64> = tuned.iter().map(|(_, v)| *v).collect();
     let (prefix, rest) = (2000, 10_000); // arm_t0 = 10 s; 2 s prefix, then to 12 s
     let cold = fmu.instantiate("cold");

@@ -190,6 +190,21 @@ impl Fmu {
             .collect()
     }
 
+    /// The value reference of variable `name` (panics with the name when there is none).
+    pub fn vr(&self, name: &str) -> u32 {
+        self.description
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{} has no variable '{name}'", self.description.info.model_identifier))
+            .value_reference
+    }
+
+    /// The value references of `names`.
+    pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+
     pub fn step_size(&self) -> f64 {
         self.description.info.default_experiment.step_size
     }

@@ -8,16 +8,12 @@ fn fmu() -> Fmu {
     Fmu::new(fmu_example::fmi2_api(), describe::<Oscillator>().unwrap())
 }
 
-fn vr(fmu: &Fmu, name: &str) -> u32 {
-    fmu.description.variables.iter().find(|v| v.name == name).unwrap().value_reference
-}
-
 fn instance_with_fault(fmu: &Fmu, fault: i32) -> fmi2_conformance::Instance<'_> {
     let i = fmu.instantiate("faulty");
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
-    assert_eq!(i.set_integer(&[vr(fmu, "fault_injection")], &[fault]), OK);
-    assert_eq!(i.set_real(&[vr(fmu, "fault_time")], &[0.045]), OK);
+    assert_eq!(i.set_integer(&[fmu.vr("fault_injection")], &[fault]), OK);
+    assert_eq!(i.set_real(&[fmu.vr("fault_time")], &[0.045]), OK);
     assert_eq!(i.exit_initialization(), OK);
     i
 }
@@ -31,7 +27,7 @@ fn a_panic_in_model_code_is_an_error_and_the_host_survives() {
     assert!(i.logged("panic in model code: injected panic"), "{:?}", i.log_entries());
     // The instance is unusable from now on, but every call still returns, with an error.
     assert_eq!(i.do_step(0.05, 0.01), ERROR);
-    assert_eq!(i.get_real(&[vr(&fmu, "x")]), Err(ERROR));
+    assert_eq!(i.get_real(&[fmu.vr("x")]), Err(ERROR));
     assert_eq!(i.reset(), ERROR);
     // A second instance in the same process is unaffected.
     let healthy = fmu.instantiate("healthy");
@@ -71,7 +67,7 @@ fn undamped_oscillation_matches_the_closed_form() {
     i.initialize();
     let h = 0.01;
     let mut t = 0.0;
-    let (x, v) = (vr(&fmu, "x"), vr(&fmu, "v"));
+    let (x, v) = (fmu.vr("x"), fmu.vr("v"));
     for _ in 0..500 {
         assert_eq!(i.do_step(t, h), OK);
         t += h;
