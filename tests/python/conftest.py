@@ -21,7 +21,7 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 @functools.lru_cache(maxsize=None)
 def registered_fmus() -> tuple[str, ...]:
     out = subprocess.run(
-        ["cargo", "run", "-q", "-p", "fmu-pack", "--", "list"],
+        ["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "list"],
         cwd=REPO, check=True, capture_output=True, text=True,
     ).stdout
     names = tuple(line.split()[0] for line in out.splitlines()[1:] if line.strip())
@@ -37,7 +37,7 @@ def pytest_generate_tests(metafunc):
 @pytest.fixture(scope="session")
 def dist(tmp_path_factory) -> pathlib.Path:
     out = tmp_path_factory.mktemp("dist")
-    subprocess.run(["cargo", "run", "-q", "-p", "fmu-pack", "--", "build", "--out", str(out)], cwd=REPO, check=True)
+    subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "build", "--out", str(out)], cwd=REPO, check=True)
     for name in registered_fmus():
         assert (out / f"{name}.fmu").is_file(), f"fmu-pack build wrote no {name}.fmu"
     return out

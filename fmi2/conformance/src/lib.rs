@@ -339,6 +339,38 @@ impl Drop for Instance<'_> {
     }
 }
 
+/// Steps `instance` from `t0` for `n` steps of `h` through the raw C functions, setting the
+/// Real inputs `inputs` to `values(t)` and reading `outputs` each step into fixed buffers, and
+/// returns the number of heap allocations made meanwhile (see [`alloc_counter`]).
+pub fn allocations_in_steps(
+    instance: &Instance<'_>,
+    inputs: &[u32],
+    outputs: &[u32],
+    t0: f64,
+    h: f64,
+    n: usize,
+    values: impl Fn(f64, &mut [f64]),
+) -> u64 {
+    let probe = alloc_counter::count_allocations(|| drop(std::hint::black_box(Box::new(1u8))));
+    assert_eq!(probe, 1, "alloc_counter::CountingAllocator is not the global allocator of this test binary");
+    let api = instance.api();
+    let mut input_values = vec![0.0; inputs.len()];
+    let mut output_values = vec![0.0; outputs.len()];
+    let mut t = t0;
+    alloc_counter::count_allocations(|| {
+        for _ in 0..n {
+            values(t, &mut input_values);
+            // SAFETY: arrays of the stated lengths, live instance.
+            unsafe {
+                assert_eq!((api.set_real)(instance.c, inputs.as_ptr(), inputs.len(), input_values.as_ptr()), OK);
+                assert_eq!((api.do_step)(instance.c, t, h, 1), OK);
+                assert_eq!((api.get_real)(instance.c, outputs.as_ptr(), outputs.len(), output_values.as_mut_ptr()), OK);
+            }
+            t += h;
+        }
+    })
+}
+
 /// Bit patterns, for bit-identical comparisons (NaN-safe, -0.0 distinct).
 pub fn bits(trace: &[Vec<f64>]) -> Vec<Vec<u64>> {
     trace.iter().map(|row| row.iter().map(|v| v.to_bits()).collect()).collect()
@@ -406,6 +438,7 @@ pub fn call(instance: &Instance<'_>, function: Function) -> fmi2Status {
     }
 }
 
+pub mod alloc_counter;
 pub mod bench;
 pub mod checks;
 
