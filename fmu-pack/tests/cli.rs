@@ -177,12 +177,13 @@ fn build_without_cargo_packages_the_built_library() {
 
     // Same inputs, same bytes.
     let first = fs::read(&fmu).unwrap();
-    let o = fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out)]);
+    let o =
+        fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out), "Oscillator"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(fs::read(&fmu).unwrap(), first);
 
     // A library that was not built is an error (exit 1) that names the FMU and the path.
-    let o = fmu_pack(&["build", "--no-cargo", "--target-dir", arg(&target), "--out", arg(&out)]);
+    let o = fmu_pack(&["build", "--no-cargo", "--target-dir", arg(&target), "--out", arg(&out), "Oscillator"]);
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert!(err.contains("FMU 'Oscillator'") && err.contains("release/libfmu_example.so"), "{err}");
