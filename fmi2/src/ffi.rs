@@ -108,17 +108,26 @@ unsafe fn boundary(
     if c.is_null() {
         return Status::Error.to_c();
     }
-    // SAFETY: non-NULL and, by the caller's contract, a live Component created by instantiate.
-    let component = unsafe { &mut *(c as *mut Component) };
-    if component.tag != COMPONENT_TAG {
+    // SAFETY: non-NULL and, by the caller's contract, a live Component created by instantiate;
+    // the tag is read through the raw pointer before any reference to the Component exists.
+    if unsafe { (*(c as *const Component)).tag } != COMPONENT_TAG {
         return Status::Error.to_c();
     }
+    // SAFETY: as above; FMI forbids concurrent calls on one instance, so this is the only
+    // reference for the duration of the call.
+    let component = unsafe { &mut *(c as *mut Component) };
     let instance = &mut *component.instance;
     let state = instance.fmi_state();
     if !function.allowed_states().contains(state) {
         let fault =
             Fault::error(format!("Illegal call sequence: {} is not allowed in state {state:?}", function.c_name()));
-        if state != FmiState::Fatal {
+        if state == FmiState::Fatal {
+            instance.logger().log(
+                Status::Error,
+                "logStatusError",
+                &format!("{}: {}", function.c_name(), fault.message),
+            );
+        } else {
             instance.record_fault(function, &fault);
         }
         return fault.status.to_c();
@@ -131,11 +140,14 @@ unsafe fn boundary(
             fault.status.to_c()
         }
         Err(payload) => {
-            let message = format!("panic in model code: {}; the instance is unusable", panic_message(&*payload));
+            // The instance goes to Error: its model data may be inconsistent, and only
+            // fmi2Reset or fmi2SetFMUstate (which replace all of it) make it usable again.
+            let message = format!(
+                "panic in model code: {}; the instance needs fmi2Reset or fmi2SetFMUstate",
+                panic_message(&*payload)
+            );
             // Logging goes through the importer's C callback; guard it too.
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                instance.record_fault(function, &Fault { status: Status::Fatal, message })
-            }));
+            let _ = catch_unwind(AssertUnwindSafe(|| instance.record_fault(function, &Fault::error(message))));
             Status::Error.to_c()
         }
     }

@@ -118,6 +118,11 @@ impl<M: Model> Instance<M> {
                     v.causality.xml()
                 )));
             }
+            if self.core.state == FmiState::StepComplete
+                && let Some(reason) = v.tunable_guard.and_then(|guard| guard(&self.core.model))
+            {
+                return Err(Fault::error(format!("variable '{}' (vr {r}) cannot be set now: {reason}", v.name)));
+            }
             if self.core.state == FmiState::StepComplete && !v.settable_during_simulation() {
                 return Err(Fault::error(format!(
                     "variable '{}' (vr {r}) is a {} {} and can only be set before fmi2ExitInitializationMode",
@@ -402,9 +407,16 @@ impl<M: Model> AnyInstance for Instance<M> {
     }
 
     fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: Option<StateHandle>) -> FmiResult<StateHandle> {
+        // `*FMUstate` is an output here: reuse it only if it is one of ours, else allocate.
+        let reuse = reuse.filter(|handle| self.fmu_states.contains_key(handle));
         let core: Core<M> = serialization::decode(&self.guid, bytes).map_err(Fault::error)?;
-        if !core.time.is_finite() || !core.start_time.is_finite() || core.state == FmiState::Fatal {
-            return Err(Fault::error("serialized FMU state rejected: invalid time or state"));
+        let stop_time_ok = core.stop_time.is_none_or(|stop| stop.is_finite() && stop >= core.start_time);
+        if !core.time.is_finite()
+            || !core.start_time.is_finite()
+            || !stop_time_ok
+            || matches!(core.state, FmiState::Fatal | FmiState::StepCanceled)
+        {
+            return Err(Fault::error("serialized FMU state rejected: invalid time, stop time or state"));
         }
         self.check_declared_ranges(&core.model)?;
         core.model

@@ -109,6 +109,9 @@ pub struct Variable<M> {
     pub causality: Causality,
     pub variability: Variability,
     pub accessor: Accessor<M>,
+    /// For a tunable parameter that can only change while the model allows it: the reason it
+    /// cannot change now, if so (checked when it is set in StepComplete; the set is refused).
+    pub tunable_guard: Option<fn(&M) -> Option<String>>,
 }
 
 impl<M> Clone for Variable<M> {
@@ -119,6 +122,7 @@ impl<M> Clone for Variable<M> {
             causality: self.causality,
             variability: self.variability,
             accessor: self.accessor.clone(),
+            tunable_guard: self.tunable_guard,
         }
     }
 }
@@ -169,6 +173,7 @@ impl<M> Variable<M> {
             causality: Causality::Parameter,
             variability: Variability::Fixed,
             accessor: Accessor::Integer { min: None, max: None, get, set: Some(set) },
+            tunable_guard: None,
         }
     }
 
@@ -180,6 +185,7 @@ impl<M> Variable<M> {
             causality: Causality::Output,
             variability: Variability::Discrete,
             accessor: Accessor::Integer { min: None, max: None, get, set: None },
+            tunable_guard: None,
         }
     }
 
@@ -196,6 +202,7 @@ impl<M> Variable<M> {
             causality: Causality::Parameter,
             variability: Variability::Fixed,
             accessor: Accessor::Boolean { get, set: Some(set) },
+            tunable_guard: None,
         }
     }
 
@@ -212,6 +219,7 @@ impl<M> Variable<M> {
             causality: Causality::Input,
             variability: Variability::Discrete,
             accessor: Accessor::Boolean { get, set: Some(set) },
+            tunable_guard: None,
         }
     }
 
@@ -230,6 +238,7 @@ impl<M> Variable<M> {
             causality,
             variability,
             accessor: Accessor::Real { unit, min: None, max: None, get, set },
+            tunable_guard: None,
         }
     }
 
@@ -237,6 +246,14 @@ impl<M> Variable<M> {
     pub fn tunable(mut self) -> Self {
         debug_assert_eq!(self.causality, Causality::Parameter);
         self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Makes a parameter tunable while `guard` returns `None`; otherwise setting it between
+    /// communication steps is refused with the reason `guard` returns.
+    pub fn tunable_while(mut self, guard: fn(&M) -> Option<String>) -> Self {
+        self = self.tunable();
+        self.tunable_guard = Some(guard);
         self
     }
 

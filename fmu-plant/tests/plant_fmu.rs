@@ -350,9 +350,7 @@ fn arm_sines_retuned_before_t0_equal_a_run_that_had_them_from_the_start() {
     let warm_trace = run_outputs(&warm, &fmu, t_prefix, rest);
     assert_eq!(warm_trace, cold_trace[prefix..], "retuned run differs from the cold run");
 
-    // After the motion has started, a retune is an error at the next step.
-    assert_eq!(warm.set_real(&names[..1], &[0.1]), OK);
-    let t_end = (0..prefix + rest).fold(0.0, |t, _| t + H);
-    assert_eq!(warm.do_step(t_end, H), ERROR);
-    assert!(warm.logged("before the motion starts"), "{:?}", warm.log_entries());
+    // After the motion has started, a retune is refused when it is set (not at a later step).
+    assert_eq!(warm.set_real(&names[..1], &[0.1]), ERROR);
+    assert!(warm.logged("cannot be set now: the arm motion started at arm_t0 = 10 s"), "{:?}", warm.log_entries());
 }

@@ -464,3 +464,47 @@ pub fn threads(fmu: &Fmu) {
     assert_eq!(sequential.0, parallel.0);
     assert_eq!(sequential.1, parallel.1);
 }
+
+/// Payload edits with a recomputed checksum (so they get past the CRC and reach decoding and
+/// validation): each byte of the payload in turn is changed. A crafted state is either
+/// rejected or, if it is a state the FMU accepts, stepping from it returns an error or
+/// succeeds: never a panic inside the model, never a hang (the test would not finish).
+pub fn tampered_states(fmu: &Fmu) {
+    let h = fmu.step_size();
+    let i = instance_in(fmu, FmiState::StepComplete);
+    i.run(0.0, h, 10);
+    let t = step_times(h, 10);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(i.get_state(&mut state), OK);
+    let bytes = i.serialize(state).unwrap();
+    let payload_start = 16 + fmu.description.guid.len() + 8;
+    let checker = fmu.instantiate("tampered");
+    let (mut accepted, mut rejected) = (0, 0);
+    for at in payload_start..bytes.len() - 4 {
+        let mut edited = bytes.clone();
+        edited[at] ^= 0x55;
+        let body = edited.len() - 4;
+        let crc = crate::crc32(&edited[..body]);
+        edited[body..].copy_from_slice(&crc.to_le_bytes());
+        match checker.deserialize(&edited) {
+            Err(_) => rejected += 1,
+            Ok(restored) => {
+                accepted += 1;
+                if checker.set_state(restored) == OK {
+                    let mut tk = t;
+                    for _ in 0..3 {
+                        if checker.do_step(tk, h) != OK {
+                            break;
+                        }
+                        tk += h;
+                    }
+                }
+                let mut restored = restored;
+                checker.free_state(&mut restored);
+            }
+        }
+        assert!(!checker.logged("panic in model code"), "byte {at}: {:?}", checker.log_entries().last());
+        checker.clear_log();
+    }
+    assert!(rejected > 0, "no edited payload was rejected ({accepted} accepted)");
+}

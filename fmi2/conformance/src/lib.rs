@@ -371,6 +371,19 @@ pub fn allocations_in_steps(
     })
 }
 
+/// CRC-32 (IEEE), bitwise: the checksum of the serialized-state format, written out here
+/// independently of the layer (to craft states that get past it).
+pub fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= b as u32;
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
+        }
+    }
+    !crc
+}
+
 /// Bit patterns, for bit-identical comparisons (NaN-safe, -0.0 distinct).
 pub fn bits(trace: &[Vec<f64>]) -> Vec<Vec<u64>> {
     trace.iter().map(|row| row.iter().map(|v| v.to_bits()).collect()).collect()
@@ -469,6 +482,7 @@ macro_rules! standard_tests {
         $crate::__standard_test!(serialized_state_continues_bit_identically, serialized_state);
         $crate::__standard_test!(truncated_and_bit_flipped_states_rejected, corrupted_states);
         $crate::__standard_test!(two_threads_match_sequential_runs, threads);
+        $crate::__standard_test!(tampered_states_never_panic_or_hang, tampered_states);
     };
 }
 

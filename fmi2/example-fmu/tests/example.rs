@@ -25,10 +25,14 @@ fn a_panic_in_model_code_is_an_error_and_the_host_survives() {
     i.run(0.0, 0.01, 4);
     assert_eq!(i.do_step(0.04, 0.01), ERROR);
     assert!(i.logged("panic in model code: injected panic"), "{:?}", i.log_entries());
-    // The instance is unusable from now on, but every call still returns, with an error.
+    // The instance is in Error: stepping is refused, reading is allowed (for diagnosis), and
+    // fmi2Reset, which replaces all model data, makes it usable again.
     assert_eq!(i.do_step(0.05, 0.01), ERROR);
-    assert_eq!(i.get_real(&[fmu.vr("x")]), Err(ERROR));
-    assert_eq!(i.reset(), ERROR);
+    assert!(i.get_real(&[fmu.vr("x")]).is_ok());
+    assert_eq!(i.reset(), OK);
+    assert_eq!(i.set_integer(&[fmu.vr("fault_injection")], &[0]), OK);
+    i.initialize();
+    assert_eq!(i.do_step(0.0, 0.01), OK);
     // A second instance in the same process is unaffected.
     let healthy = fmu.instantiate("healthy");
     healthy.initialize();
@@ -102,7 +106,7 @@ fn a_well_formed_state_with_an_out_of_range_parameter_is_rejected() {
     let at = bytes.windows(8).position(|w| w == pattern).expect("max_internal_step in the blob");
     bytes[at..at + 8].copy_from_slice(&(-1.0f64).to_le_bytes());
     let body = bytes.len() - 4;
-    let crc = crc32(&bytes[..body]);
+    let crc = fmi2_conformance::crc32(&bytes[..body]);
     bytes[body..].copy_from_slice(&crc.to_le_bytes());
     let checker = fmu.instantiate("checker");
     assert_eq!(checker.deserialize(&bytes), Err(ERROR));
@@ -111,17 +115,4 @@ fn a_well_formed_state_with_an_out_of_range_parameter_is_rejected() {
         "{:?}",
         checker.log_entries()
     );
-}
-
-/// CRC-32 (IEEE), bitwise: the checksum of the serialized-state format, written out here
-/// independently of the layer.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut crc = !0u32;
-    for &b in bytes {
-        crc ^= b as u32;
-        for _ in 0..8 {
-            crc = if crc & 1 != 0 { (crc >> 1) ^ 0xEDB8_8320 } else { crc >> 1 };
-        }
-    }
-    !crc
 }

@@ -29,7 +29,14 @@ pub trait ControllerKind: Clone + Default + Send + Serialize + DeserializeOwned 
     fn build(&self, h: f64) -> Result<Self::Law, String>;
     /// The law's own parameters (appended after the shared variables).
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>>;
+    /// Whether `law` (restored from a serialized state) was built from these parameters at
+    /// the sample period `h`.
+    fn built_from(&self, law: &Self::Law, h: f64) -> bool;
 }
+
+/// The most law samples one doStep may run (a communication step of 10^6 sample periods):
+/// a larger step is an error, not an hour-long call.
+const MAX_SAMPLES_PER_STEP: f64 = 1e6;
 
 /// A controller FMU of kind `K`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -282,6 +289,12 @@ impl<K: ControllerKind> ControllerFmu<K> {
             return Err(ModelError::new("internal error: controller used before exitInitializationMode"));
         };
         let end = t + h;
+        if h / self.sample_period > MAX_SAMPLES_PER_STEP {
+            return Err(ModelError::new(format!(
+                "communicationStepSize {h} s is more than {MAX_SAMPLES_PER_STEP} sample periods of {} s",
+                self.sample_period
+            )));
+        }
         // The sample clock must be at this step (it is, unless a state was tampered with).
         let first = self.next_sample as f64 * self.sample_period;
         if !(self.sample_period > 0.0 && first >= t - self.sample_period && first < end + self.sample_period) {
@@ -337,6 +350,18 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
         self.advance(t, h)
+    }
+
+    /// A restored state must be one this FMU could have reached: its parameters valid as a
+    /// whole (not only each within its range), and the law built from exactly them.
+    fn validate_restored_state(&self) -> Result<(), ModelError> {
+        self.kind.build(self.sample_period).map_err(|e| ModelError::new(format!("invalid parameters: {e}")))?;
+        match (&self.law, &self.reference_source) {
+            (None, None) => Ok(()),
+            (Some(law), Some(_)) if self.kind.built_from(law, self.sample_period) => Ok(()),
+            (Some(_), Some(_)) => Err(ModelError::new("the control law's parameters differ from the FMU's")),
+            _ => Err(ModelError::new("the control law and the reference are not both initialized")),
+        }
     }
 }
 
@@ -429,6 +454,9 @@ impl ControllerKind for FoftsmcKind {
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
         sliding_mode_gains!(Variable<ControllerFmu<FoftsmcKind>>, true)
     }
+    fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
+        *law.params() == self.params && law.sample_period() == h
+    }
 }
 
 impl ControllerKind for FtsmcKind {
@@ -441,6 +469,9 @@ impl ControllerKind for FtsmcKind {
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
         sliding_mode_gains!(Variable<ControllerFmu<FtsmcKind>>, false)
     }
+    fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
+        *law.params() == self.params && law.sample_period() == h
+    }
 }
 
 impl ControllerKind for PidKind {
@@ -450,6 +481,9 @@ impl ControllerKind for PidKind {
         "PX4-style cascade PID (position P, velocity PID, attitude P, rate PID) with the paper's gains";
     fn build(&self, h: f64) -> Result<Pid, String> {
         Pid::new(self.params, h)
+    }
+    fn built_from(&self, law: &Pid, h: f64) -> bool {
+        *law.params() == self.params && law.sample_period() == h
     }
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
         type V = Variable<ControllerFmu<PidKind>>;

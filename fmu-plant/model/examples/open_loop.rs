@@ -14,7 +14,11 @@ use nalgebra::Vector3;
 fn inputs_at(t: f64) -> Inputs {
     Inputs {
         thrust: 32.9 + 0.3 * (1.3 * t).sin(),
-        torque_body: Vector3::new(0.002 * (0.7 * t).sin(), -0.93 * (0.2 * t).sin().max(0.0) * 0.01, 0.001 * (0.5 * t).cos()),
+        torque_body: Vector3::new(
+            0.002 * (0.7 * t).sin(),
+            -0.93 * (0.2 * t).sin().max(0.0) * 0.01,
+            0.001 * (0.5 * t).cos(),
+        ),
     }
 }
 

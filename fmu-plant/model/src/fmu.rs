@@ -309,6 +309,19 @@ macro_rules! dh_variables {
     }};
 }
 
+/// The eq. (26) amplitudes and frequencies can change between steps until the arm motion
+/// starts: the past does not depend on them, so the run equals one that had them from the start.
+fn arm_sines_tunable(m: &AerialManipulatorFmu) -> Option<String> {
+    let plant = m.plant.as_ref()?;
+    match &plant.params().arm {
+        ArmSource::Trajectory(trajectory) if plant.time() < trajectory.t0 => None,
+        ArmSource::Trajectory(trajectory) => {
+            Some(format!("the arm motion started at arm_t0 = {} s (time is {} s)", trajectory.t0, plant.time()))
+        }
+        ArmSource::External => Some("arm_source = 1: the joints come from the inputs, not from eq. (26)".into()),
+    }
+}
+
 /// Eq. (26) trajectory of joint `$j`: `q = bias + A sin(omega (t - t0))`.
 macro_rules! trajectory_variables {
     ($vars:ident, $j:literal) => {{
@@ -328,7 +341,7 @@ macro_rules! trajectory_variables {
                 |m| m.arm.joints[J].amplitude,
                 |m, v| m.arm.joints[J].amplitude = v,
             )
-            .tunable(),
+            .tunable_while(arm_sines_tunable),
         );
         $vars.push(
             V::parameter(
@@ -338,7 +351,7 @@ macro_rules! trajectory_variables {
                 |m| m.arm.joints[J].omega,
                 |m, v| m.arm.joints[J].omega = v,
             )
-            .tunable(),
+            .tunable_while(arm_sines_tunable),
         );
     }};
 }

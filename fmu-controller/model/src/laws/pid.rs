@@ -179,6 +179,11 @@ impl Pid {
         &self.params
     }
 
+    /// Sample period h, s.
+    pub fn sample_period(&self) -> f64 {
+        self.h
+    }
+
     pub fn reset(&mut self) {
         self.velocity_integral = [0.0; 3];
         self.rate_integral = [0.0; 3];
