@@ -43,13 +43,12 @@ import itertools
 import json
 import math
 import os
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from cosim.errors import ConfigError, unknown_name_message
+from cosim.errors import ConfigError, read_toml, unknown_name_message
 from cosim.master import check_settable, coerce_value, load_fmu
 from cosim.scenario import CONTROLLERS, PLANT, STEP, STOP_TIME
 
@@ -199,14 +198,7 @@ def split_name(name: str, where: str) -> tuple[str, str]:
 
 def load(path: str | os.PathLike, dist: str | os.PathLike = "dist") -> Sweep:
     path = Path(path)
-    try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
-    except FileNotFoundError:
-        raise ConfigError(f"sweep file not found: {path}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: invalid TOML: {e}") from None
-    return from_dict(doc, dist=dist, source=str(path))
+    return from_dict(read_toml(path, "sweep file"), dist=dist, source=str(path))
 
 
 def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>") -> Sweep:

@@ -35,3 +35,19 @@ def unknown_name_message(kind: str, name: str, where: str, candidates: Iterable[
     matches = close_matches(name, candidates)
     hint = "; close matches: " + ", ".join(f"'{m}'" for m in matches) if matches else "; no close match"
     return f"unknown {kind} '{name}' in {where}{hint}"
+
+
+def read_toml(path, what: str) -> dict:
+    """Parses the TOML file `path` (a `what`: "config file", "sweep file"); ConfigError with
+    a clear message when it is missing or not valid TOML."""
+    import tomllib
+    from pathlib import Path
+
+    path = Path(path)
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ConfigError(f"{what} not found: {path}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(f"{path}: invalid TOML: {e}") from None

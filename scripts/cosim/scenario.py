@@ -13,12 +13,11 @@ from __future__ import annotations
 
 import os
 import sys
-import tomllib
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import ConfigError, unknown_name_message
+from .errors import ConfigError, read_toml, unknown_name_message
 from .master import ALGORITHMS, CoSimulation, Connection, Result, check_settable, coerce_value, load_fmu
 
 PLANT = "AerialManipulator"
@@ -86,13 +85,7 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
     """
     settings = settings or Settings()
     path = Path(path)
-    try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
-    except FileNotFoundError:
-        raise ConfigError(f"config file not found: {path}") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(f"{path}: invalid TOML: {e}") from None
+    doc = read_toml(path, "config file")
     for table, body in doc.items():
         if not isinstance(body, dict):
             raise ConfigError(f"{path}: top-level key {table!r} must be a table ([plant], [controller], [master], ...)")
