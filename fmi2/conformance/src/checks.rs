@@ -49,6 +49,11 @@ fn step_times(h: f64, n: usize) -> f64 {
 /// Full lifecycle; reset reproduces the first run bit for bit.
 pub fn lifecycle(fmu: &Fmu) {
     let i = fmu.instantiate("lifecycle");
+    // Warnings and discards are logged only when enabled: enable them, so that the check at
+    // the end sees any.
+    let categories = [c"logStatusWarning".as_ptr(), c"logStatusDiscard".as_ptr()];
+    // SAFETY: two valid C strings.
+    assert_eq!(unsafe { (fmu.api.set_debug_logging)(i.c, 1, 2, categories.as_ptr()) }, OK);
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
     // Set every parameter and input to its start value (exercises the setters).
