@@ -128,6 +128,17 @@ impl<M> Clone for Variable<M> {
 }
 
 impl<M> Variable<M> {
+    /// The one constructor behind the builders below.
+    fn new(
+        name: &'static str,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        accessor: Accessor<M>,
+    ) -> Self {
+        Self { name, description, causality, variability, accessor, tunable_guard: None }
+    }
+
     /// A fixed Real parameter (`initial="exact"`): set before initialization.
     pub fn parameter(
         name: &'static str,
@@ -167,26 +178,24 @@ impl<M> Variable<M> {
         get: fn(&M) -> i32,
         set: fn(&mut M, i32),
     ) -> Self {
-        Self {
+        Self::new(
             name,
             description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            accessor: Accessor::Integer { min: None, max: None, get, set: Some(set) },
-            tunable_guard: None,
-        }
+            Causality::Parameter,
+            Variability::Fixed,
+            Accessor::Integer { min: None, max: None, get, set: Some(set) },
+        )
     }
 
     /// A discrete Integer output.
     pub fn integer_output(name: &'static str, description: &'static str, get: fn(&M) -> i32) -> Self {
-        Self {
+        Self::new(
             name,
             description,
-            causality: Causality::Output,
-            variability: Variability::Discrete,
-            accessor: Accessor::Integer { min: None, max: None, get, set: None },
-            tunable_guard: None,
-        }
+            Causality::Output,
+            Variability::Discrete,
+            Accessor::Integer { min: None, max: None, get, set: None },
+        )
     }
 
     /// A fixed Boolean parameter.
@@ -196,14 +205,13 @@ impl<M> Variable<M> {
         get: fn(&M) -> bool,
         set: fn(&mut M, bool),
     ) -> Self {
-        Self {
+        Self::new(
             name,
             description,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            accessor: Accessor::Boolean { get, set: Some(set) },
-            tunable_guard: None,
-        }
+            Causality::Parameter,
+            Variability::Fixed,
+            Accessor::Boolean { get, set: Some(set) },
+        )
     }
 
     /// A discrete Boolean input.
@@ -213,14 +221,7 @@ impl<M> Variable<M> {
         get: fn(&M) -> bool,
         set: fn(&mut M, bool),
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality: Causality::Input,
-            variability: Variability::Discrete,
-            accessor: Accessor::Boolean { get, set: Some(set) },
-            tunable_guard: None,
-        }
+        Self::new(name, description, Causality::Input, Variability::Discrete, Accessor::Boolean { get, set: Some(set) })
     }
 
     fn real(
@@ -232,14 +233,7 @@ impl<M> Variable<M> {
         get: fn(&M) -> f64,
         set: Option<fn(&mut M, f64)>,
     ) -> Self {
-        Self {
-            name,
-            description,
-            causality,
-            variability,
-            accessor: Accessor::Real { unit, min: None, max: None, get, set },
-            tunable_guard: None,
-        }
+        Self::new(name, description, causality, variability, Accessor::Real { unit, min: None, max: None, get, set })
     }
 
     /// Makes a parameter tunable: settable between communication steps.

@@ -20,15 +20,23 @@ fn input(k: usize) -> f64 {
     (2.0 * std::f64::consts::PI * 0.2 * t).sin() + 0.5 * (1.3 * t).cos()
 }
 
-/// Best-of-`reps` ns per step over `batch` steps, each repetition from a fresh clone of `op`.
-fn time_bounded(op: &BoundedGl, k0: usize, batch: usize, reps: usize, input: fn(usize) -> f64) -> f64 {
+/// Best-of-`reps` ns per step over `batch` steps from `k0`; each repetition starts from a fresh
+/// clone of the operator (`clone_op`) and steps it with `step`.
+fn best_ns_per_step<T>(
+    clone_op: impl Fn() -> T,
+    mut step: impl FnMut(&mut T, f64) -> f64,
+    k0: usize,
+    batch: usize,
+    reps: usize,
+    input: fn(usize) -> f64,
+) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..reps {
-        let mut op = op.clone();
+        let mut op = clone_op();
         let start = Instant::now();
         let mut acc = 0.0;
         for k in k0..k0 + batch {
-            acc += op.step(black_box(input(k)));
+            acc += step(&mut op, black_box(input(k)));
         }
         black_box(acc);
         best = best.min(start.elapsed().as_secs_f64() * 1e9 / batch as f64);
@@ -36,19 +44,12 @@ fn time_bounded(op: &BoundedGl, k0: usize, batch: usize, reps: usize, input: fn(
     best
 }
 
+fn time_bounded(op: &BoundedGl, k0: usize, batch: usize, reps: usize, input: fn(usize) -> f64) -> f64 {
+    best_ns_per_step(|| op.clone(), |op, u| op.step(u), k0, batch, reps, input)
+}
+
 fn time_full(op: &FullGl, k0: usize, batch: usize, reps: usize) -> f64 {
-    let mut best = f64::INFINITY;
-    for _ in 0..reps {
-        let mut op = op.clone();
-        let start = Instant::now();
-        let mut acc = 0.0;
-        for k in k0..k0 + batch {
-            acc += op.step(black_box(input(k)));
-        }
-        black_box(acc);
-        best = best.min(start.elapsed().as_secs_f64() * 1e9 / batch as f64);
-    }
-    best
+    best_ns_per_step(|| op.clone(), |op, u| op.step(u), k0, batch, reps, input)
 }
 
 fn main() {
