@@ -34,6 +34,9 @@ impl<M: Model> Core<M> {
     }
 }
 
+/// Getter of a Real variable.
+type RealGetter<M> = fn(&M) -> f64;
+
 /// An FMU instance of model `M`.
 pub struct Instance<M: Model> {
     guid: String,
@@ -41,6 +44,8 @@ pub struct Instance<M: Model> {
     #[allow(dead_code)]
     resource_directory: Option<PathBuf>,
     variables: Vec<Variable<M>>,
+    /// `(index into variables, getter)` of every Real output, for [`Self::check_finite`].
+    real_outputs: Vec<(usize, RealGetter<M>)>,
     core: Core<M>,
     /// FMU states handed out to the importer, keyed by the address the importer holds. The
     /// importer's pointer is only ever used as a key, never dereferenced.
@@ -88,11 +93,21 @@ pub trait AnyInstance: Send {
 
 impl<M: Model> Instance<M> {
     pub(crate) fn new(guid: String, logger: Logger, resource_directory: Option<PathBuf>) -> Self {
+        let variables = M::variables();
+        let real_outputs = variables
+            .iter()
+            .enumerate()
+            .filter_map(|(index, v)| match v.accessor {
+                Accessor::Real { get, .. } if v.causality == Causality::Output => Some((index, get)),
+                _ => None,
+            })
+            .collect();
         Self {
             guid,
             logger,
             resource_directory,
-            variables: M::variables(),
+            variables,
+            real_outputs,
             core: Core::new(M::default()),
             fmu_states: HashMap::new(),
         }
@@ -137,18 +152,23 @@ impl<M: Model> Instance<M> {
 
     /// Every Real output must be finite after initialization and after each step (outputs
     /// carry the model's state; locals are diagnostics and may be costly to compute).
+    ///
+    /// Fast path: the sum of the outputs is finite only if every output is (a NaN or an
+    /// infinity makes it NaN or infinite); only a non-finite sum, which finite outputs can
+    /// also give by overflow, looks at the outputs one by one.
     fn check_finite(&self) -> FmiResult {
-        for v in &self.variables {
-            if let Accessor::Real { get, .. } = v.accessor
-                && v.causality == Causality::Output
-            {
-                let value = get(&self.core.model);
-                if !value.is_finite() {
-                    return Err(Fault::error(format!(
-                        "model state is not finite at t = {}: {} = {value}",
-                        self.core.time, v.name
-                    )));
-                }
+        let model = &self.core.model;
+        let sum: f64 = self.real_outputs.iter().map(|&(_, get)| get(model)).sum();
+        if sum.is_finite() {
+            return Ok(());
+        }
+        for &(index, get) in &self.real_outputs {
+            let value = get(model);
+            if !value.is_finite() {
+                return Err(Fault::error(format!(
+                    "model state is not finite at t = {}: {} = {value}",
+                    self.core.time, self.variables[index].name
+                )));
             }
         }
         Ok(())

@@ -23,13 +23,14 @@
 //! matrix and its factorisation) is [`ArmTerms`] ([`arm_terms`]); one stage
 //! ([`stage_accelerations`], [`dynamics_with_arm_terms`]) then needs only the `w`-, `g^B`-
 //! and input-dependent right-hand sides and two triangular solves. [`dynamics`] is the
-//! composition of the two.
+//! composition of the two. The arm sums run over a [`ReducedArm`] (links beyond the last
+//! moving joint merged into one rigid body).
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::inertia::{MutableInertia, mutable_inertia};
-use crate::kinematics::{JointMotion, arm_kinematics};
+use crate::inertia::{MutableInertia, mutable_inertia, mutable_inertia_of};
+use crate::kinematics::{JointMotion, ReducedArm, arm_kinematics, chain_kinematics};
 use crate::params::Params;
 
 /// Rigid-body state of the UAV (the arm's state is prescribed by [`JointMotion`]).
@@ -205,8 +206,17 @@ fn cholesky3_solve(l: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
 /// inertia parameters, the factorised Schur complement of the 6x6 system).
 #[inline]
 pub fn arm_terms(params: &Params, joints: &JointMotion) -> ArmTerms {
-    let kin = arm_kinematics(params, joints);
-    let mi = mutable_inertia(params, &kin);
+    arm_terms_reduced(params, &ReducedArm::new(params, joints), joints)
+}
+
+/// [`arm_terms`] with the [`ReducedArm`] of `joints` given (`arm.fits(joints)`; the plant
+/// keeps it while the held joint angles do not change). Identical bits to [`arm_terms`].
+#[inline]
+pub fn arm_terms_reduced(params: &Params, arm: &ReducedArm, joints: &JointMotion) -> ArmTerms {
+    debug_assert!(arm.fits(joints));
+    let links = arm.links();
+    let kin = chain_kinematics(&params.dh, links, joints);
+    let mi = mutable_inertia_of(params, links, &kin.links[..links.len()]);
     let m = mi.total_mass;
     let inv_total_mass = 1.0 / m;
     let c = mi.r_oc_body * m;
@@ -373,9 +383,9 @@ pub fn momentum_conserving_jump(
     before: &JointMotion,
     after: &JointMotion,
 ) -> BaseState {
-    let mi_before = mutable_inertia(params, &arm_kinematics(params, before));
+    let before_terms = arm_terms(params, before);
     let after_terms = arm_terms(params, after);
-    let (p0, h0) = arm_momentum_bias(&mi_before);
+    let (p0, h0) = arm_momentum_bias(&before_terms.inertia);
     let (p1, h1) = arm_momentum_bias(&after_terms.inertia);
     let (dv_body, dw) = after_terms.solve(&(p0 - p1), &(h0 - h1));
     let mut out = *base;

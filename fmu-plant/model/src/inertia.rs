@@ -6,8 +6,8 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::kinematics::ArmKinematics;
-use crate::params::Params;
+use crate::kinematics::{ArmKinematics, LinkKinematics};
+use crate::params::{Link, Params};
 
 /// The mutable inertia parameters and the arm's internal angular momentum.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -48,6 +48,14 @@ pub struct MutableInertia {
 /// `sum m_j p_j v_j^T`, `sum S(w_j) I_j^B`) and combined once at the end.
 #[inline]
 pub fn mutable_inertia(params: &Params, kin: &ArmKinematics) -> MutableInertia {
+    mutable_inertia_of(params, &params.links, &kin.links)
+}
+
+/// [`mutable_inertia`] summed over the bodies `links` with kinematics `kin` (the links of
+/// the arm or those of a [`ReducedArm`](crate::kinematics::ReducedArm)); the masses
+/// `m_m`, `m_UAM` come from `params`.
+#[inline]
+pub(crate) fn mutable_inertia_of(params: &Params, links: &[Link], kin: &[LinkKinematics]) -> MutableInertia {
     let arm_mass = params.arm_mass();
     let total_mass = params.base_mass + arm_mass;
     let mut first_moment = Vector3::zeros();
@@ -61,7 +69,7 @@ pub fn mutable_inertia(params: &Params, kin: &ArmKinematics) -> MutableInertia {
     let mut s_i = Matrix3::zeros(); // sum S(w_j) I_j^B
     let mut h_int = Vector3::zeros();
     let mut h_int_dot = Vector3::zeros();
-    for (link, k) in params.links.iter().zip(&kin.links) {
+    for (link, k) in links.iter().zip(kin) {
         let m = link.mass;
         let (p, v, a) = (k.com, k.com_vel, k.com_acc);
         let mp = p * m;

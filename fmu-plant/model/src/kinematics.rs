@@ -8,7 +8,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::params::{N_LINKS, Params};
+use crate::params::{DhRow, Link, N_LINKS, Params};
 
 /// Joint positions, velocities and accelerations of the 4 arm joints.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -108,6 +108,13 @@ fn rotate_symmetric(r: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
 /// Forward kinematics of the arm relative to the body from the modified DH table.
 #[inline]
 pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
+    chain_kinematics(&params.dh, &params.links, joints)
+}
+
+/// Forward kinematics of the first `links.len()` links (DH rows `dh`, inertial data `links`);
+/// the entries of the result beyond them are left at their defaults.
+#[inline]
+pub(crate) fn chain_kinematics(dh: &[DhRow], links: &[Link], joints: &JointMotion) -> ArmKinematics {
     let mut out = ArmKinematics::default();
     // Frame 0 = body frame: R_0 = E, o_0 = 0, at rest relative to the body.
     let mut r_prev: Matrix3<f64> = Matrix3::identity();
@@ -116,9 +123,7 @@ pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
     let mut ao_prev = Vector3::zeros();
     let mut w_prev = Vector3::zeros();
     let mut wd_prev = Vector3::zeros();
-    for j in 0..N_LINKS {
-        let dh = &params.dh[j];
-        let link = &params.links[j];
+    for (j, (dh, link)) in dh.iter().zip(links).enumerate() {
         let theta = joints.q[j] + dh.theta_offset;
         let r_j = times_rot_x_rot_z(&r_prev, dh.alpha_prev, theta);
         let axis: Vector3<f64> = r_j.column(2).into();
@@ -150,4 +155,86 @@ pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
         wd_prev = wd_j;
     }
     out
+}
+
+/// The arm as its dynamics see it: the links up to the last moving joint, the last of them
+/// merged with the links beyond it into one rigid body.
+///
+/// A joint with `qd = qdd = 0` holds its link rigidly to the previous one, so the links
+/// after the last moving joint move as one rigid body with the link of that joint. Its mass,
+/// COM and inertia about the COM (composite-rigid-body sums, in that link's frame) depend
+/// only on the held joint angles, so they are computed once per held configuration and the
+/// per-evaluation kinematics and inertia sums run over fewer links. In eq. (26) only q1 and
+/// q2 move: 2 links instead of 4. The sums of eqs. (6)-(7) and `h_int` are unchanged up to
+/// round-off (the parallel-axis theorem is exact for rigid bodies).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReducedArm {
+    /// Number of effective links: 1 + index of the last moving joint (1 if none moves).
+    count: usize,
+    /// Bits of the held joint angles `q[count..]` the composite was built from.
+    held_q_bits: [u64; N_LINKS],
+    /// `params.links[..count - 1]`, then the composite of `params.links[count - 1..]`.
+    links: [Link; N_LINKS],
+}
+
+impl ReducedArm {
+    /// The reduced arm for the joint motion `joints`.
+    pub fn new(params: &Params, joints: &JointMotion) -> Self {
+        let count = effective_link_count(joints);
+        let mut links = params.links.clone();
+        if count < N_LINKS {
+            links[count - 1] = rigid_composite(&params.dh[count..], &params.links[count - 1..], &joints.q[count..]);
+        }
+        ReducedArm { count, held_q_bits: held_q_bits(joints, count), links }
+    }
+
+    /// True when `joints` reduce to this arm (same moving joints, same held angles in bits),
+    /// i.e. [`ReducedArm::new`] would give exactly `self`.
+    pub fn fits(&self, joints: &JointMotion) -> bool {
+        effective_link_count(joints) == self.count && held_q_bits(joints, self.count) == self.held_q_bits
+    }
+
+    /// The effective links: individual links, the last one carrying the held ones.
+    pub fn links(&self) -> &[Link] {
+        &self.links[..self.count]
+    }
+}
+
+/// 1 + the index of the last joint with `qd != 0` or `qdd != 0` (1 when no joint moves).
+fn effective_link_count(joints: &JointMotion) -> usize {
+    1 + (0..N_LINKS).rev().find(|&j| joints.qd[j] != 0.0 || joints.qdd[j] != 0.0).unwrap_or(0)
+}
+
+/// Bits of `q[count..]` (zeros before `count`).
+fn held_q_bits(joints: &JointMotion, count: usize) -> [u64; N_LINKS] {
+    std::array::from_fn(|j| if j < count { 0 } else { joints.q[j].to_bits() })
+}
+
+/// `links[0]` and the links after it, rigidly attached through the DH rows `dh` (one per
+/// later link) at the joint angles `q`, as one body in the frame of `links[0]`:
+/// `M = sum m_j`, `c = sum m_j p_j / M`, `I_c = sum [R_j I_j R_j^T + m_j (|d_j|^2 E - d_j d_j^T)]`
+/// with `d_j = p_j - c` (parallel-axis theorem).
+fn rigid_composite(dh: &[DhRow], links: &[Link], q: &[f64]) -> Link {
+    // (R_k, p_k): rotation and COM of links[k] in the frame of links[0] (same recursion as
+    // `chain_kinematics`, without velocities).
+    let mut parts = [(Matrix3::zeros(), Vector3::zeros()); N_LINKS];
+    let (mut r, mut o) = (Matrix3::identity(), Vector3::zeros());
+    for (k, link) in links.iter().enumerate() {
+        if k > 0 {
+            let row = &dh[k - 1];
+            let r_next = times_rot_x_rot_z(&r, row.alpha_prev, q[k - 1] + row.theta_offset);
+            o += r.column(0) * row.a_prev + r_next.column(2) * row.d;
+            r = r_next;
+        }
+        parts[k] = (r, o + r * link.com_link);
+    }
+    let mass: f64 = links.iter().map(|l| l.mass).sum();
+    let com = links.iter().zip(&parts).fold(Vector3::zeros(), |acc, (l, (_, p))| acc + p * l.mass) / mass;
+    let mut inertia = Matrix3::zeros();
+    for (link, (r, p)) in links.iter().zip(&parts) {
+        let d = p - com;
+        inertia += rotate_symmetric(r, &link.inertia_com_link)
+            + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * link.mass;
+    }
+    Link { mass, com_link: com, inertia_com_link: inertia }
 }

@@ -34,8 +34,10 @@
 //! configuration-dependent [`ArmTerms`] once per distinct stage time (RK4: `t + dt/2` and
 //! `t + dt`; `t` is the previous step's end, kept in a derived-data cache that is not part of
 //! the state) and each RK4 stage only the base-state-dependent right-hand side and a solve
-//! with the cached factorisation. Results equal the per-stage [`dynamics`] evaluation up to
-//! round-off (same equations, regrouped sums; DESIGN.md section 4).
+//! with the cached factorisation. The arm terms themselves sum over a [`ReducedArm`]: the
+//! links after the last moving joint (q3, q4 in eq. 26) are merged into one rigid body, kept
+//! while the held joint angles do not change. Results equal the per-stage, link-by-link
+//! evaluation up to round-off (same equations, regrouped sums; DESIGN.md section 4).
 
 #![deny(unsafe_code)]
 
@@ -50,11 +52,11 @@ pub mod trajectory;
 
 pub use attitude::{euler_zyx_from_quaternion, quaternion_from_euler_zyx};
 pub use dynamics::{
-    ArmTerms, BaseState, Derivatives, Inputs, Momentum, arm_terms, dynamics, dynamics_with_arm_terms, momentum,
-    momentum_conserving_jump, stage_accelerations,
+    ArmTerms, BaseState, Derivatives, Inputs, Momentum, arm_terms, arm_terms_reduced, dynamics,
+    dynamics_with_arm_terms, momentum, momentum_conserving_jump, stage_accelerations,
 };
 pub use inertia::{MutableInertia, mutable_inertia};
-pub use kinematics::{ArmKinematics, JointMotion, LinkKinematics, arm_kinematics};
+pub use kinematics::{ArmKinematics, JointMotion, LinkKinematics, ReducedArm, arm_kinematics};
 pub use params::{DhRow, Link, N_LINKS, Params};
 pub use trajectory::{ArmSource, ArmTrajectory, JointSine, Piece, StartMode};
 
@@ -130,6 +132,8 @@ struct ArmCache {
     /// The joint motion `terms` were computed from.
     key: JointMotion,
     terms: ArmTerms,
+    /// The [`ReducedArm`] of the last miss: rebuilt only when the held joints change.
+    reduced: Option<ReducedArm>,
 }
 
 impl PartialEq for ArmCache {
@@ -157,7 +161,12 @@ impl ArmCache {
     #[inline]
     fn get(&mut self, params: &Params, joints: &JointMotion) -> &ArmTerms {
         if !(self.valid && same_bits(&self.key, joints)) {
-            self.terms = arm_terms(params, joints);
+            let reduced = match self.reduced.take() {
+                Some(r) if r.fits(joints) => r,
+                _ => ReducedArm::new(params, joints),
+            };
+            self.terms = arm_terms_reduced(params, &reduced, joints);
+            self.reduced = Some(reduced);
             self.key = *joints;
             self.valid = true;
         }

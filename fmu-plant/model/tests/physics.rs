@@ -592,3 +592,48 @@ fn paper_scenario_coupling_magnitudes() {
     assert!((0.92..0.93).contains(&max_gravity), "{max_gravity}");
     assert!(max_rate_terms < 0.005, "{max_rate_terms}");
 }
+
+/// The reduced arm (links after the last moving joint merged into one rigid body) gives the
+/// same mutable inertia parameters as the link-by-link sums of eqs. (6)-(7), for every
+/// choice of held joints, at random angles, rates and accelerations.
+#[test]
+fn reduced_arm_matches_link_by_link_sums() {
+    let params = Params::default();
+    let mut rng = Rng(0x5eed_cafe);
+    for moving in 0..=N_LINKS {
+        for _ in 0..20 {
+            let mut joints = JointMotion { q: rng.arr4(3.0), qd: rng.arr4(2.0), qdd: rng.arr4(5.0) };
+            for j in moving..N_LINKS {
+                joints.qd[j] = 0.0;
+                joints.qdd[j] = 0.0;
+            }
+            let reduced = ReducedArm::new(&params, &joints);
+            assert_eq!(reduced.links().len(), moving.max(1), "effective links with {moving} moving joints");
+            let fast = arm_terms(&params, &joints).inertia;
+            let full = mutable_inertia(&params, &arm_kinematics(&params, &joints));
+            let close = |name: &str, a: Vector3<f64>, b: Vector3<f64>, scale: f64| {
+                assert!((a - b).norm() <= 1e-14 * scale, "{name} ({moving} moving): {a} vs {b}");
+            };
+            close("r_oc1", fast.r_oc1_body, full.r_oc1_body, 1.0);
+            close("r_oc1_dot", fast.r_oc1_dot_body, full.r_oc1_dot_body, 10.0);
+            close("r_oc1_ddot", fast.r_oc1_ddot_body, full.r_oc1_ddot_body, 100.0);
+            close("h_int", fast.h_int_body, full.h_int_body, 1.0);
+            close("h_int_dot", fast.h_int_dot_body, full.h_int_dot_body, 10.0);
+            let m = |a: &Matrix3<f64>, b: &Matrix3<f64>, name: &str| {
+                assert!((a - b).norm() <= 1e-14, "{name} ({moving} moving): {a} vs {b}");
+            };
+            m(&fast.inertia_arm_o_body, &full.inertia_arm_o_body, "I_m^o");
+            m(&fast.inertia_arm_o_dot_body, &full.inertia_arm_o_dot_body, "dI_m^o/dt");
+            // Same held angles, other motion of the moving joints: the same composite serves.
+            let mut other = joints;
+            for j in 0..moving {
+                other.q[j] += 0.1;
+            }
+            assert!(reduced.fits(&other));
+            if moving < N_LINKS {
+                other.q[N_LINKS - 1] += 1e-3;
+                assert!(!reduced.fits(&other), "a changed held angle needs a new composite");
+            }
+        }
+    }
+}
