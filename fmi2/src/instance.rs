@@ -37,6 +37,14 @@ impl<M: Model> Core<M> {
 /// Getter of a Real variable.
 type RealGetter<M> = fn(&M) -> f64;
 
+/// What `fmi2SetReal` needs of a Real input without a tunable guard, packed for the fast path.
+struct RealInput<M> {
+    set: fn(&mut M, f64),
+    /// Declared range (infinite when not declared).
+    min: f64,
+    max: f64,
+}
+
 /// An FMU instance of model `M`.
 pub struct Instance<M: Model> {
     guid: String,
@@ -46,6 +54,11 @@ pub struct Instance<M: Model> {
     variables: Vec<Variable<M>>,
     /// `(index into variables, getter)` of every Real output, for [`Self::check_finite`].
     real_outputs: Vec<(usize, RealGetter<M>)>,
+    /// Per value reference: the getter of a Real variable (fast path of `fmi2GetReal`).
+    real_getters: Vec<Option<RealGetter<M>>>,
+    /// Per value reference: a Real input without tunable guard (fast path of `fmi2SetReal`;
+    /// inputs may be set in every state that allows `fmi2SetReal`).
+    real_inputs: Vec<Option<RealInput<M>>>,
     core: Core<M>,
     /// FMU states handed out to the importer, keyed by the address the importer holds. The
     /// importer's pointer is only ever used as a key, never dereferenced.
@@ -102,12 +115,32 @@ impl<M: Model> Instance<M> {
                 _ => None,
             })
             .collect();
+        let real_getters = variables
+            .iter()
+            .map(|v| match v.accessor {
+                Accessor::Real { get, .. } => Some(get),
+                _ => None,
+            })
+            .collect();
+        let real_inputs = variables
+            .iter()
+            .map(|v| match v.accessor {
+                Accessor::Real { min, max, set: Some(set), .. }
+                    if v.causality == Causality::Input && v.tunable_guard.is_none() =>
+                {
+                    Some(RealInput { set, min: min.unwrap_or(f64::NEG_INFINITY), max: max.unwrap_or(f64::INFINITY) })
+                }
+                _ => None,
+            })
+            .collect();
         Self {
             guid,
             logger,
             resource_directory,
             variables,
             real_outputs,
+            real_getters,
+            real_inputs,
             core: Core::new(M::default()),
             fmu_states: HashMap::new(),
         }
@@ -152,26 +185,17 @@ impl<M: Model> Instance<M> {
 
     /// Every Real output must be finite after initialization and after each step (outputs
     /// carry the model's state; locals are diagnostics and may be costly to compute).
-    ///
-    /// Fast path: the sum of the outputs is finite only if every output is (a NaN or an
-    /// infinity makes it NaN or infinite); only a non-finite sum, which finite outputs can
-    /// also give by overflow, looks at the outputs one by one.
     fn check_finite(&self) -> FmiResult {
         let model = &self.core.model;
-        let sum: f64 = self.real_outputs.iter().map(|&(_, get)| get(model)).sum();
-        if sum.is_finite() {
-            return Ok(());
+        match self.real_outputs.iter().find(|(_, get)| !get(model).is_finite()) {
+            None => Ok(()),
+            Some(&(index, get)) => Err(Fault::error(format!(
+                "model state is not finite at t = {}: {} = {}",
+                self.core.time,
+                self.variables[index].name,
+                get(model)
+            ))),
         }
-        for &(index, get) in &self.real_outputs {
-            let value = get(model);
-            if !value.is_finite() {
-                return Err(Fault::error(format!(
-                    "model state is not finite at t = {}: {} = {value}",
-                    self.core.time, self.variables[index].name
-                )));
-            }
-        }
-        Ok(())
     }
 
     /// A restored state must hold what the setters would have accepted: every parameter and
@@ -293,6 +317,16 @@ impl<M: Model> AnyInstance for Instance<M> {
     }
 
     fn get_real(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+        // Fast path: every reference is a Real variable.
+        if vr.iter().all(|&r| matches!(self.real_getters.get(r as usize), Some(Some(_)))) {
+            for (&r, out) in vr.iter().zip(values.iter_mut()) {
+                if let Some(get) = self.real_getters[r as usize] {
+                    *out = get(&self.core.model);
+                }
+            }
+            return Ok(());
+        }
+        // Otherwise find and report the first offending reference.
         for &r in vr {
             let v = self.variable(r)?;
             if !matches!(v.accessor, Accessor::Real { .. }) {
@@ -338,6 +372,20 @@ impl<M: Model> AnyInstance for Instance<M> {
     }
 
     fn set_real(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
+        // Fast path: only Real inputs without guard, finite values within their ranges (what
+        // a master sets every step). Anything else takes the checks below with their messages.
+        let fast = vr.len() == values.len()
+            && vr.iter().zip(values).all(|(&r, &x)| {
+                matches!(self.real_inputs.get(r as usize), Some(Some(i)) if x.is_finite() && i.min <= x && x <= i.max)
+            });
+        if fast {
+            for (&r, &x) in vr.iter().zip(values) {
+                if let Some(input) = &self.real_inputs[r as usize] {
+                    (input.set)(&mut self.core.model, x);
+                }
+            }
+            return Ok(());
+        }
         self.check_settable(vr, values.len())?;
         for (&r, &value) in vr.iter().zip(values) {
             let v = &self.variables[r as usize];

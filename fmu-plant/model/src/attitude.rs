@@ -33,7 +33,9 @@ pub fn euler_zyx_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     // Extrinsic x-y-z sequence (= intrinsic Z-Y'-X''), Levi-Civita sign +1.
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     let (a, b, c, d) = (w - y, x + z, y + w, z - x);
-    let (ab, cd) = (a.hypot(b), c.hypot(d));
+    // |(a, b)|^2 + |(c, d)|^2 = 2 |q|^2 = 2: no overflow or harmful underflow, so the plain
+    // square root serves (hypot costs about as much as an atan2).
+    let (ab, cd) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
     let theta = 2.0 * cd.atan2(ab) - FRAC_PI_2;
     let half_sum = b.atan2(a);
     let half_diff = d.atan2(c);

@@ -161,12 +161,11 @@ impl ArmCache {
     #[inline]
     fn get(&mut self, params: &Params, joints: &JointMotion) -> &ArmTerms {
         if !(self.valid && same_bits(&self.key, joints)) {
-            let reduced = match self.reduced.take() {
-                Some(r) if r.fits(joints) => r,
-                _ => ReducedArm::new(params, joints),
-            };
-            self.terms = arm_terms_reduced(params, &reduced, joints);
-            self.reduced = Some(reduced);
+            if !self.reduced.as_ref().is_some_and(|r| r.fits(joints)) {
+                self.reduced = Some(ReducedArm::new(params, joints));
+            }
+            let reduced = self.reduced.get_or_insert_with(|| ReducedArm::new(params, joints));
+            self.terms = arm_terms_reduced(params, reduced, joints);
             self.key = *joints;
             self.valid = true;
         }
