@@ -215,7 +215,7 @@ pub fn arm_terms(params: &Params, joints: &JointMotion) -> ArmTerms {
 pub fn arm_terms_reduced(params: &Params, arm: &ReducedArm, joints: &JointMotion) -> ArmTerms {
     debug_assert!(arm.fits(joints));
     let links = arm.links();
-    let kin = chain_kinematics(&params.dh, links, joints);
+    let kin = chain_kinematics(&params.dh, arm.twists(), links, joints);
     let mi = mutable_inertia_of(params, links, &kin.links[..links.len()]);
     let m = mi.total_mass;
     let inv_total_mass = 1.0 / m;

@@ -78,18 +78,24 @@ pub struct ArmKinematics {
     pub links: [LinkKinematics; N_LINKS],
 }
 
-/// `r_prev RotX(alpha) RotZ(theta)` in closed form (column combinations: 12 or 24
-/// multiplications instead of a 27-multiplication 3x3 product).
+/// `(sin alpha, cos alpha)` of a DH twist, `None` for `alpha = 0` (the common case in Table 2,
+/// whose RotX product is skipped).
 #[inline]
-fn times_rot_x_rot_z(r_prev: &Matrix3<f64>, alpha: f64, theta: f64) -> Matrix3<f64> {
+pub(crate) fn twist(alpha: f64) -> Option<(f64, f64)> {
+    (alpha != 0.0).then(|| alpha.sin_cos())
+}
+
+/// `r_prev RotX(alpha) RotZ(theta)` in closed form (column combinations: 12 or 24
+/// multiplications instead of a 27-multiplication 3x3 product); `twist` = [`twist`]`(alpha)`.
+#[inline]
+fn times_rot_x_rot_z(r_prev: &Matrix3<f64>, twist: Option<(f64, f64)>, theta: f64) -> Matrix3<f64> {
     let (st, ct) = theta.sin_cos();
-    // alpha = 0 is the common case (Table 2): skip its sin_cos and the RotX product.
-    let (c1, c2) = if alpha == 0.0 {
-        (r_prev.column(1).into_owned(), r_prev.column(2).into_owned())
-    } else {
+    let (c1, c2) = match twist {
+        None => (r_prev.column(1).into_owned(), r_prev.column(2).into_owned()),
         // RotX(alpha) columns: e1, (0, ca, sa), (0, -sa, ca).
-        let (sa, ca) = alpha.sin_cos();
-        (r_prev.column(1) * ca + r_prev.column(2) * sa, r_prev.column(2) * ca - r_prev.column(1) * sa)
+        Some((sa, ca)) => {
+            (r_prev.column(1) * ca + r_prev.column(2) * sa, r_prev.column(2) * ca - r_prev.column(1) * sa)
+        }
     };
     let c0 = r_prev.column(0);
     // RotZ(theta) columns: (ct, st, 0), (-st, ct, 0), e3.
@@ -108,13 +114,18 @@ fn rotate_symmetric(r: &Matrix3<f64>, i: &Matrix3<f64>) -> Matrix3<f64> {
 /// Forward kinematics of the arm relative to the body from the modified DH table.
 #[inline]
 pub fn arm_kinematics(params: &Params, joints: &JointMotion) -> ArmKinematics {
-    chain_kinematics(&params.dh, &params.links, joints)
+    chain_kinematics(&params.dh, &params.dh.map(|row| twist(row.alpha_prev)), &params.links, joints)
 }
 
-/// Forward kinematics of the first `links.len()` links (DH rows `dh`, inertial data `links`);
-/// the entries of the result beyond them are left at their defaults.
+/// Forward kinematics of the first `links.len()` links (DH rows `dh` with their [`twist`]s,
+/// inertial data `links`); the entries of the result beyond them are left at their defaults.
 #[inline]
-pub(crate) fn chain_kinematics(dh: &[DhRow], links: &[Link], joints: &JointMotion) -> ArmKinematics {
+pub(crate) fn chain_kinematics(
+    dh: &[DhRow],
+    twists: &[Option<(f64, f64)>],
+    links: &[Link],
+    joints: &JointMotion,
+) -> ArmKinematics {
     let mut out = ArmKinematics::default();
     // Frame 0 = body frame: R_0 = E, o_0 = 0, at rest relative to the body.
     let mut r_prev: Matrix3<f64> = Matrix3::identity();
@@ -123,9 +134,9 @@ pub(crate) fn chain_kinematics(dh: &[DhRow], links: &[Link], joints: &JointMotio
     let mut ao_prev = Vector3::zeros();
     let mut w_prev = Vector3::zeros();
     let mut wd_prev = Vector3::zeros();
-    for (j, (dh, link)) in dh.iter().zip(links).enumerate() {
+    for (j, ((dh, &twist), link)) in dh.iter().zip(twists).zip(links).enumerate() {
         let theta = joints.q[j] + dh.theta_offset;
-        let r_j = times_rot_x_rot_z(&r_prev, dh.alpha_prev, theta);
+        let r_j = times_rot_x_rot_z(&r_prev, twist, theta);
         let axis: Vector3<f64> = r_j.column(2).into();
         // o_j = o_{j-1} + R_{j-1} [a, 0, 0] + R_j [0, 0, d]; this lever is fixed in frame j-1.
         let lever = r_prev.column(0) * dh.a_prev + axis * dh.d;
@@ -175,6 +186,8 @@ pub struct ReducedArm {
     held_q_bits: [u64; N_LINKS],
     /// `params.links[..count - 1]`, then the composite of `params.links[count - 1..]`.
     links: [Link; N_LINKS],
+    /// [`twist`] of each DH row (constant; kept here so that no evaluation recomputes it).
+    twists: [Option<(f64, f64)>; N_LINKS],
 }
 
 impl ReducedArm {
@@ -185,7 +198,12 @@ impl ReducedArm {
         if count < N_LINKS {
             links[count - 1] = rigid_composite(&params.dh[count..], &params.links[count - 1..], &joints.q[count..]);
         }
-        ReducedArm { count, held_q_bits: held_q_bits(joints, count), links }
+        ReducedArm {
+            count,
+            held_q_bits: held_q_bits(joints, count),
+            links,
+            twists: params.dh.map(|row| twist(row.alpha_prev)),
+        }
     }
 
     /// True when `joints` reduce to this arm (same moving joints, same held angles in bits),
@@ -197,6 +215,11 @@ impl ReducedArm {
     /// The effective links: individual links, the last one carrying the held ones.
     pub fn links(&self) -> &[Link] {
         &self.links[..self.count]
+    }
+
+    /// The [`twist`]s of the DH rows.
+    pub(crate) fn twists(&self) -> &[Option<(f64, f64)>] {
+        &self.twists
     }
 }
 
@@ -222,7 +245,7 @@ fn rigid_composite(dh: &[DhRow], links: &[Link], q: &[f64]) -> Link {
     for (k, link) in links.iter().enumerate() {
         if k > 0 {
             let row = &dh[k - 1];
-            let r_next = times_rot_x_rot_z(&r, row.alpha_prev, q[k - 1] + row.theta_offset);
+            let r_next = times_rot_x_rot_z(&r, twist(row.alpha_prev), q[k - 1] + row.theta_offset);
             o += r.column(0) * row.a_prev + r_next.column(2) * row.d;
             r = r_next;
         }

@@ -253,9 +253,13 @@ impl Plant {
                 ends[..n_ends].sort_unstable_by(f64::total_cmp);
                 ends[n_ends] = t_end;
                 let mut ta = t;
+                // (time, piece, joint motion) of the last stage, reused at t_end when it matches.
+                let mut last_stage = None;
                 for &tb in &ends[..=n_ends] {
                     let piece = tr.piece_at(0.5 * (ta + tb));
-                    base = integrate(params, cache, &base, ta, tb, inputs, |s| tr.eval_piece(s, piece));
+                    let (end_base, last) = integrate(params, cache, &base, ta, tb, inputs, |s| tr.eval_piece(s, piece));
+                    base = end_base;
+                    last_stage = Some((last.0, piece, last.1));
                     // eq. (26) start with a momentum-consistent impulse.
                     if tr.start == StartMode::Impulse && t < tr.t0 && tr.t0 == tb {
                         base = momentum_conserving_jump(
@@ -267,13 +271,16 @@ impl Plant {
                     }
                     ta = tb;
                 }
-                tr.eval(t_end)
+                match last_stage {
+                    Some((s, piece, joints)) if s.to_bits() == t_end.to_bits() && tr.piece_at(t_end) == piece => joints,
+                    _ => tr.eval(t_end),
+                }
             }
             (ArmSource::External, Some(jm)) => {
                 if !jm.is_finite() {
                     return Err(PlantError(format!("input joint motion must be finite, got {jm:?}")));
                 }
-                base = integrate(params, cache, &base, t, t_end, inputs, |s| jm.extrapolate(s - t));
+                base = integrate(params, cache, &base, t, t_end, inputs, |s| jm.extrapolate(s - t)).0;
                 // `t_end - t` (not `h`): the offset the last stage used, so that its cached
                 // arm terms serve the output evaluation below (they differ by round-off).
                 jm.extrapolate(t_end - t)
@@ -404,7 +411,8 @@ impl Plant {
 }
 
 /// Integrates `[ta, tb]` with `substeps(tb - ta, dt_internal)` equal RK4 steps; `joints(s)`
-/// gives the prescribed joint motion at time `s`.
+/// gives the prescribed joint motion at time `s`. Returns the end state and the time and
+/// joint motion of the last stage (normally `tb`, so the caller need not evaluate it again).
 ///
 /// Arm-term cache: the joint motion depends on time only, so each stage looks its
 /// [`ArmTerms`] up by stage time. RK4 evaluates at `ts`, `ts + dt/2` (k2 and k3, the same
@@ -422,25 +430,28 @@ fn integrate(
     tb: f64,
     inputs: &Inputs,
     joints: impl Fn(f64) -> JointMotion,
-) -> BaseState {
+) -> (BaseState, (f64, JointMotion)) {
     let n = integrator::substeps(tb - ta, params.dt_internal);
     let dt = (tb - ta) / n as f64;
     let mut x = *base;
-    // Bits of the stage time whose arm terms are in `cache` (None: not known yet).
-    let mut cached_time: Option<u64> = None;
+    // The stage time whose joint motion (and arm terms, in `cache`) were computed last.
+    let mut last: Option<(f64, JointMotion)> = None;
     for k in 0..n {
         let ts = ta + k as f64 * dt;
         x = integrator::rk4_step(&x, ts, dt, |s, b| {
-            let arm = if cached_time == Some(s.to_bits()) {
-                &cache.terms
-            } else {
-                cached_time = Some(s.to_bits());
-                cache.get(params, &joints(s))
+            let arm = match &last {
+                Some((time, _)) if time.to_bits() == s.to_bits() => &cache.terms,
+                _ => {
+                    let at_s = joints(s);
+                    last = Some((s, at_s));
+                    cache.get(params, &at_s)
+                }
             };
             stage_accelerations(params, arm, b, inputs)
         });
     }
-    x
+    // rk4_step evaluates at least once, so `last` is set.
+    (x, last.unwrap_or_else(|| (ta, joints(ta))))
 }
 
 /// Finite and within the divergence guards.
