@@ -187,6 +187,9 @@ impl<M: Model> Instance<M> {
     /// carry the model's state; locals are diagnostics and may be costly to compute).
     fn check_finite(&self) -> FmiResult {
         let model = &self.core.model;
+        if model.outputs_finite() == Some(true) {
+            return Ok(());
+        }
         match self.real_outputs.iter().find(|(_, get)| !get(model).is_finite()) {
             None => Ok(()),
             Some(&(index, get)) => Err(Fault::error(format!(

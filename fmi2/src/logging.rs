@@ -75,7 +75,9 @@ impl Logger {
     }
 
     fn is_enabled(&self, category: &str) -> bool {
-        LOG_CATEGORIES.iter().zip(self.enabled).any(|((c, _), on)| on && *c == category)
+        // Nothing enabled (the usual case: every call logs under logCalls): no string compares.
+        self.enabled != [false; LOG_CATEGORIES.len()]
+            && LOG_CATEGORIES.iter().zip(self.enabled).any(|((c, _), on)| on && *c == category)
     }
 
     /// Logs `message` with `status` under `category`.

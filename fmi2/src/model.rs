@@ -55,4 +55,12 @@ pub trait Model: Clone + Default + Send + Serialize + DeserializeOwned + 'static
     fn validate_restored_state(&self) -> Result<(), ModelError> {
         Ok(())
     }
+
+    /// Whether every Real output is finite, if the model can tell faster than the layer,
+    /// which otherwise reads each output through its getter after every step. Only `true` is
+    /// taken at its word: `Some(false)` or `None` (the default) runs the per-output check,
+    /// which also names the offending output.
+    fn outputs_finite(&self) -> Option<bool> {
+        None
+    }
 }

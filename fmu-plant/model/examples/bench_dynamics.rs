@@ -10,8 +10,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use aerial_manipulator::{
-    ArmSource, ArmTrajectory, BaseState, InitialState, Inputs, JointMotion, Params, Plant, StartMode, arm_kinematics,
-    arm_terms, dynamics, dynamics_with_arm_terms, mutable_inertia, quaternion_from_euler_zyx, stage_accelerations,
+    ArmSource, ArmTrajectory, BaseState, InitialState, Inputs, JointMotion, Params, Plant, ReducedArm, StartMode,
+    arm_kinematics, arm_terms, arm_terms_reduced, dynamics, dynamics_with_arm_terms, mutable_inertia,
+    quaternion_from_euler_zyx, stage_accelerations,
 };
 use nalgebra::Vector3;
 
@@ -89,9 +90,17 @@ fn main() {
         }),
     );
     report(
-        "  arm_terms (config only)  ",
+        "  arm_terms (config only; q3, q4 held)",
         measure(n_eval, |_| {
             let a = arm_terms(black_box(&params), black_box(&joints));
+            sink += black_box(a).first_moment_body.x;
+        }),
+    );
+    let reduced = ReducedArm::new(&params, &joints);
+    report(
+        "  arm_terms, held links merged once",
+        measure(n_eval, |_| {
+            let a = arm_terms_reduced(black_box(&params), black_box(&reduced), black_box(&joints));
             sink += black_box(a).first_moment_body.x;
         }),
     );

@@ -116,6 +116,20 @@ pub struct Outputs {
 }
 
 impl Outputs {
+    /// True when every output is finite.
+    fn all_finite(&self) -> bool {
+        let vectors = [
+            &self.position_world,
+            &self.velocity_world,
+            &self.euler_zyx,
+            &self.omega_body,
+            &self.f_cd_world,
+            &self.tau_cd_body,
+            &self.r_oc_body,
+        ];
+        vectors.iter().flat_map(|v| v.iter()).chain(&self.joint_angles).all(|x| x.is_finite())
+    }
+
     /// The outputs of `plant` with its coupling terms taken from `derivatives`.
     fn of(plant: &Plant, derivatives: &crate::Derivatives) -> Self {
         Outputs {
@@ -646,6 +660,11 @@ impl Model for AerialManipulatorFmu {
             .map_err(|e| ModelError::new(format!("step from currentCommunicationPoint {t}: {e}")))?;
         self.outputs = Outputs::of(plant, plant.derivatives());
         Ok(())
+    }
+
+    /// The outputs are the fields of [`Outputs`], each read by exactly one output variable.
+    fn outputs_finite(&self) -> Option<bool> {
+        Some(self.outputs.all_finite())
     }
 
     fn validate_restored_state(&self) -> Result<(), ModelError> {
