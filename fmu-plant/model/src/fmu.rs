@@ -677,3 +677,44 @@ impl Model for AerialManipulatorFmu {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::{Accessor, Causality};
+
+    /// `outputs_finite` sees every output: a NaN in any field of [`Outputs`] is reported, and
+    /// exactly one output variable reads that field.
+    #[test]
+    fn outputs_finite_covers_every_output_variable() {
+        type Poke = fn(&mut Outputs, usize) -> bool;
+        let pokes: [(Poke, usize); 8] = [
+            (|o, i| std::mem::replace(&mut o.position_world[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.velocity_world[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.euler_zyx[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.omega_body[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.joint_angles[i], f64::NAN).is_finite(), N_LINKS),
+            (|o, i| std::mem::replace(&mut o.f_cd_world[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.tau_cd_body[i], f64::NAN).is_finite(), 3),
+            (|o, i| std::mem::replace(&mut o.r_oc_body[i], f64::NAN).is_finite(), 3),
+        ];
+        let getters: Vec<_> = AerialManipulatorFmu::variables()
+            .into_iter()
+            .filter_map(|v| match v.accessor {
+                Accessor::Real { get, .. } if v.causality == Causality::Output => Some(get),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(getters.len(), pokes.iter().map(|p| p.1).sum::<usize>(), "every output is a field of Outputs");
+        let clean = AerialManipulatorFmu::default();
+        assert_eq!(clean.outputs_finite(), Some(true));
+        for (poke, len) in pokes {
+            for i in 0..len {
+                let mut m = clean.clone();
+                assert!(poke(&mut m.outputs, i));
+                assert_eq!(m.outputs_finite(), Some(false));
+                assert_eq!(getters.iter().filter(|get| get(&m).is_nan()).count(), 1);
+            }
+        }
+    }
+}
