@@ -286,20 +286,23 @@ pub fn run(plant: &Fmu, controller: Option<&Fmu>, config: &Config) -> Result<Rec
     let init_time = t_init.elapsed();
 
     let t_loop = Instant::now();
+    // Outputs that are not wired are read only when a row will record them: the row at step k
+    // takes the controller outputs of step k and the plant outputs of step k - 1; the last row
+    // (at the stop time, step n_steps) both of step n_steps - 1.
+    let recorded = |k: usize| k % config.record_every == 0 || k == n_steps;
     for k in 0..n_steps {
         let t = k as f64 * h;
-        let recording = k % config.record_every == 0;
         if let Some(c) = c.as_mut() {
             c.set_inputs(&p.out_buf, t)?;
             c.do_step(t, h)?;
-            c.get_outputs(true, t)?;
+            c.get_outputs(recorded(k) || k + 1 == n_steps, t)?;
             p.set_inputs(&c.out_buf, t)?;
         }
-        if recording {
+        if recorded(k) {
             record(&mut data, t, &plan, &p.out_buf, c.as_ref().map_or(&empty[..], |c| &c.out_buf[..]));
         }
         p.do_step(t, h)?;
-        p.get_outputs(true, t)?;
+        p.get_outputs(recorded(k + 1), t)?;
     }
     let t = n_steps as f64 * h;
     record(&mut data, config.stop_time, &plan, &p.out_buf, c.as_ref().map_or(&empty[..], |c| &c.out_buf[..]));

@@ -89,6 +89,20 @@ fn controller_with_unmatched_plant_still_runs() {
 }
 
 #[test]
+fn closed_loop_record_every_gives_the_rows_of_the_full_recording() {
+    let Some(plant) = packaged("AerialManipulator.fmu") else { return };
+    let controller = dist("Pid.fmu");
+    let full = run_files(&plant, Some(&controller), &config(0.5, 1e-3, 1)).unwrap();
+    // 500 steps: rows at 0, 7, ..., 497 and the stop time; unwired outputs are read only for them.
+    let sub = run_files(&plant, Some(&controller), &config(0.5, 1e-3, 7)).unwrap();
+    let rows: Vec<usize> = (0..500).step_by(7).chain([500]).collect();
+    assert_eq!(sub.n_rows(), rows.len());
+    for (r, &full_row) in rows.iter().enumerate() {
+        assert_eq!(sub.row(r), full.row(full_row), "row {r} (step {full_row})");
+    }
+}
+
+#[test]
 fn closed_loop_with_foftsmc_climbs_toward_minus_one_metre() {
     let Some(plant) = packaged("AerialManipulator.fmu") else { return };
     let rec = run_files(&plant, Some(&dist("Foftsmc.fmu")), &config(1.0, 1e-3, 1)).unwrap();
