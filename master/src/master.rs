@@ -289,7 +289,7 @@ pub fn run(plant: &Fmu, controller: Option<&Fmu>, config: &Config) -> Result<Rec
     // Outputs that are not wired are read only when a row will record them: the row at step k
     // takes the controller outputs of step k and the plant outputs of step k - 1; the last row
     // (at the stop time, step n_steps) both of step n_steps - 1.
-    let recorded = |k: usize| k % config.record_every == 0 || k == n_steps;
+    let recorded = |k: usize| k.is_multiple_of(config.record_every) || k == n_steps;
     for k in 0..n_steps {
         let t = k as f64 * h;
         if let Some(c) = c.as_mut() {
