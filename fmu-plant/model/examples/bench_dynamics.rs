@@ -1,8 +1,9 @@
 //! Benchmark: ns per dynamics evaluation (and its two parts: the configuration-dependent
-//! [`arm_terms`] and one RK4 stage with cached arm terms, [`stage_accelerations`]) and per
-//! 1 ms `Plant::step` (4 RK4 stages + the output evaluation, 2 new arm configurations), median of several batches, in wall-clock time and, on Linux, in the
-//! thread's on-CPU time (`/proc/thread-self/schedstat`), which is robust to other processes
-//! sharing the cores.
+//! [`arm_terms`], also with the [`ReducedArm`] kept as the plant keeps it, and one RK4 stage
+//! with cached arm terms, [`stage_accelerations`]) and per 1 ms `Plant::step` (4 RK4 stages +
+//! the output evaluation, 2 new arm configurations), median of several batches, in wall-clock
+//! time and, on Linux, in the thread's on-CPU time (`/proc/thread-self/schedstat`), which is
+//! robust to other processes sharing the cores.
 //!
 //! Run: `cargo run --release --example bench_dynamics -p aerial-manipulator`
 
@@ -90,7 +91,7 @@ fn main() {
         }),
     );
     report(
-        "  arm_terms (config only; q3, q4 held)",
+        "  arm_terms (config only)  ",
         measure(n_eval, |_| {
             let a = arm_terms(black_box(&params), black_box(&joints));
             sink += black_box(a).first_moment_body.x;
@@ -98,7 +99,7 @@ fn main() {
     );
     let reduced = ReducedArm::new(&params, &joints);
     report(
-        "  arm_terms, held links merged once",
+        "  arm_terms w/ ReducedArm  ",
         measure(n_eval, |_| {
             let a = arm_terms_reduced(black_box(&params), black_box(&reduced), black_box(&joints));
             sink += black_box(a).first_moment_body.x;
