@@ -36,49 +36,88 @@ pub fn world_from_body(euler: [f64; 3]) -> Mat3 {
     ]
 }
 
+/// The sines and cosines of roll and pitch, all the trigonometry of the Euler kinematics below
+/// (`W` does not depend on yaw): computed once per sample by a caller that needs several of
+/// these maps, instead of once per map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTrig {
+    pub sin_phi: f64,
+    pub cos_phi: f64,
+    pub sin_theta: f64,
+    pub cos_theta: f64,
+}
+
+impl EulerTrig {
+    /// From ZYX Euler angles `(phi, theta, psi)`, rad.
+    pub fn new(euler: [f64; 3]) -> Self {
+        let (sin_phi, cos_phi) = euler[0].sin_cos();
+        let (sin_theta, cos_theta) = euler[1].sin_cos();
+        Self { sin_phi, cos_phi, sin_theta, cos_theta }
+    }
+
+    /// `W(Phi)` with `omega_body = W Phidot` (ZYX), dimensionless.
+    pub fn rate_matrix(&self) -> Mat3 {
+        let (sf, cf, st, ct) = (self.sin_phi, self.cos_phi, self.sin_theta, self.cos_theta);
+        [[1.0, 0.0, -st], [0.0, cf, sf * ct], [0.0, -sf, cf * ct]]
+    }
+
+    /// `Wdot(Phi, Phidot)`, 1/s.
+    pub fn rate_matrix_dot(&self, euler_rate: [f64; 3]) -> Mat3 {
+        let (sf, cf, st, ct) = (self.sin_phi, self.cos_phi, self.sin_theta, self.cos_theta);
+        let (fd, td) = (euler_rate[0], euler_rate[1]);
+        [
+            [0.0, 0.0, -ct * td],
+            [0.0, -sf * fd, cf * ct * fd - sf * st * td],
+            [0.0, -cf * fd, -sf * ct * fd - cf * st * td],
+        ]
+    }
+
+    /// `Phidot = W^{-1}(Phi) omega_body`, rad/s (singular at theta = +-90 deg; there
+    /// `cos theta` is floored at 1e-6 in magnitude so the result stays finite).
+    pub fn euler_rates(&self, omega_body: [f64; 3]) -> [f64; 3] {
+        let (sf, cf, st, ct0) = (self.sin_phi, self.cos_phi, self.sin_theta, self.cos_theta);
+        let ct = if ct0.abs() < 1e-6 { 1e-6_f64.copysign(ct0) } else { ct0 };
+        let (p, q, r) = (omega_body[0], omega_body[1], omega_body[2]);
+        [p + (sf * q + cf * r) * st / ct, cf * q - sf * r, (sf * q + cf * r) / ct]
+    }
+
+    /// Exact torque for a commanded Euler acceleration `u_Phi` (rad/s^2):
+    /// `tau = J_b (W u_Phi + Wdot Phidot) + omega x J_b omega`, N m, with `J_b = diag(j_body)`
+    /// (kg m^2) and `Phidot = W^{-1} omega_body`.
+    pub fn torque(&self, j_body: [f64; 3], omega_body: [f64; 3], u_euler_acc: [f64; 3]) -> [f64; 3] {
+        let euler_rate = self.euler_rates(omega_body);
+        let a = mat_vec(&self.rate_matrix(), u_euler_acc);
+        let b = mat_vec(&self.rate_matrix_dot(euler_rate), euler_rate);
+        let omegadot = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+        let j_omega = [j_body[0] * omega_body[0], j_body[1] * omega_body[1], j_body[2] * omega_body[2]];
+        let gyro = cross(omega_body, j_omega);
+        [j_body[0] * omegadot[0] + gyro[0], j_body[1] * omegadot[1] + gyro[1], j_body[2] * omegadot[2] + gyro[2]]
+    }
+}
+
 /// `W(Phi)` with `omega_body = W Phidot` (ZYX), dimensionless.
 pub fn euler_rate_matrix(euler: [f64; 3]) -> Mat3 {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    [[1.0, 0.0, -st], [0.0, cf, sf * ct], [0.0, -sf, cf * ct]]
+    EulerTrig::new(euler).rate_matrix()
 }
 
 /// `Wdot(Phi, Phidot)`, 1/s.
 pub fn euler_rate_matrix_dot(euler: [f64; 3], euler_rate: [f64; 3]) -> Mat3 {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    let (fd, td) = (euler_rate[0], euler_rate[1]);
-    [[0.0, 0.0, -ct * td], [0.0, -sf * fd, cf * ct * fd - sf * st * td], [0.0, -cf * fd, -sf * ct * fd - cf * st * td]]
+    EulerTrig::new(euler).rate_matrix_dot(euler_rate)
 }
 
-/// `Phidot = W^{-1}(Phi) omega_body`, rad/s (singular at theta = +-90 deg; there `cos theta`
-/// is floored at 1e-6 in magnitude so the result stays finite).
+/// `Phidot = W^{-1}(Phi) omega_body`, rad/s (see [`EulerTrig::euler_rates`]).
 pub fn euler_rates_from_body_rates(euler: [f64; 3], omega_body: [f64; 3]) -> [f64; 3] {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct0) = euler[1].sin_cos();
-    let ct = if ct0.abs() < 1e-6 { 1e-6_f64.copysign(ct0) } else { ct0 };
-    let (p, q, r) = (omega_body[0], omega_body[1], omega_body[2]);
-    [p + (sf * q + cf * r) * st / ct, cf * q - sf * r, (sf * q + cf * r) / ct]
+    EulerTrig::new(euler).euler_rates(omega_body)
 }
 
-/// Exact torque for a commanded Euler acceleration `u_Phi` (rad/s^2):
-/// `tau = J_b (W u_Phi + Wdot Phidot) + omega x J_b omega`, N m, with `J_b = diag(j_body)`
-/// (kg m^2) and `Phidot = W^{-1} omega_body`.
+/// Exact torque for a commanded Euler acceleration (see [`EulerTrig::torque`]), N m.
 pub fn torque_from_euler_acceleration(
     j_body: [f64; 3],
     euler: [f64; 3],
     omega_body: [f64; 3],
     u_euler_acc: [f64; 3],
 ) -> [f64; 3] {
-    let euler_rate = euler_rates_from_body_rates(euler, omega_body);
-    let w = euler_rate_matrix(euler);
-    let wdot = euler_rate_matrix_dot(euler, euler_rate);
-    let a = mat_vec(&w, u_euler_acc);
-    let b = mat_vec(&wdot, euler_rate);
-    let omegadot = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-    let j_omega = [j_body[0] * omega_body[0], j_body[1] * omega_body[1], j_body[2] * omega_body[2]];
-    let gyro = cross(omega_body, j_omega);
-    [j_body[0] * omegadot[0] + gyro[0], j_body[1] * omegadot[1] + gyro[1], j_body[2] * omegadot[2] + gyro[2]]
+    EulerTrig::new(euler).torque(j_body, omega_body, u_euler_acc)
 }
 
 #[cfg(test)]

@@ -455,7 +455,7 @@ impl ControllerKind for FoftsmcKind {
         sliding_mode_gains!(Variable<ControllerFmu<FoftsmcKind>>, true)
     }
     fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
-        *law.params() == self.params && law.sample_period() == h
+        law.built_from(&self.params, h)
     }
 }
 
@@ -470,7 +470,7 @@ impl ControllerKind for FtsmcKind {
         sliding_mode_gains!(Variable<ControllerFmu<FtsmcKind>>, false)
     }
     fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
-        *law.params() == self.params && law.sample_period() == h
+        law.built_from(&self.params, h)
     }
 }
 

@@ -114,15 +114,19 @@ pub fn sign(x: f64) -> f64 {
     }
 }
 
-/// `sig^a(x) = |x|^a sign(x)` (the paper's `x^{a}` notation, Remark 3).
+/// `sig^a(x) = |x|^a sign(x)` (the paper's `x^{a}` notation, Remark 3), for `a > 0` (the
+/// laws' exponents are validated positive): `sig^a(0) = 0` is returned without calling pow.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {
-    x.abs().powf(a) * sign(x)
+    if x == 0.0 { 0.0 } else { x.abs().powf(a) * sign(x) }
 }
 
 /// Wraps an angle to `(-pi, pi]`, rad.
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
+    if -std::f64::consts::PI < a && a <= std::f64::consts::PI {
+        return a; // already wrapped (the usual case): no division and floor
+    }
     let two_pi = 2.0 * std::f64::consts::PI;
     let w = a - two_pi * ((a + std::f64::consts::PI) / two_pi).floor();
     if w <= -std::f64::consts::PI { w + two_pi } else { w }

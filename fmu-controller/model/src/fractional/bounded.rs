@@ -73,6 +73,9 @@ const MIN_HORIZON_STEPS: f64 = 1e6;
 const DROP_REL: f64 = 1e-17;
 /// Modal sums below this magnitude are flushed to zero (see [`flush_tiny`]).
 const FLUSH_BELOW: f64 = 1e-200;
+/// Between two flushes no modal sum decays below this magnitude (far above the subnormal
+/// range, 2.2e-308); this sets [`Coefficients::flush_period`].
+const DECAY_FLOOR: f64 = 1e-300;
 /// Below this node value the remaining trapezoid nodes are summed as a geometric series.
 const GEOMETRIC_BELOW: f64 = 1e-30;
 
@@ -127,29 +130,44 @@ enum Method {
     WindowTail,
 }
 
+impl Method {
+    /// How many copies of the ring the dynamic state keeps: the window engine stores it twice
+    /// (see [`Dynamic::ring`]).
+    fn ring_copies(self) -> usize {
+        if self == Method::WindowTail { 2 } else { 1 }
+    }
+}
+
 /// Everything derived from (kind, order, h, config); recomputed, never serialized.
 #[derive(Debug, Clone)]
 struct Coefficients {
     method: Method,
     /// `h^{-a}`.
     scale: f64,
-    /// Exact GL weights w_0..w_{W-1}.
+    /// Exact GL weights in reverse, w_{W-1}..w_0 (the order of the samples in the window).
     window_weights: Vec<f64>,
     /// Per-mode decay `q_n = e^{-s_n}` (the lumped mode last).
     decay: Vec<f64>,
     /// Per-mode output gain `b_n = c_n e^{-s_n W}`.
     gain: Vec<f64>,
+    /// Tiny modal sums are flushed on the steps that are multiples of this period (see
+    /// `window_tail_step`): the fastest mode takes at least this many steps to decay from
+    /// [`FLUSH_BELOW`] to [`DECAY_FLOOR`]. A power of two, so that the test is a mask.
+    flush_period: u64,
 }
 
 /// Dynamic state: fixed length once constructed.
 #[derive(Debug, Clone, PartialEq)]
 struct Dynamic {
-    /// Last W samples; `ring[head]` is the oldest (u_{k-W} before the next push).
+    /// Last W samples; `ring[head]` is the oldest (u_{k-W} before the next push). The window
+    /// engine stores them twice, `ring[j + W]` repeating `ring[j]`, so that the window is
+    /// always the contiguous slice `ring[head..head + W]`, oldest first (a plain dot product);
+    /// only the first copy is serialized.
     ring: Vec<f64>,
     head: usize,
     /// Modal sums Z_n (or the running sum for `Method::RunningSum`).
     modal: Vec<f64>,
-    /// Number of samples pushed since construction or reset (informative only).
+    /// Number of samples pushed since construction or reset (sets the flushing steps).
     steps: u64,
 }
 
@@ -181,7 +199,8 @@ impl BoundedGl {
         config.validate()?;
         let coef = Coefficients::build(kind, order, h, &config)?;
         let (ring_len, modal_len) = coef.state_lengths(&config);
-        let state = Dynamic { ring: vec![0.0; ring_len], head: 0, modal: vec![0.0; modal_len], steps: 0 };
+        let ring = vec![0.0; ring_len * coef.method.ring_copies()];
+        let state = Dynamic { ring, head: 0, modal: vec![0.0; modal_len], steps: 0 };
         Ok(Self { kind, order, h, config, coef, state })
     }
 
@@ -227,7 +246,7 @@ impl BoundedGl {
     }
     /// Floats of dynamic state (ring buffer + modal sums); at most [`MAX_STATE_FLOATS`].
     pub fn state_len(&self) -> usize {
-        self.state.ring.len() + self.state.modal.len()
+        self.ring_len() + self.state.modal.len()
     }
     /// Number of exponential modes of the tail, the lumped one included (0 for integer orders,
     /// except the running sum of I^1 which counts as one).
@@ -238,35 +257,36 @@ impl BoundedGl {
     pub fn steps(&self) -> u64 {
         self.state.steps
     }
+
+    /// Samples in the ring (one copy of it).
+    fn ring_len(&self) -> usize {
+        self.state.ring.len() / self.coef.method.ring_copies()
+    }
 }
 
 /// One step of the window + tail engine; returns `sum_{j<W} w_j u_{k-j} + sum_n b_n Z_n`
 /// (without the `h^{-a}` factor).
 fn window_tail_step(coef: &Coefficients, st: &mut Dynamic, u: f64) -> f64 {
-    let w_len = st.ring.len();
-    // u_{k-W} leaves the window and enters the tail.
+    let w_len = st.ring.len() / 2;
+    // u_{k-W} leaves the window and enters the tail; u_k takes its place in both copies.
     let leaving = st.ring[st.head];
     st.ring[st.head] = u;
+    st.ring[st.head + w_len] = u;
     st.head += 1;
     if st.head == w_len {
         st.head = 0;
     }
-    // Window, summed in j order whatever the ring rotation: ring[..head] reversed holds
-    // u_k, u_{k-1}, ...; then ring[head..] reversed holds the older ones.
-    let (recent, older) = st.ring.split_at(st.head);
-    let weights = &coef.window_weights;
-    let (w_recent, w_older) = weights.split_at(st.head);
-    let mut window = 0.0;
-    for (w, x) in w_recent.iter().zip(recent.iter().rev()) {
-        window += w * x;
-    }
-    for (w, x) in w_older.iter().zip(older.iter().rev()) {
-        window += w * x;
-    }
-    // Tail. Only a zero input can drive the modal sums towards the subnormal range, so only
-    // then are tiny sums flushed (see `flush_tiny`); both variants give the same result
-    // whenever nothing is flushed.
-    let tail = if leaving == 0.0 {
+    // Window: u_{k-W+1}..u_{k-1} against w_{W-1}..w_1, plus w_0 u_k (u_k is not read back:
+    // a vector load of the value just stored would stall on store-to-load forwarding).
+    let older = w_len - 1;
+    let w = &coef.window_weights;
+    let window = dot(&w[..older], &st.ring[st.head..st.head + older]) + w[older] * u;
+    // Tail. Only a run of zero inputs can drive the modal sums towards the subnormal range, so
+    // only then are tiny sums flushed (see `flush_tiny`), and only every `flush_period` steps
+    // (the check costs about as much as the update): in between, a sum not flushed
+    // (>= FLUSH_BELOW) stays above DECAY_FLOOR. Both variants give the same result whenever
+    // nothing is flushed.
+    let tail = if leaving == 0.0 && st.steps & (coef.flush_period - 1) == 0 {
         modal_update::<true>(&mut st.modal, &coef.decay, &coef.gain, leaving)
     } else {
         modal_update::<false>(&mut st.modal, &coef.decay, &coef.gain, leaving)
@@ -275,18 +295,24 @@ fn window_tail_step(coef: &Coefficients, st: &mut Dynamic, u: f64) -> f64 {
 }
 
 /// `Z_n <- q_n Z_n + u_{k-W}` for every mode; returns `sum_n b_n Z_n`, accumulated in 4 fixed
-/// lanes (independent dependency chains; the order is fixed, so the result is deterministic).
-#[inline(always)]
+/// chains (mode n goes to chain n mod 4: independent dependency chains) summed as
+/// `(c0 + c2) + (c1 + c3)`, so that chains (0, 1) and (2, 3) are the two lanes of SSE2
+/// vectors; the order is fixed, so the result is deterministic.
+///
+/// Not inlined, so that the slices keep their no-alias guarantee: inlined, the state and the
+/// tables are reached through the same structs and LLVM keeps the updates scalar.
+#[inline(never)]
 fn modal_update<const FLUSH: bool>(modal: &mut [f64], decay: &[f64], gain: &[f64], leaving: f64) -> f64 {
-    let mut lanes = [0.0f64; 4];
+    let mut chains = [0.0f64; 4];
     let mut z_chunks = modal.chunks_exact_mut(4);
     let mut q_chunks = decay.chunks_exact(4);
     let mut b_chunks = gain.chunks_exact(4);
     for ((z, q), b) in (&mut z_chunks).zip(&mut q_chunks).zip(&mut b_chunks) {
-        for l in 0..4 {
-            let v = q[l] * z[l] + leaving;
-            z[l] = if FLUSH { flush_tiny(v) } else { v };
-            lanes[l] += b[l] * z[l];
+        for c in 0..4 {
+            let v = q[c] * z[c] + leaving;
+            let v = if FLUSH { flush_tiny(v) } else { v };
+            z[c] = v;
+            chains[c] += b[c] * v;
         }
     }
     let mut rest = 0.0;
@@ -295,7 +321,21 @@ fn modal_update<const FLUSH: bool>(modal: &mut [f64], decay: &[f64], gain: &[f64
         *z = if FLUSH { flush_tiny(v) } else { v };
         rest += b * *z;
     }
-    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest
+    ((chains[0] + chains[2]) + (chains[1] + chains[3])) + rest
+}
+
+/// `sum_j a_j x_j`, accumulated in 4 chains as in [`modal_update`].
+fn dot(a: &[f64], x: &[f64]) -> f64 {
+    let mut chains = [0.0f64; 4];
+    let mut a_chunks = a.chunks_exact(4);
+    let mut x_chunks = x.chunks_exact(4);
+    for (a, x) in (&mut a_chunks).zip(&mut x_chunks) {
+        for c in 0..4 {
+            chains[c] += a[c] * x[c];
+        }
+    }
+    let rest: f64 = a_chunks.remainder().iter().zip(x_chunks.remainder()).fold(0.0, |s, (a, x)| s + a * x);
+    ((chains[0] + chains[2]) + (chains[1] + chains[3])) + rest
 }
 
 /// Sets |z| < [`FLUSH_BELOW`] to 0. A decaying mode fed zeros would otherwise reach the
@@ -333,7 +373,14 @@ impl Coefficients {
                 Method::BackwardDifference => 1.0 / h,
                 _ => h,
             };
-            return Ok(Self { method, scale, window_weights: Vec::new(), decay: Vec::new(), gain: Vec::new() });
+            return Ok(Self {
+                method,
+                scale,
+                window_weights: Vec::new(),
+                decay: Vec::new(),
+                gain: Vec::new(),
+                flush_period: 1,
+            });
         }
 
         // Exact window weights, the same recurrence (and rounding) as FullGl.
@@ -403,7 +450,12 @@ impl Coefficients {
         if !all_finite || !scale.is_finite() {
             return Err(OperatorError(format!("bounded GL coefficients are not finite for order {order}, h = {h} s")));
         }
-        Ok(Self { method, scale, window_weights, decay, gain })
+        // The fastest mode decays by e^{-s_max} per step.
+        let s_max = -decay.iter().fold(1.0f64, |m, &q| m.min(q)).ln();
+        let max_period = ((FLUSH_BELOW / DECAY_FLOOR).ln() / s_max).floor().max(1.0) as u64;
+        let flush_period = 1 << max_period.ilog2();
+        window_weights.reverse();
+        Ok(Self { method, scale, window_weights, decay, gain, flush_period })
     }
 
     /// (ring length, modal length) of the dynamic state for this method.
@@ -424,7 +476,7 @@ pub(super) struct BoundedGlState {
     pub(super) order: f64,
     pub(super) h: f64,
     pub(super) config: BoundedConfig,
-    /// Ring buffer as stored (oldest sample at `head`).
+    /// Ring buffer as stored (oldest sample at `head`), one copy.
     pub(super) ring: Vec<f64>,
     pub(super) head: u32,
     pub(super) modal: Vec<f64>,
@@ -452,7 +504,7 @@ impl serde::Serialize for BoundedGl {
             order: self.order,
             h: self.h,
             config: self.config,
-            ring: &self.state.ring,
+            ring: &self.state.ring[..self.ring_len()],
             // head < window <= MAX_WINDOW, so it fits.
             head: self.state.head as u32,
             modal: &self.state.modal,
@@ -468,7 +520,7 @@ impl TryFrom<BoundedGlState> for BoundedGl {
     fn try_from(s: BoundedGlState) -> Result<Self, Self::Error> {
         let mut op = BoundedGl::with_config(s.kind, s.order, s.h, s.config)
             .map_err(|e| OperatorError(format!("invalid BoundedGl state: {e}")))?;
-        let (ring_len, modal_len) = (op.state.ring.len(), op.state.modal.len());
+        let (ring_len, modal_len) = (op.ring_len(), op.state.modal.len());
         if s.ring.len() != ring_len {
             return Err(OperatorError(format!(
                 "invalid BoundedGl state: expected ring length {ring_len} but got {}",
@@ -494,7 +546,11 @@ impl TryFrom<BoundedGlState> for BoundedGl {
         if let Some(i) = s.modal.iter().position(|v| !v.is_finite()) {
             return Err(OperatorError(format!("invalid BoundedGl state: modal[{i}] is not finite ({})", s.modal[i])));
         }
-        op.state = Dynamic { ring: s.ring, head, modal: s.modal, steps: s.steps };
+        let mut ring = s.ring;
+        if op.coef.method.ring_copies() == 2 {
+            ring.extend_from_within(..);
+        }
+        op.state = Dynamic { ring, head, modal: s.modal, steps: s.steps };
         Ok(op)
     }
 }

@@ -18,8 +18,9 @@
 //! Measured with the default [`BoundedConfig`] at h = 1 ms (max |y_bounded - y_full| / max
 //! |y_full|, orders 0.2..0.8, both kinds, smooth/step/noise inputs; `cargo test -p controllers
 //! fractional -- --nocapture`): <= 4e-11 over 60 s, <= 1.1e-9 over 600 s. State: 89 floats
-//! (16 samples + 73 modal sums); about 160 multiply-adds and 70 ns per step, independent of t
-//! (`cargo run --release --example fractional_bench -p controllers`; full GL: ~19 us at 60 s).
+//! (16 samples + 73 modal sums); about 160 multiply-adds and 30 ns per step, independent of t
+//! (`cargo run --release --example fractional_bench -p controllers`, whose figures include
+//! ~20 ns for the input; full GL: ~18 us at 60 s).
 
 mod bounded;
 mod full_gl;

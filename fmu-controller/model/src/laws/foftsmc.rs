@@ -30,7 +30,7 @@
 //! printed law whenever `|e| >= singular_floor`. The exact reading has no singular factor.
 
 use crate::allocation::{AllocationParams, allocate};
-use crate::attitude::{euler_rates_from_body_rates, torque_from_euler_acceleration};
+use crate::attitude::EulerTrig;
 use crate::command_filter::{CommandFilter, CommandFilterParams};
 use crate::fractional::{BoundedGl, Kind};
 use crate::{
@@ -251,98 +251,145 @@ impl FoftsmcParams {
     }
 }
 
-/// The fractional operators of one axis of a sliding surface.
+/// The fractional operators of one sliding surface, one operator per axis and term.
 ///
 /// The derivatives in (12) come from the integrals of (9) without operators of their own: in
 /// Grunwald-Letnikov form the binomial series compose exactly, `(1 - z^-1)^g1 =
 /// (1 - z^-1) (1 - z^-1)^-(1-g1)`, so `D^{gamma1}[g1]` is the backward difference of
 /// `I^{1-gamma1}[g1]` divided by h, and `D^{1-gamma2}[g2]` (exact T2) that of `I^{gamma2}[g2]`.
 /// This makes (12) the exact discrete derivative of (9) and halves the cost.
+///
+/// When moreover `1 - gamma1 = gamma2` (the paper's orders in both loops), the sign factor is
+/// inside the integral and T2 is the exact derivative, the second and third terms of (9) are
+/// one integral by linearity, `I^{gamma2}[g1 + g2]`, and the fractional part of (12) is its
+/// backward difference: `int_g1` then integrates `g1 + g2` and `int_g2` is `None`, which
+/// halves the cost again (the result differs from two integrals only by round-off).
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
-struct SurfaceAxis {
-    /// `I^{1-gamma1}[g1]`, the second term of S (9).
-    int_g1: BoundedGl,
-    /// `I^{gamma2}[g2]`, the third term of S (9).
-    int_g2: BoundedGl,
+struct Surface {
+    /// `I^{1-gamma1}[g1]`, the second term of S (9); `I^{gamma2}[g1 + g2]` when merged.
+    int_g1: Axes,
+    /// `I^{gamma2}[g2]`, the third term of S (9); `None` when merged into `int_g1`.
+    int_g2: Option<Axes>,
     /// For the printed T2 (12) only: `I^{gamma2}[c2 I |e|^{I-1}]`.
-    t2_as_printed: Option<BoundedGl>,
+    t2_as_printed: Option<Axes>,
     /// The previous outputs of `int_g1` and `int_g2` (0 before the first sample).
-    previous_int_g1: f64,
-    previous_int_g2: f64,
+    previous_int_g1: [f64; 3],
+    previous_int_g2: [f64; 3],
     /// Sample period h [s].
     h: f64,
 }
 
-/// What one axis of a surface returns.
-struct SurfaceOutput {
-    /// Sliding variable S (9).
-    s: f64,
-    /// `D^{gamma1}[g1] + T2`, the fractional part of the equivalent control (12).
-    fractional_terms: f64,
+/// One fractional integral per axis (x/y/z or phi/theta/psi), all of the same order.
+type Axes = [BoundedGl; 3];
+
+/// Pushes the samples `u` of the three axes, returns their outputs.
+fn step_axes(ops: &mut Axes, u: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| ops[i].step(u[i]))
 }
 
-impl SurfaceAxis {
-    fn new(g: &SurfaceGains, t2: T2Reading, h: f64) -> Result<Self, String> {
-        let op = |kind, order: f64| BoundedGl::new(kind, order, h).map_err(|e| e.to_string());
+/// What a surface returns, per axis.
+struct SurfaceOutput {
+    /// Sliding variables S (9).
+    s: [f64; 3],
+    /// `D^{gamma1}[g1] + T2`, the fractional part of the equivalent control (12).
+    fractional_terms: [f64; 3],
+}
+
+impl Surface {
+    fn new(g: &SurfaceGains, surface: SurfaceReading, t2: T2Reading, h: f64) -> Result<Self, String> {
+        let op = |order: f64| -> Result<Axes, String> {
+            let axis = || BoundedGl::new(Kind::Integral, order, h).map_err(|e| e.to_string());
+            Ok([axis()?, axis()?, axis()?])
+        };
+        let merged =
+            surface == SurfaceReading::SignInside && t2 == T2Reading::ExactDerivative && 1.0 - g.gamma1 == g.gamma2;
         Ok(Self {
-            int_g1: op(Kind::Integral, 1.0 - g.gamma1)?,
-            int_g2: op(Kind::Integral, g.gamma2)?,
+            int_g1: op(1.0 - g.gamma1)?,
+            int_g2: if merged { None } else { Some(op(g.gamma2)?) },
             t2_as_printed: match t2 {
-                T2Reading::AsPrinted => Some(op(Kind::Integral, g.gamma2)?),
+                T2Reading::AsPrinted => Some(op(g.gamma2)?),
                 T2Reading::ExactDerivative => None,
             },
-            previous_int_g1: 0.0,
-            previous_int_g2: 0.0,
+            previous_int_g1: [0.0; 3],
+            previous_int_g2: [0.0; 3],
             h,
         })
     }
 
-    fn reset(&mut self) {
-        self.int_g1.reset();
-        self.int_g2.reset();
-        if let Some(op) = self.t2_as_printed.as_mut() {
-            op.reset();
-        }
-        self.previous_int_g1 = 0.0;
-        self.previous_int_g2 = 0.0;
+    /// Whether the operators are those [`Surface::new`] builds from these parameters (for a
+    /// restored state).
+    fn built_from(&self, g: &SurfaceGains, surface: SurfaceReading, t2: T2Reading, h: f64) -> bool {
+        let same = |a: &Axes, b: &Axes| {
+            a.iter().zip(b).all(|(a, b)| {
+                (a.kind(), a.order(), a.sample_period(), a.config())
+                    == (b.kind(), b.order(), b.sample_period(), b.config())
+            })
+        };
+        let same_option = |a: &Option<Axes>, b: &Option<Axes>| match (a, b) {
+            (None, None) => true,
+            (Some(a), Some(b)) => same(a, b),
+            _ => false,
+        };
+        Surface::new(g, surface, t2, h).is_ok_and(|fresh| {
+            fresh.h == self.h
+                && same(&fresh.int_g1, &self.int_g1)
+                && same_option(&fresh.int_g2, &self.int_g2)
+                && same_option(&fresh.t2_as_printed, &self.t2_as_printed)
+        })
     }
 
-    /// One sample of axis `i` with error `e` and its rate `edot`.
-    #[allow(clippy::too_many_arguments)]
-    fn step(
-        &mut self,
-        g: &SurfaceGains,
-        i: usize,
-        surface: SurfaceReading,
-        t2: T2Reading,
-        e: f64,
-        edot: f64,
-    ) -> SurfaceOutput {
-        let g1 = g.c1[i] * sig(e, g.d_exp);
-        let g2 = match surface {
-            SurfaceReading::SignOutside => g.c2[i] * e.abs().powf(g.i_exp),
-            SurfaceReading::SignInside => g.c2[i] * sig(e, g.i_exp),
+    fn reset(&mut self) {
+        let optional = self.int_g2.iter_mut().chain(self.t2_as_printed.iter_mut());
+        for op in self.int_g1.iter_mut().chain(optional.flatten()) {
+            op.reset();
+        }
+        self.previous_int_g1 = [0.0; 3];
+        self.previous_int_g2 = [0.0; 3];
+    }
+
+    /// One sample of the three axes with errors `e` and their rates `edot`.
+    fn step(&mut self, g: &SurfaceGains, surface: SurfaceReading, e: [f64; 3], edot: [f64; 3]) -> SurfaceOutput {
+        let g1: [f64; 3] = std::array::from_fn(|i| g.c1[i] * sig(e[i], g.d_exp));
+        let g2: [f64; 3] = std::array::from_fn(|i| match surface {
+            SurfaceReading::SignOutside => g.c2[i] * e[i].abs().powf(g.i_exp),
+            SurfaceReading::SignInside => g.c2[i] * sig(e[i], g.i_exp),
+        });
+        let Some(op_g2) = self.int_g2.as_mut() else {
+            // Merged: S = edot + I^{gamma2}[g1 + g2] (9), and (12) its backward difference.
+            let int = step_axes(&mut self.int_g1, std::array::from_fn(|i| g1[i] + g2[i]));
+            let output = SurfaceOutput {
+                s: std::array::from_fn(|i| edot[i] + int[i]),
+                fractional_terms: std::array::from_fn(|i| (int[i] - self.previous_int_g1[i]) / self.h),
+            };
+            self.previous_int_g1 = int;
+            return output;
         };
-        let sign_factor = match surface {
-            SurfaceReading::SignOutside => sign(e),
+        let sign_factor: [f64; 3] = std::array::from_fn(|i| match surface {
+            SurfaceReading::SignOutside => sign(e[i]),
             SurfaceReading::SignInside => 1.0,
-        };
-        let int_g1 = self.int_g1.step(g1);
-        let int_g2 = self.int_g2.step(g2);
-        // (9): S = edot + I^{1-gamma1}[g1] + (sign(e)) I^{gamma2}[g2]
-        let s = edot + int_g1 + sign_factor * int_g2;
-        // (12): D^{gamma1}[g1] + T2, the derivatives as backward differences of the integrals.
-        let d_g1 = (int_g1 - self.previous_int_g1) / self.h;
-        let t2_value = match (t2, self.t2_as_printed.as_mut()) {
-            (T2Reading::AsPrinted, Some(op)) => {
-                let singular = e.abs().max(g.singular_floor).powf(g.i_exp - 1.0);
-                edot * op.step(g.c2[i] * g.i_exp * singular)
-            }
-            _ => sign_factor * (int_g2 - self.previous_int_g2) / self.h,
+        });
+        let int_g1 = step_axes(&mut self.int_g1, g1);
+        let int_g2 = step_axes(op_g2, g2);
+        let printed_t2 = self.t2_as_printed.as_mut().map(|op| {
+            let singular = e.map(|e| e.abs().max(g.singular_floor).powf(g.i_exp - 1.0));
+            step_axes(op, std::array::from_fn(|i| g.c2[i] * g.i_exp * singular[i]))
+        });
+        let output = SurfaceOutput {
+            // (9): S = edot + I^{1-gamma1}[g1] + (sign(e)) I^{gamma2}[g2]
+            s: std::array::from_fn(|i| edot[i] + int_g1[i] + sign_factor[i] * int_g2[i]),
+            // (12): D^{gamma1}[g1] + T2, the derivatives as backward differences of the integrals.
+            fractional_terms: std::array::from_fn(|i| {
+                let d_g1 = (int_g1[i] - self.previous_int_g1[i]) / self.h;
+                let t2_value = match printed_t2 {
+                    Some(int_t2) => edot[i] * int_t2[i],
+                    None => sign_factor[i] * (int_g2[i] - self.previous_int_g2[i]) / self.h,
+                };
+                d_g1 + t2_value
+            }),
         };
         self.previous_int_g1 = int_g1;
         self.previous_int_g2 = int_g2;
-        SurfaceOutput { s, fractional_terms: d_g1 + t2_value }
+        output
     }
 }
 
@@ -360,10 +407,10 @@ pub struct Foftsmc {
     params: FoftsmcParams,
     /// Sample period h, s.
     h: f64,
-    /// Position surfaces, x/y/z (world NED).
-    position: [SurfaceAxis; 3],
-    /// Attitude surfaces, phi/theta/psi.
-    attitude: [SurfaceAxis; 3],
+    /// Position surface, axes x/y/z (world NED).
+    position: Surface,
+    /// Attitude surface, axes phi/theta/psi.
+    attitude: Surface,
     /// Command filters for `phi_d` and `theta_d`.
     filter_roll: CommandFilter,
     filter_pitch: CommandFilter,
@@ -415,13 +462,10 @@ impl Foftsmc {
     pub fn new(params: FoftsmcParams, h: f64) -> Result<Self, String> {
         params.validate()?;
         check_positive("sample period h", h)?;
-        let axes = |g: &SurfaceGains| -> Result<[SurfaceAxis; 3], String> {
-            let axis = || SurfaceAxis::new(g, params.t2_reading, h);
-            Ok([axis()?, axis()?, axis()?])
-        };
+        let surface = |g: &SurfaceGains| Surface::new(g, params.surface_reading, params.t2_reading, h);
         Ok(Self {
-            position: axes(&params.position)?,
-            attitude: axes(&params.attitude)?,
+            position: surface(&params.position)?,
+            attitude: surface(&params.attitude)?,
             filter_roll: CommandFilter::new(params.command_filter, h)?,
             filter_pitch: CommandFilter::new(params.command_filter, h)?,
             disturbance_filter: DisturbanceFilter::new(params.disturbance_filter_time_constant, h),
@@ -439,11 +483,20 @@ impl Foftsmc {
         self.h
     }
 
+    /// Whether this controller (restored from a serialized state) was built by `new` from
+    /// `params` at the sample period `h`, its fractional operators included.
+    pub fn built_from(&self, params: &FoftsmcParams, h: f64) -> bool {
+        let (reading, t2) = (params.surface_reading, params.t2_reading);
+        self.params == *params
+            && self.h == h
+            && self.position.built_from(&params.position, reading, t2, h)
+            && self.attitude.built_from(&params.attitude, reading, t2, h)
+    }
+
     /// Back to the state right after `new`.
     pub fn reset(&mut self) {
-        for a in self.position.iter_mut().chain(self.attitude.iter_mut()) {
-            a.reset();
-        }
+        self.position.reset();
+        self.attitude.reset();
         self.filter_roll.reset();
         self.filter_pitch.reset();
         self.disturbance_filter.reset();
@@ -458,19 +511,17 @@ impl Foftsmc {
         let disturbance_on = p.rho_source == RhoSource::Disturbance;
 
         // ---- position loop, eqs. (9)-(14), world NED ----
-        let mut u_p = [0.0; 3];
-        let mut s_p = [0.0; 3];
-        for i in 0..3 {
-            let e = m.position_world[i] - r.position[i]; // (10)
-            let edot = m.velocity_world[i] - r.velocity[i];
-            let out = self.position[i].step(&p.position, i, p.surface_reading, p.t2_reading, e, edot);
+        let e: [f64; 3] = std::array::from_fn(|i| m.position_world[i] - r.position[i]); // (10)
+        let edot: [f64; 3] = std::array::from_fn(|i| m.velocity_world[i] - r.velocity[i]);
+        let out = self.position.step(&p.position, p.surface_reading, e, edot);
+        let u_p: [f64; 3] = std::array::from_fn(|i| {
             let rho = p.position.rho_constant[i]
                 + if disturbance_on { p.rho_scale * d.f_cd_world[i].abs() / mass } else { 0.0 };
-            let u_c = r.acceleration[i] - out.fractional_terms; // (12)
-            let u_r = reaching(&p.position, i, out.s, rho); // (13)
-            u_p[i] = u_c + u_r; // (14)
-            s_p[i] = out.s;
-        }
+            let u_c = r.acceleration[i] - out.fractional_terms[i]; // (12)
+            let u_r = reaching(&p.position, i, out.s[i], rho); // (13)
+            u_c + u_r // (14)
+        });
+        let s_p = out.s;
 
         // ---- allocation and command filter ----
         let alloc = allocate(&p.allocation, u_p, r.yaw);
@@ -481,26 +532,25 @@ impl Foftsmc {
         let euler_acc_r = [roll.acc, pitch.acc, r.yaw_acc];
 
         // ---- attitude loop, eqs. (21)-(23) ----
-        let euler_rate = euler_rates_from_body_rates(m.euler, m.omega_body);
+        let trig = EulerTrig::new(m.euler); // shared by the kinematic maps below
+        let euler_rate = trig.euler_rates(m.omega_body);
         let rho_a = if disturbance_on {
             // Euler-acceleration disturbance W^{-1} J_b^{-1} tau_cd
             let body_acc = [d.tau_cd_body[0] / j[0], d.tau_cd_body[1] / j[1], d.tau_cd_body[2] / j[2]];
-            euler_rates_from_body_rates(m.euler, body_acc).map(|v| p.rho_scale * v.abs())
+            trig.euler_rates(body_acc).map(|v| p.rho_scale * v.abs())
         } else {
             [0.0; 3]
         };
-        let mut u_a = [0.0; 3];
-        let mut s_a = [0.0; 3];
-        for i in 0..3 {
-            let e = wrap_angle(m.euler[i] - euler_r[i]); // (22)
-            let edot = euler_rate[i] - euler_rate_r[i];
-            let out = self.attitude[i].step(&p.attitude, i, p.surface_reading, p.t2_reading, e, edot);
+        let e: [f64; 3] = std::array::from_fn(|i| wrap_angle(m.euler[i] - euler_r[i])); // (22)
+        let edot: [f64; 3] = std::array::from_fn(|i| euler_rate[i] - euler_rate_r[i]);
+        let out = self.attitude.step(&p.attitude, p.surface_reading, e, edot);
+        let u_a: [f64; 3] = std::array::from_fn(|i| {
             let rho = p.attitude.rho_constant[i] + rho_a[i];
-            u_a[i] = euler_acc_r[i] - out.fractional_terms + reaching(&p.attitude, i, out.s, rho); // (23)
-            s_a[i] = out.s;
-        }
+            euler_acc_r[i] - out.fractional_terms[i] + reaching(&p.attitude, i, out.s[i], rho) // (23)
+        });
+        let s_a = out.s;
         // (23) divided by lambda_a, done exactly: tau = J_b (W u + Wdot Phidot) + w x J_b w
-        let torque_body = torque_from_euler_acceleration(j, m.euler, m.omega_body, u_a);
+        let torque_body = trig.torque(j, m.omega_body, u_a);
 
         Command {
             thrust: alloc.thrust,
@@ -515,5 +565,54 @@ impl Foftsmc {
                 thrust_limited: alloc.thrust_limited,
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The merged surface (one integral of `g1 + g2`) equals the two integrals it replaces, up
+    /// to round-off, on an error signal that crosses zero.
+    #[test]
+    fn merged_surface_equals_two_integrals() {
+        let h = 1e-3;
+        for g in [SurfaceGains::position_default(), SurfaceGains::attitude_default()] {
+            let mut merged = Surface::new(&g, SurfaceReading::SignInside, T2Reading::ExactDerivative, h).unwrap();
+            assert!(merged.int_g2.is_none(), "the paper's orders satisfy 1 - gamma1 = gamma2");
+            let mut separate = merged.clone();
+            separate.int_g2 = Some(std::array::from_fn(|_| BoundedGl::new(Kind::Integral, g.gamma2, h).unwrap()));
+            let (mut max_s, mut max_f) = (0.0f64, 0.0f64);
+            for k in 0..20_000 {
+                let t = k as f64 * h;
+                let e = [0.1 * (1.3 * t).sin(), 0.05 * (0.7 * t).cos(), 0.02 * (2.1 * t).sin() + 0.01];
+                let edot = [0.13 * (1.3 * t).cos(), -0.035 * (0.7 * t).sin(), 0.042 * (2.1 * t).cos()];
+                let a = merged.step(&g, SurfaceReading::SignInside, e, edot);
+                let b = separate.step(&g, SurfaceReading::SignInside, e, edot);
+                for i in 0..3 {
+                    max_s = max_s.max((a.s[i] - b.s[i]).abs() / b.s[i].abs().max(1.0));
+                    max_f = max_f.max((a.fractional_terms[i] - b.fractional_terms[i]).abs());
+                }
+            }
+            // S is O(1); the fractional terms are backward differences (/h) of O(1) integrals.
+            assert!(max_s < 1e-13, "S differs by {max_s:e}");
+            assert!(max_f < 1e-10, "fractional terms differ by {max_f:e}");
+        }
+    }
+
+    /// A restored controller is checked against its parameters, operators included.
+    #[test]
+    fn built_from_checks_the_operators() {
+        let params = FoftsmcParams::default();
+        let law = Foftsmc::new(params, 1e-3).unwrap();
+        assert!(law.built_from(&params, 1e-3));
+        assert!(!law.built_from(&params, 2e-3));
+        let mut other = law.clone();
+        let op = || BoundedGl::new(Kind::Integral, params.attitude.gamma2, 1e-3).unwrap();
+        other.attitude.int_g2 = Some([op(), op(), op()]);
+        assert!(!other.built_from(&params, 1e-3), "an unmerged surface where new() merges");
+        let mut other = law.clone();
+        other.position.int_g1[1] = BoundedGl::new(Kind::Integral, 0.5, 1e-3).unwrap();
+        assert!(!other.built_from(&params, 1e-3), "a different order");
     }
 }
