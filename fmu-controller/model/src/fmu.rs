@@ -352,6 +352,11 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
         self.advance(t, h)
     }
 
+    /// Every Real output reads a field of `command` or `reference`; both are checked whole.
+    fn outputs_finite(&self) -> Option<bool> {
+        Some(self.command.is_finite() && self.reference.is_finite())
+    }
+
     /// A restored state must be one this FMU could have reached: its parameters valid as a
     /// whole (not only each within its range), and the law built from exactly them.
     fn validate_restored_state(&self) -> Result<(), ModelError> {
@@ -537,3 +542,58 @@ pub type FoftsmcFmu = ControllerFmu<FoftsmcKind>;
 pub type FtsmcFmu = ControllerFmu<FtsmcKind>;
 /// The `Pid` FMU.
 pub type PidFmu = ControllerFmu<PidKind>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::{Accessor, Causality, Model};
+
+    /// Every Real output reads a field of `command` or `reference`, and a NaN in any of those
+    /// fields makes `outputs_finite` false.
+    fn outputs_finite_covers_every_output<K: ControllerKind>() {
+        let getters: Vec<_> = ControllerFmu::<K>::variables()
+            .into_iter()
+            .filter_map(|v| match v.accessor {
+                Accessor::Real { get, .. } if v.causality == Causality::Output => Some(get),
+                _ => None,
+            })
+            .collect();
+        type Poke<K> = fn(&mut ControllerFmu<K>, usize);
+        let pokes: [(Poke<K>, usize); 13] = [
+            (|m, _| m.command.thrust = f64::NAN, 1),
+            (|m, i| m.command.torque_body[i] = f64::NAN, 3),
+            (|m, i| m.command.diagnostics.euler_desired[i] = f64::NAN, 3),
+            (|m, i| m.command.diagnostics.euler_reference[i] = f64::NAN, 3),
+            (|m, i| m.command.diagnostics.u_position_world[i] = f64::NAN, 3),
+            (|m, i| m.command.diagnostics.s_position[i] = f64::NAN, 3),
+            (|m, i| m.command.diagnostics.s_attitude[i] = f64::NAN, 3),
+            (|m, i| m.reference.position[i] = f64::NAN, 3),
+            (|m, i| m.reference.velocity[i] = f64::NAN, 3),
+            (|m, i| m.reference.acceleration[i] = f64::NAN, 3),
+            (|m, _| m.reference.yaw = f64::NAN, 1),
+            (|m, _| m.reference.yaw_rate = f64::NAN, 1),
+            (|m, _| m.reference.yaw_acc = f64::NAN, 1),
+        ];
+        let clean = ControllerFmu::<K>::default();
+        assert_eq!(clean.outputs_finite(), Some(true));
+        let mut seen = vec![false; getters.len()];
+        for (poke, len) in pokes {
+            for i in 0..len {
+                let mut m = clean.clone();
+                poke(&mut m, i);
+                assert_eq!(m.outputs_finite(), Some(false));
+                for (seen, get) in seen.iter_mut().zip(&getters) {
+                    *seen |= get(&m).is_nan();
+                }
+            }
+        }
+        assert!(seen.iter().all(|&s| s), "an output reads a field outside command and reference");
+    }
+
+    #[test]
+    fn outputs_finite_covers_every_output_of_each_controller() {
+        outputs_finite_covers_every_output::<FoftsmcKind>();
+        outputs_finite_covers_every_output::<FtsmcKind>();
+        outputs_finite_covers_every_output::<PidKind>();
+    }
+}

@@ -91,6 +91,30 @@ pub struct Diagnostics {
     pub thrust_limited: bool,
 }
 
+impl Reference {
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        let arrays = [&self.position, &self.velocity, &self.acceleration];
+        arrays.iter().flat_map(|a| a.iter()).chain(&[self.yaw, self.yaw_rate, self.yaw_acc]).all(|x| x.is_finite())
+    }
+}
+
+impl Command {
+    /// True when every Real value (diagnostics included) is finite.
+    pub fn is_finite(&self) -> bool {
+        let d = &self.diagnostics;
+        let arrays = [
+            &self.torque_body,
+            &d.euler_desired,
+            &d.euler_reference,
+            &d.u_position_world,
+            &d.s_position,
+            &d.s_attitude,
+        ];
+        self.thrust.is_finite() && arrays.iter().flat_map(|a| a.iter()).all(|x| x.is_finite())
+    }
+}
+
 /// What the controller sends to the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Command {
