@@ -20,8 +20,9 @@
 //!   dynamics-derived outputs are evaluated at the current state with the last inputs.
 //! - Free functions: [`dynamics`] (the single dynamics evaluation: accelerations, `F_cd`,
 //!   `tau_cd`, [`MutableInertia`]), built from [`arm_terms`] (configuration-only part,
-//!   [`ArmTerms`]) and [`dynamics_with_arm_terms`] or [`stage_accelerations`] (base-state
-//!   part, one RK4 stage); [`momentum`], [`momentum_conserving_jump`],
+//!   [`ArmTerms`]; [`arm_terms_reduced`] with a kept [`ReducedArm`]) and
+//!   [`dynamics_with_arm_terms`] or [`stage_accelerations`] (base-state part, one RK4 stage);
+//!   [`momentum`], [`momentum_conserving_jump`],
 //!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
 //!   [`quaternion_from_euler_zyx`].
 //!
