@@ -167,7 +167,8 @@ struct Dynamic {
     head: usize,
     /// Modal sums Z_n (or the running sum for `Method::RunningSum`).
     modal: Vec<f64>,
-    /// Number of samples pushed since construction or reset (sets the flushing steps).
+    /// Number of samples pushed since construction or reset, modulo 2^64 (sets the flushing
+    /// steps).
     steps: u64,
 }
 
@@ -207,7 +208,8 @@ impl BoundedGl {
     /// Pushes sample u_k and returns y_k. No allocation; cost independent of k.
     pub fn step(&mut self, u: f64) -> f64 {
         let st = &mut self.state;
-        st.steps = st.steps.saturating_add(1);
+        // Wraps: the count only sets the phase of the periodic flush (any restored value works).
+        st.steps = st.steps.wrapping_add(1);
         match self.coef.method {
             Method::Identity => u,
             Method::BackwardDifference => {
@@ -253,7 +255,7 @@ impl BoundedGl {
     pub fn mode_count(&self) -> usize {
         self.state.modal.len()
     }
-    /// Samples pushed since construction or the last reset.
+    /// Samples pushed since construction or the last reset (modulo 2^64).
     pub fn steps(&self) -> u64 {
         self.state.steps
     }

@@ -569,3 +569,23 @@ fn fractional_zero_input_leaves_no_subnormal_state() {
         assert!(state.modal.contains(&0.0), "fast modes should have been flushed");
     }
 }
+
+/// The sample count only sets the phase of the periodic flush: a restored state with any
+/// count, the largest included (it wraps), keeps flushing.
+#[test]
+fn restored_step_count_at_its_maximum_keeps_flushing() {
+    for kind in KINDS {
+        let mut op = BoundedGl::new(kind, 0.5, 1e-3).unwrap();
+        for _ in 0..1000 {
+            op.step(1.0);
+        }
+        let mut state: BoundedGlState = postcard::from_bytes(&postcard::to_allocvec(&op).unwrap()).unwrap();
+        state.steps = u64::MAX;
+        let mut op: BoundedGl = postcard::from_bytes(&postcard::to_allocvec(&state).unwrap()).unwrap();
+        for _ in 0..300_000 {
+            op.step(0.0);
+        }
+        let state: BoundedGlState = postcard::from_bytes(&postcard::to_allocvec(&op).unwrap()).unwrap();
+        assert!(state.modal.iter().all(|z| !z.is_subnormal()), "{:?}", state.modal);
+    }
+}
