@@ -162,10 +162,10 @@ impl ArmCache {
     #[inline]
     fn get(&mut self, params: &Params, joints: &JointMotion) -> &ArmTerms {
         if !(self.valid && same_bits(&self.key, joints)) {
-            if !self.reduced.as_ref().is_some_and(|r| r.fits(joints)) {
-                self.reduced = Some(ReducedArm::new(params, joints));
-            }
-            let reduced = self.reduced.get_or_insert_with(|| ReducedArm::new(params, joints));
+            let reduced = match &mut self.reduced {
+                Some(kept) if kept.fits(joints) => kept,
+                slot => slot.insert(ReducedArm::new(params, joints)),
+            };
             self.terms = arm_terms_reduced(params, reduced, joints);
             self.key = *joints;
             self.valid = true;
