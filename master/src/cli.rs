@@ -4,13 +4,14 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::error::Error;
+use crate::fmu::Fmu;
 use crate::master::{Algorithm, Config, Initialization, Setting};
 
 pub const HELP: &str = "\
-fmu-master: a native FMI 2.0 Co-Simulation master (fixed step; Gauss-Seidel: controller, then plant; or Jacobi)
+fmu-master: a native FMI 2.0 / 3.0 Co-Simulation master (fixed step; Gauss-Seidel: controller, then plant; or Jacobi)
 
 USAGE:
-    fmu-master run --plant FILE.fmu [--controller FILE.fmu] [OPTIONS]
+    fmu-master run --plant FILE.fmu [--controller FILE.fmu [--sensors FILE.fmu]] [OPTIONS]
     fmu-master bench [--plant FILE.fmu] [--controllers A.fmu,B.fmu,...] [OPTIONS]
     fmu-master --help
 
@@ -18,16 +19,22 @@ RUN OPTIONS:
     --plant FILE.fmu         the plant FMU (stepped alone when no --controller is given)
     --controller FILE.fmu    the controller FMU; its inputs are fed from the plant outputs of
                              the same name, the plant inputs from its outputs of the same name
+    --sensors FILE.fmu       a Sensors FMU between plant and controller (stepped sensors, controller,
+                             plant): plant.NAME -> sensors.NAME_true, sensors.NAME -> controller.NAME
+                             for each Sensors input NAME_true; needs --controller
     --stop-time T            stop time in s [default: 40]
     --step H                 communication step size in s [default: 1e-3]
     --record-every K         record a row every K steps (and at the stop time) [default: 1]
-    --set plant.NAME=VALUE   start value of a parameter or input (repeatable; also controller.NAME=VALUE)
+    --set plant.NAME=VALUE   start value of a parameter or input (repeatable; also controller.NAME=VALUE,
+                             sensors.NAME=VALUE)
+    --record LIST            comma-separated columns to record, NAME (an output of one FMU) or
+                             unit.NAME (plant, controller, sensors) [default: every Real output]
     --algorithm ALG          gauss-seidel (controller, then plant on the new command) or jacobi
                              (both on the other's outputs of the previous step) [default: gauss-seidel]
     --initialization MODE    exchange: in Initialization Mode, read the outputs and set the inputs
                              (controller, then plant); after-exit: first read after
                              fmi2ExitInitializationMode, as FMPy's simulate_fmu does [default: exchange]
-    --out FILE.csv           write the recorded Real outputs of both FMUs (exact floats)
+    --out FILE.csv           write the recorded columns (exact floats)
 
 BENCH OPTIONS:
     --plant FILE.fmu         [default: dist/AerialManipulator.fmu]
@@ -72,6 +79,7 @@ fn dispatch(args: &[String]) -> Result<(), Error> {
 struct Options {
     plant: Option<PathBuf>,
     controller: Option<PathBuf>,
+    sensors: Option<PathBuf>,
     controllers: Option<Vec<PathBuf>>,
     out: Option<PathBuf>,
     repeat: usize,
@@ -97,6 +105,11 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
         match (key, bench) {
             ("--plant", _) => o.plant = Some(value()?.into()),
             ("--controller", false) => o.controller = Some(value()?.into()),
+            ("--sensors", false) => o.sensors = Some(value()?.into()),
+            ("--record", false) => {
+                o.config.record =
+                    Some(value()?.split(',').map(str::trim).filter(|s| !s.is_empty()).map(str::to_owned).collect())
+            }
             ("--controllers", true) => {
                 o.controllers = Some(value()?.split(',').filter(|s| !s.is_empty()).map(PathBuf::from).collect())
             }
@@ -136,7 +149,14 @@ fn run_cmd(args: &[String]) -> Result<(), Error> {
     }
     let plant = o.plant.ok_or_else(|| Error::config("run needs --plant FILE.fmu (see --help)"))?;
     let wall = Instant::now();
-    let rec = crate::master::run_files(&plant, o.controller.as_deref(), &o.config)?;
+    let rec = match (&o.sensors, &o.controller) {
+        (None, controller) => crate::master::run_files(&plant, controller.as_deref(), &o.config)?,
+        (Some(_), None) => return Err(Error::config("--sensors needs --controller (see --help)")),
+        (Some(sensors), Some(controller)) => {
+            let (plant, sensors, controller) = (Fmu::load(&plant)?, Fmu::load(sensors)?, Fmu::load(controller)?);
+            crate::master::run_with_sensors(&plant, &sensors, &controller, &o.config)?
+        }
+    };
     let sim_wall = wall.elapsed();
     if let Some(out) = &o.out {
         crate::csv::write_csv(&rec, out)?;
@@ -174,7 +194,7 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
     let controllers = o
         .controllers
         .unwrap_or_else(|| ["Foftsmc", "Ftsmc", "Pid"].iter().map(|n| format!("dist/{n}.fmu").into()).collect());
-    let plant = crate::fmu::Fmu::load(&plant_path)?;
+    let plant = Fmu::load(&plant_path)?;
     let n_steps = o.config.n_steps()?;
     println!(
         "plant {} ({}), {n_steps} steps of {:?} s to {:?} s, record every {}, best of {}",
@@ -191,7 +211,7 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
     );
     for path in &controllers {
         let t_load = Instant::now();
-        let controller = crate::fmu::Fmu::load(path)?;
+        let controller = Fmu::load(path)?;
         let load = t_load.elapsed().as_secs_f64();
         let mut best: Option<(f64, f64)> = None;
         for _ in 0..o.repeat {
@@ -224,12 +244,14 @@ mod tests {
     #[test]
     fn parses_run_options() {
         let o = parse_options(
-            &args("--plant p.fmu --controller c.fmu --stop-time=2 --step 0.01 --record-every 10 --set plant.m=1.5 --out r.csv"),
+            &args("--plant p.fmu --controller c.fmu --sensors s.fmu --stop-time=2 --step 0.01 --record-every 10 --set plant.m=1.5 --record x,controller.x_r --out r.csv"),
             false,
         )
         .unwrap();
         assert_eq!(o.plant.unwrap(), PathBuf::from("p.fmu"));
         assert_eq!(o.controller.unwrap(), PathBuf::from("c.fmu"));
+        assert_eq!(o.sensors.unwrap(), PathBuf::from("s.fmu"));
+        assert_eq!(o.config.record, Some(vec!["x".to_owned(), "controller.x_r".to_owned()]));
         assert_eq!(o.config.stop_time, 2.0);
         assert_eq!(o.config.step, 0.01);
         assert_eq!(o.config.record_every, 10);
@@ -239,9 +261,16 @@ mod tests {
 
     #[test]
     fn bad_options_are_config_errors() {
-        for bad in
-            ["--bogus 1", "--step", "--step abc", "--record-every 0", "--set m=1", "--set motor.m=1", "--initialization x", "--algorithm gs"]
-        {
+        for bad in [
+            "--bogus 1",
+            "--step",
+            "--step abc",
+            "--record-every 0",
+            "--set m=1",
+            "--set motor.m=1",
+            "--initialization x",
+            "--algorithm gs",
+        ] {
             let e = parse_options(&args(bad), false).unwrap_err();
             assert_eq!(e.exit_code(), 2, "{bad}: {e}");
         }

@@ -5,6 +5,9 @@ use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::{CoSimulation as _, Common as _, GetSet as _};
 
 /// An instance of an FMI 2.0 or an FMI 3.0 FMU.
+// A few per co-simulation, each used in place: the size difference (the FMI 2.0 binding table
+// is held inline) costs nothing, a box would cost an indirection per call.
+#[allow(clippy::large_enum_variant)]
 pub enum Instance {
     Fmi2(fmi::fmi2::instance::InstanceCS),
     Fmi3(fmi::fmi3::instance::InstanceCS),

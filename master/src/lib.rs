@@ -16,4 +16,4 @@ pub mod master;
 
 pub use error::{Error, ErrorKind};
 pub use fmu::{Fmu, Variable};
-pub use master::{Algorithm, Config, Initialization, Recording, Setting, Target, run, run_files};
+pub use master::{Algorithm, Config, Initialization, Recording, Setting, Target, run, run_files, run_with_sensors};

@@ -1,30 +1,36 @@
-//! The fixed-step master: Gauss-Seidel, controller first, then plant (default), or Jacobi. It
-//! is the same algorithm as the FMPy master (`python/aerialfmu/cosim/master.py`), call for call, so the
-//! two agree to the bit (checked by `tests/python/test_rust_master.py`):
+//! The fixed-step master: Gauss-Seidel (default) or Jacobi over FMUs in a stepping order, the
+//! same algorithm as the FMPy master (`python/aerialfmu/cosim/master.py`), call for call, so
+//! the two agree to the bit (checked by `tests/python/test_rust_master.py` and
+//! `tests/python/test_native_engine.py`). The systems:
+//!
+//! - [`run`]: plant and controller, stepped controller first; every Real input is wired from
+//!   the other FMU's Real output of the same name. Or the plant alone.
+//! - [`run_with_sensors`]: plant, Sensors FMU and controller, stepped sensors, controller,
+//!   plant; wired by the Sensors naming scheme (README, "The sensors"): for every Sensors input
+//!   `NAME_true`, `plant.NAME -> sensors.NAME_true` and `sensors.NAME -> controller.NAME`; every
+//!   other controller input from the plant output of the same name; the plant's inputs from
+//!   the controller's outputs of the same name.
 //!
 //! Initialization: setupExperiment, start values and enterInitializationMode for each FMU;
 //! then ([`Initialization::Exchange`], the default) every FMU's outputs are read, every FMU's
-//! inputs set from them (controller first); then exitInitializationMode is called and the
+//! inputs set from them (in stepping order); then exitInitializationMode is called and the
 //! outputs read again, FMU by FMU. [`Initialization::AfterExit`] skips the exchange and first
 //! reads after exitInitializationMode, as FMPy's simulate_fmu and fmusim do; the FMUs compute
 //! their outputs in InitializationMode, so in the default scenario both give the same bits.
 //!
-//! Per communication step k = 0..N-1 at `t = k h` (computed, not accumulated):
+//! Per communication step k = 0..N-1 at `t = k h` (computed, not accumulated), Gauss-Seidel:
+//! each FMU in stepping order sets its inputs from the latest outputs, steps `doStep(t, h)`
+//! and reads its outputs; when k is a recorded step, one row at time `t` is taken just before
+//! the last FMU (the plant) steps: plant outputs at t, the command computed at t.
 //!
-//! 1. controller inputs <- plant outputs of the same name; `controller.doStep(t, h)`; read its
-//!    outputs;
-//! 2. plant inputs <- controller outputs of the same name; if `k % record_every == 0`, one row
-//!    at time `t` (plant outputs at t, the command computed at t); `plant.doStep(t, h)`; read
-//!    its outputs.
+//! [`Algorithm::Jacobi`]: every FMU's inputs are set from the outputs of step k - 1, one row is
+//! recorded, then every FMU steps and reads its outputs (the command reaches the plant one step
+//! later). A last row at the stop time holds the last outputs of every FMU.
 //!
-//! [`Algorithm::Jacobi`]: both FMUs' inputs are set from the outputs of step k - 1, one row is
-//! recorded, then the controller and the plant step and their outputs are read (the command
-//! reaches the plant one step later). A last row at the stop time holds the last outputs of both. The wiring is computed once as
-//! (source buffer index, destination value reference) pairs; each FMU's outputs are read with
-//! one fmi2GetReal. Inside the loop nothing is allocated: rows go into a buffer reserved for
-//! all of them up front.
-//!
-//! Without a controller the plant is stepped alone (no wiring).
+//! The wiring is computed once as (source FMU, source buffer index, destination value
+//! reference) triples; each FMU's outputs are read with one fmi2GetReal, and outputs that are
+//! not wired only when a row will record them. Inside the loop nothing is allocated: rows go
+//! into a buffer reserved for all of them up front.
 
 use std::time::{Duration, Instant};
 
@@ -37,6 +43,7 @@ use crate::instance::{CallResult, Instance};
 pub enum Target {
     Plant,
     Controller,
+    Sensors,
 }
 
 impl Target {
@@ -44,6 +51,7 @@ impl Target {
         match self {
             Self::Plant => "plant",
             Self::Controller => "controller",
+            Self::Sensors => "sensors",
         }
     }
 }
@@ -58,14 +66,19 @@ pub struct Setting {
 }
 
 impl Setting {
-    /// Parses `plant.NAME=VALUE` / `controller.NAME=VALUE`.
+    /// Parses `plant.NAME=VALUE`, `controller.NAME=VALUE` or `sensors.NAME=VALUE`.
     pub fn parse(spec: &str) -> Result<Self, Error> {
-        let bad = || Error::config(format!("--set expects plant.NAME=VALUE or controller.NAME=VALUE, got '{spec}'"));
+        let bad = || {
+            Error::config(format!(
+                "--set expects plant.NAME=VALUE, controller.NAME=VALUE or sensors.NAME=VALUE, got '{spec}'"
+            ))
+        };
         let (lhs, value) = spec.split_once('=').ok_or_else(bad)?;
         let (target, name) = lhs.split_once('.').ok_or_else(bad)?;
         let target = match target {
             "plant" => Target::Plant,
             "controller" => Target::Controller,
+            "sensors" => Target::Sensors,
             _ => return Err(bad()),
         };
         if name.is_empty() {
@@ -127,6 +140,10 @@ pub struct Config {
     pub settings: Vec<Setting>,
     pub initialization: Initialization,
     pub algorithm: Algorithm,
+    /// The recorded columns besides time, as `NAME` (the output of one FMU) or `unit.NAME`
+    /// (a Real output of that FMU); `None`: every Real output of every FMU. A column is named
+    /// `NAME` when no other recorded column has that name, else `unit.NAME`.
+    pub record: Option<Vec<String>>,
 }
 
 impl Default for Config {
@@ -138,6 +155,7 @@ impl Default for Config {
             settings: Vec::new(),
             initialization: Initialization::Exchange,
             algorithm: Algorithm::GaussSeidel,
+            record: None,
         }
     }
 }
@@ -210,14 +228,16 @@ struct Unit<'a> {
     role: Target,
     fmu: &'a Fmu,
     instance: Instance,
-    /// Real outputs, the ones wired to the other FMU first.
+    /// Real variables read after each step: the outputs wired to another FMU first
+    /// (`n_wired_out` of them), then the recorded ones.
     out_vrs: Vec<u32>,
     n_wired_out: usize,
     out_buf: Vec<f64>,
-    /// Wired inputs: value references, values, and where each comes from in the other's out_buf.
+    /// Wired inputs: value references, values, and where each comes from (unit, index in
+    /// that unit's out_buf).
     in_vrs: Vec<u32>,
     in_buf: Vec<f64>,
-    in_src: Vec<usize>,
+    in_src: Vec<(usize, usize)>,
 }
 
 impl Unit<'_> {
@@ -230,6 +250,7 @@ impl Unit<'_> {
         result.map_err(|(call, e)| self.fail(call, t, e))
     }
 
+    /// Reads the wired outputs, and the recorded ones too when `all`.
     fn get_outputs(&mut self, all: bool, t: f64) -> Result<(), Error> {
         let n = if all { self.out_vrs.len() } else { self.n_wired_out };
         if n > 0 {
@@ -239,25 +260,119 @@ impl Unit<'_> {
         Ok(())
     }
 
-    /// Copies the wired inputs from `src` (the other unit's out_buf) and sets them.
-    fn set_inputs(&mut self, src: &[f64], t: f64) -> Result<(), Error> {
-        if self.in_vrs.is_empty() {
-            return Ok(());
-        }
-        for (dst, &i) in self.in_buf.iter_mut().zip(&self.in_src) {
-            *dst = src[i];
-        }
-        let result = self.instance.set_real(&self.in_vrs, &self.in_buf);
-        self.check(result, t)
-    }
-
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let result = self.instance.do_step(t, h);
         self.check(result, t)
     }
 }
 
-/// Loads `plant` (and `controller`, if given) and runs `config`.
+/// Copies unit `i`'s wired inputs from the other units' out_buf and sets them.
+fn set_inputs(units: &mut [Unit<'_>], i: usize, t: f64) -> Result<(), Error> {
+    if units[i].in_vrs.is_empty() {
+        return Ok(());
+    }
+    let mut buf = std::mem::take(&mut units[i].in_buf);
+    for (dst, &(u, j)) in buf.iter_mut().zip(&units[i].in_src) {
+        *dst = units[u].out_buf[j];
+    }
+    let unit = &mut units[i];
+    unit.in_buf = buf;
+    let result = unit.instance.set_real(&unit.in_vrs, &unit.in_buf);
+    unit.check(result, t)
+}
+
+/// A connection `src.name -> dst.name` between two FMUs of the system, by role.
+#[derive(Debug, Clone, PartialEq)]
+struct Connection {
+    src: Target,
+    src_var: String,
+    dst: Target,
+    dst_var: String,
+}
+
+impl Connection {
+    fn new(src: Target, src_var: &str, dst: Target, dst_var: &str) -> Self {
+        Self { src, src_var: src_var.to_owned(), dst, dst_var: dst_var.to_owned() }
+    }
+}
+
+impl std::fmt::Display for Connection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{} -> {}.{}", self.src.as_str(), self.src_var, self.dst.as_str(), self.dst_var)
+    }
+}
+
+fn real_output<'f>(fmu: &'f Fmu, name: &str) -> Option<&'f Variable> {
+    fmu.variable(name).filter(|v| v.var_type == VarType::Real && v.causality == Causality::Output)
+}
+
+/// Every Real input of every FMU from the Real output of the same name of another FMU (in
+/// stepping order of the destinations). An input that several FMUs could feed is an error.
+fn connect_by_name(units: &[(Target, &Fmu)]) -> Result<Vec<Connection>, Error> {
+    let mut connections = Vec::new();
+    for &(dst, dst_fmu) in units {
+        for input in dst_fmu.reals(Causality::Input) {
+            let sources: Vec<Target> = units
+                .iter()
+                .filter(|&&(src, fmu)| src != dst && real_output(fmu, &input.name).is_some())
+                .map(|&(src, _)| src)
+                .collect();
+            match sources.as_slice() {
+                [] => {}
+                [src] => connections.push(Connection::new(*src, &input.name, dst, &input.name)),
+                _ => {
+                    let names: Vec<&str> = sources.iter().map(|s| s.as_str()).collect();
+                    return Err(Error::config(format!(
+                        "input {}.{} matches outputs of several FMUs ({})",
+                        dst.as_str(),
+                        input.name,
+                        names.join(", ")
+                    )));
+                }
+            }
+        }
+    }
+    Ok(connections)
+}
+
+/// The Sensors naming scheme (module documentation), as the FMPy study engine wires it
+/// (`python/aerialfmu/study/run.py::sensors_connections`).
+fn connect_through_sensors(plant: &Fmu, sensors: &Fmu, controller: &Fmu) -> Result<Vec<Connection>, Error> {
+    let mut measured: Vec<&str> =
+        sensors.reals(Causality::Input).filter_map(|v| v.name.strip_suffix("_true")).collect();
+    measured.sort_unstable();
+    let mut connections = Vec::new();
+    for &name in &measured {
+        if real_output(plant, name).is_none() {
+            return Err(Error::config(format!(
+                "the Sensors FMU measures '{name}' (input {name}_true) but the plant ({}) has no Real output '{name}'",
+                plant.model_name()
+            )));
+        }
+        connections.push(Connection::new(Target::Plant, name, Target::Sensors, &format!("{name}_true")));
+    }
+    for input in controller.reals(Causality::Input) {
+        let name = input.name.as_str();
+        if measured.binary_search(&name).is_ok() {
+            if real_output(sensors, name).is_none() {
+                return Err(Error::config(format!(
+                    "the Sensors FMU has the input {name}_true but no Real output '{name}'"
+                )));
+            }
+            connections.push(Connection::new(Target::Sensors, name, Target::Controller, name));
+        } else if real_output(plant, name).is_some() {
+            connections.push(Connection::new(Target::Plant, name, Target::Controller, name));
+        }
+    }
+    for input in plant.reals(Causality::Input) {
+        if real_output(controller, &input.name).is_some() {
+            connections.push(Connection::new(Target::Controller, &input.name, Target::Plant, &input.name));
+        }
+    }
+    Ok(connections)
+}
+
+/// Loads `plant` (and `controller`, if given) and runs `config` (see [`run`]).
 pub fn run_files(
     plant: &std::path::Path,
     controller: Option<&std::path::Path>,
@@ -268,70 +383,131 @@ pub fn run_files(
     run(&plant, controller.as_ref(), config)
 }
 
-/// Runs the closed loop of `plant` and `controller` (or `plant` alone) as described in the
-/// module documentation.
+/// Runs the closed loop of `plant` and `controller`, stepped controller first and wired by
+/// name, or `plant` alone (module documentation).
 pub fn run(plant: &Fmu, controller: Option<&Fmu>, config: &Config) -> Result<Recording, Error> {
-    let n_steps = config.n_steps()?;
-    let h = config.step;
-    // Resolve every --set before instantiating anything, so a typo costs nothing.
-    let mut settings = Vec::with_capacity(config.settings.len());
-    for s in &config.settings {
-        let fmu = match s.target {
-            Target::Plant => plant,
-            Target::Controller => controller
-                .ok_or_else(|| Error::config(format!("--set controller.{} given but no --controller", s.name)))?,
-        };
-        let var = fmu.lookup(s.target.as_str(), &s.name)?;
-        settings.push((s.target, var.clone(), parse_value(s, var)?));
-    }
+    let mut units = Vec::with_capacity(2);
+    units.extend(controller.map(|c| (Target::Controller, c)));
+    units.push((Target::Plant, plant));
+    let connections = connect_by_name(&units)?;
+    run_system(&units, &connections, config)
+}
 
-    let t_init = Instant::now();
-    let mut p = new_unit(Target::Plant, plant)?;
-    let mut c = controller.map(|fmu| new_unit(Target::Controller, fmu)).transpose()?;
-    let mut connections = Vec::new();
-    if let Some(c) = c.as_mut() {
-        wire(&mut p, c, &mut connections);
-        wire(c, &mut p, &mut connections);
-    }
+/// Runs plant, Sensors FMU and controller, stepped sensors, controller, plant and wired by
+/// the Sensors naming scheme (module documentation).
+pub fn run_with_sensors(plant: &Fmu, sensors: &Fmu, controller: &Fmu, config: &Config) -> Result<Recording, Error> {
+    let connections = connect_through_sensors(plant, sensors, controller)?;
+    let units = [(Target::Sensors, sensors), (Target::Controller, controller), (Target::Plant, plant)];
+    run_system(&units, &connections, config)
+}
 
-    // Columns: plant Real outputs, then controller Real outputs (modelDescription order);
-    // a name both have is prefixed by its role.
-    let mut columns: Vec<(Target, &Variable, usize)> = Vec::new();
-    for u in std::iter::once(&p).chain(c.as_ref()) {
-        for v in u.fmu.reals(Causality::Output) {
-            let idx = u.out_vrs.iter().position(|&vr| vr == v.value_reference).expect("output is in out_vrs");
-            columns.push((u.role, v, idx));
+/// The recorded columns as (unit index, variable): `config.record`, or every Real output of
+/// the plant and then of the others in stepping order.
+fn recorded_columns<'f>(units: &[(Target, &'f Fmu)], config: &Config) -> Result<Vec<(usize, &'f Variable)>, Error> {
+    let Some(record) = &config.record else {
+        let plant_first = (0..units.len())
+            .filter(|&i| units[i].0 == Target::Plant)
+            .chain((0..units.len()).filter(|&i| units[i].0 != Target::Plant));
+        return Ok(plant_first.flat_map(|i| units[i].1.reals(Causality::Output).map(move |v| (i, v))).collect());
+    };
+    let mut columns = Vec::with_capacity(record.len());
+    for item in record {
+        let prefixed = item
+            .split_once('.')
+            .and_then(|(role, name)| units.iter().position(|(r, _)| r.as_str() == role).map(|i| (i, name)));
+        if let Some((i, name)) = prefixed {
+            let var = units[i].1.lookup(units[i].0.as_str(), name)?;
+            if var.var_type != VarType::Real {
+                return Err(Error::config(format!("--record {item}: only Real variables are recorded")));
+            }
+            columns.push((i, var));
+            continue;
+        }
+        let owners: Vec<usize> = (0..units.len()).filter(|&i| real_output(units[i].1, item).is_some()).collect();
+        match owners.as_slice() {
+            [i] => columns.push((*i, real_output(units[*i].1, item).expect("owner"))),
+            [] => return Err(Error::config(format!("--record {item}: no FMU has a Real output '{item}'"))),
+            _ => {
+                return Err(Error::config(format!(
+                    "--record {item}: an output of several FMUs; write {}.{item}",
+                    units[owners[0]].0.as_str()
+                )));
+            }
         }
     }
-    let mut names = vec!["time".to_owned()];
-    let mut units = vec!["s".to_owned()];
-    for &(role, v, _) in &columns {
-        let clash = columns.iter().filter(|(_, w, _)| w.name == v.name).count() > 1;
-        names.push(if clash { format!("{}.{}", role.as_str(), v.name) } else { v.name.clone() });
-        units.push(v.unit.clone().unwrap_or_else(|| "1".to_owned()));
+    Ok(columns)
+}
+
+/// Runs `units` (in stepping order; the last one is the plant) wired by `connections`.
+fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Config) -> Result<Recording, Error> {
+    let n_steps = config.n_steps()?;
+    let h = config.step;
+    let index = |role: Target| units.iter().position(|&(r, _)| r == role);
+    // Resolve every --set and --record before instantiating anything, so a typo costs nothing.
+    let mut settings = Vec::with_capacity(config.settings.len());
+    for s in &config.settings {
+        let i = index(s.target).ok_or_else(|| {
+            Error::config(format!("--set {}.{} given but no --{}", s.target.as_str(), s.name, s.target.as_str()))
+        })?;
+        let var = units[i].1.lookup(s.target.as_str(), &s.name)?;
+        settings.push((i, var.clone(), parse_value(s, var)?));
     }
-    // (from controller?, index into that unit's out_buf) per data column.
-    let plan: Vec<(bool, usize)> = columns.iter().map(|&(role, _, i)| (role == Target::Controller, i)).collect();
+    let columns = recorded_columns(units, config)?;
+
+    let t_init = Instant::now();
+    let mut loop_units = Vec::with_capacity(units.len());
+    for &(role, fmu) in units {
+        loop_units.push(new_unit(role, fmu)?);
+    }
+    let mut units = loop_units;
+    let mut labels = Vec::with_capacity(connections.len());
+    for c in connections {
+        let (src, dst) = (index(c.src).expect("wired FMU"), index(c.dst).expect("wired FMU"));
+        let out = real_output(units[src].fmu, &c.src_var).expect("wired output");
+        let input = units[dst].fmu.variable(&c.dst_var).expect("wired input");
+        let pos = read_position(&mut units[src], out.value_reference);
+        let dst = &mut units[dst];
+        dst.in_vrs.push(input.value_reference);
+        dst.in_src.push((src, pos));
+        labels.push(c.to_string());
+    }
+    for u in &mut units {
+        u.n_wired_out = u.out_vrs.len();
+        u.in_buf = vec![0.0; u.in_vrs.len()];
+    }
+    // Columns: time, then the recorded variables; a name two columns share is prefixed by the role.
+    let plan: Vec<(usize, usize)> =
+        columns.iter().map(|&(i, v)| (i, read_position(&mut units[i], v.value_reference))).collect();
+    for u in &mut units {
+        u.out_buf = vec![0.0; u.out_vrs.len()];
+    }
+    let mut names = vec!["time".to_owned()];
+    let mut units_of_columns = vec!["s".to_owned()];
+    for &(i, v) in &columns {
+        let clash = columns.iter().filter(|(_, w)| w.name == v.name).count() > 1;
+        names.push(if clash { format!("{}.{}", units[i].role.as_str(), v.name) } else { v.name.clone() });
+        units_of_columns.push(v.unit.clone().unwrap_or_else(|| "1".to_owned()));
+    }
 
     // Initialization, as the FMPy master does it.
-    for u in c.iter_mut().chain(std::iter::once(&mut p)) {
+    for (i, u) in units.iter_mut().enumerate() {
         let result = u.instance.setup_experiment(0.0);
         u.check(result, 0.0)?;
-        for (target, var, value) in &settings {
-            if *target == u.role {
-                set_start_value(u, var, *value)?;
-            }
+        for (_, var, value) in settings.iter().filter(|(target, _, _)| *target == i) {
+            set_start_value(u, var, *value)?;
         }
         let result = u.instance.enter_initialization_mode(0.0);
         u.check(result, 0.0)?;
     }
-    if let (Some(c), Initialization::Exchange) = (c.as_mut(), config.initialization) {
-        c.get_outputs(true, 0.0)?;
-        p.get_outputs(true, 0.0)?;
-        c.set_inputs(&p.out_buf, 0.0)?;
-        p.set_inputs(&c.out_buf, 0.0)?;
+    if units.len() > 1 && config.initialization == Initialization::Exchange {
+        for u in &mut units {
+            u.get_outputs(true, 0.0)?;
+        }
+        for i in 0..units.len() {
+            set_inputs(&mut units, i, 0.0)?;
+        }
     }
-    for u in c.iter_mut().chain(std::iter::once(&mut p)) {
+    for u in &mut units {
         let result = u.instance.exit_initialization_mode();
         u.check(result, 0.0)?;
         u.get_outputs(true, 0.0)?;
@@ -340,104 +516,81 @@ pub fn run(plant: &Fmu, controller: Option<&Fmu>, config: &Config) -> Result<Rec
     let n_cols = names.len();
     let n_rows = n_steps / config.record_every + 1 + usize::from(n_steps % config.record_every != 0);
     let mut data: Vec<f64> = Vec::with_capacity(n_rows * n_cols);
-    let empty: [f64; 0] = [];
     let init_time = t_init.elapsed();
 
     let t_loop = Instant::now();
     // Outputs that are not wired are read only when a row will record them: the row at step k
-    // takes the controller outputs of step k and the plant outputs of step k - 1; the last row
-    // (at the stop time, step n_steps) both of step n_steps - 1.
+    // takes the outputs of step k of the FMUs before the last and those of step k - 1 of the
+    // last; the row at the stop time (step n_steps) those of step n_steps - 1 of every FMU.
     let recorded = |k: usize| k.is_multiple_of(config.record_every) || k == n_steps;
-    let jacobi = config.algorithm == Algorithm::Jacobi && c.is_some();
+    let last = units.len() - 1;
+    let jacobi = config.algorithm == Algorithm::Jacobi;
     for k in 0..n_steps {
         let t = k as f64 * h;
         if jacobi {
-            let c = c.as_mut().expect("jacobi has a controller");
-            c.set_inputs(&p.out_buf, t)?;
-            p.set_inputs(&c.out_buf, t)?;
-            if recorded(k) {
-                record(&mut data, t, &plan, &p.out_buf, &c.out_buf);
+            for i in 0..units.len() {
+                set_inputs(&mut units, i, t)?;
             }
-            c.do_step(t, h)?;
-            p.do_step(t, h)?;
-            c.get_outputs(recorded(k + 1), t)?;
-            p.get_outputs(recorded(k + 1), t)?;
+            if recorded(k) {
+                record(&mut data, t, &plan, &units);
+            }
+            for u in &mut units {
+                u.do_step(t, h)?;
+            }
+            for u in &mut units {
+                u.get_outputs(recorded(k + 1), t)?;
+            }
             continue;
         }
-        if let Some(c) = c.as_mut() {
-            c.set_inputs(&p.out_buf, t)?;
-            c.do_step(t, h)?;
-            c.get_outputs(recorded(k) || k + 1 == n_steps, t)?;
-            p.set_inputs(&c.out_buf, t)?;
+        for i in 0..units.len() {
+            set_inputs(&mut units, i, t)?;
+            if i == last && recorded(k) {
+                record(&mut data, t, &plan, &units);
+            }
+            units[i].do_step(t, h)?;
+            let read_all = if i == last { recorded(k + 1) } else { recorded(k) || k + 1 == n_steps };
+            units[i].get_outputs(read_all, t)?;
         }
-        if recorded(k) {
-            record(&mut data, t, &plan, &p.out_buf, c.as_ref().map_or(&empty[..], |c| &c.out_buf[..]));
-        }
-        p.do_step(t, h)?;
-        p.get_outputs(recorded(k + 1), t)?;
     }
     let t = n_steps as f64 * h;
-    record(&mut data, config.stop_time, &plan, &p.out_buf, c.as_ref().map_or(&empty[..], |c| &c.out_buf[..]));
+    record(&mut data, config.stop_time, &plan, &units);
     let loop_time = t_loop.elapsed();
     debug_assert_eq!(data.len(), n_rows * n_cols);
 
-    for u in std::iter::once(&mut p).chain(c.as_mut()) {
+    for u in &mut units {
         let result = u.instance.terminate();
         u.check(result, t)?;
     }
-    Ok(Recording { names, units, data, connections, n_steps, init_time, loop_time })
+    Ok(Recording { names, units: units_of_columns, data, connections: labels, n_steps, init_time, loop_time })
 }
 
 fn new_unit(role: Target, fmu: &Fmu) -> Result<Unit<'_>, Error> {
     let instance = fmu.instantiate(role.as_str())?;
-    let out_vrs: Vec<u32> = fmu.reals(Causality::Output).map(|v| v.value_reference).collect();
-    let out_buf = vec![0.0; out_vrs.len()];
     Ok(Unit {
         role,
         fmu,
         instance,
-        out_vrs,
+        out_vrs: Vec::new(),
         n_wired_out: 0,
-        out_buf,
+        out_buf: Vec::new(),
         in_vrs: Vec::new(),
         in_buf: Vec::new(),
         in_src: Vec::new(),
     })
 }
 
-/// Connects every Real output of `src` to the Real input of `dst` with the same name; moves the
-/// wired outputs to the front of `src.out_vrs` (keeping their order).
-fn wire(src: &mut Unit<'_>, dst: &mut Unit<'_>, connections: &mut Vec<String>) {
-    let mut wired_out: Vec<u32> = Vec::new();
-    for input in dst.fmu.reals(Causality::Input) {
-        let Some(out) = src.fmu.variable(&input.name) else { continue };
-        if out.var_type != VarType::Real || out.causality != Causality::Output {
-            continue;
-        }
-        let pos = match wired_out.iter().position(|&vr| vr == out.value_reference) {
-            Some(pos) => pos,
-            None => {
-                wired_out.push(out.value_reference);
-                wired_out.len() - 1
-            }
-        };
-        dst.in_vrs.push(input.value_reference);
-        dst.in_src.push(pos);
-        connections.push(format!("{}.{} -> {}.{}", src.role.as_str(), out.name, dst.role.as_str(), input.name));
-    }
-    dst.in_buf = vec![0.0; dst.in_vrs.len()];
-    let rest: Vec<u32> = src.out_vrs.iter().copied().filter(|vr| !wired_out.contains(vr)).collect();
-    src.n_wired_out = wired_out.len();
-    src.out_vrs = wired_out;
-    src.out_vrs.extend(rest);
+/// The index of `vr` in `u.out_vrs`, appended if absent.
+fn read_position(u: &mut Unit<'_>, vr: u32) -> usize {
+    u.out_vrs.iter().position(|&r| r == vr).unwrap_or_else(|| {
+        u.out_vrs.push(vr);
+        u.out_vrs.len() - 1
+    })
 }
 
 #[inline]
-fn record(data: &mut Vec<f64>, t: f64, plan: &[(bool, usize)], plant_out: &[f64], controller_out: &[f64]) {
+fn record(data: &mut Vec<f64>, t: f64, plan: &[(usize, usize)], units: &[Unit<'_>]) {
     data.push(t);
-    data.extend(
-        plan.iter().map(|&(from_controller, i)| if from_controller { controller_out[i] } else { plant_out[i] }),
-    );
+    data.extend(plan.iter().map(|&(u, i)| units[u].out_buf[i]));
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

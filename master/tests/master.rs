@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use fmu_master::{Config, ErrorKind, Initialization, Setting, run_files};
+use fmu_master::{Config, ErrorKind, Fmu, Initialization, Setting, run_files, run_with_sensors};
 
 fn dist(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist").join(name)
@@ -204,4 +204,48 @@ fn fmi3_fmus_and_mixed_pairs_give_the_fmi2_numbers() {
         assert_eq!(rec.connections, reference.connections, "{what}: wiring by name");
         assert!(bits(&rec.data) == bits(&reference.data), "{what}: results differ from the FMI 2.0 run");
     }
+}
+
+/// plant -> Sensors -> controller: the Sensors naming scheme's wiring, and with the Sensors
+/// FMU's defaults (no noise, no hold: it passes the true values through) the plant's
+/// trajectory is the direct loop's, bit for bit; FMI 3.0 Sensors in the chain too.
+#[test]
+fn sensors_chain_wiring_and_pass_through() {
+    let fmus = ["AerialManipulator.fmu", "Sensors.fmu", "Pid.fmu", "fmi3/Sensors.fmu"].map(packaged);
+    let [Some(plant), Some(sensors), Some(controller), Some(sensors3)] = fmus else { return };
+    let [plant, sensors, controller, sensors3] = [plant, sensors, controller, sensors3].map(|p| Fmu::load(p).unwrap());
+    let cfg = Config { record: Some(vec!["plant.x".into(), "plant.theta".into(), "F".into()]), ..config(6.0, 1e-3, 1) };
+    let direct = fmu_master::run(&plant, Some(&controller), &cfg).unwrap();
+    let chain = run_with_sensors(&plant, &sensors, &controller, &cfg).unwrap();
+    assert_eq!(chain.names, ["time", "x", "theta", "F"]);
+    assert!(chain.connections.contains(&"plant.x -> sensors.x_true".to_owned()), "{:?}", chain.connections);
+    assert!(chain.connections.contains(&"sensors.x -> controller.x".to_owned()), "{:?}", chain.connections);
+    assert!(chain.connections.contains(&"controller.F -> plant.F".to_owned()), "{:?}", chain.connections);
+    assert!(!chain.connections.contains(&"plant.x -> controller.x".to_owned()));
+    let bits = |data: &[f64]| data.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert!(bits(&chain.data) == bits(&direct.data), "pass-through Sensors changed the trajectory");
+    let chain3 = run_with_sensors(&plant, &sensors3, &controller, &cfg).unwrap();
+    assert!(bits(&chain3.data) == bits(&direct.data), "FMI 3.0 Sensors differs");
+
+    // Noise on the measured position moves the closed loop.
+    let noisy = Config { settings: vec![Setting::parse("sensors.sigma_position=0.001").unwrap()], ..cfg.clone() };
+    let moved = run_with_sensors(&plant, &sensors, &controller, &noisy).unwrap();
+    assert!(bits(&moved.data) != bits(&direct.data));
+    let again = run_with_sensors(&plant, &sensors, &controller, &noisy).unwrap();
+    assert!(bits(&moved.data) == bits(&again.data), "the same seed gives the same noise");
+
+    // Bad requests are configuration errors.
+    let e = fmu_master::run(&plant, Some(&controller), &noisy).unwrap_err();
+    assert_eq!((e.kind, e.to_string().contains("no --sensors")), (ErrorKind::Config, true), "{e}");
+    let bad_record = Config { record: Some(vec!["x".into()]), ..cfg.clone() };
+    let e = run_with_sensors(&plant, &sensors, &controller, &bad_record).unwrap_err();
+    assert!(e.to_string().contains("several FMUs; write sensors.x") || e.to_string().contains("write plant.x"), "{e}");
+}
+
+#[test]
+fn cli_sensors_needs_a_controller() {
+    let (plant, sensors) = (dist("AerialManipulator.fmu"), dist("Sensors.fmu"));
+    let out = cli(&["run", "--plant", plant.to_str().unwrap(), "--sensors", sensors.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--sensors needs --controller"));
 }

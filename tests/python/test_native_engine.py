@@ -91,3 +91,38 @@ def test_bad_step_algorithm_and_missing_file(dist, engine, tmp_path):
         engine.run_case(plant, controller, {}, stop_time=0.01, step=1e-3, algorithm="newton")
     with pytest.raises(RuntimeError, match="not found"):
         engine.run_case(str(tmp_path / "missing.fmu"), controller, {}, stop_time=0.01, step=1e-3)
+
+
+def test_sensors_chain_equals_the_fmpy_master_bit_for_bit(dist, engine):
+    """plant -> Sensors -> controller with motion-capture + IMU noise and sample-and-hold
+    (the study's sensor family): every column of the native run equals the FMPy master's run
+    with the same explicit connections (the study's FMPy engine wiring)."""
+    from aerialfmu.cosim.master import CoSimulation, load_fmu
+    from aerialfmu.study import families, run
+
+    sensors_start = {**families.SENSOR_PRESET, "seed": 12345}
+    paths = {"plant": dist / "AerialManipulator.fmu", "sensors": dist / "Sensors.fmu", "controller": dist / "Ftsmc.fmu"}
+    files = {role: load_fmu(p) for role, p in paths.items()}
+    sim = CoSimulation({"sensors": paths["sensors"], "controller": paths["controller"], "plant": paths["plant"]},
+                       connections=run.sensors_connections(files["plant"], files["sensors"], files["controller"]),
+                       auto_connect=False, start_values={"sensors": sensors_start})
+    fmpy = sim.run(12.0, 1e-3)
+    native = engine.run_case(str(paths["plant"]), str(paths["controller"]),
+                             {f"sensors.{k}": v for k, v in sensors_start.items()}, stop_time=12.0, step=1e-3,
+                             sensors_fmu=str(paths["sensors"]))
+    assert sorted(native) == sorted(fmpy.names)          # same columns, same names (plant.x, sensors.x, ...)
+    assert_same_bits(native, fmpy, "sensors chain")
+    # The noise reaches the controller: its measured x differs from the plant's.
+    assert not np.array_equal(native["plant.x"], native["sensors.x"])
+
+
+def test_record_selects_columns_with_the_same_bits(dist, engine):
+    plant, controller = fmu(dist, "AerialManipulator"), fmu(dist, "Foftsmc")
+    full = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3)
+    some = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3, record=["plant.x", "theta", "controller.x_r"])
+    assert list(some) == ["time", "x", "theta", "x_r"]
+    assert all(np.array_equal(some[k].view(np.uint64), full[k].view(np.uint64)) for k in some)
+    with pytest.raises(ValueError, match="no FMU has a Real output 'nope'"):
+        engine.run_case(plant, controller, {}, stop_time=0.01, step=1e-3, record=["nope"])
+    with pytest.raises(ValueError, match="sensors_fmu needs a controller_fmu"):
+        engine.run_case(plant, None, {}, stop_time=0.01, step=1e-3, sensors_fmu=fmu(dist, "Sensors"))

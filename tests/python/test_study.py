@@ -6,7 +6,7 @@ over [10, 12] s (the arm moves from 10 s).
 - Every family and controller produced finished runs, with common random numbers: case i has
   the same perturbation for every controller.
 - The native engine and the FMPy engine give the same metrics, bit for bit, on a numerical, a
-  model and a Jacobi case.
+  model, a Jacobi and a Sensors case.
 - The report holds every section and a figure per family.
 """
 
@@ -55,9 +55,7 @@ def test_every_family_and_controller_finished(study):
             assert sel, (family, controller)
             assert all(r["status"] in ("stable", "unstable") for r in sel), [(r["status"], r["error"]) for r in sel]
             assert all(float(r[f"theta.rms@{WINDOW}"]) > 0 for r in sel)
-    sensor = [r for r in rows if r["family"] == "sensor"]
-    assert {r["engine"] for r in sensor} == {"fmpy"}
-    assert {r["engine"] for r in rows if r["family"] != "sensor"} == {"native"}
+    assert {r["engine"] for r in rows} == {"native"}   # the sensor family too (plant -> Sensors -> controller)
     # The perturbed families do move the statistics (a last-bit change of the initial state
     # moves FOFTSMC's sliding-mode switching), and the nominal case is not among them.
     foftsmc = {(r["family"], r["index"]): r[f"theta.rms@{WINDOW}"] for r in rows if r["controller"] == "Foftsmc"}
@@ -88,13 +86,15 @@ def test_common_random_numbers_and_seed():
             assert len({p[f"link{j}_{e}"] for e in families.INERTIA_ELEMENTS}) == 1
 
 
-@pytest.mark.parametrize("family,index", [("numerical", 1), ("model", 0), ("cosim", 3)])
+@pytest.mark.parametrize("family,index", [("numerical", 1), ("model", 0), ("cosim", 3), ("sensor", 1)])
 def test_native_engine_equals_fmpy_engine(dist, family, index):
     nominal = cli.nominal_plant(dist)
     case = next(c for c in families.cases(index + 1, 7, [family], ["Foftsmc"], nominal)
                 if c.family == family and c.index == index)
     if family == "cosim":
         assert case.algorithm == "jacobi"
+    if family == "sensor":
+        assert case.sensors["sigma_position"] > 0
     shas, assets = run.fmu_assets(dist, ["Foftsmc"])
     run.runner.install_assets(assets, {}, dist.parent / "study-assets")
     task = {"case": case, "shas": shas, "stop_time": 12.0, "window_start": 10.0}

@@ -8,6 +8,10 @@
 //!                           {"plant.x0": 0.1, "controller.sample_period": 1e-3},
 //!                           stop_time=40.0, step=1e-3, record_every=1)
 //! columns["time"], columns["x"]               # numpy arrays, one per recorded column
+//! # plant -> Sensors -> controller (the Sensors naming scheme), recording only some columns:
+//! columns = engine.run_case("dist/AerialManipulator.fmu", "dist/Foftsmc.fmu",
+//!                           {"sensors.sigma_position": 5e-4, "sensors.seed": 7},
+//!                           sensors_fmu="dist/Sensors.fmu", record=["plant.x", "controller.x_r"])
 //! ```
 //!
 //! The algorithms are the master's (`gauss-seidel`: controller first; `jacobi`; `t = k h`),
@@ -34,7 +38,8 @@ fn to_py_err(e: fmu_master::Error) -> PyErr {
     }
 }
 
-/// `{"plant.NAME": value, "controller.NAME": value}` as the master's start-value settings.
+/// `{"plant.NAME": value, "controller.NAME": value, "sensors.NAME": value}` as the master's
+/// start-value settings.
 /// Floats are written in Rust's shortest round-trip form, so the master parses the same bits.
 fn settings(parameters: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<Setting>> {
     let Some(parameters) = parameters else { return Ok(Vec::new()) };
@@ -84,10 +89,12 @@ impl Engine {
         Self::default()
     }
 
-    /// Runs one case and returns its recorded columns (`time` and every Real output; a name
-    /// both FMUs have is prefixed `plant.` / `controller.`) as numpy arrays.
+    /// Runs one case and returns its recorded columns as numpy arrays: `time` and every Real
+    /// output, or the columns of `record` (`NAME` or `unit.NAME`); a name two columns share is
+    /// prefixed `plant.` / `controller.` / `sensors.`. With `sensors_fmu` (which needs a
+    /// controller) the Sensors FMU sits between plant and controller.
     #[pyo3(signature = (plant_fmu, controller_fmu, parameters=None, stop_time=40.0, step=1e-3,
-                        algorithm="gauss-seidel", record_every=1))]
+                        algorithm="gauss-seidel", record_every=1, sensors_fmu=None, record=None))]
     #[allow(clippy::too_many_arguments)]
     fn run_case<'py>(
         &mut self,
@@ -99,17 +106,27 @@ impl Engine {
         step: f64,
         algorithm: &str,
         record_every: usize,
+        sensors_fmu: Option<PathBuf>,
+        record: Option<Vec<String>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let algorithm = Algorithm::parse(algorithm).map_err(to_py_err)?;
         let settings = settings(parameters)?;
-        let config = Config { stop_time, step, record_every, settings, algorithm, ..Config::default() };
-        self.load(&plant_fmu)?;
-        if let Some(path) = &controller_fmu {
+        let config = Config { stop_time, step, record_every, settings, algorithm, record, ..Config::default() };
+        if sensors_fmu.is_some() && controller_fmu.is_none() {
+            return Err(PyValueError::new_err("sensors_fmu needs a controller_fmu"));
+        }
+        for path in std::iter::once(&plant_fmu).chain(&controller_fmu).chain(&sensors_fmu) {
             self.load(path)?;
         }
         let plant = &self.fmus[&plant_fmu];
         let controller = controller_fmu.as_ref().map(|path| &self.fmus[path]);
-        let recording = py.detach(|| fmu_master::run(plant, controller, &config)).map_err(to_py_err)?;
+        let sensors = sensors_fmu.as_ref().map(|path| &self.fmus[path]);
+        let recording = py
+            .detach(|| match (sensors, controller) {
+                (Some(sensors), Some(controller)) => fmu_master::run_with_sensors(plant, sensors, controller, &config),
+                _ => fmu_master::run(plant, controller, &config),
+            })
+            .map_err(to_py_err)?;
         let columns = PyDict::new(py);
         let (n_rows, n_cols) = (recording.n_rows(), recording.n_cols());
         for (j, name) in recording.names.iter().enumerate() {

@@ -4,13 +4,13 @@ Engines (one per worker process, kept between cases):
 
 * ``native``: the Rust master through the extension ``aerialfmu_native`` (crate
   master/python): one call per case, FMUs loaded once per process, the GIL released.
-* ``fmpy``: the FMPy master ``aerialfmu.cosim.master.CoSimulation`` in this process (the
-  scenario's plant + controller, controller first; with the Sensors FMU: sensors, controller,
-  plant, every connection explicit by the Sensors naming scheme).
+* ``fmpy``: the FMPy master ``aerialfmu.cosim.master.CoSimulation`` in this process.
 
-Both give the same bits for plant + controller (tests/python/test_native_engine.py and
-test_study.py). The native engine runs plant + controller only: a case with the Sensors FMU
-runs on the FMPy engine whatever the request, and its row says so (column ``engine``).
+Both run the scenario's plant + controller, controller first; with the Sensors FMU: sensors,
+controller, plant, wired by the Sensors naming scheme (``sensors_connections`` here, explicit
+connections for the FMPy master; ``fmu_master::run_with_sensors`` for the native one). Both
+record only the columns the metrics need (RECORD) and give the same bits
+(tests/python/test_native_engine.py and test_study.py).
 
 Dask: the batch runner's machinery (aerialfmu.batch): an embedded LocalCluster with one
 single-threaded worker process per core, or ``--scheduler``; the FMU files travel as bytes in
@@ -81,9 +81,13 @@ class NativeEngine:
 
     def run(self, case: Case, paths: dict[str, Path], stop_time: float):
         parameters = {f"plant.{k}": v for k, v in case.plant.items()}
+        sensors = None
+        if case.sensors is not None:
+            parameters.update({f"sensors.{k}": v for k, v in case.sensors.items()})
+            sensors = str(paths[SENSORS])
         return self.engine.run_case(str(paths[PLANT]), str(paths[case.controller]), parameters,
                                     stop_time=stop_time, step=case.step, algorithm=case.algorithm,
-                                    record_every=1)
+                                    record_every=1, sensors_fmu=sensors, record=RECORD)
 
 
 def sensors_connections(plant, sensors, controller) -> list[str]:
@@ -126,10 +130,8 @@ class FmpyEngine:
 _ENGINES: dict[str, object] = {}
 
 
-def engine_for(name: str, case: Case):
-    """This process's engine `name`; the FMPy one for a Sensors case."""
-    if case.sensors is not None:
-        name = "fmpy"
+def engine_for(name: str):
+    """This process's engine `name`."""
     if name not in _ENGINES:
         _ENGINES[name] = NativeEngine() if name == "native" else FmpyEngine()
     return _ENGINES[name]
@@ -157,7 +159,7 @@ def run_case(task: dict) -> dict:
            "controller": case.controller, "engine": "", "status": "", "error": "", "worker": runner.worker_name()}
     try:
         paths = {m: runner._FMU_PATHS[sha] for m, sha in task["shas"].items()}
-        engine = engine_for(task["engine"], case)
+        engine = engine_for(task["engine"])
         row["engine"] = engine.name
         columns = engine.run(case, paths, task["stop_time"])
         if not all(np.all(np.isfinite(columns[n])) for n in ["time", *metrics.AXES]):
