@@ -13,6 +13,9 @@ metrics over [10 s, T]), i.e. what the default study runs.
   processes; cluster start-up and one warm-up case per worker excluded; the time runs from the
   first submit to the last result. The 2-worker rate is compared with twice the in-process
   rate (target >= 85 %).
+* Two plain processes (multiprocessing, no Dask) on the same cases: what the machine itself
+  gives two CPU-bound processes, so Dask's share of any shortfall can be told from the
+  machine's (a 2-vCPU VM's cores may share a physical core or memory bandwidth).
 The 1-minute load average is printed before and after.
 """
 
@@ -52,6 +55,28 @@ def timed_dask(n_workers: int, tasks: list[dict], assets: dict) -> float:
     return len(tasks) / dt
 
 
+def _pool_init(assets: dict, warm: list[dict]) -> None:
+    run.runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-pool-")))
+    for t in warm:
+        run.run_case(t)
+
+
+def timed_processes(n: int, tasks: list[dict], assets: dict) -> float:
+    """cases/s of `tasks` on n plain worker processes (multiprocessing, spawn, no Dask): what
+    the machine gives n independent processes; start-up and a warm-up case per controller excluded."""
+    import multiprocessing
+
+    warm = [next(t for t in tasks if t["case"].controller == c) for c in sorted({t["case"].controller for t in tasks})]
+    with multiprocessing.get_context("spawn").Pool(n, initializer=_pool_init, initargs=(assets, warm)) as pool:
+        pool.map(abs, range(4 * n))  # every process started and initialized
+        t0 = time.perf_counter()
+        rows = pool.map(run.run_case, tasks, chunksize=1)
+        dt = time.perf_counter() - t0
+    if any(r["status"] not in ("stable", "unstable") for r in rows):
+        raise SystemExit("bench_study: a case failed in the process pool")
+    return len(tasks) / dt
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cases", type=int, default=12, help="numerical cases per controller (default 12)")
@@ -87,12 +112,16 @@ def main() -> int:
     rate = {e: len(tasks) / spent[e] for e in run.ENGINES}
     native_tasks = [{**t, "engine": "native"} for t in tasks]
     one, two = timed_dask(1, native_tasks, assets), timed_dask(2, native_tasks, assets)
+    pool_two = timed_processes(2, native_tasks, assets)
     lines = [f"{len(tasks)} cases ({args.cases} numerical cases x 3 controllers) of {args.stop:g} s at 1 ms, "
              f"load average {load_before:.1f} -> {os.getloadavg()[0]:.1f}"]
     lines += [f"in-process {e} engine: {rate[e]:.2f} cases/s ({1 / rate[e]:.3f} s/case)" for e in run.ENGINES]
     lines += [f"ratio native / FMPy: {rate['native'] / rate['fmpy']:.2f}x (target >= 3x)",
               f"Dask, native engine: 1 worker {one:.2f} cases/s, 2 workers {two:.2f} cases/s",
-              f"2 workers / (2 x in-process native): {two / (2 * rate['native']):.1%} (target >= 85 %)"]
+              f"2 workers / (2 x in-process native): {two / (2 * rate['native']):.1%} (target >= 85 %)",
+              f"2 plain processes (multiprocessing, no Dask): {pool_two:.2f} cases/s = "
+              f"{pool_two / (2 * rate['native']):.1%} of 2 x in-process (what this machine gives two processes); "
+              f"Dask 2 workers / 2 plain processes: {two / pool_two:.1%}"]
     print("\n".join(lines))
     return 0
 

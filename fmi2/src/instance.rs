@@ -179,7 +179,10 @@ impl<M: Model> Instance<M> {
     /// Called after anything that changes the model: the next read in InitializationMode
     /// computes a new preview.
     fn invalidate_preview(&mut self) {
-        self.initialization_preview.take();
+        // `take` on an empty cell would still move the whole (model-sized) cell: test first.
+        if self.initialization_preview.get().is_some() {
+            self.initialization_preview.take();
+        }
     }
 
     fn variable(&self, vr: u32) -> FmiResult<&Variable<M>> {
