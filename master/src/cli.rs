@@ -53,6 +53,7 @@ EXIT CODES: 0 success, 1 failure while loading or running (e.g. missing file), 2
 
 /// Runs the command line `args` (without the program name); returns the exit code.
 pub fn main(args: &[String]) -> i32 {
+    crate::fmu_log::install();
     match dispatch(args) {
         Ok(()) => 0,
         Err(e) => {

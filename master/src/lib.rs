@@ -5,12 +5,14 @@
 //! - [`instance`]: one instance of either standard behind the master's calls,
 //! - [`master`]: the fixed-step Gauss-Seidel loop (controller, then plant),
 //! - [`csv`]: exact CSV output,
+//! - [`fmu_log`]: the FMUs' warnings and errors on standard error,
 //! - [`cli`]: the `fmu-master` command line (`run`, `bench`).
 
 pub mod cli;
 pub mod csv;
 pub mod error;
 pub mod fmu;
+pub mod fmu_log;
 pub mod instance;
 pub mod master;
 

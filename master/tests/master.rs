@@ -249,3 +249,27 @@ fn cli_sensors_needs_a_controller() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--sensors needs --controller"));
 }
+
+/// The FMUs' warnings reach standard error: a communication step longer than the controller's
+/// sample period is logged once by the controller (FMI 2.0 and FMI 3.0).
+#[test]
+fn cli_prints_the_fmus_warnings() {
+    for dir in ["", "fmi3/"] {
+        let [Some(plant), Some(controller)] =
+            [format!("{dir}AerialManipulator.fmu"), format!("{dir}Pid.fmu")].map(|p| packaged(&p))
+        else {
+            return;
+        };
+        let args = ["run", "--plant", plant.to_str().unwrap(), "--controller", controller.to_str().unwrap()];
+        let out = cli(&[&args[..], &["--stop-time", "0.1", "--step", "0.002"]].concat());
+        assert!(out.status.success());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(
+            stderr.matches("warning: communicationStepSize 0.002 s is longer than sample_period").count(),
+            1,
+            "{dir}: {stderr}"
+        );
+        let quiet = cli(&[&args[..], &["--stop-time", "0.1", "--step", "0.001"]].concat());
+        assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
+    }
+}
