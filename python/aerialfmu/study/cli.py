@@ -122,9 +122,6 @@ def _cmd_run(args, argv) -> int:
 
     engine = args.engine or ("native" if native_available() else "fmpy")
     cases = plan(args)
-    if engine == "native" and "sensor" in args.families:
-        print("study: note: the native engine runs plant + controller only; the sensor family's cases "
-              "run on the FMPy engine (column engine)", file=sys.stderr)
     path, rows, wall = run_study(cases, Path(args.out), Path(args.dist), engine, args.stop_time, args.window_start,
                                  scheduler=args.scheduler, n_workers=args.workers, serial=args.serial,
                                  connect_timeout=args.connect_timeout)
