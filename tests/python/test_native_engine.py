@@ -97,15 +97,13 @@ def test_sensors_chain_equals_the_fmpy_master_bit_for_bit(dist, engine):
     """plant -> Sensors -> controller with motion-capture + IMU noise and sample-and-hold
     (the study's sensor family): every column of the native run equals the FMPy master's run
     with the same explicit connections (the study's FMPy engine wiring)."""
-    from aerialfmu.cosim.master import CoSimulation, load_fmu
-    from aerialfmu.study import families, run
+    from aerialfmu.cosim.sensors import sensors_cosimulation
+    from aerialfmu.study import families
 
     sensors_start = {**families.SENSOR_PRESET, "seed": 12345}
     paths = {"plant": dist / "AerialManipulator.fmu", "sensors": dist / "Sensors.fmu", "controller": dist / "Ftsmc.fmu"}
-    files = {role: load_fmu(p) for role, p in paths.items()}
-    sim = CoSimulation({"sensors": paths["sensors"], "controller": paths["controller"], "plant": paths["plant"]},
-                       connections=run.sensors_connections(files["plant"], files["sensors"], files["controller"]),
-                       auto_connect=False, start_values={"sensors": sensors_start})
+    sim = sensors_cosimulation(paths["plant"], paths["sensors"], paths["controller"],
+                               start_values={"sensors": sensors_start})
     fmpy = sim.run(12.0, 1e-3)
     native = engine.run_case(str(paths["plant"]), str(paths["controller"]),
                              {f"sensors.{k}": v for k, v in sensors_start.items()}, stop_time=12.0, step=1e-3,

@@ -7,7 +7,7 @@ Engines (one per worker process, kept between cases):
 * ``fmpy``: the FMPy master ``aerialfmu.cosim.master.CoSimulation`` in this process.
 
 Both run the scenario's plant + controller, controller first; with the Sensors FMU: sensors,
-controller, plant, wired by the Sensors naming scheme (``sensors_connections`` here, explicit
+controller, plant, wired by the Sensors naming scheme (``aerialfmu.cosim.sensors``, explicit
 connections for the FMPy master; ``fmu_master::run_with_sensors`` for the native one). Both
 record only the columns the metrics need (RECORD) and give the same bits
 (tests/python/test_native_engine.py and test_study.py).
@@ -37,12 +37,11 @@ import numpy as np
 from aerialfmu.batch import runner
 from aerialfmu.cosim import metrics
 from aerialfmu.cosim.errors import ConfigError, CosimError
-from aerialfmu.cosim.master import CoSimulation, load_fmu
 from aerialfmu.cosim.scenario import PLANT, build
+from aerialfmu.cosim.sensors import SENSORS, sensors_cosimulation
 
 from .families import Case
 
-SENSORS = "Sensors"
 ENGINES = ("native", "fmpy")
 POSITION_BOUND = 0.5   # m, as scripts/stability_limit.py
 ATTITUDE_BOUND = 0.2   # rad
@@ -90,25 +89,6 @@ class NativeEngine:
                                     record_every=1, sensors_fmu=sensors, record=RECORD)
 
 
-def sensors_connections(plant, sensors, controller) -> list[str]:
-    """The Sensors naming scheme (README, 'The sensors'): for each Sensors input NAME_true,
-    plant.NAME -> sensors.NAME_true and sensors.NAME -> controller.NAME; every other
-    controller input from the same-named plant output; the controller's outputs to the plant."""
-    measured = {v.name[: -len("_true")] for v in sensors.model_description.modelVariables
-                if v.causality == "input" and v.name.endswith("_true")}
-    out = [f"plant.{n}->sensors.{n}_true" for n in sorted(measured)]
-    for v in controller.model_description.modelVariables:
-        if v.causality == "input" and v.type == "Real":
-            src = "sensors" if v.name in measured else "plant"
-            if v.name in measured or getattr(plant.variables.get(v.name), "causality", None) == "output":
-                out.append(f"{src}.{v.name}->controller.{v.name}")
-    for v in plant.model_description.modelVariables:
-        if v.causality == "input" and v.type == "Real" and \
-                getattr(controller.variables.get(v.name), "causality", None) == "output":
-            out.append(f"controller.{v.name}->plant.{v.name}")
-    return out
-
-
 class FmpyEngine:
     name = "fmpy"
 
@@ -117,13 +97,8 @@ class FmpyEngine:
         if case.sensors is None:
             sim = build(case.controller, paths, values, algorithm=case.algorithm, record=RECORD)
         else:
-            files = {role: load_fmu(paths[m]) for role, m in
-                     (("plant", PLANT), ("sensors", SENSORS), ("controller", case.controller))}
-            sim = CoSimulation({"sensors": paths[SENSORS], "controller": paths[case.controller],
-                                "plant": paths[PLANT]},
-                               connections=sensors_connections(files["plant"], files["sensors"], files["controller"]),
-                               auto_connect=False, algorithm=case.algorithm,
-                               start_values={**values, "sensors": dict(case.sensors)}, record=RECORD)
+            sim = sensors_cosimulation(paths[PLANT], paths[SENSORS], paths[case.controller], algorithm=case.algorithm,
+                                       start_values={**values, "sensors": dict(case.sensors)}, record=RECORD)
         return sim.run(stop_time, case.step, instance_prefix=f"study.{case.controller}.")
 
 
