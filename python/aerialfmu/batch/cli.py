@@ -1,6 +1,7 @@
 """aerialfmu-batch: parameter sweeps of the closed loop on dask.distributed (also ``python -m aerialfmu.batch``).
 
-    aerialfmu-batch run SWEEP.toml --out DIR [--scheduler tcp://HOST:PORT | --workers N | --serial]
+    aerialfmu-batch run SWEEP.toml --out DIR [--dist DIR] [--plant-dist DIR]
+                    [--scheduler tcp://HOST:PORT | --workers N | --serial]
                     [--traces DIR [--trace-every K] [--trace-format parquet|csv]] [--cold]
                     [--retry-errors] [--metric NAME] [--progress | --no-progress] [--strict]
     aerialfmu-batch cases SWEEP.toml           # list the enumerated cases (id and values), run nothing
@@ -41,6 +42,13 @@ PROGRESS_HELP = ("show the progress line on stderr, 'batch: DONE/TOTAL cases, F 
                  "stderr is a terminal")
 
 
+def _dist_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dist", default="dist",
+                   help="directory of the FMUs: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
+    p.add_argument("--plant-dist", default=None, metavar="DIR",
+                   help="directory of the plant FMU when not --dist (a mixed pair, e.g. --plant-dist dist/fmi3)")
+
+
 def _parser() -> argparse.ArgumentParser:
     fmt = argparse.RawDescriptionHelpFormatter
     ap = argparse.ArgumentParser(prog="aerialfmu-batch", description="Batch co-simulation sweeps on dask.distributed",
@@ -49,7 +57,7 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run a sweep", epilog=EXIT_CODES, formatter_class=fmt)
     r.add_argument("sweep", help="sweep definition (TOML)")
     r.add_argument("--out", required=True, help="output directory: results.csv, summary.png")
-    r.add_argument("--dist", default="dist", help="directory of the FMUs (default: dist)")
+    _dist_options(r)
     g = r.add_mutually_exclusive_group()
     g.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://127.0.0.1:8786")
     g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
@@ -77,7 +85,7 @@ def _parser() -> argparse.ArgumentParser:
     c = sub.add_parser("cases", help="list the cases of a sweep (values checked against the FMUs)",
                        epilog=EXIT_CODES, formatter_class=fmt)
     c.add_argument("sweep")
-    c.add_argument("--dist", default="dist", help="directory of the FMUs (default: dist)")
+    _dist_options(c)
     p = sub.add_parser("plot", help="summary plot from a results directory", epilog=EXIT_CODES, formatter_class=fmt)
     p.add_argument("out")
     p.add_argument("--metric", default=None, help="default: as for run")
@@ -86,7 +94,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_cases(args) -> int:
-    sw = sweep_mod.load(args.sweep, args.dist)
+    sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
     for c in sw.cases():
         print(json.dumps({"index": c.index, "case_id": c.id, "controller": c.controller, **c.values}))
     problem = sw.warm_start_problem()
@@ -125,7 +133,7 @@ def _cmd_run(args) -> int:
     from . import plot
     from .execute import run_sweep
 
-    sw = sweep_mod.load(args.sweep, args.dist)
+    sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
     o = run_sweep(sw, args.out, scheduler=args.scheduler, n_workers=args.workers, serial=args.serial,
                   traces=args.traces, trace_every=args.trace_every, trace_format=args.trace_format,
                   cold=args.cold, progress=args.progress, retry_errors=args.retry_errors, retries=args.retries,

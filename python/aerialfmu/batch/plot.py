@@ -16,8 +16,10 @@ MAX_LEVELS = 8
 
 
 def units_of(variables: dict, names: list[str]) -> dict[str, str]:
-    """{name: unit} from ScalarVariable declarations ('1' when dimensionless or undeclared)."""
-    return {n: (getattr(variables.get(n), "unit", None) or "1") for n in names}
+    """{name: unit} from variable declarations of FMI 2.0 or 3.0 ('1' when dimensionless or undeclared)."""
+    from aerialfmu.fmu import unit_of
+
+    return {n: (unit_of(variables[n]) if n in variables else None) or "1" for n in names}
 
 
 def metric_label(metric: str) -> str:

@@ -2,10 +2,11 @@
 
 Everything here runs in the process that simulates (a dask worker, or the client itself in
 serial mode). A worker process keeps one `Session` (plant + controller instances) per pair of
-FMU files, keyed by the files' sha256; between cases the instances are `fmi2Reset` and every
-start value of the case is set again (fmi2Reset returns all variables to their defaults). A
-case that fails discards its session (the instances may be in Error), the next case
-instantiates afresh.
+FMU files, keyed by the files' sha256; between cases the instances are reset (fmi2Reset /
+fmi3Reset) and every start value of the case is set again (a reset returns all variables to
+their defaults). A case that fails discards its session (the instances may be in Error), the
+next case instantiates afresh. Either FMU may be an FMI 2.0 or an FMI 3.0 one (mixed pairs
+included): aerialfmu.fmu picks the instance class, the loop is the same.
 
 The loop is the same Gauss-Seidel, controller-first step as cosim.master (the row at t_k is
 recorded just before the plant steps), with t_k = k * h computed from the *global* step index
@@ -28,7 +29,7 @@ from aerialfmu.cosim import fmpy_logging, metrics
 from aerialfmu.cosim.errors import ConfigError, CosimError
 from aerialfmu.cosim.master import Result
 from aerialfmu.cosim.scenario import PLANT_OUTPUTS
-from aerialfmu.fmu import STATUS_NAMES, Fmi2Instance, load_fmu
+from aerialfmu.fmu import STATUS_NAMES, is_real, load_fmu, new_instance, unit_of
 
 ORDER = ("controller", "plant")
 
@@ -51,7 +52,7 @@ class WarmStart:
 
     key: str
     k0: int
-    states: dict[str, bytes]      # role -> fmi2SerializeFMUstate bytes
+    states: dict[str, bytes]      # role -> serialized FMU state (fmi2/fmi3 SerializeFMUstate bytes)
     prefix: np.ndarray            # rows 0..k0-1, columns as the Session records them
     names: list[str]
 
@@ -105,13 +106,15 @@ class BatchAssets(WorkerPlugin):
 # ---------------------------------------------------------------------------------------
 
 
-class Unit(Fmi2Instance):
-    """One FMU instance of a Session (role "plant" or "controller"); its errors are one line
-    (they go into a results.csv cell) with the last three lines of the FMU's log."""
+class Unit:
+    """Mixed into one FMU instance of a Session (role "plant" or "controller"; the instance
+    class of the FMU's version, aerialfmu.fmu.new_instance); its errors are one line (they go
+    into a results.csv cell) with the last three lines of the FMU's log. `unit(role, path)`
+    makes one."""
 
-    def __init__(self, role: str, path: Path):
-        super().__init__(role, load_fmu(path), log_lines=20)
-        self.role = role
+    @property
+    def role(self) -> str:
+        return self.name
 
     def log_message(self, status: int, category: str, text: str) -> None:
         self.log.append(f"[{self.role}] {STATUS_NAMES.get(status, status)}: {text}")
@@ -129,11 +132,19 @@ class Unit(Fmi2Instance):
 
     def get(self, t: float) -> None:
         if self.n_out and self.get_real(self.component, self.out_vr, self.n_out, self.out_buf) > 1:
-            raise self.fail("fmi2GetReal returned Error", t)
+            raise self.fail(f"{self.api['GetReal']} returned Error", t)
 
     def set(self, t: float) -> None:
         if self.n_in and self.set_real(self.component, self.in_vr, self.n_in, self.in_buf) > 1:
-            raise self.fail("fmi2SetReal returned Error", t)
+            raise self.fail(f"{self.api['SetReal']} returned Error", t)
+
+    def step_failed(self, status: int, t: float) -> CosimError:
+        return self.fail(f"{self.api['DoStep']} returned {STATUS_NAMES.get(status, status)}", t)
+
+
+def unit(role: str, path: Path) -> Unit:
+    """The Unit of `role` for the FMU at `path` (FMI 2.0 or 3.0)."""
+    return new_instance(role, load_fmu(path), mixin=Unit, log_lines=20)
 
 
 # ---------------------------------------------------------------------------------------
@@ -143,23 +154,23 @@ class Unit(Fmi2Instance):
 
 class Session:
     def __init__(self, paths: dict[str, Path]):
-        self.units = {role: Unit(role, paths[role]) for role in ORDER}
+        self.units = {role: unit(role, paths[role]) for role in ORDER}
         ctrl, plant = self.units["controller"], self.units["plant"]
-        # Automatic connections (as cosim): Real output -> Real input of the same name.
+        # Automatic connections (as cosim): Real (Float64) output -> input of the same name.
         self.conn: dict[str, tuple[list[int], list[int]]] = {}
         for dst, src in (("controller", "plant"), ("plant", "controller")):
             d, s = self.units[dst], self.units[src]
             for v in d.file.model_description.modelVariables:
                 sv = s.file.variables.get(v.name)
-                if v.causality == "input" and v.type == "Real" and sv is not None \
-                        and sv.causality == "output" and sv.type == "Real":
+                if v.causality == "input" and is_real(v) and sv is not None \
+                        and sv.causality == "output" and is_real(sv):
                     d.in_names.append(v.name)
                     if v.name not in s.out_names:
                         s.out_names.append(v.name)
         # Recorded columns: the scenario's default (plant outputs, then controller outputs).
         self.columns = [("plant", n) for n in PLANT_OUTPUTS] + [
             ("controller", v.name) for v in ctrl.file.model_description.modelVariables
-            if v.causality == "output" and v.type == "Real"]
+            if v.causality == "output" and is_real(v)]
         for role, n in self.columns:
             if n not in self.units[role].out_names:
                 self.units[role].out_names.append(n)
@@ -173,7 +184,7 @@ class Session:
         for _, n in self.columns:
             count[n] = count.get(n, 0) + 1
         self.names = ["time"] + [n if count[n] == 1 else f"{r}.{n}" for r, n in self.columns]
-        self.units_of = ["s"] + [self.units[r].file.variables[n].unit or "1" for r, n in self.columns]
+        self.units_of = ["s"] + [unit_of(self.units[r].file.variables[n]) or "1" for r, n in self.columns]
         self.rec = []
         for role in ("plant", "controller"):
             u = self.units[role]
@@ -184,7 +195,7 @@ class Session:
         self.cases_run = 0
 
     def _ready(self) -> None:
-        """Fresh instances the first time, fmi2Reset afterwards."""
+        """Fresh instances the first time, reset (fmi2Reset / fmi3Reset) afterwards."""
         fmpy_logging.reassert()
         if not self.live:
             for role in ORDER:
@@ -192,8 +203,7 @@ class Session:
             self.live = True
         else:
             for role in ORDER:
-                u = self.units[role]
-                u.call("fmi2Reset", u.slave.reset)
+                self.units[role].reset()
 
     def close(self) -> None:
         for u in self.units.values():
@@ -203,9 +213,9 @@ class Session:
     def _init(self, values: dict[str, dict], stop_time: float) -> None:
         order = [self.units[r] for r in ORDER]
         for u in order:
-            u.call("fmi2SetupExperiment", u.slave.setupExperiment, None, 0.0, stop_time)
+            u.setup_experiment(0.0, stop_time)
             u.set_start_values(values.get(u.role, {}))
-            u.call("fmi2EnterInitializationMode", u.slave.enterInitializationMode)
+            u.enter_initialization_mode()
         for u in order:
             u.get(0.0)
         for u in order:
@@ -213,7 +223,7 @@ class Session:
             u.in_np[di] = self.units["plant" if u.role == "controller" else "controller"].out_np[si]
             u.set(0.0)
         for u in order:
-            u.call("fmi2ExitInitializationMode", u.slave.exitInitializationMode)
+            u.exit_initialization_mode()
             u.get(0.0)
 
     def _loop(self, data: np.ndarray, k0: int, k1: int, h: float, row: int) -> int:
@@ -233,23 +243,25 @@ class Session:
             t = k * h
             c_in[c_di] = p_out[c_si]
             if c_set(c_c, c_vr, c_n, c_buf) > 1:
-                raise ctrl.fail("fmi2SetReal returned Error", t)
-            if c_step(c_c, t, h, 1) > 1:
-                raise ctrl.fail("fmi2DoStep returned Error", t)
+                raise ctrl.fail(f"{ctrl.api['SetReal']} returned Error", t)
+            status = c_step(c_c, t, h, 1)
+            if status > 1:
+                raise ctrl.step_failed(status, t)
             if c_get(c_c, c_ovr, c_on, c_obuf) > 1:
-                raise ctrl.fail("fmi2GetReal returned Error", t)
+                raise ctrl.fail(f"{ctrl.api['GetReal']} returned Error", t)
             p_in[p_di] = c_out[p_si]
             if p_set(p_c, p_vr, p_n, p_buf) > 1:
-                raise plant.fail("fmi2SetReal returned Error", t)
+                raise plant.fail(f"{plant.api['SetReal']} returned Error", t)
             r = data[row]
             r[0] = t
             for src, si, di in rec:
                 r[di] = src[si]
             row += 1
-            if p_step(p_c, t, h, 1) > 1:
-                raise plant.fail("fmi2DoStep returned Error", t)
+            status = p_step(p_c, t, h, 1)
+            if status > 1:
+                raise plant.step_failed(status, t)
             if p_get(p_c, p_ovr, p_on, p_obuf) > 1:
-                raise plant.fail("fmi2GetReal returned Error", t)
+                raise plant.fail(f"{plant.api['GetReal']} returned Error", t)
         return row
 
     def _final_row(self, data: np.ndarray, row: int, t: float) -> None:
@@ -278,14 +290,14 @@ class Session:
         states = {}
         for role in ORDER:
             u = self.units[role]
-            st = u.call("fmi2GetFMUstate", u.slave.getFMUstate)
-            states[role] = u.call("fmi2SerializeFMUstate", u.slave.serializeFMUstate, st)
-            u.call("fmi2FreeFMUstate", u.slave.freeFMUstate, st)
+            st = u.get_fmu_state()
+            states[role] = u.serialize_fmu_state(st)
+            u.free_fmu_state(st)
         self.cases_run += 1
         return WarmStart(key, k0, states, data, list(self.names))
 
     def warm(self, ws: WarmStart, values: dict[str, dict], stop_time: float, step: float) -> Result:
-        """Restores the prefix state (fmi2SetFMUstate on a reset instance: the restored state is
+        """Restores the prefix state (SetFMUstate on a reset instance: the restored state is
         StepComplete at t_w), sets the case's tunable values, continues to stop_time."""
         n = round(stop_time / step)
         if ws.names != self.names:
@@ -295,9 +307,9 @@ class Session:
             u = self.units[role]
             st = u.states.get(ws.key)
             if st is None:  # deserialize once per instance, reuse the handle for every case
-                st = u.call("fmi2DeSerializeFMUstate", u.slave.deSerializeFMUstate, ws.states[role])
+                st = u.deserialize_fmu_state(ws.states[role])
                 u.states[ws.key] = st
-            u.call("fmi2SetFMUstate", u.slave.setFMUstate, st)
+            u.set_fmu_state(st)
         for role in ORDER:
             self.units[role].set_start_values(values.get(role, {}))
         t0 = ws.k0 * step

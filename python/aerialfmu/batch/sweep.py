@@ -39,6 +39,13 @@ Case id: the first 16 hex digits of sha256 over the canonical JSON of {controlle
 stop_time, step, fixed, parameters} (floats written with repr, i.e. round-trip exact). It
 does not depend on the case's position, the warm start or the FMU build, so a resumed sweep
 recognises its finished cases even when cases are added to the file.
+
+FMUs
+----
+``dist`` is the folder of the plant and controller FMUs (``dist`` holds the FMI 2.0 ones,
+``dist/fmi3`` the FMI 3.0 ones: the CLI's ``--dist``); ``plant_dist`` (``--plant-dist``), when
+given, the plant's folder, for a mixed pair. The case id does not depend on the FMI version
+either: both give the same numbers (tests/python/test_fmi3_masters.py).
 """
 
 from __future__ import annotations
@@ -54,7 +61,7 @@ from pathlib import Path
 import numpy as np
 
 from aerialfmu.cosim.errors import ConfigError, read_toml, unknown_name_message
-from aerialfmu.cosim.master import check_settable, coerce_value, load_fmu
+from aerialfmu.cosim.master import check_settable, coerce_value, load_fmu, value_kind
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STEP, STOP_TIME
 
 ROLES = ("plant", "controller")
@@ -84,6 +91,7 @@ class Sweep:
     parameters: dict[str, dict]                 # {"plant.NAME": spec}, file order
     source: str = "<dict>"
     dist: Path = Path("dist")
+    plant_dist: Path | None = None              # the plant's folder when not `dist` (mixed pairs)
     #: controller -> {"plant.NAME" | "controller.NAME": ScalarVariable} of every fixed or swept name
     variables_of: dict[str, dict[str, object]] = field(default_factory=dict)
 
@@ -98,7 +106,7 @@ class Sweep:
 
     def fmu_paths(self) -> dict[str, Path]:
         """modelIdentifier -> .fmu path of the plant and of every controller."""
-        return {m: self.dist / f"{m}.fmu" for m in (PLANT, *self.controllers)}
+        return fmu_paths(self.dist, self.controllers, self.plant_dist)
 
     # ---- warm start eligibility ----
 
@@ -185,13 +193,21 @@ def _canon(v):
 
 def _typed(var, v):
     """The swept value as the variable's Python type (ranges: check_case_values)."""
-    if var.type == "Real":
+    kind = value_kind(var)
+    if kind == "real":
         return float(v)
-    if var.type in ("Integer", "Enumeration"):
+    if kind == "integer":
         return int(v)
-    if var.type == "Boolean":
+    if kind == "boolean":
         return bool(v)
     return str(v)
+
+
+def fmu_paths(dist: str | os.PathLike, controllers, plant_dist: str | os.PathLike | None = None) -> dict[str, Path]:
+    """modelIdentifier -> .fmu path: the plant in `plant_dist` (default `dist`), the controllers in `dist`."""
+    dist = Path(dist)
+    plant = Path(plant_dist) if plant_dist is not None else dist
+    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
 
 
 def _grid_values(name, spec) -> list:
@@ -213,12 +229,13 @@ def split_name(name: str, where: str) -> tuple[str, str]:
     return role, var
 
 
-def load(path: str | os.PathLike, dist: str | os.PathLike = "dist") -> Sweep:
+def load(path: str | os.PathLike, dist: str | os.PathLike = "dist", plant_dist: str | os.PathLike | None = None) -> Sweep:
     path = Path(path)
-    return from_dict(read_toml(path, "sweep file"), dist=dist, source=str(path))
+    return from_dict(read_toml(path, "sweep file"), dist=dist, source=str(path), plant_dist=plant_dist)
 
 
-def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>") -> Sweep:
+def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>",
+              plant_dist: str | os.PathLike | None = None) -> Sweep:
     """Checks a parsed sweep document against the modelDescriptions (ConfigError on anything bad)."""
     p = source
     unknown = set(doc) - {"sweep", "parameters", "fixed"}
@@ -264,12 +281,14 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
             raise ConfigError(f"{p}: [sweep] warm_start_until = {warm} must be a multiple of step in (0, stop_time)")
 
     dist = Path(dist)
+    plant_dist = Path(plant_dist) if plant_dist is not None else None
     files = {}
-    for m in (PLANT, *controllers):
-        if not (dist / f"{m}.fmu").is_file():
-            raise ConfigError(f"FMU not found: {dist / f'{m}.fmu'} (--dist names the folder of the .fmu files; "
-                              "build them with: cargo run --release -p fmu-pack -- build)")
-        files[m] = load_fmu(dist / f"{m}.fmu")
+    for m, fmu in fmu_paths(dist, controllers, plant_dist).items():
+        if not fmu.is_file():
+            flag = "--plant-dist" if m == PLANT and plant_dist is not None else "--dist"
+            raise ConfigError(f"FMU not found: {fmu} ({flag} names the folder of the .fmu files: dist for "
+                              "FMI 2.0, dist/fmi3 for FMI 3.0; build them with: cargo run --release -p fmu-pack -- build)")
+        files[m] = load_fmu(fmu)
     variables_of: dict[str, dict[str, object]] = {c: {} for c in controllers}
 
     def resolve(name: str, where: str):
@@ -320,14 +339,15 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
             for v in vals:
                 if isinstance(v, (dict, list)):
                     raise ConfigError(f"{where}: values must be scalars")
-                if var.type == "Real":
+                kind = value_kind(var)
+                if kind == "real":
                     _num(p, where, "values", v)
-                elif var.type in ("Integer", "Enumeration") and (isinstance(v, bool) or not isinstance(v, int)):
+                elif kind == "integer" and (isinstance(v, bool) or not isinstance(v, int)):
                     raise ConfigError(f"{where}: {var.type} values must be integers, got {v!r}")
-                elif var.type == "Boolean" and not isinstance(v, bool):
+                elif kind == "boolean" and not isinstance(v, bool):
                     raise ConfigError(f"{where}: Boolean values must be true/false, got {v!r}")
         else:
-            if var.type != "Real":
+            if value_kind(var) != "real":
                 raise ConfigError(f"{where}: {var.type} variables are swept with values = [...] only")
             dist_kind = spec.get("distribution", "uniform")
             if dist_kind == "normal":
@@ -356,7 +376,7 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
                 raise ConfigError(f"{where}: distribution must be \"uniform\" or \"normal\", got {dist_kind!r}")
         parameters[name] = spec
     sweep = Sweep(controllers, stop_time, step, mode, seed, samples if mode == "random" else None, warm,
-                  fixed, parameters, source=p, dist=dist, variables_of=variables_of)
+                  fixed, parameters, source=p, dist=dist, plant_dist=plant_dist, variables_of=variables_of)
     for c in controllers:
         check_case_values(sweep, c, {})
     for case in sweep.cases():

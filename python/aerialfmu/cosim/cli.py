@@ -69,7 +69,11 @@ def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | Non
                    help="comma-separated controller FMUs to run (default: Foftsmc,Ftsmc,Pid)")
     p.add_argument("--stop-time", type=positive_float, default=None, help="stop time in s (default: 40)")
     p.add_argument("--step", type=positive_float, default=None, help="communication step in s (default: 1e-3)")
-    p.add_argument("--dist", type=Path, default=Path("dist"), help="folder of the .fmu files (default: %(default)s)")
+    p.add_argument("--dist", type=Path, default=Path("dist"),
+                   help="folder of the .fmu files: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
+    p.add_argument("--plant-dist", type=Path, default=None, metavar="DIR",
+                   help="folder of the plant FMU when not --dist, e.g. dist/fmi3 with --dist dist: an FMI 3.0 "
+                        "plant with FMI 2.0 controllers")
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="TARGET.NAME=VALUE",
                    help="start value of a parameter or input (repeatable; see below)")
     p.add_argument("--config", type=Path, default=None, metavar="FILE.toml", help="TOML file of start values and master options")
@@ -188,7 +192,7 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
     settings = _settings(args)
     stop = _master_option(args, settings, "stop_time", scenario.STOP_TIME, float)
     step = _master_option(args, settings, "step", scenario.STEP, float)
-    paths = scenario.fmu_paths(args.dist, args.controllers)
+    paths = scenario.fmu_paths(args.dist, args.controllers, args.plant_dist)
     for name, p in paths.items():
         if not p.is_file():
             raise CosimError(f"FMU not found: {p} (build them with: cargo run --release -p fmu-pack -- build)")

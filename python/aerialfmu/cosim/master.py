@@ -1,4 +1,7 @@
-"""A fixed-step FMI 2.0 Co-Simulation master on FMPy's `FMU2Slave`.
+"""A fixed-step Co-Simulation master on FMPy's `FMU2Slave` (FMI 2.0) and `FMU3Slave` (FMI 3.0).
+
+Each unit may be of either version (aerialfmu.fmu picks the instance class by the FMU's
+fmiVersion; mixed pairs included); the loop is the same for both.
 
 Model of computation
 --------------------
@@ -32,8 +35,10 @@ Per-step cost
 -------------
 The loop calls the ctypes function pointers FMPy loaded (``fmi2SetReal``, ``fmi2DoStep``,
 ``fmi2GetReal``) directly, not FMPy's wrappers, with value-reference and value arrays
-allocated once; each unit reads all the outputs anyone needs in one ``fmi2GetReal``; inputs
-are gathered with one numpy slice or index copy per (source, destination) pair.
+allocated once (FMI 3.0: one thin closure each over ``fmi3SetFloat64``, ``fmi3DoStep``,
+``fmi3GetFloat64`` with the FMI 2 signature, see aerialfmu.fmu); each unit reads all the
+outputs anyone needs in one get call; inputs are gathered with one numpy slice or index copy
+per (source, destination) pair.
 """
 
 from __future__ import annotations
@@ -48,12 +53,12 @@ from pathlib import Path
 
 import numpy as np
 
-from aerialfmu.fmu import STATUS_NAMES, Fmi2Instance, FmuFile, load_fmu  # noqa: F401 - FmuFile, load_fmu: re-exported
+from aerialfmu.fmu import (  # noqa: F401 - FmuFile, load_fmu, is_real, unit_of: re-exported
+    INTEGER_RANGES, STATUS_NAMES, WARNING, FmuFile, is_real, load_fmu, new_instance, unit_of, value_kind)
 
 from .errors import ConfigError, CosimError, unknown_name_message
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
-_FMI2_WARNING = 1
 
 
 # ---------------------------------------------------------------------------------------
@@ -66,12 +71,13 @@ _SETTABLE_CAUSALITIES = ("parameter", "input")
 def coerce_value(var, value, where: str):
     """`value` (text from the command line or a TOML value) as the Python type of `var`.
 
-    Real: any finite number; Integer/Enumeration: an integer (3, "3", 3.0 but not 3.5);
-    Boolean: true/false/1/0; String: text. Checks min/max of the declaration. Raises
-    ConfigError naming the variable and the value."""
+    Real/Float64/Float32: any finite number; Integer/Enumeration/IntN/UIntN: an integer (3, "3",
+    3.0 but not 3.5) within the type's range; Boolean: true/false/1/0; String: text. Checks
+    min/max of the declaration. Raises ConfigError naming the variable and the value."""
     vtype = var.type
+    kind = value_kind(var)
     label = f"{where}.{var.name}"
-    if vtype == "Real":
+    if kind == "real":
         try:
             if isinstance(value, bool):
                 raise ValueError
@@ -80,7 +86,7 @@ def coerce_value(var, value, where: str):
             raise ConfigError(f"{label}: expected a number (Real) but got {value!r}") from None
         if not math.isfinite(x):
             raise ConfigError(f"{label}: expected a finite number but got {value!r}")
-    elif vtype in ("Integer", "Enumeration"):
+    elif kind == "integer":
         try:
             if isinstance(value, bool):
                 raise ValueError
@@ -90,9 +96,10 @@ def coerce_value(var, value, where: str):
             x = int(xf)
         except (TypeError, ValueError, OverflowError):
             raise ConfigError(f"{label}: expected an integer ({vtype}) but got {value!r}") from None
-        if not -(2**31) <= x < 2**31:
-            raise ConfigError(f"{label}: {x} does not fit a 32-bit fmi2Integer")
-    elif vtype == "Boolean":
+        lo, hi = INTEGER_RANGES[vtype]
+        if not lo <= x <= hi:
+            raise ConfigError(f"{label}: {x} does not fit {vtype} ({lo}..{hi})")
+    elif kind == "boolean":
         text = str(value).strip().lower()
         if isinstance(value, bool):
             x = value
@@ -102,11 +109,11 @@ def coerce_value(var, value, where: str):
             x = False
         else:
             raise ConfigError(f"{label}: expected a Boolean (true/false/1/0) but got {value!r}")
-    elif vtype == "String":
+    elif kind == "string":
         x = str(value)
     else:
         raise ConfigError(f"{label}: variables of type {vtype} cannot be set")
-    if vtype in ("Real", "Integer", "Enumeration"):
+    if kind in ("real", "integer"):
         lo = _float_or_none(var.min)
         hi = _float_or_none(var.max)
         if lo is not None and x < lo:
@@ -261,12 +268,16 @@ class Result:
 # ---------------------------------------------------------------------------------------
 
 
-class _Unit(Fmi2Instance):
-    """One FMU instance in the loop; the FMU's warnings and errors are printed as they come."""
+class _Unit:
+    """Mixed into one FMU instance in the loop (aerialfmu.fmu.new_instance: Fmi2Instance or
+    Fmi3Instance); the FMU's warnings and errors are printed as they come."""
+
+    def instantiate(self, *args, **kwargs) -> None:  # a hook for scripts/bench_fmpy.py
+        super().instantiate(*args, **kwargs)
 
     def log_message(self, status: int, category: str, text: str) -> None:
         super().log_message(status, category, text)
-        if status >= _FMI2_WARNING:
+        if status >= WARNING:
             print(self.log[-1], file=sys.stderr)
 
 
@@ -279,7 +290,8 @@ class CoSimulation:
                    `order` is given.
     connections:   explicit connections ("src.var->dst.var" strings or Connection objects);
                    an explicit connection to an input replaces an automatic one.
-    auto_connect:  connect every output of one unit to the same-named input of another (Real).
+    auto_connect:  connect every output of one unit to the same-named input of another (Real /
+                   Float64; the units may be FMI 2.0 or 3.0 FMUs, mixed).
     algorithm:     "gauss-seidel" (default) or "jacobi".
     start_values:  {unit name: {variable: value}}; values are checked against the
                    modelDescription here (unknown names, non-numeric values: ConfigError).
@@ -329,12 +341,12 @@ class CoSimulation:
         if auto_connect:
             for dst, fd in self.files.items():
                 for v in fd.model_description.modelVariables:
-                    if v.causality != "input" or v.type != "Real":
+                    if v.causality != "input" or not is_real(v):
                         continue
                     sources = [
                         src for src, fs in self.files.items()
                         if src != dst and v.name in fs.variables and fs.variables[v.name].causality == "output"
-                        and fs.variables[v.name].type == "Real"
+                        and is_real(fs.variables[v.name])
                     ]
                     if len(sources) > 1:
                         raise ConfigError(
@@ -351,8 +363,9 @@ class CoSimulation:
                 raise ConfigError(f"connection {c}: {c.src_unit}.{c.src_var} is not an output ({src.causality})")
             if dst.causality != "input":
                 raise ConfigError(f"connection {c}: {c.dst_unit}.{c.dst_var} is not an input ({dst.causality})")
-            if src.type != "Real" or dst.type != "Real":
-                raise ConfigError(f"connection {c}: only Real connections are supported ({src.type} -> {dst.type})")
+            if not (is_real(src) and is_real(dst)):
+                raise ConfigError(f"connection {c}: only Real (Float64) connections are supported "
+                                  f"({src.type} -> {dst.type})")
             if c.src_unit == c.dst_unit:
                 raise ConfigError(f"connection {c}: source and destination are the same unit")
             by_dst[(c.dst_unit, c.dst_var)] = c
@@ -376,14 +389,14 @@ class CoSimulation:
         if record is None:
             for unit, f in self.files.items():
                 cols += [(unit, v.name) for v in f.model_description.modelVariables
-                         if v.causality == "output" and v.type == "Real"]
+                         if v.causality == "output" and is_real(v)]
             return cols
         for item in record:
             unit, dot, name = item.partition(".")
             if dot and unit in self.files:
                 var = self._var(unit, name, "any")
-                if var.type != "Real":
-                    raise ConfigError(f"record {item}: only Real variables are recorded ({var.type})")
+                if not is_real(var):
+                    raise ConfigError(f"record {item}: only Real (Float64) variables are recorded ({var.type})")
                 cols.append((unit, name))
                 continue
             owners = [u for u, f in self.files.items()
@@ -423,7 +436,7 @@ class CoSimulation:
         if record_every < 1:
             raise ConfigError(f"record_every must be >= 1, got {record_every}")
 
-        units = {name: _Unit(name, f) for name, f in self.files.items()}
+        units = {name: new_instance(name, f, mixin=_Unit) for name, f in self.files.items()}
         # Outputs each unit must provide every step: connected ones, then recorded ones.
         for c in self.connections:
             u = units[c.src_unit]
@@ -447,7 +460,7 @@ class CoSimulation:
                 gathers[dst.name].append((units[src], _as_index(s), _as_index(d)))
 
         names = ["time"] + _column_names(self.columns)
-        col_units = ["s"] + [self.files[u].variables[n].unit or "1" for u, n in self.columns]
+        col_units = ["s"] + [unit_of(self.files[u].variables[n]) or "1" for u, n in self.columns]
         n_rows = n_steps // record_every + 1 + (1 if n_steps % record_every else 0)
         data = np.empty((n_rows, len(names)))
         # Where each unit's recorded columns sit in its out buffer and in a row.
@@ -463,9 +476,9 @@ class CoSimulation:
         try:
             for u in order:
                 u.instantiate(f"{instance_prefix}{u.name}")
-                u.call("fmi2SetupExperiment", u.slave.setupExperiment, None, start_time, stop_time)
+                u.setup_experiment(start_time, stop_time)
                 u.set_start_values(self.start_values.get(u.name, {}))
-                u.call("fmi2EnterInitializationMode", u.slave.enterInitializationMode)
+                u.enter_initialization_mode()
             for u in order:
                 u.prepare_buffers()
             # Initialization: outputs of every unit, then inputs in order, so each unit's
@@ -477,7 +490,7 @@ class CoSimulation:
                     u.in_np[di] = src.out_np[si]
                 _set(u, start_time)
             for u in order:
-                u.call("fmi2ExitInitializationMode", u.slave.exitInitializationMode)
+                u.exit_initialization_mode()
                 _get(u, start_time)
             t_init = time.perf_counter() - t_wall0
             row = _loop(order, gathers, rec_plan, data, self.algorithm, start_time, step, n_steps,
@@ -498,6 +511,7 @@ class CoSimulation:
             "wall_time_init_s": t_init,
             "wall_time_loop_s": t_loop,
             "fmus": {n: str(f.path) for n, f in self.files.items()},
+            "fmi_versions": {n: f.fmi_version for n, f in self.files.items()},
             "connections": [str(c) for c in self.connections],
             "start_values": self.start_values,
         }
@@ -519,19 +533,21 @@ def _column_names(columns: list[tuple[str, str]]) -> list[str]:
 
 
 def _check(u: _Unit, fn: str, status: int, t: float) -> None:
-    if status > _FMI2_WARNING:
+    """`fn`: the function's neutral name (GetReal, SetReal, DoStep), named by the unit's API."""
+    if status > WARNING:
         raise CosimError(u.failure(
-            f"{u.name} ({u.file.model_identifier}): {fn} returned {STATUS_NAMES.get(status, status)} at t = {t!r}"))
+            f"{u.name} ({u.file.model_identifier}): {u.api.get(fn, fn)} returned {STATUS_NAMES.get(status, status)} "
+            f"at t = {t!r}"))
 
 
 def _get(u: _Unit, t: float) -> None:
     if u.n_out:
-        _check(u, "fmi2GetReal", u.get_real(u.component, u.out_vr, u.n_out, u.out_buf), t)
+        _check(u, "GetReal", u.get_real(u.component, u.out_vr, u.n_out, u.out_buf), t)
 
 
 def _set(u: _Unit, t: float) -> None:
     if u.n_in:
-        _check(u, "fmi2SetReal", u.set_real(u.component, u.in_vr, u.n_in, u.in_buf), t)
+        _check(u, "SetReal", u.set_real(u.component, u.in_vr, u.n_in, u.in_buf), t)
 
 
 def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_every, stop_time, progress) -> int:
@@ -556,7 +572,7 @@ def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_ever
                 for src_np, si, di in g:
                     in_np[di] = src_np[si]
                 if n_in and set_real(c, in_vr, n_in, in_buf) > 1:
-                    _check(u, "fmi2SetReal", 3, t)
+                    _check(u, "SetReal", 3, t)
                 if p is last and k % record_every == 0:
                     r = data[row]
                     r[0] = t
@@ -565,9 +581,9 @@ def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_ever
                     row += 1
                 status = do_step(c, t, h, 1)
                 if status > 1:
-                    _check(u, "fmi2DoStep", status, t)
+                    _check(u, "DoStep", status, t)
                 if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
-                    _check(u, "fmi2GetReal", 3, t)
+                    _check(u, "GetReal", 3, t)
         else:
             for p in plan:
                 u, c, set_real, in_vr, n_in, in_buf, _, _, _, _, _, g, in_np = p
@@ -576,7 +592,7 @@ def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_ever
             for p in plan:
                 u, c, set_real, in_vr, n_in, in_buf = p[:6]
                 if n_in and set_real(c, in_vr, n_in, in_buf) > 1:
-                    _check(u, "fmi2SetReal", 3, t)
+                    _check(u, "SetReal", 3, t)
             if k % record_every == 0:
                 r = data[row]
                 r[0] = t
@@ -587,11 +603,11 @@ def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_ever
                 u, c, do_step = p[0], p[1], p[6]
                 status = do_step(c, t, h, 1)
                 if status > 1:
-                    _check(u, "fmi2DoStep", status, t)
+                    _check(u, "DoStep", status, t)
             for p in plan:
                 u, c, get_real, out_vr, n_out, out_buf = p[0], p[1], p[7], p[8], p[9], p[10]
                 if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
-                    _check(u, "fmi2GetReal", 3, t)
+                    _check(u, "GetReal", 3, t)
         if progress is not None and k % every_progress == 0:
             progress(t, stop_time)
     # Final row at the stop time: the last outputs of every unit.

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .errors import ConfigError, read_toml, unknown_name_message
-from .master import ALGORITHMS, CoSimulation, Connection, Result, check_settable, coerce_value, load_fmu
+from .master import ALGORITHMS, CoSimulation, Connection, Result, check_settable, coerce_value, is_real, load_fmu
 
 PLANT = "AerialManipulator"
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
@@ -111,14 +111,18 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
     return settings
 
 
-def fmu_paths(dist: str | os.PathLike, controllers: Sequence[str]) -> dict[str, Path]:
-    """{modelIdentifier: path} of the plant and the controllers; an unknown controller name is a
-    ConfigError, a missing file a CosimError (from load_fmu later)."""
+def fmu_paths(dist: str | os.PathLike, controllers: Sequence[str],
+              plant_dist: str | os.PathLike | None = None) -> dict[str, Path]:
+    """{modelIdentifier: path} of the plant and the controllers: the controllers in `dist`, the
+    plant in `plant_dist` (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI
+    3.0 ones; a plant folder of the other version makes a mixed pair. An unknown controller
+    name is a ConfigError, a missing file a CosimError (from load_fmu later)."""
     dist = Path(dist)
+    plant = Path(plant_dist) if plant_dist is not None else dist
     for c in controllers:
         if c not in CONTROLLERS:
             raise ConfigError(unknown_name_message("controller", c, "this scenario", CONTROLLERS))
-    return {PLANT: dist / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
+    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
 
 
 def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[str, dict[str, dict[str, object]]]:
@@ -183,7 +187,7 @@ def build(
     if record is None:
         record = [f"plant.{n}" for n in PLANT_OUTPUTS] + [
             f"controller.{v.name}" for v in load_fmu(paths[controller]).model_description.modelVariables
-            if v.causality == "output" and v.type == "Real"
+            if v.causality == "output" and is_real(v)
         ]
     return CoSimulation(
         {"controller": paths[controller], "plant": paths[PLANT]},
@@ -205,10 +209,12 @@ def run(
     settings: Settings | None = None,
     progress: Callable[[float, float], None] | None = None,
     record: Sequence[str] | None = None,
+    plant_dist: str | os.PathLike | None = None,
 ) -> Result:
-    """One run of the scenario (convenience for tests and notebooks)."""
+    """One run of the scenario (convenience for tests and notebooks). `dist`: the folder of the
+    FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair)."""
     settings = settings or Settings()
-    paths = fmu_paths(dist, [controller])
+    paths = fmu_paths(dist, [controller], plant_dist)
     values = resolve_start_values(settings, paths)[controller]
     sim = build(controller, paths, values, settings.connections, settings.auto_connect, settings.algorithm, record)
     result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{controller}.")
