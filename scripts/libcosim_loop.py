@@ -77,6 +77,9 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
         if not path.is_file():
             raise LibcosimError(f"FMU not found: {path}")
         md = fmpy.read_model_description(str(path), validate=False)
+        if md.fmiVersion != "2.0":  # checked here: libcosimpy 0.0.6 crashes (SIGSEGV) on an FMI 3.0 FMU
+            raise LibcosimError(f"{path} is an FMI {md.fmiVersion} FMU; libcosim (libcosimpy 0.0.6) runs FMI 1.0 "
+                                "and 2.0 FMUs only (use the FMI 2.0 FMUs in dist/)")
         slave = CosimLocalSlave(fmu_path=str(path.resolve()), instance_name=role)
         index = execution.add_local_slave(local_slave=slave)
         if index < 0:

@@ -2,12 +2,17 @@
 
     .venv/bin/python scripts/ssp_build.py Foftsmc                 # -> dist/FoftsmcLoop.ssp
     .venv/bin/python scripts/ssp_build.py Pid --dist dist --out /tmp/PidLoop.ssp
+    .venv/bin/python scripts/ssp_build.py Foftsmc --dist dist/fmi3   # the FMI 3.0 FMUs -> dist/fmi3/FoftsmcLoop.ssp
 
 The archive holds
 
     SystemStructure.ssd             SSP 1.0 (namespace http://ssp-standard.org/SSP1/...)
     resources/AerialManipulator.fmu
     resources/<Controller>.fmu
+
+The FMUs may be FMI 2.0 or FMI 3.0 ones (SSP 1.0 takes any FMU; the same type
+``application/x-fmu-sharedlibrary``), also a mixed pair (``--plant-dist``); the SSD is the same
+for both versions (FMI 3.0 Float64 is ``ssc:Real``, its unit read from the declared type).
 
 `SystemStructure.ssd` has one System with two Components, ``controller`` (first) and
 ``plant``, of type ``application/x-fmu-sharedlibrary``. Their Connectors are the connected Real
@@ -26,7 +31,8 @@ the DefaultExperiment (stop time and step come from the call: ``stop_time`` defa
 ``step_size`` to stop_time/100) nor ParameterBindings (only a ``parameter_set`` argument is
 applied). Hence: no parameter bindings here, and an input connector is written only when it is
 connected (fmpy.ssp sets every input connector on every step, and an unconnected one would be
-wired to the previous connection's source).
+wired to the previous connection's source). fmpy.ssp runs FMI 1.0 and 2.0 components only: it
+opens every other FMU with FMU2Slave, which fails on an FMI 3.0 FMU (no binaries/linux64).
 """
 
 from __future__ import annotations
@@ -40,6 +46,8 @@ import zipfile
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "python"))  # aerialfmu from this checkout when it is not installed
+from aerialfmu.fmu import is_real, unit_of  # noqa: E402
 PLANT = "AerialManipulator"
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 #: Component names in the SSD (the same unit names as aerialfmu.cosim).
@@ -62,9 +70,9 @@ def _q(prefix: str, tag: str) -> str:
 
 
 def _real_ports(md):
-    """(inputs, outputs) of a modelDescription: lists of Real ScalarVariables."""
-    ins = [v for v in md.modelVariables if v.causality == "input" and v.type == "Real"]
-    outs = [v for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    """(inputs, outputs) of a modelDescription: lists of Real (FMI 3.0: Float64) variables."""
+    ins = [v for v in md.modelVariables if v.causality == "input" and is_real(v)]
+    outs = [v for v in md.modelVariables if v.causality == "output" and is_real(v)]
     return ins, outs
 
 
@@ -108,12 +116,13 @@ def system_structure(controller: str, plant_md, controller_md, stop_time: float 
             for v in vs:
                 c = ET.SubElement(connectors, _q("ssd", "Connector"), {"name": v.name, "kind": kind})
                 attrs = {}
-                if v.unit:
-                    attrs["unit"] = v.unit
-                    if v.unit in unit_defs:
-                        units_used.setdefault(v.unit, unit_defs[v.unit])
+                unit = unit_of(v)
+                if unit:
+                    attrs["unit"] = unit
+                    if unit in unit_defs:
+                        units_used.setdefault(unit, unit_defs[unit])
                     else:  # no UnitDefinition: declared with an empty BaseUnit
-                        units_used.setdefault(v.unit, None)
+                        units_used.setdefault(unit, None)
                 ET.SubElement(c, _q("ssc", "Real"), attrs)
     connections = ET.SubElement(system, _q("ssd", "Connections"))
     for se, sc, ee, ec in cons:
@@ -153,14 +162,17 @@ def validate_ssd(xml: bytes) -> None:
 
 
 def build_ssp(controller: str, dist: str | os.PathLike = REPO / "dist", out: str | os.PathLike | None = None,
-              stop_time: float = STOP_TIME, step: float = STEP) -> Path:
-    """Writes the SSP of `controller` + plant; returns its path (default dist/<controller>Loop.ssp)."""
+              stop_time: float = STOP_TIME, step: float = STEP, plant_dist: str | os.PathLike | None = None) -> Path:
+    """Writes the SSP of `controller` + plant; returns its path (default DIST/<controller>Loop.ssp).
+    `dist`: the folder of the FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not
+    `dist` (a mixed pair)."""
     import fmpy
 
     if controller not in CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}; expected one of {', '.join(CONTROLLERS)}")
     dist = Path(dist)
-    fmus = {PLANT: dist / f"{PLANT}.fmu", controller: dist / f"{controller}.fmu"}
+    plant_dir = Path(plant_dist) if plant_dist is not None else dist
+    fmus = {PLANT: plant_dir / f"{PLANT}.fmu", controller: dist / f"{controller}.fmu"}
     for p in fmus.values():
         if not p.is_file():
             raise FileNotFoundError(f"FMU not found: {p} (build: cargo run --release -p fmu-pack -- build)")
@@ -191,7 +203,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Write dist/<Controller>Loop.ssp: plant + controller as an SSP 1.0 archive.")
     ap.add_argument("controllers", nargs="*", default=list(CONTROLLERS), metavar="CONTROLLER",
                     help=f"one or more of {', '.join(CONTROLLERS)} (default: all)")
-    ap.add_argument("--dist", default=str(REPO / "dist"), help="directory with the FMUs (default: dist/)")
+    ap.add_argument("--dist", default=str(REPO / "dist"),
+                    help="directory with the FMUs: dist/ (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
+    ap.add_argument("--plant-dist", default=None, help="directory of the plant FMU when not --dist (a mixed pair)")
     ap.add_argument("--out", help="output .ssp path (only with one controller; default DIST/<Controller>Loop.ssp)")
     ap.add_argument("--stop-time", type=float, default=STOP_TIME, help="DefaultExperiment stopTime (default 40)")
     args = ap.parse_args(argv)
@@ -202,7 +216,7 @@ def main(argv=None) -> int:
             ap.error(f"unknown controller {c!r}; expected one of {', '.join(CONTROLLERS)}")
     try:
         for c in args.controllers:
-            print(build_ssp(c, args.dist, args.out, args.stop_time))
+            print(build_ssp(c, args.dist, args.out, args.stop_time, plant_dist=args.plant_dist))
     except FileNotFoundError as e:
         print(f"ssp_build: {e}", file=sys.stderr)
         return 1
