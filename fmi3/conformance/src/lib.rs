@@ -19,6 +19,7 @@ use fmi_sys::fmi3 as h;
 use fmi2::{BaseType, Causality, ModelDescription};
 use fmi3::types::*;
 
+pub mod bench;
 pub mod checks;
 
 /// The 75 functions of `fmi3Functions.h` of one library, typed by the official headers.
@@ -387,96 +388,106 @@ pub fn bits(trace: &[Vec<f64>]) -> Vec<Vec<u64>> {
     trace.iter().map(|row| row.iter().map(|v| v.to_bits()).collect()).collect()
 }
 
+/// `fmus!(fmu_example)`: a [`Fmu`] for every model an FMU library crate exports (its typed
+/// FMI 3.0 function table, its FMI 2.0 one and each model description), for the standard
+/// tests and the benchmark examples (`fmi3_conformance::bench`).
+#[macro_export]
+macro_rules! fmus {
+    ($lib:ident) => {{
+        use $lib::fmi3_abi as x;
+        // Every field is typed by the official header's typedef: this does not compile
+        // unless each exported signature equals the standard's.
+        let api = $crate::Api {
+            get_version: Some(x::fmi3GetVersion),
+            set_debug_logging: Some(x::fmi3SetDebugLogging),
+            instantiate_model_exchange: Some(x::fmi3InstantiateModelExchange),
+            instantiate_co_simulation: Some(x::fmi3InstantiateCoSimulation),
+            instantiate_scheduled_execution: Some(x::fmi3InstantiateScheduledExecution),
+            free_instance: Some(x::fmi3FreeInstance),
+            enter_initialization_mode: Some(x::fmi3EnterInitializationMode),
+            exit_initialization_mode: Some(x::fmi3ExitInitializationMode),
+            enter_event_mode: Some(x::fmi3EnterEventMode),
+            terminate: Some(x::fmi3Terminate),
+            reset: Some(x::fmi3Reset),
+            get_float32: Some(x::fmi3GetFloat32),
+            get_float64: Some(x::fmi3GetFloat64),
+            get_int8: Some(x::fmi3GetInt8),
+            get_uint8: Some(x::fmi3GetUInt8),
+            get_int16: Some(x::fmi3GetInt16),
+            get_uint16: Some(x::fmi3GetUInt16),
+            get_int32: Some(x::fmi3GetInt32),
+            get_uint32: Some(x::fmi3GetUInt32),
+            get_int64: Some(x::fmi3GetInt64),
+            get_uint64: Some(x::fmi3GetUInt64),
+            get_boolean: Some(x::fmi3GetBoolean),
+            get_string: Some(x::fmi3GetString),
+            get_binary: Some(x::fmi3GetBinary),
+            get_clock: Some(x::fmi3GetClock),
+            set_float32: Some(x::fmi3SetFloat32),
+            set_float64: Some(x::fmi3SetFloat64),
+            set_int8: Some(x::fmi3SetInt8),
+            set_uint8: Some(x::fmi3SetUInt8),
+            set_int16: Some(x::fmi3SetInt16),
+            set_uint16: Some(x::fmi3SetUInt16),
+            set_int32: Some(x::fmi3SetInt32),
+            set_uint32: Some(x::fmi3SetUInt32),
+            set_int64: Some(x::fmi3SetInt64),
+            set_uint64: Some(x::fmi3SetUInt64),
+            set_boolean: Some(x::fmi3SetBoolean),
+            set_string: Some(x::fmi3SetString),
+            set_binary: Some(x::fmi3SetBinary),
+            set_clock: Some(x::fmi3SetClock),
+            get_number_of_variable_dependencies: Some(x::fmi3GetNumberOfVariableDependencies),
+            get_variable_dependencies: Some(x::fmi3GetVariableDependencies),
+            get_fmu_state: Some(x::fmi3GetFMUState),
+            set_fmu_state: Some(x::fmi3SetFMUState),
+            free_fmu_state: Some(x::fmi3FreeFMUState),
+            serialized_fmu_state_size: Some(x::fmi3SerializedFMUStateSize),
+            serialize_fmu_state: Some(x::fmi3SerializeFMUState),
+            deserialize_fmu_state: Some(x::fmi3DeserializeFMUState),
+            get_directional_derivative: Some(x::fmi3GetDirectionalDerivative),
+            get_adjoint_derivative: Some(x::fmi3GetAdjointDerivative),
+            enter_configuration_mode: Some(x::fmi3EnterConfigurationMode),
+            exit_configuration_mode: Some(x::fmi3ExitConfigurationMode),
+            get_interval_decimal: Some(x::fmi3GetIntervalDecimal),
+            get_interval_fraction: Some(x::fmi3GetIntervalFraction),
+            get_shift_decimal: Some(x::fmi3GetShiftDecimal),
+            get_shift_fraction: Some(x::fmi3GetShiftFraction),
+            set_interval_decimal: Some(x::fmi3SetIntervalDecimal),
+            set_interval_fraction: Some(x::fmi3SetIntervalFraction),
+            set_shift_decimal: Some(x::fmi3SetShiftDecimal),
+            set_shift_fraction: Some(x::fmi3SetShiftFraction),
+            evaluate_discrete_states: Some(x::fmi3EvaluateDiscreteStates),
+            update_discrete_states: Some(x::fmi3UpdateDiscreteStates),
+            enter_continuous_time_mode: Some(x::fmi3EnterContinuousTimeMode),
+            completed_integrator_step: Some(x::fmi3CompletedIntegratorStep),
+            set_time: Some(x::fmi3SetTime),
+            set_continuous_states: Some(x::fmi3SetContinuousStates),
+            get_continuous_state_derivatives: Some(x::fmi3GetContinuousStateDerivatives),
+            get_event_indicators: Some(x::fmi3GetEventIndicators),
+            get_continuous_states: Some(x::fmi3GetContinuousStates),
+            get_nominals_of_continuous_states: Some(x::fmi3GetNominalsOfContinuousStates),
+            get_number_of_event_indicators: Some(x::fmi3GetNumberOfEventIndicators),
+            get_number_of_continuous_states: Some(x::fmi3GetNumberOfContinuousStates),
+            enter_step_mode: Some(x::fmi3EnterStepMode),
+            get_output_derivatives: Some(x::fmi3GetOutputDerivatives),
+            do_step: Some(x::fmi3DoStep),
+            activate_model_partition: Some(x::fmi3ActivateModelPartition),
+        };
+        $lib::fmi3_descriptions()
+            .into_iter()
+            .map(|d| $crate::Fmu { api, fmi2: $lib::fmi2_api(), description: d.expect("model description") })
+            .collect::<Vec<$crate::Fmu>>()
+    }};
+}
+
 /// Generates the standard `#[test]`s for an FMU library crate (one set for every model it
 /// exports). `$lib` is the library crate's name, e.g. `fmu_example`.
 #[macro_export]
 macro_rules! standard_tests {
     ($lib:ident) => {
         fn fmi3_fmus() -> Vec<$crate::Fmu> {
-            use $lib::fmi3_abi as x;
-            // Every field is typed by the official header's typedef: this does not compile
-            // unless each exported signature equals the standard's.
-            let api = $crate::Api {
-                get_version: Some(x::fmi3GetVersion),
-                set_debug_logging: Some(x::fmi3SetDebugLogging),
-                instantiate_model_exchange: Some(x::fmi3InstantiateModelExchange),
-                instantiate_co_simulation: Some(x::fmi3InstantiateCoSimulation),
-                instantiate_scheduled_execution: Some(x::fmi3InstantiateScheduledExecution),
-                free_instance: Some(x::fmi3FreeInstance),
-                enter_initialization_mode: Some(x::fmi3EnterInitializationMode),
-                exit_initialization_mode: Some(x::fmi3ExitInitializationMode),
-                enter_event_mode: Some(x::fmi3EnterEventMode),
-                terminate: Some(x::fmi3Terminate),
-                reset: Some(x::fmi3Reset),
-                get_float32: Some(x::fmi3GetFloat32),
-                get_float64: Some(x::fmi3GetFloat64),
-                get_int8: Some(x::fmi3GetInt8),
-                get_uint8: Some(x::fmi3GetUInt8),
-                get_int16: Some(x::fmi3GetInt16),
-                get_uint16: Some(x::fmi3GetUInt16),
-                get_int32: Some(x::fmi3GetInt32),
-                get_uint32: Some(x::fmi3GetUInt32),
-                get_int64: Some(x::fmi3GetInt64),
-                get_uint64: Some(x::fmi3GetUInt64),
-                get_boolean: Some(x::fmi3GetBoolean),
-                get_string: Some(x::fmi3GetString),
-                get_binary: Some(x::fmi3GetBinary),
-                get_clock: Some(x::fmi3GetClock),
-                set_float32: Some(x::fmi3SetFloat32),
-                set_float64: Some(x::fmi3SetFloat64),
-                set_int8: Some(x::fmi3SetInt8),
-                set_uint8: Some(x::fmi3SetUInt8),
-                set_int16: Some(x::fmi3SetInt16),
-                set_uint16: Some(x::fmi3SetUInt16),
-                set_int32: Some(x::fmi3SetInt32),
-                set_uint32: Some(x::fmi3SetUInt32),
-                set_int64: Some(x::fmi3SetInt64),
-                set_uint64: Some(x::fmi3SetUInt64),
-                set_boolean: Some(x::fmi3SetBoolean),
-                set_string: Some(x::fmi3SetString),
-                set_binary: Some(x::fmi3SetBinary),
-                set_clock: Some(x::fmi3SetClock),
-                get_number_of_variable_dependencies: Some(x::fmi3GetNumberOfVariableDependencies),
-                get_variable_dependencies: Some(x::fmi3GetVariableDependencies),
-                get_fmu_state: Some(x::fmi3GetFMUState),
-                set_fmu_state: Some(x::fmi3SetFMUState),
-                free_fmu_state: Some(x::fmi3FreeFMUState),
-                serialized_fmu_state_size: Some(x::fmi3SerializedFMUStateSize),
-                serialize_fmu_state: Some(x::fmi3SerializeFMUState),
-                deserialize_fmu_state: Some(x::fmi3DeserializeFMUState),
-                get_directional_derivative: Some(x::fmi3GetDirectionalDerivative),
-                get_adjoint_derivative: Some(x::fmi3GetAdjointDerivative),
-                enter_configuration_mode: Some(x::fmi3EnterConfigurationMode),
-                exit_configuration_mode: Some(x::fmi3ExitConfigurationMode),
-                get_interval_decimal: Some(x::fmi3GetIntervalDecimal),
-                get_interval_fraction: Some(x::fmi3GetIntervalFraction),
-                get_shift_decimal: Some(x::fmi3GetShiftDecimal),
-                get_shift_fraction: Some(x::fmi3GetShiftFraction),
-                set_interval_decimal: Some(x::fmi3SetIntervalDecimal),
-                set_interval_fraction: Some(x::fmi3SetIntervalFraction),
-                set_shift_decimal: Some(x::fmi3SetShiftDecimal),
-                set_shift_fraction: Some(x::fmi3SetShiftFraction),
-                evaluate_discrete_states: Some(x::fmi3EvaluateDiscreteStates),
-                update_discrete_states: Some(x::fmi3UpdateDiscreteStates),
-                enter_continuous_time_mode: Some(x::fmi3EnterContinuousTimeMode),
-                completed_integrator_step: Some(x::fmi3CompletedIntegratorStep),
-                set_time: Some(x::fmi3SetTime),
-                set_continuous_states: Some(x::fmi3SetContinuousStates),
-                get_continuous_state_derivatives: Some(x::fmi3GetContinuousStateDerivatives),
-                get_event_indicators: Some(x::fmi3GetEventIndicators),
-                get_continuous_states: Some(x::fmi3GetContinuousStates),
-                get_nominals_of_continuous_states: Some(x::fmi3GetNominalsOfContinuousStates),
-                get_number_of_event_indicators: Some(x::fmi3GetNumberOfEventIndicators),
-                get_number_of_continuous_states: Some(x::fmi3GetNumberOfContinuousStates),
-                enter_step_mode: Some(x::fmi3EnterStepMode),
-                get_output_derivatives: Some(x::fmi3GetOutputDerivatives),
-                do_step: Some(x::fmi3DoStep),
-                activate_model_partition: Some(x::fmi3ActivateModelPartition),
-            };
-            $lib::fmi3_descriptions()
-                .into_iter()
-                .map(|d| $crate::Fmu { api, fmi2: $lib::fmi2_api(), description: d.expect("model description") })
-                .collect()
+            $crate::fmus!($lib)
         }
         $crate::__standard_test!(fmi3_full_lifecycle_and_reset, lifecycle);
         $crate::__standard_test!(fmi3_every_function_in_every_state, calling_sequence);
