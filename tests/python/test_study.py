@@ -124,3 +124,26 @@ def test_paired_probability_wilson_interval():
     d = report.paired(rows, "Foftsmc", "Ftsmc", "x.rms@a")
     assert (d["k"], d["n"]) == (4, 5)   # the diverged FTSMC run loses
     assert d["ci_low"] < 0.8 < d["ci_high"] < 1.0
+
+
+def test_fmi3_fmus_give_the_fmi2_metrics(dist):
+    """`aerialfmu-study run --dist dist/fmi3`: both engines on the FMI 3.0 FMUs give the FMI 2.0
+    metrics bit for bit (a model case and a Sensors case)."""
+    fmi3 = dist / "fmi3"
+    cases = [c for c in families.cases(1, 7, ["model", "sensor"], ["Ftsmc"], cli.nominal_plant(dist))
+             if c.family != "nominal"]
+    assert cli.nominal_plant(fmi3) == cli.nominal_plant(dist)
+    metrics = {}
+    for version, d in (("2", dist), ("3", fmi3)):
+        shas, assets = run.fmu_assets(d, ["Ftsmc"])
+        run.runner.install_assets(assets, {}, dist.parent / f"study-assets-{version}")
+        for case in cases:
+            for engine in run.ENGINES:
+                row = run.run_case({"case": case, "shas": shas, "engine": engine, "stop_time": 12.0,
+                                    "window_start": 10.0})
+                assert row["status"] == "stable", row["error"]
+                metrics[(version, case.family, engine)] = [row[k] for k in row if "@" in k]
+    reference = metrics[("2", "model", "native")]
+    assert len(reference) == 12
+    for (version, family, engine), values in metrics.items():
+        assert values == metrics[("2", family, "native")], (version, family, engine)

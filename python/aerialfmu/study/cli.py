@@ -29,6 +29,7 @@ from pathlib import Path
 from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.errors import ConfigError, CosimError
 from aerialfmu.cosim.master import load_fmu
+from aerialfmu.fmu import is_real
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
 
 from . import families as families_mod
@@ -50,7 +51,7 @@ def nominal_plant(dist: Path) -> dict[str, float]:
     """The plant's Real parameter start values (the model family scales them)."""
     f = load_fmu(dist / f"{PLANT}.fmu")
     return {v.name: float(v.start) for v in f.model_description.modelVariables
-            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+            if v.causality == "parameter" and is_real(v) and v.start is not None}
 
 
 def plan(args) -> list[families_mod.Case]:
