@@ -337,7 +337,7 @@ def test_unknown_names_exit_2(tmp_path):
     assert r.returncode == 2 and "unknown variable 'arm_q1_amplitud'" in r.stderr and "arm_q1_amplitude" in r.stderr
     p.write_text(SWEEP.format(stop=11.0, warm="", q1="[0.2]").replace("plant.arm_q1_amplitude", "ctrl.h1_x"))
     r = run_cli(["run", str(p), "--out", str(tmp_path / "o"), "--serial"])
-    assert r.returncode == 2 and "plant.NAME or controller.NAME" in r.stderr
+    assert r.returncode == 2 and "plant.NAME, controller.NAME or sensors.NAME" in r.stderr
     assert not (tmp_path / "o" / "results.csv").exists()
 
 
@@ -601,3 +601,64 @@ def test_issue11_cluster_without_the_package_is_named(tmp_path):
     assert r.returncode == 1, r.stderr
     assert r.stderr.count("\n") == 1 and "cannot import aerialfmu" in r.stderr and "No module named 'aerialfmu'" in r.stderr
     assert not any(rows_by_id(tmp_path / "o" / "results.csv"))
+
+
+SENSORS_SWEEP = """
+[sweep]
+controller = ["Pid", "Ftsmc"]
+stop_time = 11.0
+step = 1e-3
+sensors = true
+warm_start_until = 9.0
+[fixed]
+"sensors.sigma_position" = 5e-4
+"sensors.sample_period_position" = 5e-3
+"sensors.sigma_rate" = 2.6e-3
+"sensors.seed" = 11
+[parameters."plant.arm_q1_amplitude"]
+values = [0.3, 0.9]
+"""
+
+
+def test_sensors_sweep_warm_equals_cold_and_the_fmpy_master(tmp_path):
+    """plant -> Sensors -> controller in the batch runner (`[sweep] sensors = true`): warm-started
+    cases (the three FMU states serialized at 9 s) equal cold ones bit for bit, a cold case
+    equals the FMPy master on the same three FMUs (aerialfmu.cosim.sensors), and the noise
+    moves the numbers (the same sweep without Sensors differs)."""
+    from aerialfmu.cosim.master import Result
+    from aerialfmu.cosim.sensors import sensors_cosimulation
+
+    path = tmp_path / "sensors.toml"
+    path.write_text(SENSORS_SWEEP)
+    sw = sweep_mod.load(path, DIST)
+    warm = run_sweep(sw, tmp_path / "warm", serial=True, traces=tmp_path / "tw", progress=False, plot=False)
+    cold = run_sweep(sw, tmp_path / "cold", serial=True, cold=True, traces=tmp_path / "tc", progress=False,
+                     plot=False)
+    assert warm.warm and not cold.warm and len(warm.rows) == 4
+    assert all(r["status"] == "ok" for r in warm.rows + cold.rows), [r["error"] for r in warm.rows + cold.rows]
+    warm_bits, cold_bits = metric_bits(rows_by_id(warm.results_path)), metric_bits(rows_by_id(cold.results_path))
+    assert sorted(warm_bits) == sorted(cold_bits)
+    assert all(np.array_equal(warm_bits[cid], cold_bits[cid]) for cid in warm_bits)
+    row = next(r for r in cold.rows if r["controller"] == "Ftsmc" and r["plant.arm_q1_amplitude"] == 0.9)
+    trace = Result.read_parquet(tmp_path / "tc" / f"{row['case_id']}.parquet")
+    sim = sensors_cosimulation(DIST / "AerialManipulator.fmu", DIST / "Sensors.fmu", DIST / "Ftsmc.fmu",
+                               start_values={"plant": {"arm_q1_amplitude": 0.9},
+                                             "sensors": {k.split(".", 1)[1]: v for k, v in sw.fixed.items()}},
+                               record=["plant.x", "plant.theta", "controller.F", "controller.tau_y"])
+    ref = sim.run(11.0, 1e-3)
+    for name in ("x", "theta", "F", "tau_y"):
+        assert np.array_equal(np.asarray(trace[name]).view(np.uint64), np.asarray(ref[name]).view(np.uint64)), name
+    plain = sweep_mod.from_dict({"sweep": {"controller": "Ftsmc", "stop_time": 11.0},
+                                 "parameters": {"plant.arm_q1_amplitude": {"values": [0.9]}}}, DIST)
+    assert plain.cases()[0].id != row["case_id"]   # the id says "with Sensors"
+    other = run_sweep(plain, tmp_path / "plain", serial=True, progress=False, plot=False).rows[0]
+    assert other["theta.rms@0-11"] != row["theta.rms@0-11"]
+
+
+def test_sensors_names_need_sensors_true(tmp_path):
+    doc = {"sweep": {"controller": "Pid"}, "parameters": {"sensors.sigma_position": {"values": [0.0, 1e-3]}}}
+    with pytest.raises(ConfigError, match="add sensors = true to \\[sweep\\]"):
+        sweep_mod.from_dict(doc, DIST)
+    doc["sweep"]["sensors"] = "yes"
+    with pytest.raises(ConfigError, match="sensors must be true or false"):
+        sweep_mod.from_dict(doc, DIST)

@@ -112,13 +112,14 @@ def _cmd_plot(args) -> int:
     header, rows = results_mod.read(Path(args.out) / "results.csv")
     if header is None:
         raise ConfigError(f"no results in {args.out}")
-    params = [h for h in header if h.startswith(("plant.", "controller."))]
+    params = [h for h in header if h.startswith(("plant.", "controller.", "sensors."))]
     stop = max(float(h.rsplit("-", 1)[1]) for h in header if "@" in h)
     metric = (args.metric or results_mod.default_metric(stop)).replace("{T}", f"{stop:g}")
     if metric not in header:
         raise ConfigError(f"unknown metric {metric!r}")
     variables = {}
-    for role, model in [("plant", PLANT)] + [("controller", c) for c in sorted({r["controller"] for r in rows})]:
+    for role, model in [("plant", PLANT), ("sensors", "Sensors")] + [
+            ("controller", c) for c in sorted({r["controller"] for r in rows})]:
         path = Path(args.dist) / f"{model}.fmu"
         if path.is_file():
             f = load_fmu(path)

@@ -37,6 +37,7 @@ from pathlib import Path
 
 from aerialfmu.cosim.errors import ConfigError, CosimError
 from aerialfmu.cosim.scenario import PLANT
+from aerialfmu.cosim.sensors import SENSORS
 
 from . import results as results_mod
 from . import runner
@@ -108,9 +109,10 @@ def _note(notes: list[str], text: str) -> None:
     print(f"batch: note: {text}", file=sys.stderr)
 
 
-def prefix_key(sweep: Sweep, plant_sha: str, ctrl_sha: str) -> str:
-    """The warm-start prefix's identity: both FMU builds, the time grid and the fixed values."""
-    doc = {"plant": plant_sha, "controller": ctrl_sha, "stop": repr(sweep.stop_time),
+def prefix_key(sweep: Sweep, plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> str:
+    """The warm-start prefix's identity: the FMU builds, the time grid and the fixed values."""
+    doc = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {}),
+           "stop": repr(sweep.stop_time),
            "step": repr(sweep.step), "until": repr(sweep.warm_start_until),
            "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())}}
     return "warm-" + hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
@@ -193,10 +195,11 @@ def run_sweep(
                 trace.write_csv(trace_dir / f"{row['case_id']}.csv")
         prog.update(row["status"])
 
+    sensors_sha = shas.get(SENSORS) if sweep.sensors else None
     tasks = [{"id": c.id, "index": c.index, "values": check_case_values(sweep, c.controller, c.values),
               "stop_time": sweep.stop_time, "step": sweep.step, "plant_sha": shas[PLANT],
-              "ctrl_sha": shas[c.controller], "warm": None, "trace_every": trace_every if trace_dir else None,
-              "controller": c.controller} for c in pending]
+              "ctrl_sha": shas[c.controller], "sensors_sha": sensors_sha, "warm": None,
+              "trace_every": trace_every if trace_dir else None, "controller": c.controller} for c in pending]
 
     # Warm start: the common prefix of each controller once, here.
     warm: dict[str, runner.WarmStart] = {}
@@ -206,14 +209,15 @@ def run_sweep(
             _note(notes, f"cold-starting every case (no warm start): {problem}")
         else:
             for controller in dict.fromkeys(t["controller"] for t in tasks):
-                key = prefix_key(sweep, shas[PLANT], shas[controller])
+                fmus = (shas[PLANT], shas[controller], sensors_sha)
+                key = prefix_key(sweep, *fmus)
                 try:
-                    s = runner.session(shas[PLANT], shas[controller])
+                    s = runner.session(*fmus)
                     t0 = time.perf_counter()
                     warm[key] = s.prefix(key, check_case_values(sweep, controller, {}), sweep.stop_time,
                                          sweep.step, sweep.warm_start_until)
                 except CosimError as e:
-                    runner.drop_session(shas[PLANT], shas[controller])
+                    runner.drop_session(*fmus)
                     _note(notes, f"cold-starting the {controller} cases: the warm-start prefix failed: {e}")
                     continue
                 print(f"batch: warm start ({controller}): prefix [0, {sweep.warm_start_until:g}] s simulated "

@@ -1,15 +1,16 @@
 """Worker side: FMU assets, per-process cached FMU instances, cold and warm-started cases.
 
 Everything here runs in the process that simulates (a dask worker, or the client itself in
-serial mode). A worker process keeps one `Session` (plant + controller instances) per pair of
-FMU files, keyed by the files' sha256; between cases the instances are reset (fmi2Reset /
+serial mode). A worker process keeps one `Session` (plant + controller instances, and a
+Sensors FMU's when the sweep has one) per set of FMU files, keyed by the files' sha256; between cases the instances are reset (fmi2Reset /
 fmi3Reset) and every start value of the case is set again (a reset returns all variables to
 their defaults). A case that fails discards its session (the instances may be in Error), the
 next case instantiates afresh. Either FMU may be an FMI 2.0 or an FMI 3.0 one (mixed pairs
 included): aerialfmu.fmu picks the instance class, the loop is the same.
 
-The loop is the same Gauss-Seidel, controller-first step as cosim.master (the row at t_k is
-recorded just before the plant steps), with t_k = k * h computed from the *global* step index
+The loop is the same Gauss-Seidel step as cosim.master, controller first (with a Sensors FMU:
+sensors, controller, plant, wired by the Sensors naming scheme); the row at t_k is recorded
+just before the plant steps, with t_k = k * h computed from the *global* step index
 k, also after a warm start: a restored case sees exactly the communication points of a cold
 one, which keeps warm == cold bit for bit.
 """
@@ -20,7 +21,7 @@ import hashlib
 import os
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +30,7 @@ from aerialfmu.cosim import fmpy_logging, metrics
 from aerialfmu.cosim.errors import ConfigError, CosimError
 from aerialfmu.cosim.master import Result
 from aerialfmu.cosim.scenario import PLANT_OUTPUTS
+from aerialfmu.cosim.sensors import SENSORS_ORDER, sensors_connections
 from aerialfmu.fmu import STATUS_NAMES, is_real, load_fmu, new_instance, unit_of
 
 ORDER = ("controller", "plant")
@@ -47,7 +49,7 @@ def sha256(data: bytes) -> str:
 
 @dataclass
 class WarmStart:
-    """The common prefix [0, t_w]: both serialized FMU states at t_w = k0 h and the rows
+    """The common prefix [0, t_w]: every serialized FMU state at t_w = k0 h and the rows
     0..k0-1 recorded on the way (so traces and [0, T] metrics of a warm case are complete)."""
 
     key: str
@@ -55,6 +57,7 @@ class WarmStart:
     states: dict[str, bytes]      # role -> serialized FMU state (fmi2/fmi3 SerializeFMUstate bytes)
     prefix: np.ndarray            # rows 0..k0-1, columns as the Session records them
     names: list[str]
+    values: dict[str, dict] = field(default_factory=dict)  # the start values the prefix ran with
 
 
 def install_assets(fmus: dict[str, bytes], warm: dict[str, WarmStart], directory: str | os.PathLike) -> None:
@@ -148,26 +151,41 @@ def unit(role: str, path: Path) -> Unit:
 
 
 # ---------------------------------------------------------------------------------------
-# A plant + controller pair, instantiated once per process and reused
+# The FMUs of a case (plant + controller, or plant -> Sensors -> controller), instantiated
+# once per process and reused
 # ---------------------------------------------------------------------------------------
 
 
+def _connections(files: dict) -> list[tuple[str, str, str, str]]:
+    """(src role, src var, dst role, dst var): by name for plant + controller (as cosim's
+    automatic connections: Real output -> Real input of the same name), by the Sensors naming
+    scheme (aerialfmu.cosim.sensors) with a Sensors FMU."""
+    if "sensors" in files:
+        text = sensors_connections(files["plant"], files["sensors"], files["controller"])
+        return [tuple(x for side in c.split("->") for x in side.split(".", 1)) for c in text]
+    out = []
+    for dst, src in (("controller", "plant"), ("plant", "controller")):
+        for v in files[dst].model_description.modelVariables:
+            sv = files[src].variables.get(v.name)
+            if v.causality == "input" and is_real(v) and sv is not None and sv.causality == "output" and is_real(sv):
+                out.append((src, v.name, dst, v.name))
+    return out
+
+
 class Session:
+    """The units of `paths` ({role: .fmu}) stepped in ORDER (SENSORS_ORDER with a "sensors"
+    role), each unit's inputs set from the latest outputs of the others before it steps."""
+
     def __init__(self, paths: dict[str, Path]):
-        self.units = {role: unit(role, paths[role]) for role in ORDER}
-        ctrl, plant = self.units["controller"], self.units["plant"]
-        # Automatic connections (as cosim): Real (Float64) output -> input of the same name.
-        self.conn: dict[str, tuple[list[int], list[int]]] = {}
-        for dst, src in (("controller", "plant"), ("plant", "controller")):
-            d, s = self.units[dst], self.units[src]
-            for v in d.file.model_description.modelVariables:
-                sv = s.file.variables.get(v.name)
-                if v.causality == "input" and is_real(v) and sv is not None \
-                        and sv.causality == "output" and is_real(sv):
-                    d.in_names.append(v.name)
-                    if v.name not in s.out_names:
-                        s.out_names.append(v.name)
+        self.order = SENSORS_ORDER if "sensors" in paths else ORDER
+        self.units = {role: unit(role, paths[role]) for role in self.order}
+        connections = _connections({role: u.file for role, u in self.units.items()})
+        for src, src_var, dst, dst_var in connections:
+            self.units[dst].in_names.append(dst_var)
+            if src_var not in self.units[src].out_names:
+                self.units[src].out_names.append(src_var)
         # Recorded columns: the scenario's default (plant outputs, then controller outputs).
+        ctrl = self.units["controller"]
         self.columns = [("plant", n) for n in PLANT_OUTPUTS] + [
             ("controller", v.name) for v in ctrl.file.model_description.modelVariables
             if v.causality == "output" and is_real(v)]
@@ -176,10 +194,17 @@ class Session:
                 self.units[role].out_names.append(n)
         for u in self.units.values():
             u.prepare_buffers()
-        for dst, src in (("controller", "plant"), ("plant", "controller")):
-            d, s = self.units[dst], self.units[src]
-            self.conn[dst] = (np.array([s.out_names.index(n) for n in d.in_names], dtype=np.intp),
-                              np.arange(len(d.in_names)))
+        # Gathers: per destination, per source unit, (source out index, destination in index).
+        self.gathers: dict[str, list[tuple[object, np.ndarray, np.ndarray]]] = {}
+        for dst in self.order:
+            d = self.units[dst]
+            for src in self.order:
+                pairs = [(self.units[src].out_names.index(sv), d.in_names.index(dv))
+                         for s_role, sv, d_role, dv in connections if (s_role, d_role) == (src, dst)]
+                if pairs:
+                    self.gathers.setdefault(dst, []).append(
+                        (self.units[src], np.array([p[0] for p in pairs], dtype=np.intp),
+                         np.array([p[1] for p in pairs], dtype=np.intp)))
         count: dict[str, int] = {}
         for _, n in self.columns:
             count[n] = count.get(n, 0) + 1
@@ -198,11 +223,11 @@ class Session:
         """Fresh instances the first time, reset (fmi2Reset / fmi3Reset) afterwards."""
         fmpy_logging.reassert()
         if not self.live:
-            for role in ORDER:
+            for role in self.order:
                 self.units[role].instantiate(f"batch.{role}.{os.getpid()}")
             self.live = True
         else:
-            for role in ORDER:
+            for role in self.order:
                 self.units[role].reset()
 
     def close(self) -> None:
@@ -210,8 +235,12 @@ class Session:
             u.free()
         self.live = False
 
+    def _gather(self, u) -> None:
+        for src, si, di in self.gathers.get(u.role, ()):
+            u.in_np[di] = src.out_np[si]
+
     def _init(self, values: dict[str, dict], stop_time: float) -> None:
-        order = [self.units[r] for r in ORDER]
+        order = [self.units[r] for r in self.order]
         for u in order:
             u.setup_experiment(0.0, stop_time)
             u.set_start_values(values.get(u.role, {}))
@@ -219,49 +248,48 @@ class Session:
         for u in order:
             u.get(0.0)
         for u in order:
-            si, di = self.conn[u.role]
-            u.in_np[di] = self.units["plant" if u.role == "controller" else "controller"].out_np[si]
+            self._gather(u)
             u.set(0.0)
         for u in order:
             u.exit_initialization_mode()
             u.get(0.0)
 
     def _loop(self, data: np.ndarray, k0: int, k1: int, h: float, row: int) -> int:
-        """Steps k0..k1-1 (t_k = k h), recording row (k - k0 + row) before the plant steps."""
-        ctrl, plant = self.units["controller"], self.units["plant"]
-        c_si, c_di = self.conn["controller"]
-        p_si, p_di = self.conn["plant"]
-        c_c, c_set, c_vr, c_n, c_buf, c_step, c_get, c_ovr, c_on, c_obuf, c_in = (
-            ctrl.component, ctrl.set_real, ctrl.in_vr, ctrl.n_in, ctrl.in_buf, ctrl.do_step, ctrl.get_real,
-            ctrl.out_vr, ctrl.n_out, ctrl.out_buf, ctrl.in_np)
-        p_c, p_set, p_vr, p_n, p_buf, p_step, p_get, p_ovr, p_on, p_obuf, p_in = (
-            plant.component, plant.set_real, plant.in_vr, plant.n_in, plant.in_buf, plant.do_step, plant.get_real,
-            plant.out_vr, plant.n_out, plant.out_buf, plant.in_np)
-        p_out, c_out = plant.out_np, ctrl.out_np
+        """Steps k0..k1-1 (t_k = k h), recording row (k - k0 + row) before the plant (the last
+        unit) steps."""
+        # Everything the loop touches, bound to locals once.
+        plan = [(u, u.component, u.set_real, u.in_vr, u.n_in, u.in_buf, u.do_step, u.get_real, u.out_vr,
+                 u.n_out, u.out_buf, [(src.out_np, si, di) for src, si, di in self.gathers.get(u.role, ())],
+                 u.in_np) for u in (self.units[r] for r in self.order)]
+        *first, last = plan
         rec = self.rec
         for k in range(k0, k1):
             t = k * h
-            c_in[c_di] = p_out[c_si]
-            if c_set(c_c, c_vr, c_n, c_buf) > 1:
-                raise ctrl.fail(f"{ctrl.api['SetReal']} returned Error", t)
-            status = c_step(c_c, t, h, 1)
-            if status > 1:
-                raise ctrl.step_failed(status, t)
-            if c_get(c_c, c_ovr, c_on, c_obuf) > 1:
-                raise ctrl.fail(f"{ctrl.api['GetReal']} returned Error", t)
-            p_in[p_di] = c_out[p_si]
-            if p_set(p_c, p_vr, p_n, p_buf) > 1:
-                raise plant.fail(f"{plant.api['SetReal']} returned Error", t)
+            for u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np in first:
+                for src_np, si, di in g:
+                    in_np[di] = src_np[si]
+                if set_real(c, in_vr, n_in, in_buf) > 1:
+                    raise u.fail(f"{u.api['SetReal']} returned Error", t)
+                status = do_step(c, t, h, 1)
+                if status > 1:
+                    raise u.step_failed(status, t)
+                if get_real(c, out_vr, n_out, out_buf) > 1:
+                    raise u.fail(f"{u.api['GetReal']} returned Error", t)
+            u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np = last
+            for src_np, si, di in g:
+                in_np[di] = src_np[si]
+            if set_real(c, in_vr, n_in, in_buf) > 1:
+                raise u.fail(f"{u.api['SetReal']} returned Error", t)
             r = data[row]
             r[0] = t
             for src, si, di in rec:
                 r[di] = src[si]
             row += 1
-            status = p_step(p_c, t, h, 1)
+            status = do_step(c, t, h, 1)
             if status > 1:
-                raise plant.step_failed(status, t)
-            if p_get(p_c, p_ovr, p_on, p_obuf) > 1:
-                raise plant.fail(f"{plant.api['GetReal']} returned Error", t)
+                raise u.step_failed(status, t)
+            if get_real(c, out_vr, n_out, out_buf) > 1:
+                raise u.fail(f"{u.api['GetReal']} returned Error", t)
         return row
 
     def _final_row(self, data: np.ndarray, row: int, t: float) -> None:
@@ -288,32 +316,36 @@ class Session:
         self._init(values, stop_time)
         self._loop(data, 0, k0, step, 0)
         states = {}
-        for role in ORDER:
+        for role in self.order:
             u = self.units[role]
             st = u.get_fmu_state()
             states[role] = u.serialize_fmu_state(st)
             u.free_fmu_state(st)
         self.cases_run += 1
-        return WarmStart(key, k0, states, data, list(self.names))
+        return WarmStart(key, k0, states, data, list(self.names), values)
 
     def warm(self, ws: WarmStart, values: dict[str, dict], stop_time: float, step: float) -> Result:
         """Restores the prefix state (SetFMUstate on a reset instance: the restored state is
-        StepComplete at t_w), sets the case's tunable values, continues to stop_time."""
+        StepComplete at t_w), sets the case's values that differ from the prefix's (the swept
+        ones: tunable, checked by Sweep.warm_start_problem; the fixed ones are in the state),
+        continues to stop_time."""
         n = round(stop_time / step)
         if ws.names != self.names:
             raise CosimError("warm-start state was recorded with other columns")
         self._ready()
-        for role in ORDER:
+        for role in self.order:
             u = self.units[role]
             st = u.states.get(ws.key)
             if st is None:  # deserialize once per instance, reuse the handle for every case
                 st = u.deserialize_fmu_state(ws.states[role])
                 u.states[ws.key] = st
             u.set_fmu_state(st)
-        for role in ORDER:
-            self.units[role].set_start_values(values.get(role, {}))
+        for role in self.order:
+            prefix = ws.values.get(role, {})
+            self.units[role].set_start_values({n: v for n, v in values.get(role, {}).items()
+                                               if n not in prefix or prefix[n] != v})
         t0 = ws.k0 * step
-        for role in ORDER:
+        for role in self.order:
             self.units[role].get(t0)
         data = np.empty((n + 1, len(self.names)))
         data[: ws.k0] = ws.prefix
@@ -323,23 +355,25 @@ class Session:
         return Result(list(self.names), list(self.units_of), data)
 
 
-_SESSIONS: dict[tuple[str, str], Session] = {}
+_SESSIONS: dict[tuple[str, str, str | None], Session] = {}
 
 
-def session(plant_sha: str, ctrl_sha: str) -> Session:
-    key = (plant_sha, ctrl_sha)
+def session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> Session:
+    """This process's Session of the FMU files with these hashes (a Sensors FMU if given)."""
+    key = (plant_sha, ctrl_sha, sensors_sha)
     s = _SESSIONS.get(key)
     if s is None:
+        shas = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {})}
         try:
-            paths = {"plant": _FMU_PATHS[plant_sha], "controller": _FMU_PATHS[ctrl_sha]}
+            paths = {role: _FMU_PATHS[sha] for role, sha in shas.items()}
         except KeyError:
             raise CosimError("FMU assets are not installed in this process (worker plugin missing)") from None
         s = _SESSIONS[key] = Session(paths)
     return s
 
 
-def drop_session(plant_sha: str, ctrl_sha: str) -> None:
-    s = _SESSIONS.pop((plant_sha, ctrl_sha), None)
+def drop_session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> None:
+    s = _SESSIONS.pop((plant_sha, ctrl_sha, sensors_sha), None)
     if s is not None:
         s.close()
 
@@ -372,14 +406,16 @@ def run_case(task: dict) -> dict:
     """Runs one case; never raises for a failing simulation: the row carries status/error.
 
     task: {id, index, values: {role: {NAME: checked value}}, stop_time, step, plant_sha, ctrl_sha,
-    warm: key or None, trace_every: k (return every k-th row and the last) or None}"""
+    sensors_sha (optional: plant -> Sensors -> controller), warm: key or None, trace_every: k
+    (return every k-th row and the last) or None}"""
     t_start = time.perf_counter()
     row = {"case_id": task["id"], "index": task["index"], "status": "ok", "error": "",
            "warm_start": bool(task.get("warm")), "worker": worker_name(), "pid": os.getpid()}
     trace = None
     try:
         values = task["values"]
-        s = session(task["plant_sha"], task["ctrl_sha"])
+        shas = (task["plant_sha"], task["ctrl_sha"], task.get("sensors_sha"))
+        s = session(*shas)
         try:
             if task.get("warm"):
                 ws = _WARM.get(task["warm"])
@@ -389,7 +425,7 @@ def run_case(task: dict) -> dict:
             else:
                 result = s.cold(values, task["stop_time"], task["step"])
         except Exception:
-            drop_session(task["plant_sha"], task["ctrl_sha"])  # instances may be in Error: start afresh
+            drop_session(*shas)  # instances may be in Error: start afresh
             raise
         if not np.all(np.isfinite(result.data)):
             raise CosimError("diverged: non-finite values in the recorded outputs")

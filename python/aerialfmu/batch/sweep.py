@@ -10,6 +10,7 @@ File format::
     samples = 20                  # random mode: number of cases
     seed = 1                      # random mode: numpy Generator(PCG64(seed))
     warm_start_until = 9.0        # optional: simulate [0, 9] s once, start every case there
+    sensors = true                # optional: plant -> Sensors -> controller (dist/Sensors.fmu)
 
     [fixed]                       # optional: values applied to every case (not swept)
     "controller.h1_x" = 0.05
@@ -20,7 +21,9 @@ File format::
     # distribution = "normal", mean = 0.5, std = 0.1   # random mode only
 
 Names are ``plant.NAME`` or ``controller.NAME`` (any parameter or input of that FMU; with
-several controllers, of every one of them); an unknown name is a ConfigError (exit 2) with
+several controllers, of every one of them), and ``sensors.NAME`` with ``sensors = true`` (the
+Sensors FMU between plant and controller, wired by its naming scheme: aerialfmu.cosim.sensors;
+for example a noise level or ``sensors.seed``); an unknown name is a ConfigError (exit 2) with
 close matches. Every value of every case (fixed and swept) is checked against the declared
 type and min/max when the file is loaded (ConfigError naming the case), so nothing out of
 range is ever submitted.
@@ -36,7 +39,7 @@ Enumeration
   ``min/max`` -> ``rng.uniform(min, max)``, normal -> ``rng.normal(mean, std)``.
 
 Case id: the first 16 hex digits of sha256 over the canonical JSON of {controller,
-stop_time, step, fixed, parameters} (floats written with repr, i.e. round-trip exact). It
+stop_time, step, fixed, parameters, and sensors: true when set} (floats written with repr, i.e. round-trip exact). It
 does not depend on the case's position, the warm start or the FMU build, so a resumed sweep
 recognises its finished cases even when cases are added to the file.
 
@@ -63,10 +66,11 @@ import numpy as np
 from aerialfmu.cosim.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.cosim.master import check_settable, coerce_value, load_fmu, value_kind
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STEP, STOP_TIME
+from aerialfmu.cosim.sensors import SENSORS
 
-ROLES = ("plant", "controller")
+ROLES = ("plant", "controller", "sensors")
 MODES = ("grid", "random")
-_SWEEP_KEYS = {"controller", "stop_time", "step", "seed", "mode", "samples", "warm_start_until"}
+_SWEEP_KEYS = {"controller", "stop_time", "step", "seed", "mode", "samples", "warm_start_until", "sensors"}
 _PARAM_KEYS = {"values", "min", "max", "num", "distribution", "mean", "std"}
 
 
@@ -92,6 +96,7 @@ class Sweep:
     source: str = "<dict>"
     dist: Path = Path("dist")
     plant_dist: Path | None = None              # the plant's folder when not `dist` (mixed pairs)
+    sensors: bool = False                       # plant -> Sensors (dist/Sensors.fmu) -> controller
     #: controller -> {"plant.NAME" | "controller.NAME": ScalarVariable} of every fixed or swept name
     variables_of: dict[str, dict[str, object]] = field(default_factory=dict)
 
@@ -105,8 +110,8 @@ class Sweep:
         return self.variables_of[self.controllers[0]]
 
     def fmu_paths(self) -> dict[str, Path]:
-        """modelIdentifier -> .fmu path of the plant and of every controller."""
-        return fmu_paths(self.dist, self.controllers, self.plant_dist)
+        """modelIdentifier -> .fmu path of the plant, of every controller and of the Sensors FMU."""
+        return fmu_paths(self.dist, self.controllers, self.plant_dist, self.sensors)
 
     # ---- warm start eligibility ----
 
@@ -169,6 +174,7 @@ class Sweep:
             "step": repr(float(self.step)),
             "fixed": {k: _canon(v) for k, v in sorted(self.fixed.items())},
             "parameters": {k: _canon(v) for k, v in sorted(values.items())},
+            **({"sensors": True} if self.sensors else {}),  # absent otherwise: earlier ids stay
         }
         text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -203,11 +209,14 @@ def _typed(var, v):
     return str(v)
 
 
-def fmu_paths(dist: str | os.PathLike, controllers, plant_dist: str | os.PathLike | None = None) -> dict[str, Path]:
-    """modelIdentifier -> .fmu path: the plant in `plant_dist` (default `dist`), the controllers in `dist`."""
+def fmu_paths(dist: str | os.PathLike, controllers, plant_dist: str | os.PathLike | None = None,
+              sensors: bool = False) -> dict[str, Path]:
+    """modelIdentifier -> .fmu path: the plant in `plant_dist` (default `dist`), the controllers
+    (and the Sensors FMU, if `sensors`) in `dist`."""
     dist = Path(dist)
     plant = Path(plant_dist) if plant_dist is not None else dist
-    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
+    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers},
+            **({SENSORS: dist / f"{SENSORS}.fmu"} if sensors else {})}
 
 
 def _grid_values(name, spec) -> list:
@@ -222,10 +231,12 @@ def _num(path, where, key, value):
     return float(value)
 
 
-def split_name(name: str, where: str) -> tuple[str, str]:
+def split_name(name: str, where: str, sensors: bool = True) -> tuple[str, str]:
     role, dot, var = name.partition(".")
     if not dot or role not in ROLES or not var:
-        raise ConfigError(f"{where}: {name!r} must be plant.NAME or controller.NAME")
+        raise ConfigError(f"{where}: {name!r} must be plant.NAME, controller.NAME or sensors.NAME")
+    if role == "sensors" and not sensors:
+        raise ConfigError(f"{where}: {name!r} needs the Sensors FMU: add sensors = true to [sweep]")
     return role, var
 
 
@@ -273,6 +284,9 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
     if mode == "random":
         if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
             raise ConfigError(f"{p}: [sweep] mode = \"random\" needs samples = N (N >= 1), got {samples!r}")
+    sensors = sw.get("sensors", False)
+    if not isinstance(sensors, bool):
+        raise ConfigError(f"{p}: [sweep] sensors must be true or false, got {sensors!r}")
     warm = sw.get("warm_start_until")
     if warm is not None:
         warm = _num(p, "[sweep]", "warm_start_until", warm)
@@ -283,7 +297,7 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
     dist = Path(dist)
     plant_dist = Path(plant_dist) if plant_dist is not None else None
     files = {}
-    for m, fmu in fmu_paths(dist, controllers, plant_dist).items():
+    for m, fmu in fmu_paths(dist, controllers, plant_dist, sensors).items():
         if not fmu.is_file():
             flag = "--plant-dist" if m == PLANT and plant_dist is not None else "--dist"
             raise ConfigError(f"FMU not found: {fmu} ({flag} names the folder of the .fmu files: dist for "
@@ -293,9 +307,9 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
 
     def resolve(name: str, where: str):
         """The declaration of `name` (in every controller for controller.NAME; same type)."""
-        role, var = split_name(name, where)
+        role, var = split_name(name, where, sensors)
         for c in controllers:
-            f = files[PLANT if role == "plant" else c]
+            f = files[{"plant": PLANT, "sensors": SENSORS}.get(role, c)]
             variables_of[c][name] = check_settable(f, var, f"{role} ({f.model_identifier})")
         types = {variables_of[c][name].type for c in controllers}
         if len(types) > 1:
@@ -376,7 +390,8 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
                 raise ConfigError(f"{where}: distribution must be \"uniform\" or \"normal\", got {dist_kind!r}")
         parameters[name] = spec
     sweep = Sweep(controllers, stop_time, step, mode, seed, samples if mode == "random" else None, warm,
-                  fixed, parameters, source=p, dist=dist, plant_dist=plant_dist, variables_of=variables_of)
+                  fixed, parameters, source=p, dist=dist, plant_dist=plant_dist, sensors=sensors,
+                  variables_of=variables_of)
     for c in controllers:
         check_case_values(sweep, c, {})
     for case in sweep.cases():
@@ -391,7 +406,7 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
 def check_case_values(sweep: Sweep, controller: str, values: dict) -> dict[str, dict[str, object]]:
     """{role: {NAME: value}} of a case of `controller` (fixed + swept), typed and range-checked
     against that controller's and the plant's declarations (ConfigError)."""
-    out: dict[str, dict[str, object]] = {"plant": {}, "controller": {}}
+    out: dict[str, dict[str, object]] = {"plant": {}, "controller": {}, **({"sensors": {}} if sweep.sensors else {})}
     for name, value in {**sweep.fixed, **values}.items():
         role, var = split_name(name, sweep.source)
         out[role][var] = coerce_value(sweep.variables_of[controller][name], value, role)
