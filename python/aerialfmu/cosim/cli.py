@@ -26,7 +26,8 @@ start values:
   --set plant.NAME=VALUE        a plant parameter/input start value (e.g. plant.arm_t0=12)
   --set controller.NAME=VALUE   every selected controller that declares NAME (e.g. controller.h1_x=0.05)
   --set Foftsmc.NAME=VALUE      one controller only (Foftsmc, Ftsmc, Pid)
-  --config FILE.toml            tables [plant], [controller], [Foftsmc]/[Ftsmc]/[Pid], and
+  --set sensors.NAME=VALUE      the Sensors FMU (needs --sensors), e.g. sensors.sigma_position=5e-4
+  --config FILE.toml            tables [plant], [controller], [Foftsmc]/[Ftsmc]/[Pid], [sensors], and
                                 [master] (stop_time, step, record_every, algorithm,
                                 connections = ["src.var->dst.var"], auto_connect);
                                 the command line overrides the file.
@@ -34,6 +35,12 @@ connections:
   outputs and inputs of the same name are connected automatically (plant.x->controller.x,
   controller.F->plant.F, ...); --connect SRC.VAR->DST.VAR adds or replaces one (units are
   'plant' and 'controller'); --no-auto-connect keeps only the explicit ones.
+sensors:
+  --sensors puts <dist>/Sensors.fmu between plant and controller, stepped sensors, controller,
+  plant and wired by its naming scheme (README, "The sensors"): plant.NAME -> sensors.NAME_true,
+  sensors.NAME -> controller.NAME for each Sensors input NAME_true, the other controller inputs
+  from the plant; these replace the automatic connections (--connect adds to or replaces them,
+  unit 'sensors' included). The same loop as 'fmu-master run --sensors', bit for bit.
 """
 
 
@@ -80,6 +87,8 @@ def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | Non
     p.add_argument("--connect", action="append", default=[], metavar="SRC.VAR->DST.VAR",
                    help="explicit connection (repeatable)")
     p.add_argument("--no-auto-connect", action="store_true", help="connect only what --connect/[master] lists")
+    p.add_argument("--sensors", action="store_true",
+                   help="the Sensors FMU (<dist>/Sensors.fmu) between plant and controller (see below)")
     p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
                    help="gauss-seidel (default: controller, then plant with the fresh command) or jacobi "
                         "(both from the previous point: one step of delay)")
@@ -113,6 +122,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER,
                    help="the paper's Markdown file (for Table 3's values; default: %(default)s)")
     p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
+    p.add_argument("--record", dest="records", action="append", default=[], metavar="UNIT.NAME[,...]",
+                   help="more columns for the CSVs (repeatable, comma-separated): UNIT.NAME with UNIT plant, "
+                        "controller or sensors, e.g. --record sensors.x,sensors.theta; appended to the default "
+                        "columns (plant outputs, controller outputs, which keep their names) and named UNIT.NAME")
 
     p = sub.add_parser("report", help="Table 3, Figure 3 and metrics from CSVs written by 'run'",
                        description="Reads <dir>/<controller>.csv and writes table3.md, figure3.png, metrics.json there.")
@@ -192,14 +205,16 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
     settings = _settings(args)
     stop = _master_option(args, settings, "stop_time", scenario.STOP_TIME, float)
     step = _master_option(args, settings, "step", scenario.STEP, float)
-    paths = scenario.fmu_paths(args.dist, args.controllers, args.plant_dist)
+    extra = [c.strip() for item in getattr(args, "records", []) for c in item.split(",") if c.strip()]
+    paths = scenario.fmu_paths(args.dist, args.controllers, args.plant_dist, sensors=args.sensors)
     for name, p in paths.items():
         if not p.is_file():
             raise CosimError(f"FMU not found: {p} (build them with: cargo run --release -p fmu-pack -- build)")
     values = scenario.resolve_start_values(settings, paths)
     # Build (and so check) every co-simulation before running the first one.
     sims = {c: scenario.build(c, paths, values[c], settings.connections, settings.auto_connect,
-                              settings.algorithm, record) for c in args.controllers}
+                              settings.algorithm, record, sensors=args.sensors, extra_record=extra)
+            for c in args.controllers}
     show = sys.stderr.isatty() if args.progress is None else args.progress
     results = {}
     for c, sim in sims.items():
@@ -209,7 +224,8 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
         r.info["controller"] = c
         results[c] = r
         print(f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
-              f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}", file=sys.stderr)
+              f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
+              + (", with Sensors" if args.sensors else ""), file=sys.stderr)
     return results
 
 

@@ -298,6 +298,8 @@ class CoSimulation:
     record:        columns to record, as "var" (output of a unit) or "unit.var" (any Real
                    variable); default: every Real output of every unit. Column names are the
                    bare variable names when unique, else "unit.var".
+    names:         the column names of `record` (one each, unique), in place of those
+                   defaults; needs an explicit `record`.
     """
 
     def __init__(
@@ -309,6 +311,7 @@ class CoSimulation:
         order: Sequence[str] | None = None,
         start_values: Mapping[str, Mapping[str, object]] | None = None,
         record: Sequence[str] | None = None,
+        names: Sequence[str] | None = None,
     ):
         if algorithm not in ALGORITHMS:
             raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
@@ -322,6 +325,12 @@ class CoSimulation:
         self.connections = self._resolve_connections(connections, auto_connect)
         self.start_values = self._check_start_values(start_values or {})
         self.columns = self._resolve_record(record)
+        self.names = _column_names(self.columns) if names is None else list(names)
+        if names is not None:
+            if record is None or len(self.names) != len(self.columns):
+                raise ConfigError(f"names: one per recorded column ({len(self.columns)}), got {len(self.names)}")
+            if len(set(self.names)) != len(self.names) or "time" in self.names:
+                raise ConfigError(f"names: column names must be unique and not 'time': {self.names}")
 
     # ---- set-up checks (all before anything is instantiated) ----
 
@@ -459,7 +468,7 @@ class CoSimulation:
                 d = [p[1] for p in pairs]
                 gathers[dst.name].append((units[src], _as_index(s), _as_index(d)))
 
-        names = ["time"] + _column_names(self.columns)
+        names = ["time"] + self.names
         col_units = ["s"] + [unit_of(self.files[u].variables[n]) or "1" for u, n in self.columns]
         n_rows = n_steps // record_every + 1 + (1 if n_steps % record_every else 0)
         data = np.empty((n_rows, len(names)))

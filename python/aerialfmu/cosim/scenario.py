@@ -6,7 +6,13 @@ Gauss-Seidel with the controller stepped first (see master.py).
 
 Start values are addressed by role: ``plant.NAME`` for the plant, ``controller.NAME`` for
 every selected controller that declares NAME (an error if none does), or
-``<modelIdentifier>.NAME`` (``Foftsmc.h1_x``) for one controller only.
+``<modelIdentifier>.NAME`` (``Foftsmc.h1_x``) for one controller only; ``sensors.NAME`` for the
+Sensors FMU, which is only there when asked for (``sensors=True``, CLI ``--sensors``).
+
+With the Sensors FMU (``<dist>/Sensors.fmu``) the loop is plant -> Sensors -> controller, wired
+by the naming scheme of aerialfmu.cosim.sensors (the connections of ``sensors_connections``, in
+place of the automatic ones) and stepped sensors, controller, plant: the loop of
+``fmu-master run --sensors`` and of the study, bit for bit.
 """
 
 from __future__ import annotations
@@ -19,10 +25,11 @@ from pathlib import Path
 
 from .errors import ConfigError, read_toml, unknown_name_message
 from .master import ALGORITHMS, CoSimulation, Connection, Result, check_settable, coerce_value, is_real, load_fmu
+from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
 
 PLANT = "AerialManipulator"
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
-ROLES = ("plant", "controller")
+ROLES = ("plant", "controller", "sensors")
 STOP_TIME = 40.0
 STEP = 1e-3
 DISTURBANCE_START = 10.0
@@ -80,6 +87,8 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
         takeoff_duration = 4.0
         [Foftsmc]              # one controller only
         h1_x = 0.05
+        [sensors]              # the Sensors FMU (only with --sensors / sensors=True)
+        sigma_position = 5e-4
         [master]               # optional: stop_time, step, record_every, algorithm,
         step = 1e-3            #   connections = ["src.var->dst.var", ...], auto_connect
     """
@@ -112,28 +121,45 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
 
 
 def fmu_paths(dist: str | os.PathLike, controllers: Sequence[str],
-              plant_dist: str | os.PathLike | None = None) -> dict[str, Path]:
-    """{modelIdentifier: path} of the plant and the controllers: the controllers in `dist`, the
-    plant in `plant_dist` (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI
-    3.0 ones; a plant folder of the other version makes a mixed pair. An unknown controller
-    name is a ConfigError, a missing file a CosimError (from load_fmu later)."""
+              plant_dist: str | os.PathLike | None = None, sensors: bool = False) -> dict[str, Path]:
+    """{modelIdentifier: path} of the plant and the controllers (and, with `sensors`, of the
+    Sensors FMU, key SENSORS): the controllers and the Sensors FMU in `dist`, the plant in
+    `plant_dist` (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI 3.0 ones;
+    a plant folder of the other version makes a mixed pair. An unknown controller name is a
+    ConfigError, a missing file a CosimError (from load_fmu later)."""
     dist = Path(dist)
     plant = Path(plant_dist) if plant_dist is not None else dist
     for c in controllers:
         if c not in CONTROLLERS:
             raise ConfigError(unknown_name_message("controller", c, "this scenario", CONTROLLERS))
-    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
+    paths = {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
+    if sensors:
+        paths[SENSORS] = dist / f"{SENSORS}.fmu"
+    return paths
 
 
 def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[str, dict[str, dict[str, object]]]:
     """{controller: {role: {name: value}}}: the start values of each run, checked against the
-    modelDescriptions (ConfigError on unknown targets/names, non-numeric values)."""
-    controllers = [k for k in paths if k != PLANT]
+    modelDescriptions (ConfigError on unknown targets/names, non-numeric values). Roles: plant,
+    controller, and sensors when `paths` holds the Sensors FMU (fmu_paths(..., sensors=True));
+    sensors.NAME without it is a ConfigError."""
+    controllers = [k for k in paths if k not in (PLANT, SENSORS)]
     files = {k: load_fmu(p) for k, p in paths.items()}
-    runs: dict[str, dict[str, dict[str, object]]] = {c: {"plant": {}, "controller": {}} for c in controllers}
+    roles = ("plant", "controller", "sensors") if SENSORS in paths else ("plant", "controller")
+    runs: dict[str, dict[str, dict[str, object]]] = {c: {r: {} for r in roles} for c in controllers}
     targets = list(ROLES) + list(CONTROLLERS) + ["master"]
     for target, values in settings.values.items():
-        if target == "plant" or target == PLANT:
+        if target in ("sensors", SENSORS):
+            if SENSORS not in paths:
+                first = next(iter(values), "NAME")
+                raise ConfigError(f"sensors.{first} is set (--set sensors.NAME=VALUE or a [sensors] table) but the "
+                                  f"Sensors FMU is not in the loop: add --sensors (API: sensors=True)")
+            for name, value in values.items():
+                var = check_settable(files[SENSORS], name, f"sensors ({SENSORS})")
+                v = coerce_value(var, value, "sensors")
+                for c in controllers:
+                    runs[c]["sensors"][name] = v
+        elif target == "plant" or target == PLANT:
             for name, value in values.items():
                 var = check_settable(files[PLANT], name, f"plant ({PLANT})")
                 v = coerce_value(var, value, "plant")
@@ -180,8 +206,22 @@ def build(
     auto_connect: bool = True,
     algorithm: str = "gauss-seidel",
     record: Sequence[str] | None = None,
+    *,
+    sensors: bool = False,
+    extra_record: Sequence[str] = (),
 ) -> CoSimulation:
-    """The co-simulation of `controller` with the plant, stepped controller first."""
+    """The co-simulation of `controller` with the plant, stepped controller first.
+
+    `record`: the columns (CoSimulation's `record`); default the plant outputs PLANT_OUTPUTS and
+    the controller's Real outputs, under their bare names. `extra_record`: more columns, as
+    "unit.NAME" (unit plant, controller or sensors), appended and named "unit.NAME" whatever
+    the other columns are (so sensors.x does not rename the plant's x); one already recorded is
+    not repeated.
+
+    `sensors`: put the Sensors FMU (paths[SENSORS]) between plant and controller, stepped
+    sensors, controller, plant (SENSORS_ORDER) and wired by the naming scheme
+    (sensors_connections); then `auto_connect` means those connections, `connections` add to or
+    replace them (by destination), and auto_connect=False keeps only `connections`."""
     if algorithm not in ALGORITHMS:
         raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
     if record is None:
@@ -189,6 +229,40 @@ def build(
             f"controller.{v.name}" for v in load_fmu(paths[controller]).model_description.modelVariables
             if v.causality == "output" and is_real(v)
         ]
+    names = None
+    if extra_record:
+        record = list(record)
+        names = [item.partition(".")[2] if item.partition(".")[0] in ROLES else item for item in record]
+        if len(set(names)) != len(names):
+            names = None  # shared names in `record` itself: the master's default naming (unit.var)
+        units = ROLES if sensors else ("plant", "controller")
+        for item in extra_record:
+            unit, dot, name = item.partition(".")
+            if not dot or unit not in units or not name:
+                raise ConfigError(f"record {item!r}: expected UNIT.NAME with UNIT one of {', '.join(units)}"
+                                  + ("" if sensors else " (sensors needs --sensors)"))
+            if item in record:
+                continue
+            record.append(item)
+            if names is not None:
+                names.append(item)
+    if sensors:
+        if SENSORS not in paths:
+            raise ConfigError("sensors=True needs the Sensors FMU in paths (fmu_paths(..., sensors=True))")
+        files = {role: load_fmu(paths[k]) for role, k in (("plant", PLANT), ("sensors", SENSORS),
+                                                           ("controller", controller))}
+        scheme = sensors_connections(files["plant"], files["sensors"], files["controller"]) if auto_connect else []
+        by_role = {"plant": paths[PLANT], "sensors": paths[SENSORS], "controller": paths[controller]}
+        return CoSimulation(
+            {role: by_role[role] for role in SENSORS_ORDER},
+            connections=list(scheme) + list(connections),
+            auto_connect=False,
+            algorithm=algorithm,
+            order=list(SENSORS_ORDER),
+            start_values=start_values or {},
+            record=record,
+            names=names,
+        )
     return CoSimulation(
         {"controller": paths[controller], "plant": paths[PLANT]},
         connections=connections,
@@ -197,6 +271,7 @@ def build(
         order=["controller", "plant"],
         start_values=start_values or {},
         record=record,
+        names=names,
     )
 
 
@@ -210,13 +285,18 @@ def run(
     progress: Callable[[float, float], None] | None = None,
     record: Sequence[str] | None = None,
     plant_dist: str | os.PathLike | None = None,
+    sensors: bool = False,
+    extra_record: Sequence[str] = (),
 ) -> Result:
     """One run of the scenario (convenience for tests and notebooks). `dist`: the folder of the
-    FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair)."""
+    FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair);
+    `sensors`: with `<dist>/Sensors.fmu` between plant and controller (its start values:
+    ``settings`` target "sensors"); `extra_record`: see build."""
     settings = settings or Settings()
-    paths = fmu_paths(dist, [controller], plant_dist)
+    paths = fmu_paths(dist, [controller], plant_dist, sensors=sensors)
     values = resolve_start_values(settings, paths)[controller]
-    sim = build(controller, paths, values, settings.connections, settings.auto_connect, settings.algorithm, record)
+    sim = build(controller, paths, values, settings.connections, settings.auto_connect, settings.algorithm, record,
+                sensors=sensors, extra_record=extra_record)
     result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{controller}.")
     result.info["controller"] = controller
     return result
