@@ -2,6 +2,7 @@
 
     .venv/bin/python scripts/libcosim_loop.py Foftsmc                        # 40 s, h = 1 ms
     .venv/bin/python scripts/libcosim_loop.py Pid --stop-time 12 --out out/Pid_libcosim.csv
+    .venv/bin/python scripts/libcosim_loop.py --ssp dist/FoftsmcSensorsLoop.ssp --stop-time 5 --out x.csv
 
 One `CosimExecution.from_step_size(h_ns)` (libcosim's fixed-step algorithm; it steps the slaves
 on its thread pool), the two FMUs as `CosimLocalSlave`s (``controller`` added first, then
@@ -15,6 +16,11 @@ libcosim counts time in integer nanoseconds: the step is ``round(h * 1e9)`` ns a
 (see the test, tests/python/test_ssp_libcosim.py, for what that means for the last bits).
 Its fixed-step algorithm steps every slave from the values transferred after the previous step:
 the Jacobi ordering of aerialfmu.cosim (``--algorithm jacobi``).
+
+``--ssp FILE.ssp`` runs an SSP archive (scripts/ssp_build.py) instead, through libcosim's own
+SSP loader (``CosimExecution.from_ssp_file``: its Components, Connections and ParameterBindings;
+the step given here), with the same observer on every Real output of every Component; the
+columns are then named ``component.NAME``.
 
 Output: the CSV format of aerialfmu.cosim (line 1 the names, line 2 the units, %.17g rows). Row k
 is the observer's sample of step k: time k*h, the plant outputs at t_k and the controller
@@ -53,10 +59,8 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
     controller outputs...] for k = 0 .. n (names of the controller's outputs are prefixed
     ``controller.`` where the plant has an output of the same name; there is none today)."""
     import fmpy
-    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
     from libcosimpy._internal import get_last_error_message
 
@@ -97,18 +101,26 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
                 if rc < 0:
                     raise LibcosimError(f"cannot connect {v.name}: {get_last_error_message()}")
 
+    plant_names = {v.name for v in p["outs"]}
+    columns = [(units[role]["index"], v.valueReference,
+                f"controller.{v.name}" if role == "controller" and v.name in plant_names else v.name, v.unit or "1")
+               for role in ("plant", "controller") for v in units[role]["outs"]]
+    return _observe_and_run(execution, columns, n_steps, step_ns, stop_ns, step)
+
+
+def _observe_and_run(execution, columns, n_steps: int, step_ns: int, stop_ns: int, step: float):
+    """Observes `columns` ((slave index, value reference, name, unit)), simulates to `stop_ns`
+    and returns (names, units, data, info) as run_loop."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy._internal import get_last_error_message
+
     observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
     if execution.add_observer(observer=observer) < 0:
         raise LibcosimError(f"cannot add the observer: {get_last_error_message()}")
-    columns = []
-    plant_names = {v.name for v in p["outs"]}
-    for role in ("plant", "controller"):
-        u = units[role]
-        for v in u["outs"]:
-            if not observer.start_time_series(u["index"], v.valueReference, CosimVariableType.REAL):
-                raise LibcosimError(f"cannot observe {role}.{v.name}: {get_last_error_message()}")
-            name = f"controller.{v.name}" if role == "controller" and v.name in plant_names else v.name
-            columns.append((u["index"], v.valueReference, name, v.unit or "1"))
+    for index, vr, name, _ in columns:
+        if not observer.start_time_series(index, vr, CosimVariableType.REAL):
+            raise LibcosimError(f"cannot observe {name}: {get_last_error_message()}")
 
     t0 = time.perf_counter()
     if not execution.simulate_until(target_time=stop_ns):
@@ -143,6 +155,58 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
     return names, unit_list, data, {"wall_time_s": wall, "step_ns": step_ns, "stop_ns": stop_ns}
 
 
+def run_ssp(ssp, stop_time: float = STOP_TIME, step: float = STEP):
+    """Runs the SSP archive `ssp` in libcosim (its SSP loader, fixed step `step`); returns
+    (names, units, data, info) as run_loop, with columns component.NAME: every Real output of
+    every Component, in the SSD's order."""
+    import shutil
+    import tempfile
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    import fmpy
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy._internal import get_last_error_message
+
+    ssp = Path(ssp)
+    if not ssp.is_file():
+        raise LibcosimError(f"SSP not found: {ssp}")
+    step_ns = round(step * 1e9)
+    stop_ns = round(stop_time * 1e9)
+    if step_ns <= 0 or stop_ns % step_ns:
+        raise ValueError(f"stop time {stop_time} s is not a whole number of steps of {step} s ({step_ns} ns)")
+    n_steps = stop_ns // step_ns
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    tmp = Path(tempfile.mkdtemp(prefix="libcosim_ssp_"))
+    try:
+        with zipfile.ZipFile(ssp) as zf:
+            root = ET.fromstring(zf.read("SystemStructure.ssd"))
+            components = [(c.get("name"), c.get("source")) for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", ns)]
+            mds = {}
+            for name, source in components:
+                zf.extract(source, tmp)
+                md = fmpy.read_model_description(str(tmp / source), validate=False)
+                if md.fmiVersion != "2.0":  # libcosimpy 0.0.6 crashes (SIGSEGV) on an FMI 3.0 FMU
+                    raise LibcosimError(f"{ssp}: {source} is an FMI {md.fmiVersion} FMU; libcosim runs FMI 1.0/2.0 only")
+                mds[name] = md
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    log_output_level(CosimLogLevel.WARNING)
+    try:
+        execution = CosimExecution.from_ssp_file(str(ssp.resolve()), step_size=step_ns)
+    except AssertionError as e:
+        raise LibcosimError(f"libcosim cannot load {ssp}: {e} {get_last_error_message()}") from None
+    columns = []
+    for name, _ in components:
+        index = execution.slave_index_from_instance_name(name)
+        if index is None:
+            raise LibcosimError(f"libcosim has no slave {name!r} after loading {ssp}")
+        _, outs = _real_ports(mds[name])
+        columns += [(index, v.valueReference, f"{name}.{v.name}", v.unit or "1") for v in outs]
+    return _observe_and_run(execution, columns, n_steps, step_ns, stop_ns, step)
+
+
 def write_csv(path, names, units, data) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -154,21 +218,28 @@ def write_csv(path, names, units, data) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description="Run plant + controller in libcosim (fixed step, Jacobi) and write a CSV.")
-    ap.add_argument("controller", choices=CONTROLLERS)
+    ap.add_argument("controller", nargs="?", choices=CONTROLLERS, help="the controller (or --ssp)")
+    ap.add_argument("--ssp", help="run this SSP archive (libcosim's SSP loader) instead of plant + CONTROLLER")
     ap.add_argument("--dist", default=str(REPO / "dist"), help="directory with the FMUs (default dist/)")
     ap.add_argument("--stop-time", type=float, default=STOP_TIME, help="seconds (default 40)")
     ap.add_argument("--step", type=float, default=STEP, help="communication step in seconds (default 1e-3)")
     ap.add_argument("--out", help="CSV path (default out/<controller>_libcosim.csv)")
     args = ap.parse_args(argv)
+    if (args.controller is None) == (args.ssp is None):
+        ap.error("give a CONTROLLER or --ssp FILE (one of them)")
     try:
-        names, units, data, info = run_loop(args.controller, args.dist, args.stop_time, args.step)
+        if args.ssp:
+            names, units, data, info = run_ssp(args.ssp, args.stop_time, args.step)
+        else:
+            names, units, data, info = run_loop(args.controller, args.dist, args.stop_time, args.step)
     except ValueError as e:
         print(f"libcosim_loop: {e}", file=sys.stderr)
         return 2
     except LibcosimError as e:
         print(f"libcosim_loop: {e}", file=sys.stderr)
         return 1
-    out = Path(args.out) if args.out else REPO / "out" / f"{args.controller}_libcosim.csv"
+    stem = Path(args.ssp).stem if args.ssp else args.controller
+    out = Path(args.out) if args.out else REPO / "out" / f"{stem}_libcosim.csv"
     write_csv(out, names, units, data)
     print(f"{out}: {len(data)} rows, {len(names) - 1} columns; libcosim loop {info['wall_time_s']:.2f} s")
     return 0

@@ -71,15 +71,29 @@ def _require_fmus():
 # ---------------------------------------------------------------------------------------
 
 
-def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool) -> np.ndarray:
+def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool, sensors: dict | None = None,
+                dist: pathlib.Path | None = None, init_passes: int = 1) -> np.ndarray:
     """Rows k = 0..n-1: COLUMNS after step k (plant outputs at t_{k+1}, the command computed in
-    step k). `times(k)`, `steps(k)`: the communication point and step size of step k."""
+    step k). `times(k)`, `steps(k)`: the communication point and step size of step k.
+    `init_exchange`: in Initialization Mode, read every unit's outputs and set every unit's
+    inputs from them, `init_passes` times (aerialfmu.cosim: once; libcosim's fixed-step
+    algorithm: once per unit, which matters for a chain of three, see section 4).
+
+    `sensors` ({name: start value} of the Sensors FMU, {} for its defaults): three units,
+    plant -> Sensors -> controller, wired here from the modelDescriptions (independently of
+    aerialfmu.cosim.sensors): for each Sensors input NAME_true, plant.NAME -> sensors.NAME_true
+    and sensors.NAME -> controller.NAME; the other controller inputs from the plant output of
+    the same name; the rows then also hold the Sensors outputs (after COLUMNS)."""
     import fmpy
     from fmpy.fmi2 import FMU2Slave
 
+    dist = DIST if dist is None else dist
+    roles = [("controller", controller), ("plant", scenario.PLANT)]
+    if sensors is not None:
+        roles.insert(0, ("sensors", "Sensors"))
     units = {}
-    for role, ident in (("controller", controller), ("plant", scenario.PLANT)):
-        path = str(DIST / f"{ident}.fmu")
+    for role, ident in roles:
+        path = str(dist / f"{ident}.fmu")
         md = fmpy.read_model_description(path, validate=False)
         slave = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier=ident, instanceName=role)
         var = {v.name: v for v in md.modelVariables}
@@ -87,38 +101,57 @@ def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool) -> n
                        "ins": [v.name for v in md.modelVariables if v.causality == "input" and v.type == "Real"],
                        "outs": [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]}
     c, p = units["controller"], units["plant"]
+    # wiring: per unit, the (source unit, source output) of each of its connected inputs
+    measured = set()
+    if sensors is not None:
+        su = units["sensors"]
+        su["ins"] = [x for x in su["ins"] if x.endswith("_true") and x[:-5] in p["outs"]]
+        su["src"] = [("plant", x[:-5]) for x in su["ins"]]
+        measured = {x[:-5] for x in su["ins"]}
     c["ins"] = [x for x in c["ins"] if x in p["outs"]]
+    c["src"] = [("sensors" if x in measured else "plant", x) for x in c["ins"]]
     p["ins"] = [x for x in p["ins"] if x in c["outs"]]
-    for u in units.values():
+    p["src"] = [("controller", x) for x in p["ins"]]
+    for role, u in units.items():
         u["ivr"] = [u["var"][x].valueReference for x in u["ins"]]
         u["ovr"] = [u["var"][x].valueReference for x in u["outs"]]
         u["s"].instantiate()
         u["s"].setupExperiment(startTime=0.0)
+        for name, value in ((sensors or {}).items() if role == "sensors" else ()):
+            v = u["var"][name]
+            if v.type == "Real":
+                u["s"].setReal([v.valueReference], [float(value)])
+            else:
+                u["s"].setInteger([v.valueReference], [int(value)])
         u["s"].enterInitializationMode()
 
     def outputs(u):
         return dict(zip(u["outs"], u["s"].getReal(u["ovr"])))
 
+    def set_inputs(out):
+        for u in units.values():
+            u["s"].setReal(u["ivr"], [out[r][x] for r, x in u["src"]])
+
     if init_exchange:  # as aerialfmu.cosim and libcosim: outputs -> inputs before exitInitializationMode
-        oc, op = outputs(c), outputs(p)
-        c["s"].setReal(c["ivr"], [op[x] for x in c["ins"]])
-        p["s"].setReal(p["ivr"], [oc[x] for x in p["ins"]])
+        for _ in range(init_passes):
+            set_inputs({r: outputs(u) for r, u in units.items()})
     for u in units.values():
         u["s"].exitInitializationMode()
     if init_exchange:
-        oc, op = outputs(c), outputs(p)
+        out = {r: outputs(u) for r, u in units.items()}
     else:  # as fmpy.ssp: every connector starts at 0.0
-        oc, op = dict.fromkeys(c["outs"], 0.0), dict.fromkeys(p["outs"], 0.0)
-    rows = np.empty((n, len(COLUMNS)))
+        out = {r: dict.fromkeys(u["outs"], 0.0) for r, u in units.items()}
+    extra = units["sensors"]["outs"] if sensors is not None else []
+    rows = np.empty((n, len(COLUMNS) + len(extra)))
     try:
         for k in range(n):
-            c["s"].setReal(c["ivr"], [op[x] for x in c["ins"]])
-            p["s"].setReal(p["ivr"], [oc[x] for x in p["ins"]])
+            set_inputs(out)
             t, h = times(k), steps(k)
-            c["s"].doStep(t, h)
-            p["s"].doStep(t, h)
-            oc, op = outputs(c), outputs(p)
-            rows[k] = [op[x] for x in scenario.PLANT_OUTPUTS] + [oc[x] for x in COMMANDS]
+            for u in units.values():
+                u["s"].doStep(t, h)
+            out = {r: outputs(u) for r, u in units.items()}
+            rows[k] = ([out["plant"][x] for x in scenario.PLANT_OUTPUTS] + [out["controller"][x] for x in COMMANDS]
+                       + [out["sensors"][x] for x in extra])
     finally:
         for u in units.values():
             u["s"].terminate()
@@ -139,12 +172,14 @@ def _libcosim_time(k: int) -> float:
     return (k * 1_000_000) / 1e9
 
 
-def assert_bit_identical(a: np.ndarray, b: np.ndarray, what: str) -> None:
+def assert_bit_identical(a: np.ndarray, b: np.ndarray, what: str, names=None) -> None:
+    names = COLUMNS if names is None else names
+    assert a.shape == b.shape, (what, a.shape, b.shape)
     diff = np.nonzero((a != b).any(axis=1))[0]
     if len(diff):
         k = int(diff[0])
         j = int(np.argmax(a[k] != b[k]))
-        pytest.fail(f"{what}: first difference in row {k}, {COLUMNS[j]}: {a[k, j]!r} vs {b[k, j]!r}")
+        pytest.fail(f"{what}: first difference in row {k}, {names[j]}: {a[k, j]!r} vs {b[k, j]!r}")
 
 
 def max_abs_diff(a: np.ndarray, b: np.ndarray, names, rows=slice(None)) -> dict[str, float]:
@@ -310,7 +345,7 @@ def test_libcosim_is_jacobi_with_nanosecond_time(libcosim_runs, controller):
     """Bit for bit: libcosim = the Jacobi loop with the initial exchange, t_k = (k*10^6 ns)/1e9
     and h_k = t_{k+1} - t_k."""
     rows = jacobi_loop(controller, N, _libcosim_time, lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
-                       init_exchange=True)
+                       init_exchange=True, init_passes=2)  # (one pass gives the same numbers here)
     assert_bit_identical(libcosim_runs[controller], rows, f"libcosim vs the Jacobi loop ({controller})")
 
 
@@ -320,3 +355,165 @@ def test_libcosim_agrees_with_master(libcosim_runs, master_jacobi, controller):
     # The initial exchange and the first steps are the master's: identical up to t = 8 ms.
     assert np.array_equal(a[:8], b[:8])
     check_windows(a, b, LIBCOSIM_TOL[controller], f"libcosim vs aerialfmu.cosim ({controller})")
+
+
+# ---------------------------------------------------------------------------------------
+# 4. The Sensors FMU in the SSP (scripts/ssp_build.py --sensors): three components
+# ---------------------------------------------------------------------------------------
+#
+# fmpy.ssp steps the three components Jacobi-style with every connector starting at 0. The
+# controller then reads the Sensors outputs of the previous step, which the Sensors FMU
+# computed from the plant outputs of the step before: even a transparent Sensors FMU (its
+# defaults) delays x..r by one more step than the two-component SSP, while F_cd_*, tau_cd_*
+# still come from the plant directly. So the three-component run is NOT the two-component
+# one; the checks are (a) bit for bit the reference Jacobi loop above with that three-unit
+# wiring and fmpy.ssp's conventions, and (b) the exact one-step delay through the transparent
+# Sensors FMU: sensors.NAME after step k == plant.NAME after step k-1.
+
+T_S = 4.0  # s (take-off; each fmpy.ssp run of the three components is about 0.6 s per simulated s)
+N_S = round(T_S / H)
+SENSORS_CONTROLLER = "Foftsmc"  # the sliding-mode chattering turns any difference into a large one
+SENSORS_NOISE = {"sigma_position": 5e-4, "sample_period_position": 5e-3, "sigma_attitude": 1e-3,
+                 "sigma_rate": 2.6e-3, "sample_period_rate": 1e-3, "bias_velocity": 0.02, "seed": 7}
+
+
+def _sensor_outputs() -> list[str]:
+    import fmpy
+
+    md = fmpy.read_model_description(str(DIST / "Sensors.fmu"), validate=False)
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
+def _require_sensors():
+    _require_fmus()
+    if not (DIST / "Sensors.fmu").is_file():
+        pytest.fail(f"{DIST / 'Sensors.fmu'} missing; build it: cargo run --release -p fmu-pack -- build")
+
+
+def _fmpy_ssp_rows(path, n: int, **kwargs) -> np.ndarray:
+    """simulate_ssp rows 0..n-1 (after step k): COLUMNS, then the Sensors outputs."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    r = simulate_ssp(str(path), stop_time=n * H, step_size=H, **kwargs)
+    assert len(r) >= n
+    cols = [("plant." if x in scenario.PLANT_OUTPUTS else "controller.") + x for x in COLUMNS]
+    cols += [f"sensors.{x}" for x in _sensor_outputs()]
+    return np.array([r[c][:n] for c in cols]).T
+
+
+def test_ssp_with_sensors_archive(tmp_path):
+    _require_sensors()
+    from fmpy.ssp.ssd import find_components, get_connections, read_ssd, validate_tree
+    from lxml import etree
+
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
+                               sensors_values=SENSORS_NOISE)
+    with zipfile.ZipFile(path) as zf:
+        assert sorted(zf.namelist()) == ["SystemStructure.ssd", "resources/AerialManipulator.fmu",
+                                         f"resources/{SENSORS_CONTROLLER}.fmu", "resources/Sensors.fmu"]
+        assert zf.read("resources/Sensors.fmu") == (DIST / "Sensors.fmu").read_bytes()
+        xml = zf.read("SystemStructure.ssd")
+    ssd = read_ssd(str(path))  # validates against the SSP 1.0 schema
+    comps = find_components(ssd.system)
+    assert [(c.name, c.source) for c in comps] == [("sensors", "resources/Sensors.fmu"),
+                                                   ("controller", f"resources/{SENSORS_CONTROLLER}.fmu"),
+                                                   ("plant", "resources/AerialManipulator.fmu")]
+    cons = {(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)}
+    expected = {("plant", n, "sensors", f"{n}_true") for n in STATES}
+    expected |= {("sensors", n, "controller", n) for n in STATES}
+    expected |= {("plant", n, "controller", n) for n in (f"{k}_cd_{a}" for k in ("F", "tau") for a in "xyz")}
+    expected |= {("controller", n, "plant", n) for n in COMMANDS}
+    assert cons == expected
+    # the inline binding, as fmpy.ssp's reader parses it (simulate_ssp does not apply it)
+    sensors = comps[0]
+    [binding] = sensors.parameterBindings
+    [values] = binding.parameterValues
+    assert {p.name: (p.type, float(p.value)) for p in values.parameters} == {
+        k: ("Integer" if k == "seed" else "Real", float(v)) for k, v in SENSORS_NOISE.items()}
+    assert [p.name for p in ssp_build.parameter_set(path).parameters] == [f"sensors.{k}" for k in SENSORS_NOISE]
+    # The SSD schema (XML Schema 1.0) takes anything inside ParameterValues: a ParameterSet
+    # without its required version passes it, the SSV schema check of validate_ssd does not.
+    broken = xml.replace(b'<ssv:ParameterSet version="1.0" ', b"<ssv:ParameterSet ")
+    assert broken != xml
+    validate_tree(etree.fromstring(broken), "SystemStructureDescription.xsd")
+    with pytest.raises(Exception, match="version"):
+        ssp_build.validate_ssd(broken)
+
+
+def test_ssp_build_cli_sensors(tmp_path, capsys):
+    _require_sensors()
+    out = tmp_path / "s.ssp"
+    assert ssp_build.main(["Pid", "--dist", str(DIST), "--sensors", "--set", "sensors.seed=3", "--out", str(out)]) == 0
+    with zipfile.ZipFile(out) as zf:
+        assert b'<ssv:Integer value="3" />' in zf.read("SystemStructure.ssd")
+    with pytest.raises(SystemExit) as e:  # values without the Sensors FMU
+        ssp_build.main(["Pid", "--dist", str(DIST), "--set", "sensors.seed=3", "--out", str(out)])
+    assert e.value.code == 2 and "--sensors" in capsys.readouterr().err
+    for bad, text in (("sensors.sigma_position=-1", "below its min"), ("sensors.sigma_pos=1", "sigma_position"),
+                      ("sensors.seed=2.5", "expected an integer")):
+        assert ssp_build.main(["Pid", "--dist", str(DIST), "--sensors", "--set", bad, "--out", str(out)]) == 2
+        assert text in capsys.readouterr().err
+
+
+def test_fmpy_ssp_with_sensors_is_the_jacobi_loop_through_sensors(tmp_path):
+    """Sensors defaults: fmpy.ssp = the three-unit Jacobi loop (zero start, t += h) bit for bit;
+    the Sensors outputs are the plant outputs one step late; the loop is not the two-unit one."""
+    _require_sensors()
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True)
+    rows = _fmpy_ssp_rows(path, N_S)
+    ts = _accumulated(N_S, H)
+    ref = jacobi_loop(SENSORS_CONTROLLER, N_S, lambda k: ts[k], lambda k: H, init_exchange=False, sensors={})
+    names = COLUMNS + [f"sensors.{x}" for x in _sensor_outputs()]
+    assert_bit_identical(rows, ref, "fmpy.ssp (3 components) vs the Jacobi loop through Sensors", names)
+    for x in STATES:  # transparent, one step late
+        measured, true = rows[:, names.index(f"sensors.{x}")], rows[:, COLUMNS.index(x)]
+        assert measured[0] == 0.0 and np.array_equal(measured[1:], true[:-1]), x
+    two = jacobi_loop(SENSORS_CONTROLLER, N_S, lambda k: ts[k], lambda k: H, init_exchange=False)
+    assert not np.array_equal(rows[:, :len(COLUMNS)], two)
+
+
+def test_fmpy_ssp_applies_the_bindings_only_as_parameter_set(tmp_path):
+    """fmpy.ssp ignores the SSD's ParameterBindings (the run is the defaults' loop); given as
+    simulate_ssp(parameter_set=ssp_build.parameter_set(path)) they apply: the Jacobi loop with
+    those Sensors start values, bit for bit."""
+    _require_sensors()
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
+                               sensors_values=SENSORS_NOISE)
+    n = N_S // 2
+    ts = _accumulated(n, H)
+    names = COLUMNS + [f"sensors.{x}" for x in _sensor_outputs()]
+    ignored = _fmpy_ssp_rows(path, n)
+    defaults = jacobi_loop(SENSORS_CONTROLLER, n, lambda k: ts[k], lambda k: H, init_exchange=False, sensors={})
+    assert_bit_identical(ignored, defaults, "fmpy.ssp without parameter_set vs the Sensors defaults", names)
+    applied = _fmpy_ssp_rows(path, n, parameter_set=ssp_build.parameter_set(path))
+    noisy = jacobi_loop(SENSORS_CONTROLLER, n, lambda k: ts[k], lambda k: H, init_exchange=False,
+                        sensors=SENSORS_NOISE)
+    assert_bit_identical(applied, noisy, "fmpy.ssp with parameter_set vs the Jacobi loop with noise", names)
+    assert not np.array_equal(applied, ignored)
+
+
+def test_libcosim_runs_the_sensors_ssp_with_its_bindings(tmp_path):
+    """libcosim's own SSP loader (scripts/libcosim_loop.py --ssp) reads the three Components,
+    the Connections and the inline ParameterBinding: its run is the three-unit Jacobi loop with
+    libcosim's nanosecond times and the Sensors start values, bit for bit, once the initial
+    exchange is repeated three times. libcosim's fixed-step algorithm exchanges the values once
+    per simulator in Initialization Mode (measured: with noise, 1, 2, 4 or 5 exchanges differ
+    from libcosim from the first step on, 3 agree; with two units or the Sensors defaults every
+    count agrees, the exchange is at its fixed point after one). aerialfmu.cosim and fmu-master
+    exchange once, so with noise their first command differs from libcosim's."""
+    _require_sensors()
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
+                               sensors_values=SENSORS_NOISE)
+    csv = tmp_path / "libcosim.csv"
+    proc = subprocess.run([PYTHON, str(REPO / "scripts" / "libcosim_loop.py"), "--ssp", str(path),
+                           "--stop-time", str(T_S), "--out", str(csv)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, f"rc {proc.returncode}\n{proc.stderr[-3000:]}"
+    r = Result.read_csv(csv)
+    assert len(r.time) == N_S + 1
+    cols = [("plant." if x in scenario.PLANT_OUTPUTS else "controller.") + x for x in COLUMNS]
+    cols += [f"sensors.{x}" for x in _sensor_outputs()]
+    rows = np.array([r[c][1:] for c in cols]).T
+    ref = jacobi_loop(SENSORS_CONTROLLER, N_S, _libcosim_time, lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
+                      init_exchange=True, sensors=SENSORS_NOISE, init_passes=3)
+    assert_bit_identical(rows, ref, "libcosim (SSP, 3 components) vs the Jacobi loop through Sensors", cols)
+    assert np.any(r["sensors.x"] != r["plant.x"])  # the noise of the binding is there
