@@ -2,6 +2,7 @@
 
 - `fmu_name`: every test that takes this argument is parametrized over the FMUs that
   `fmu-pack list` reports, so a newly registered FMU is covered without editing the tests.
+- `master_bin`: the Rust master `fmu-master`, built in release (honours CARGO_TARGET_DIR).
 - `dist`: a session-wide directory with all FMUs freshly built by
   `cargo run -p fmu-pack -- build --out <tmp>` (a build failure fails the tests), so the tests
   check what the packager writes now, not a stale dist/. Cargo honours CARGO_TARGET_DIR.
@@ -10,6 +11,7 @@
 from __future__ import annotations
 
 import functools
+import os
 import pathlib
 import subprocess
 
@@ -47,3 +49,16 @@ def dist(tmp_path_factory) -> pathlib.Path:
 def fmu_names() -> tuple[str, ...]:
     """All registered modelIdentifiers, in `fmu-pack list` order."""
     return registered_fmus()
+
+
+@pytest.fixture(scope="session")
+def master_bin() -> pathlib.Path:
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    if not target.is_absolute():
+        target = REPO / target
+    proc = subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, f"cargo build -p fmu-master failed:\n{proc.stderr}"
+    exe = target / "release" / "fmu-master"
+    assert exe.is_file(), f"{exe} not found after cargo build (CARGO_TARGET_DIR={target})"
+    return exe

@@ -9,7 +9,6 @@ default <repo>/target); a build failure fails the test.
 
 from __future__ import annotations
 
-import os
 import pathlib
 import subprocess
 
@@ -22,19 +21,6 @@ from aerialfmu.cosim import master, scenario
 
 DIST = REPO / "dist"
 TOL = 1e-12
-
-
-@pytest.fixture(scope="module")
-def master_bin() -> pathlib.Path:
-    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    if not target.is_absolute():
-        target = REPO / target
-    proc = subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO,
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, f"cargo build -p fmu-master failed:\n{proc.stderr}"
-    exe = target / "release" / "fmu-master"
-    assert exe.is_file(), f"{exe} not found after cargo build (CARGO_TARGET_DIR={target})"
-    return exe
 
 
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])

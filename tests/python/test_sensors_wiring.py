@@ -53,19 +53,6 @@ def scenario_cli(*args: str) -> subprocess.CompletedProcess:
                           capture_output=True, text=True, timeout=120)
 
 
-@pytest.fixture(scope="module")
-def master_bin() -> pathlib.Path:
-    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    if not target.is_absolute():
-        target = REPO / target
-    proc = subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO,
-                          capture_output=True, text=True)
-    assert proc.returncode == 0, f"cargo build -p fmu-master failed:\n{proc.stderr}"
-    exe = target / "release" / "fmu-master"
-    assert exe.is_file(), f"{exe} not found after cargo build (CARGO_TARGET_DIR={target})"
-    return exe
-
-
 def read_csv(path: pathlib.Path) -> tuple[list[str], list[str], np.ndarray]:
     """Names, units and the exact doubles of a CSV (ours: %.17g; the Rust master's: shortest
     round trip; both parse to the same doubles)."""

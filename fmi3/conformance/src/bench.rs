@@ -82,34 +82,7 @@ pub fn measure_fmi3_vs_fmi2(fmu: &Fmu) -> Fmi3VsFmi2 {
     let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
 
     let api2 = &fmu.fmi2;
-    let name = c"bench2";
-    let token = std::ffi::CString::new(fmu.description.guid.clone()).unwrap();
-    let callbacks = fmi2::types::fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
-    // SAFETY: valid strings and callbacks; the instance is freed at the end of this function.
-    let c2 = unsafe {
-        (api2.instantiate)(
-            name.as_ptr(),
-            fmi2::types::fmi2CoSimulation,
-            token.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0,
-        )
-    };
-    assert!(!c2.is_null(), "fmi2Instantiate returned NULL");
-    // SAFETY: a live instance.
-    unsafe {
-        assert_eq!((api2.setup_experiment)(c2, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!((api2.enter_initialization_mode)(c2), OK);
-        assert_eq!((api2.exit_initialization_mode)(c2), OK);
-    }
+    let c2 = fmu.fmi2_initialized(c"bench2");
 
     let (mut t2, mut t3) = (0.0, 0.0);
     let mut step2 = Vec::with_capacity(n_blocks);

@@ -554,31 +554,10 @@ pub fn same_numbers_as_fmi2(fmu: &Fmu) {
     let fmi3_trace = instance_in(fmu, State::StepMode).run(0.0, h, STEPS);
     let api = &fmu.fmi2;
     let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
-    let name = c"fmi2";
-    let token = std::ffi::CString::new(fmu.description.guid.clone()).unwrap();
-    let callbacks = fmi2::types::fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: std::ptr::null_mut(),
-    };
     let mut fmi2_trace = Vec::with_capacity(STEPS);
-    // SAFETY: valid strings and callbacks; arrays of the stated lengths; freed once.
+    let c = fmu.fmi2_initialized(c"fmi2");
+    // SAFETY: a live instance; arrays of the stated lengths; freed once.
     unsafe {
-        let c = (api.instantiate)(
-            name.as_ptr(),
-            fmi2::types::fmi2CoSimulation,
-            token.as_ptr(),
-            std::ptr::null(),
-            &callbacks,
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!((api.enter_initialization_mode)(c), OK);
-        assert_eq!((api.exit_initialization_mode)(c), OK);
         let mut t = 0.0;
         for _ in 0..STEPS {
             assert_eq!((api.do_step)(c, t, h, 1), OK);

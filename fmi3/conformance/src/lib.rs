@@ -175,6 +175,40 @@ pub const OK: fmi3Status = fmi3OK;
 pub const ERROR: fmi3Status = fmi3Error;
 
 impl Fmu {
+    /// The same library's FMI 2.0 Co-Simulation instance, set up at t = 0 and initialized
+    /// (no logger); the caller frees it with `(self.fmi2.free_instance)(c)`.
+    pub fn fmi2_initialized(&self, name: &CStr) -> fmi2::types::fmi2Component {
+        let token = CString::new(self.description.guid.clone()).unwrap();
+        let callbacks = fmi2::types::fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        let api = &self.fmi2;
+        // SAFETY: valid strings and callbacks that outlive the call (the FMU copies them).
+        let c = unsafe {
+            (api.instantiate)(
+                name.as_ptr(),
+                fmi2::types::fmi2CoSimulation,
+                token.as_ptr(),
+                std::ptr::null(),
+                &callbacks,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate returned NULL");
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!((api.enter_initialization_mode)(c), OK);
+            assert_eq!((api.exit_initialization_mode)(c), OK);
+        }
+        c
+    }
+
     pub fn instantiation(&self, name: &str) -> Instantiation {
         Instantiation {
             name: name.into(),
