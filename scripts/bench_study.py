@@ -1,6 +1,6 @@
 """Benchmark of the study (aerialfmu.study): the engines' cases/s and the Dask scaling, in one run.
 
-    .venv/bin/python scripts/bench_study.py [--cases 12] [--stop 40] [--dist dist]
+    .venv/bin/python scripts/bench_study.py [--cases 12] [--rounds 5] [--stop 40] [--dist dist]
 
 Cases: the numerical family's first --cases cases for each controller (40 s at 1 ms by default,
 metrics over [10 s, T]), i.e. what the default study runs.
@@ -9,13 +9,14 @@ metrics over [10 s, T]), i.e. what the default study runs.
   on the same cases, alternating case by case (a load change on the shared machine hits
   both); one warm-up case per engine and controller excluded (FMU loading). Every pair of rows
   must agree bit for bit.
-* Dask: the native engine on an embedded LocalCluster with 1 and with 2 single-threaded worker
-  processes; cluster start-up and one warm-up case per worker excluded; the time runs from the
-  first submit to the last result. The 2-worker rate is compared with twice the in-process
-  rate (target >= 85 %).
-* Two plain processes (multiprocessing, no Dask) on the same cases: what the machine itself
-  gives two CPU-bound processes, so Dask's share of any shortfall can be told from the
-  machine's (a 2-vCPU VM's cores may share a physical core or memory bandwidth).
+* Scaling, in --rounds interleaved rounds (this VM switches between a fast and a slow state
+  every few seconds, so one block per setup measures the machine's state as much as the
+  setup): each round runs the same cases in this process, on an embedded LocalCluster of 1
+  and of 2 single-threaded worker processes, and on 2 plain processes (multiprocessing, no
+  Dask: what the machine gives two CPU-bound processes, so Dask's share of a shortfall can be
+  told from the machine's). Start-up and a warm-up case per controller and worker excluded.
+  The ratios are taken per round (2 workers against twice the same round's in-process rate:
+  target >= 85 %) and their median printed with the range.
 The 1-minute load average is printed before and after.
 """
 
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -31,50 +33,52 @@ from pathlib import Path
 from aerialfmu.study import cli, families, run
 
 
-def timed_dask(n_workers: int, tasks: list[dict], assets: dict) -> float:
-    """cases/s of `tasks` on a fresh LocalCluster(n_workers), start-up and warm-up excluded."""
-    import logging
-
-    from distributed import Client, LocalCluster
-
-    with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:
-        plugin = run.runner.BatchAssets(assets, {})
-        client.register_plugin(plugin, name=plugin.name)
-        workers = list(client.scheduler_info()["workers"])
-        warm = [client.submit(run.run_case, t, workers=[w], pure=False)  # each controller once per worker
-                for w in workers for t in tasks[:3]]
-        client.gather(warm)
-        t0 = time.perf_counter()
-        rows = client.gather([client.submit(run.run_case, t, pure=False) for t in tasks])
-        dt = time.perf_counter() - t0
-    bad = [r for r in rows if r["status"] not in ("stable", "unstable")]
-    if bad:
-        raise SystemExit(f"bench_study: a case failed on the cluster: {bad[0]['error']}")
-    return len(tasks) / dt
-
-
 def _pool_init(assets: dict, warm: list[dict]) -> None:
     run.runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-pool-")))
     for t in warm:
         run.run_case(t)
 
 
-def timed_processes(n: int, tasks: list[dict], assets: dict) -> float:
-    """cases/s of `tasks` on n plain worker processes (multiprocessing, spawn, no Dask): what
-    the machine gives n independent processes; start-up and a warm-up case per controller excluded."""
+def _check(rows: list[dict], where: str) -> None:
+    bad = [r for r in rows if r["status"] not in ("stable", "unstable")]
+    if bad:
+        raise SystemExit(f"bench_study: a case failed ({where}): {bad[0]['error']}")
+
+
+def scaling_rounds(tasks: list[dict], assets: dict, rounds: int) -> dict[str, list[float]]:
+    """cases/s of the same block of `tasks`, per round, four ways one after the other: in this
+    process (serial), on a LocalCluster of 1 and of 2 single-threaded workers, and on 2 plain
+    processes (multiprocessing, spawn). Start-up and a warm-up case per controller and worker
+    are excluded; the idle setups wait while another one runs."""
+    import logging
     import multiprocessing
 
+    from distributed import Client, LocalCluster
+
     warm = [next(t for t in tasks if t["case"].controller == c) for c in sorted({t["case"].controller for t in tasks})]
-    with multiprocessing.get_context("spawn").Pool(n, initializer=_pool_init, initargs=(assets, warm)) as pool:
-        pool.map(abs, range(4 * n))  # every process started and initialized
-        t0 = time.perf_counter()
-        rows = pool.map(run.run_case, tasks, chunksize=1)
-        dt = time.perf_counter() - t0
-    if any(r["status"] not in ("stable", "unstable") for r in rows):
-        raise SystemExit("bench_study: a case failed in the process pool")
-    return len(tasks) / dt
+    rates: dict[str, list[float]] = {k: [] for k in ("in-process", "dask 1", "dask 2", "pool 2")}
+    kw = dict(threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address="127.0.0.1:0",
+              silence_logs=logging.ERROR)
+    with LocalCluster(n_workers=1, **kw) as c1, Client(c1) as k1, LocalCluster(n_workers=2, **kw) as c2, \
+            Client(c2) as k2, multiprocessing.get_context("spawn").Pool(2, _pool_init, (assets, warm)) as pool:
+        for client in (k1, k2):
+            plugin = run.runner.BatchAssets(assets, {})
+            client.register_plugin(plugin, name=plugin.name)
+            client.gather([client.submit(run.run_case, t, workers=[w], pure=False)
+                           for w in client.scheduler_info()["workers"] for t in warm])
+        pool.map(abs, range(8))  # both processes started and warmed up
+        for _ in range(rounds):
+            t0 = time.perf_counter()
+            _check([run.run_case(t) for t in tasks], "in-process")
+            rates["in-process"].append(len(tasks) / (time.perf_counter() - t0))
+            for key, client in (("dask 1", k1), ("dask 2", k2)):
+                t0 = time.perf_counter()
+                _check(client.gather([client.submit(run.run_case, t, pure=False) for t in tasks]), key)
+                rates[key].append(len(tasks) / (time.perf_counter() - t0))
+            t0 = time.perf_counter()
+            _check(pool.map(run.run_case, tasks, chunksize=1), "pool")
+            rates["pool 2"].append(len(tasks) / (time.perf_counter() - t0))
+    return rates
 
 
 def main() -> int:
@@ -82,6 +86,7 @@ def main() -> int:
     ap.add_argument("--cases", type=int, default=12, help="numerical cases per controller (default 12)")
     ap.add_argument("--stop", type=float, default=40.0)
     ap.add_argument("--dist", default="dist")
+    ap.add_argument("--rounds", type=int, default=5, help="interleaved scaling rounds (default 5)")
     args = ap.parse_args()
     if args.cases < 1:
         print("bench_study: --cases must be >= 1", file=sys.stderr)
@@ -111,17 +116,22 @@ def main() -> int:
             return 1
     rate = {e: len(tasks) / spent[e] for e in run.ENGINES}
     native_tasks = [{**t, "engine": "native"} for t in tasks]
-    one, two = timed_dask(1, native_tasks, assets), timed_dask(2, native_tasks, assets)
-    pool_two = timed_processes(2, native_tasks, assets)
+    r = scaling_rounds(native_tasks, assets, args.rounds)
+    per_round = {
+        "dask 1 / in-process": [d / i for d, i in zip(r["dask 1"], r["in-process"])],
+        "dask 2 / (2 x in-process)": [d / (2 * i) for d, i in zip(r["dask 2"], r["in-process"])],
+        "pool 2 / (2 x in-process)": [p / (2 * i) for p, i in zip(r["pool 2"], r["in-process"])],
+        "dask 2 / pool 2": [d / p for d, p in zip(r["dask 2"], r["pool 2"])],
+    }
     lines = [f"{len(tasks)} cases ({args.cases} numerical cases x 3 controllers) of {args.stop:g} s at 1 ms, "
              f"load average {load_before:.1f} -> {os.getloadavg()[0]:.1f}"]
     lines += [f"in-process {e} engine: {rate[e]:.2f} cases/s ({1 / rate[e]:.3f} s/case)" for e in run.ENGINES]
-    lines += [f"ratio native / FMPy: {rate['native'] / rate['fmpy']:.2f}x (target >= 3x)",
-              f"Dask, native engine: 1 worker {one:.2f} cases/s, 2 workers {two:.2f} cases/s",
-              f"2 workers / (2 x in-process native): {two / (2 * rate['native']):.1%} (target >= 85 %)",
-              f"2 plain processes (multiprocessing, no Dask): {pool_two:.2f} cases/s = "
-              f"{pool_two / (2 * rate['native']):.1%} of 2 x in-process (what this machine gives two processes); "
-              f"Dask 2 workers / 2 plain processes: {two / pool_two:.1%}"]
+    lines += [f"ratio native / FMPy: {rate['native'] / rate['fmpy']:.2f}x (target >= 3x)"]
+    lines += [f"scaling, native engine, {args.rounds} interleaved rounds of the {len(tasks)} cases "
+              "(median [min-max] of the rounds):"]
+    lines += [f"  {k:<12} {statistics.median(v):6.2f} cases/s [{min(v):.2f}-{max(v):.2f}]" for k, v in r.items()]
+    lines += [f"  {k:<26} {statistics.median(v):6.1%} [{min(v):.1%}-{max(v):.1%}]"
+              + (" (target >= 85 %)" if k.startswith("dask 2 / (2") else "") for k, v in per_round.items()]
     print("\n".join(lines))
     return 0
 
