@@ -28,7 +28,7 @@ import numpy as np
 
 from aerialfmu.cosim import fmpy_logging, metrics
 from aerialfmu.cosim.errors import ConfigError, CosimError
-from aerialfmu.cosim.master import Result
+from aerialfmu.cosim.master import Result, gauss_seidel_steps, step_plan
 from aerialfmu.cosim.scenario import PLANT_OUTPUTS
 from aerialfmu.cosim.sensors import SENSORS_ORDER, sensors_connections
 from aerialfmu.fmu import STATUS_NAMES, is_real, load_fmu, new_instance, unit_of
@@ -135,14 +135,15 @@ class Unit:
 
     def get(self, t: float) -> None:
         if self.n_out and self.get_real(self.component, self.out_vr, self.n_out, self.out_buf) > 1:
-            raise self.fail(f"{self.api['GetReal']} returned Error", t)
+            raise self.call_error("GetReal", 3, t)
 
     def set(self, t: float) -> None:
         if self.n_in and self.set_real(self.component, self.in_vr, self.n_in, self.in_buf) > 1:
-            raise self.fail(f"{self.api['SetReal']} returned Error", t)
+            raise self.call_error("SetReal", 3, t)
 
-    def step_failed(self, status: int, t: float) -> CosimError:
-        return self.fail(f"{self.api['DoStep']} returned {STATUS_NAMES.get(status, status)}", t)
+    def call_error(self, fn: str, status: int, t: float) -> CosimError:
+        """The error of a per-step call (`fn`: GetReal, SetReal, DoStep), one line."""
+        return self.fail(f"{self.api[fn]} returned {STATUS_NAMES.get(status, status)}", t)
 
 
 def unit(role: str, path: Path) -> Unit:
@@ -256,41 +257,9 @@ class Session:
 
     def _loop(self, data: np.ndarray, k0: int, k1: int, h: float, row: int) -> int:
         """Steps k0..k1-1 (t_k = k h), recording row (k - k0 + row) before the plant (the last
-        unit) steps."""
-        # Everything the loop touches, bound to locals once.
-        plan = [(u, u.component, u.set_real, u.in_vr, u.n_in, u.in_buf, u.do_step, u.get_real, u.out_vr,
-                 u.n_out, u.out_buf, [(src.out_np, si, di) for src, si, di in self.gathers.get(u.role, ())],
-                 u.in_np) for u in (self.units[r] for r in self.order)]
-        *first, last = plan
-        rec = self.rec
-        for k in range(k0, k1):
-            t = k * h
-            for u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np in first:
-                for src_np, si, di in g:
-                    in_np[di] = src_np[si]
-                if set_real(c, in_vr, n_in, in_buf) > 1:
-                    raise u.fail(f"{u.api['SetReal']} returned Error", t)
-                status = do_step(c, t, h, 1)
-                if status > 1:
-                    raise u.step_failed(status, t)
-                if get_real(c, out_vr, n_out, out_buf) > 1:
-                    raise u.fail(f"{u.api['GetReal']} returned Error", t)
-            u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np = last
-            for src_np, si, di in g:
-                in_np[di] = src_np[si]
-            if set_real(c, in_vr, n_in, in_buf) > 1:
-                raise u.fail(f"{u.api['SetReal']} returned Error", t)
-            r = data[row]
-            r[0] = t
-            for src, si, di in rec:
-                r[di] = src[si]
-            row += 1
-            status = do_step(c, t, h, 1)
-            if status > 1:
-                raise u.step_failed(status, t)
-            if get_real(c, out_vr, n_out, out_buf) > 1:
-                raise u.fail(f"{u.api['GetReal']} returned Error", t)
-        return row
+        unit) steps: cosim.master's Gauss-Seidel step."""
+        plan = step_plan([self.units[r] for r in self.order], self.gathers)
+        return gauss_seidel_steps(plan, self.rec, data, 0.0, h, k0, k1, row)
 
     def _final_row(self, data: np.ndarray, row: int, t: float) -> None:
         r = data[row]

@@ -280,6 +280,12 @@ class _Unit:
         if status >= WARNING:
             print(self.log[-1], file=sys.stderr)
 
+    def call_error(self, fn: str, status: int, t: float) -> CosimError:
+        """The error of a per-step call (`fn`: GetReal, SetReal, DoStep) that returned `status`."""
+        return CosimError(self.failure(
+            f"{self.name} ({self.file.model_identifier}): {self.api.get(fn, fn)} returned "
+            f"{STATUS_NAMES.get(status, status)} at t = {t!r}"))
+
 
 class CoSimulation:
     """A fixed-step co-simulation of named FMUs.
@@ -544,9 +550,7 @@ def _column_names(columns: list[tuple[str, str]]) -> list[str]:
 def _check(u: _Unit, fn: str, status: int, t: float) -> None:
     """`fn`: the function's neutral name (GetReal, SetReal, DoStep), named by the unit's API."""
     if status > WARNING:
-        raise CosimError(u.failure(
-            f"{u.name} ({u.file.model_identifier}): {u.api.get(fn, fn)} returned {STATUS_NAMES.get(status, status)} "
-            f"at t = {t!r}"))
+        raise u.call_error(fn, status, t)
 
 
 def _get(u: _Unit, t: float) -> None:
@@ -559,41 +563,70 @@ def _set(u: _Unit, t: float) -> None:
         _check(u, "SetReal", u.set_real(u.component, u.in_vr, u.n_in, u.in_buf), t)
 
 
+def step_plan(order, gathers) -> list[tuple]:
+    """Everything a step touches, bound once per unit in stepping order: (unit, component, set
+    fn, in vr, n in, in buf, doStep fn, get fn, out vr, n out, out buf, [(source out_np, source
+    index, destination index)], in_np). `gathers`: {unit name: [(source unit, si, di)]}."""
+    return [(u, u.component, u.set_real, u.in_vr, u.n_in, u.in_buf, u.do_step, u.get_real, u.out_vr, u.n_out,
+             u.out_buf, [(src.out_np, si, di) for src, si, di in gathers.get(u.name, ())], u.in_np) for u in order]
+
+
+def gauss_seidel_steps(plan, rec, data, t0: float, h: float, k0: int, k1: int, row: int, record_every: int = 1) -> int:
+    """Gauss-Seidel steps k = k0..k1-1 at t = t0 + k h: each unit in `plan` order sets its
+    inputs from the latest outputs, steps and reads its outputs; when k % record_every == 0,
+    row `row` of `data` is taken just before the last unit steps (`rec`: [(out_np, si, di)]).
+    A failed call raises the unit's `call_error`. Returns the next row. Shared by this master
+    and the batch runner (aerialfmu.batch.runner)."""
+    *first, last = plan
+    for k in range(k0, k1):
+        t = t0 + k * h
+        for u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np in first:
+            for src_np, si, di in g:
+                in_np[di] = src_np[si]
+            if n_in and set_real(c, in_vr, n_in, in_buf) > 1:
+                raise u.call_error("SetReal", 3, t)
+            status = do_step(c, t, h, 1)
+            if status > 1:
+                raise u.call_error("DoStep", status, t)
+            if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
+                raise u.call_error("GetReal", 3, t)
+        u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np = last
+        for src_np, si, di in g:
+            in_np[di] = src_np[si]
+        if n_in and set_real(c, in_vr, n_in, in_buf) > 1:
+            raise u.call_error("SetReal", 3, t)
+        if k % record_every == 0:
+            r = data[row]
+            r[0] = t
+            for src_np, si, di in rec:
+                r[di] = src_np[si]
+            row += 1
+        status = do_step(c, t, h, 1)
+        if status > 1:
+            raise u.call_error("DoStep", status, t)
+        if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
+            raise u.call_error("GetReal", 3, t)
+    return row
+
+
 def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_every, stop_time, progress) -> int:
     """The communication-step loop; returns the number of rows written."""
-    # Everything the loop touches, bound to locals: (component, set fn, in vr, n in, in buf,
-    # doStep fn, get fn, out vr, n out, out buf, gathers of this unit, in_np).
-    plan = []
-    for u in order:
-        g = [(src.out_np, si, di) for src, si, di in gathers[u.name]]
-        plan.append((u, u.component, u.set_real, u.in_vr, u.n_in, u.in_buf, u.do_step,
-                     u.get_real, u.out_vr, u.n_out, u.out_buf, g, u.in_np))
-    last = plan[-1]
+    plan = step_plan(order, {u.name: gathers[u.name] for u in order})
     rec = [(u.out_np, si, di) for u, si, di in rec_plan]
     every_progress = max(1, n_steps // 200)
-    gauss_seidel = algorithm == "gauss-seidel"
     row = 0
-    for k in range(n_steps):
-        t = t0 + k * h
-        if gauss_seidel:
-            for p in plan:
-                u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np = p
-                for src_np, si, di in g:
-                    in_np[di] = src_np[si]
-                if n_in and set_real(c, in_vr, n_in, in_buf) > 1:
-                    _check(u, "SetReal", 3, t)
-                if p is last and k % record_every == 0:
-                    r = data[row]
-                    r[0] = t
-                    for src_np, si, di in rec:
-                        r[di] = src_np[si]
-                    row += 1
-                status = do_step(c, t, h, 1)
-                if status > 1:
-                    _check(u, "DoStep", status, t)
-                if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
-                    _check(u, "GetReal", 3, t)
-        else:
+    if algorithm == "gauss-seidel":
+        # In chunks that end where the progress callback is due (after steps 0, every, 2 every, ...).
+        k = 0
+        while k < n_steps:
+            end = min(n_steps, -(-k // every_progress) * every_progress + 1)
+            row = gauss_seidel_steps(plan, rec, data, t0, h, k, end, row, record_every)
+            if progress is not None and (end - 1) % every_progress == 0:
+                progress(t0 + (end - 1) * h, stop_time)
+            k = end
+    else:
+        for k in range(n_steps):
+            t = t0 + k * h
             for p in plan:
                 u, c, set_real, in_vr, n_in, in_buf, _, _, _, _, _, g, in_np = p
                 for src_np, si, di in g:
@@ -617,8 +650,8 @@ def _loop(order, gathers, rec_plan, data, algorithm, t0, h, n_steps, record_ever
                 u, c, get_real, out_vr, n_out, out_buf = p[0], p[1], p[7], p[8], p[9], p[10]
                 if n_out and get_real(c, out_vr, n_out, out_buf) > 1:
                     _check(u, "GetReal", 3, t)
-        if progress is not None and k % every_progress == 0:
-            progress(t, stop_time)
+            if progress is not None and k % every_progress == 0:
+                progress(t, stop_time)
     # Final row at the stop time: the last outputs of every unit.
     r = data[row]
     r[0] = stop_time
