@@ -22,14 +22,14 @@ const MEASURED: [&str; 18] = [
 
 /// A deterministic flight-like measurement and coupling disturbance at time `t`.
 fn synthetic_inputs(t: f64) -> [f64; 18] {
-    let s = |w: f64, a: f64| a * (w * t).sin();
+    let s = |w: f64, a: f64| a * libm::sin(w * t);
     [
         s(0.3, 0.05),
         s(0.2, 0.03),
         -1.0 + s(0.5, 0.02),
-        0.3 * 0.05 * (0.3 * t).cos(),
-        0.2 * 0.03 * (0.2 * t).cos(),
-        0.5 * 0.02 * (0.5 * t).cos(),
+        0.3 * 0.05 * libm::cos(0.3 * t),
+        0.2 * 0.03 * libm::cos(0.2 * t),
+        0.5 * 0.02 * libm::cos(0.5 * t),
         s(1.1, 0.01),
         s(0.9, 0.02),
         s(0.4, 0.005),

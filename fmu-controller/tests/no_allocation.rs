@@ -17,7 +17,7 @@ fn the_step_path_does_not_allocate() {
         i.initialize();
         let drive = |t: f64, u: &mut [f64]| {
             for (k, v) in u.iter_mut().enumerate() {
-                *v = 0.01 * (t * (1.0 + k as f64)).sin();
+                *v = 0.01 * libm::sin(t * (1.0 + k as f64));
             }
         };
         let n = allocations_in_steps(&i, &inputs, &outputs, 0.0, 1e-3, 5_000, drive);

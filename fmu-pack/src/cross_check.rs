@@ -254,7 +254,7 @@ fn oscillator_inputs(n: usize, h: f64) -> Table {
     let rows = (0..=n)
         .map(|k| {
             let t = communication_point(k, h);
-            vec![t, (std::f64::consts::PI * t).sin(), if (4.0..6.0).contains(&t) { 1.0 } else { 0.0 }]
+            vec![t, libm::sin(std::f64::consts::PI * t), if (4.0..6.0).contains(&t) { 1.0 } else { 0.0 }]
         })
         .collect();
     Table { names: vec!["force", "brake"], rows }

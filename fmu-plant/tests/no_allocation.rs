@@ -17,8 +17,8 @@ fn the_step_path_does_not_allocate() {
     i.initialize();
     let h = 1e-3;
     let drive = |t: f64, u: &mut [f64]| {
-        u[0] = 32.9 + 0.1 * t.sin();
-        u[1] = 1e-3 * t.cos();
+        u[0] = 32.9 + 0.1 * libm::sin(t);
+        u[1] = 1e-3 * libm::cos(t);
         u[2] = 0.0;
         u[3] = 0.0;
     };

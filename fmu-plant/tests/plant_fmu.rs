@@ -39,8 +39,8 @@ fn plant_outputs(p: &Plant, d: &aerial_manipulator::Derivatives) -> Vec<f64> {
 fn open_loop_inputs(t: f64) -> Inputs {
     let hover = Params::default().total_mass() * Params::default().gravity;
     Inputs {
-        thrust: hover * (1.0 + 0.02 * (2.0 * t).sin()),
-        torque_body: Vector3::new(0.01 * t.sin(), -0.02 * (0.5 * t).cos(), 0.005 * (3.0 * t).sin()),
+        thrust: hover * (1.0 + 0.02 * libm::sin(2.0 * t)),
+        torque_body: Vector3::new(0.01 * libm::sin(t), -0.02 * libm::cos(0.5 * t), 0.005 * libm::sin(3.0 * t)),
     }
 }
 
@@ -89,7 +89,7 @@ fn open_loop_matches_plant(start_mode: i32, start: StartMode) {
     assert!(t > 12.0 - 1e-9);
     // The arm has moved and is coupled to the base.
     let q1 = i.get_real(&[fmu.vr("q1")]).unwrap()[0];
-    assert!((q1 - std::f64::consts::PI / 5.0 * (std::f64::consts::PI / 15.0 * (t - 10.0)).sin()).abs() < 1e-12);
+    assert!((q1 - std::f64::consts::PI / 5.0 * libm::sin(std::f64::consts::PI / 15.0 * (t - 10.0))).abs() < 1e-12);
     assert!(q1 > 0.2, "q1 = {q1}");
 }
 
@@ -320,7 +320,7 @@ fn run_outputs(i: &Instance<'_>, fmu: &Fmu, t0: f64, n: usize) -> Vec<Vec<u64>> 
     let mut t = t0;
     let mut trace = Vec::with_capacity(n);
     for _ in 0..n {
-        assert_eq!(i.set_real(&[f, tau_y], &[33.0, 1e-3 * (t * 3.0).sin()]), OK);
+        assert_eq!(i.set_real(&[f, tau_y], &[33.0, 1e-3 * libm::sin(t * 3.0)]), OK);
         assert_eq!(i.do_step(t, H), OK, "{:?}", i.log_entries());
         t += H;
         trace.push(i.get_real(&outputs).unwrap().iter().map(|v| v.to_bits()).collect());

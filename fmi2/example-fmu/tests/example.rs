@@ -76,8 +76,8 @@ fn undamped_oscillation_matches_the_closed_form() {
         assert_eq!(i.do_step(t, h), OK);
         t += h;
         let state = i.get_real(&[x, v]).unwrap();
-        assert!((state[0] - (2.0 * t).cos()).abs() < 1e-11, "x({t}) = {}", state[0]);
-        assert!((state[1] + 2.0 * (2.0 * t).sin()).abs() < 1e-11, "v({t}) = {}", state[1]);
+        assert!((state[0] - libm::cos(2.0 * t)).abs() < 1e-11, "x({t}) = {}", state[0]);
+        assert!((state[1] + 2.0 * libm::sin(2.0 * t)).abs() < 1e-11, "v({t}) = {}", state[1]);
     }
     let steps = i.get_integer(&fmu.value_references(BaseType::Integer, Some(fmi2::Causality::Output))).unwrap();
     assert_eq!(steps, vec![5000], "10 internal RK4 steps of 1 ms per 10 ms communication step");

@@ -17,7 +17,7 @@ const H: f64 = 1e-3;
 
 fn input(k: usize) -> f64 {
     let t = k as f64 * H;
-    (2.0 * std::f64::consts::PI * 0.2 * t).sin() + 0.5 * (1.3 * t).cos()
+    libm::sin(2.0 * std::f64::consts::PI * 0.2 * t) + 0.5 * libm::cos(1.3 * t)
 }
 
 /// Best-of-`reps` ns per step over `batch` steps from `k0`; each repetition starts from a fresh

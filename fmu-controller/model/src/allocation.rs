@@ -103,8 +103,8 @@ pub fn allocate(params: &AllocationParams, u_world: [f64; 3], psi_d: f64) -> All
         f[2] = fz_min;
         tilt_limited = true;
     }
-    let horizontal = f[0].hypot(f[1]);
-    let horizontal_max = f[2] * params.tilt_max.tan();
+    let horizontal = libm::hypot(f[0], f[1]);
+    let horizontal_max = f[2] * libm::tan(params.tilt_max);
     if horizontal > horizontal_max {
         let scale = horizontal_max / horizontal;
         f[0] *= scale;
@@ -114,9 +114,9 @@ pub fn allocate(params: &AllocationParams, u_world: [f64; 3], psi_d: f64) -> All
     let norm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
     let thrust = norm.clamp(params.thrust_min, params.thrust_max);
     let thrust_limited = thrust != norm;
-    let (sp, cp) = psi_d.sin_cos();
-    let phi_d = ((f[0] * sp - f[1] * cp) / norm).clamp(-1.0, 1.0).asin();
-    let theta_d = (f[0] * cp + f[1] * sp).atan2(f[2]);
+    let (sp, cp) = libm::sincos(psi_d);
+    let phi_d = libm::asin(((f[0] * sp - f[1] * cp) / norm).clamp(-1.0, 1.0));
+    let theta_d = libm::atan2(f[0] * cp + f[1] * sp, f[2]);
     let k = thrust / norm;
     Allocation {
         thrust,
@@ -175,7 +175,7 @@ mod tests {
             ([f64::NAN, 0.0, 0.0], 0.0),
         ] {
             let a = allocate(&p, u, psi);
-            let tilt = (a.phi_d.cos() * a.theta_d.cos()).acos();
+            let tilt = libm::acos(libm::cos(a.phi_d) * libm::cos(a.theta_d));
             assert!(tilt <= p.tilt_max + 1e-12, "tilt {tilt} for {u:?}");
             assert!(a.thrust >= p.thrust_min && a.thrust <= p.thrust_max, "{a:?}");
             assert!(a.phi_d.is_finite() && a.theta_d.is_finite());

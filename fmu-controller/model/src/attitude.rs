@@ -26,9 +26,9 @@ pub fn mat_vec(m: &Mat3, v: [f64; 3]) -> [f64; 3] {
 
 /// Rotation `world_from_body` `R = Rz(psi) Ry(theta) Rx(phi)` for ZYX Euler angles, rad.
 pub fn world_from_body(euler: [f64; 3]) -> Mat3 {
-    let (sf, cf) = euler[0].sin_cos();
-    let (st, ct) = euler[1].sin_cos();
-    let (sp, cp) = euler[2].sin_cos();
+    let (sf, cf) = libm::sincos(euler[0]);
+    let (st, ct) = libm::sincos(euler[1]);
+    let (sp, cp) = libm::sincos(euler[2]);
     [
         [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
         [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
@@ -50,8 +50,8 @@ pub struct EulerTrig {
 impl EulerTrig {
     /// From ZYX Euler angles `(phi, theta, psi)`, rad.
     pub fn new(euler: [f64; 3]) -> Self {
-        let (sin_phi, cos_phi) = euler[0].sin_cos();
-        let (sin_theta, cos_theta) = euler[1].sin_cos();
+        let (sin_phi, cos_phi) = libm::sincos(euler[0]);
+        let (sin_theta, cos_theta) = libm::sincos(euler[1]);
         Self { sin_phi, cos_phi, sin_theta, cos_theta }
     }
 

@@ -140,7 +140,7 @@ mod tests {
     /// transient, and max |rate| and the final tracking error, for sample period h.
     fn finite_difference_errors(h: f64) -> (f64, f64, f64, f64) {
         let mut f = CommandFilter::new(CommandFilterParams::default(), h).unwrap();
-        let input = |t: f64| 0.2 * (1.3 * t).sin() + 0.05 * (4.0 * t).cos();
+        let input = |t: f64| 0.2 * libm::sin(1.3 * t) + 0.05 * libm::cos(4.0 * t);
         let n = (4.0 / h) as usize;
         let out: Vec<FilterOutput> = (0..n).map(|k| f.step(input(k as f64 * h))).collect();
         let (mut rate_err, mut acc_err, mut max_rate) = (0.0_f64, 0.0_f64, 0.0_f64);
@@ -186,8 +186,8 @@ mod tests {
         for k in 1..=500 {
             let o = f.step(1.0);
             let t = k as f64 * h;
-            let x = 1.0 - (1.0 + wn * t) * (-wn * t).exp();
-            let xd = wn * wn * t * (-wn * t).exp();
+            let x = 1.0 - (1.0 + wn * t) * libm::exp(-wn * t);
+            let xd = wn * wn * t * libm::exp(-wn * t);
             assert!((o.value - x).abs() < 1e-12, "k={k}: {} vs {x}", o.value);
             assert!((o.rate - xd).abs() < 1e-10);
         }

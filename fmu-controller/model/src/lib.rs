@@ -147,7 +147,7 @@ pub fn sign(x: f64) -> f64 {
 /// laws' exponents are validated positive): `sig^a(0) = 0` is returned without calling pow.
 #[inline]
 pub fn sig(x: f64, a: f64) -> f64 {
-    if x == 0.0 { 0.0 } else { x.abs().powf(a) * sign(x) }
+    if x == 0.0 { 0.0 } else { libm::pow(x.abs(), a) * sign(x) }
 }
 
 /// Wraps an angle to `(-pi, pi]`, rad.

@@ -83,7 +83,7 @@ fn ftsmc_surface_on_its_sliding_dynamics() {
     let g = params.position;
     let f = |e: f64| -(g.c1[0] * sig(e, g.d_exp) + g.c2[0] * sig(e, g.i_exp));
     let fprime =
-        |e: f64| -(g.c1[0] * g.d_exp * e.abs().powf(g.d_exp - 1.0) + g.c2[0] * g.i_exp * e.abs().powf(g.i_exp - 1.0));
+        |e: f64| -(g.c1[0] * g.d_exp * libm::pow(e.abs(), g.d_exp - 1.0) + g.c2[0] * g.i_exp * libm::pow(e.abs(), g.i_exp - 1.0));
     let mut law = Foftsmc::new(params, H).unwrap();
     let r = Reference::default();
     let mut e: f64 = 0.3;
@@ -141,8 +141,8 @@ fn fractional_surface_matches_closed_form() {
         };
         let cmd = law.update(t, &m, &r, &Disturbance::default());
         if k % 250 == 0 && k > 0 {
-            let s_exact = 2.0 * t + c * 2.0 / GAMMA_3_6 * t.powf(2.6);
-            let u_exact = -c * 2.0 / GAMMA_2_6 * t.powf(1.6);
+            let s_exact = 2.0 * t + c * 2.0 / GAMMA_3_6 * libm::pow(t, 2.6);
+            let u_exact = -c * 2.0 / GAMMA_2_6 * libm::pow(t, 1.6);
             let s = cmd.diagnostics.s_position[0];
             let u = cmd.diagnostics.u_position_world[0];
             assert!((s - s_exact).abs() < 2e-3 * s_exact.abs(), "t={t}: S {s} vs {s_exact}");

@@ -13,11 +13,11 @@ use nalgebra::Vector3;
 /// Inputs at time `t`: hover thrust plus small oscillations (also written in the pytest).
 fn inputs_at(t: f64) -> Inputs {
     Inputs {
-        thrust: 32.9 + 0.3 * (1.3 * t).sin(),
+        thrust: 32.9 + 0.3 * libm::sin(1.3 * t),
         torque_body: Vector3::new(
-            0.002 * (0.7 * t).sin(),
-            -0.93 * (0.2 * t).sin().max(0.0) * 0.01,
-            0.001 * (0.5 * t).cos(),
+            0.002 * libm::sin(0.7 * t),
+            -0.93 * libm::sin(0.2 * t).max(0.0) * 0.01,
+            0.001 * libm::cos(0.5 * t),
         ),
     }
 }

@@ -10,9 +10,9 @@ const GIMBAL_LOCK: f64 = 1e-10;
 
 /// Quaternion world_from_body from Euler ZYX `[phi, theta, psi]` [rad].
 pub fn quaternion_from_euler_zyx(euler: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let (sr, cr) = (0.5 * euler[0]).sin_cos();
-    let (sp, cp) = (0.5 * euler[1]).sin_cos();
-    let (sy, cy) = (0.5 * euler[2]).sin_cos();
+    let (sr, cr) = libm::sincos(0.5 * euler[0]);
+    let (sp, cp) = libm::sincos(0.5 * euler[1]);
+    let (sy, cy) = libm::sincos(0.5 * euler[2]);
     UnitQuaternion::new_normalize(Quaternion::new(
         cr * cp * cy + sr * sp * sy,
         sr * cp * cy - cr * sp * sy,
@@ -36,9 +36,9 @@ pub fn euler_zyx_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     // |(a, b)|^2 + |(c, d)|^2 = 2 |q|^2 = 2: no overflow or harmful underflow, so the plain
     // square root serves (hypot costs about as much as an atan2).
     let (ab, cd) = ((a * a + b * b).sqrt(), (c * c + d * d).sqrt());
-    let theta = 2.0 * cd.atan2(ab) - FRAC_PI_2;
-    let half_sum = b.atan2(a);
-    let half_diff = d.atan2(c);
+    let theta = 2.0 * libm::atan2(cd, ab) - FRAC_PI_2;
+    let half_sum = libm::atan2(b, a);
+    let half_diff = libm::atan2(d, c);
     let (phi, psi) = if cd <= GIMBAL_LOCK {
         (0.0, 2.0 * half_sum) // theta = -90 deg
     } else if ab <= GIMBAL_LOCK {

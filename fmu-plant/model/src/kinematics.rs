@@ -82,14 +82,14 @@ pub struct ArmKinematics {
 /// whose RotX product is skipped).
 #[inline]
 pub(crate) fn twist(alpha: f64) -> Option<(f64, f64)> {
-    (alpha != 0.0).then(|| alpha.sin_cos())
+    (alpha != 0.0).then(|| libm::sincos(alpha))
 }
 
 /// `r_prev RotX(alpha) RotZ(theta)` in closed form (column combinations: 12 or 24
 /// multiplications instead of a 27-multiplication 3x3 product); `twist` = [`twist`]`(alpha)`.
 #[inline]
 fn times_rot_x_rot_z(r_prev: &Matrix3<f64>, twist: Option<(f64, f64)>, theta: f64) -> Matrix3<f64> {
-    let (st, ct) = theta.sin_cos();
+    let (st, ct) = libm::sincos(theta);
     let (c1, c2) = match twist {
         None => (r_prev.column(1).into_owned(), r_prev.column(2).into_owned()),
         // RotX(alpha) columns: e1, (0, ca, sa), (0, -sa, ca).

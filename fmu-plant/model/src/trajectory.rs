@@ -160,7 +160,7 @@ impl ArmTrajectory {
                 out.q[j] = js.bias;
                 continue;
             }
-            let (sn, cs) = (js.omega * tau).sin_cos();
+            let (sn, cs) = libm::sincos(js.omega * tau);
             let f = js.amplitude * sn;
             let fd = js.amplitude * js.omega * cs;
             let fdd = -js.omega * js.omega * f;

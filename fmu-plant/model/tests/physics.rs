@@ -320,7 +320,7 @@ fn f_rk4_fourth_order() {
     };
     let x: Vec<_> = [0.04, 0.02, 0.01, 0.005].iter().map(|&dt| run(dt)).collect();
     let e: Vec<f64> = (0..3).map(|i| diff(&x[i], &x[i + 1])).collect();
-    let orders: Vec<f64> = (0..2).map(|i| (e[i] / e[i + 1]).log2()).collect();
+    let orders: Vec<f64> = (0..2).map(|i| libm::log2(e[i] / e[i + 1])).collect();
     eprintln!("RK4 successive differences {e:?}, observed orders {orders:?}");
     for o in orders {
         assert!((3.7..4.3).contains(&o), "observed order {o}");

@@ -352,7 +352,7 @@ fn flush_tiny(z: f64) -> f64 {
 /// `sin(pi a)` accurate near the integers (uses `1 - |a|`, exact for |a| in [0.5, 1]).
 fn sin_pi(a: f64) -> f64 {
     let r = a.abs();
-    let s = if r > 0.5 { (std::f64::consts::PI * (1.0 - r)).sin() } else { (std::f64::consts::PI * r).sin() };
+    let s = if r > 0.5 { libm::sin(std::f64::consts::PI * (1.0 - r)) } else { libm::sin(std::f64::consts::PI * r) };
     s.copysign(a)
 }
 
@@ -400,17 +400,17 @@ impl Coefficients {
         let dx = config.log_spacing;
         let k = -sin_pi(a) / std::f64::consts::PI;
         // Trapezoid weight of node s (ds = s dx).
-        let node_weight = |s: f64| k * dx * s * (a * s).exp() * (-(-s).exp_m1()).powf(a);
+        let node_weight = |s: f64| k * dx * s * libm::exp(a * s) * libm::pow(-libm::expm1(-s), a);
 
         let horizon_steps = (config.horizon / h).max(MIN_HORIZON_STEPS);
-        let x_min = (LUMP_TAU / horizon_steps).ln();
+        let x_min = libm::log(LUMP_TAU / horizon_steps);
         let max_modes = MAX_STATE_FLOATS - w_len - 1;
         let mut decay = Vec::new();
         let mut gain = Vec::new();
         let mut peak_gain = 0.0f64;
         for n in 0.. {
-            let s = (x_min + n as f64 * dx).exp();
-            let b = node_weight(s) * (-s * w_len as f64).exp();
+            let s = libm::exp(x_min + n as f64 * dx);
+            let b = node_weight(s) * libm::exp(-s * w_len as f64);
             peak_gain = peak_gain.max(b.abs());
             if s > 1.0 && b.abs() <= DROP_REL * peak_gain {
                 break;
@@ -423,38 +423,38 @@ impl Coefficients {
                     config.horizon
                 )));
             }
-            decay.push((-s).exp());
+            decay.push(libm::exp(-s));
             gain.push(b);
         }
 
         // Lumped mode: all trapezoid nodes below s_min, moment-matched.
         let (mut m0, mut m1) = (0.0, 0.0);
         for m in 1.. {
-            let s = (x_min - m as f64 * dx).exp();
+            let s = libm::exp(x_min - m as f64 * dx);
             let c = node_weight(s);
             m0 += c;
             m1 += c * s;
             if s < GEOMETRIC_BELOW {
                 // c(s) ~ s^{1+a}: the remaining nodes form geometric series.
-                let r0 = (-(1.0 + a) * dx).exp();
-                let r1 = (-(2.0 + a) * dx).exp();
-                m0 += c * r0 / -(-(1.0 + a) * dx).exp_m1();
-                m1 += c * s * r1 / -(-(2.0 + a) * dx).exp_m1();
+                let r0 = libm::exp(-(1.0 + a) * dx);
+                let r1 = libm::exp(-(2.0 + a) * dx);
+                m0 += c * r0 / -libm::expm1(-(1.0 + a) * dx);
+                m1 += c * s * r1 / -libm::expm1(-(2.0 + a) * dx);
                 break;
             }
         }
         let sigma = m1 / m0;
-        decay.push((-sigma).exp());
-        gain.push(m0 * (-sigma * w_len as f64).exp());
+        decay.push(libm::exp(-sigma));
+        gain.push(m0 * libm::exp(-sigma * w_len as f64));
 
         let all_finite = window_weights.iter().chain(&decay).chain(&gain).all(|v| v.is_finite());
-        let scale = h.powf(-a);
+        let scale = libm::pow(h, -a);
         if !all_finite || !scale.is_finite() {
             return Err(OperatorError(format!("bounded GL coefficients are not finite for order {order}, h = {h} s")));
         }
         // The fastest mode decays by e^{-s_max} per step.
-        let s_max = -decay.iter().fold(1.0f64, |m, &q| m.min(q)).ln();
-        let max_period = ((FLUSH_BELOW / DECAY_FLOOR).ln() / s_max).floor().max(1.0) as u64;
+        let s_max = -libm::log(decay.iter().fold(1.0f64, |m, &q| m.min(q)));
+        let max_period = (libm::log(FLUSH_BELOW / DECAY_FLOOR) / s_max).floor().max(1.0) as u64;
         let flush_period = 1 << max_period.ilog2();
         window_weights.reverse();
         Ok(Self { method, scale, window_weights, decay, gain, flush_period })

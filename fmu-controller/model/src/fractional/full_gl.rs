@@ -20,7 +20,7 @@ impl FullGl {
     pub fn new(kind: Kind, order: f64, h: f64) -> Result<Self, OperatorError> {
         check_order_and_step(order, h)?;
         let a = gl_exponent(kind, order);
-        Ok(Self { kind, order, h, scale: h.powf(-a), weights: vec![1.0], history: Vec::new() })
+        Ok(Self { kind, order, h, scale: libm::pow(h, -a), weights: vec![1.0], history: Vec::new() })
     }
 
     /// Pushes sample u_k and returns y_k.

@@ -50,7 +50,7 @@ fn input_samples(input: Input, h: f64, n: usize) -> Vec<f64> {
         .map(|k| {
             let t = k as f64 * h;
             match input {
-                Input::Smooth => (2.0 * std::f64::consts::PI * 0.2 * t).sin() + 0.5 * (1.3 * t).cos(),
+                Input::Smooth => libm::sin(2.0 * std::f64::consts::PI * 0.2 * t) + 0.5 * libm::cos(1.3 * t),
                 Input::Step => {
                     if t >= 0.5 - 1e-12 {
                         1.0
@@ -80,7 +80,7 @@ fn gamma(x: f64) -> f64 {
         1.505_632_735_149_311_6e-7,
     ];
     if x < 0.5 {
-        std::f64::consts::PI / ((std::f64::consts::PI * x).sin() * gamma(1.0 - x))
+        std::f64::consts::PI / (libm::sin(std::f64::consts::PI * x) * gamma(1.0 - x))
     } else {
         let x = x - 1.0;
         let mut s = C[0];
@@ -88,7 +88,7 @@ fn gamma(x: f64) -> f64 {
             s += c / (x + i as f64);
         }
         let t = x + G + 0.5;
-        (2.0 * std::f64::consts::PI).sqrt() * t.powf(x + 0.5) * (-t).exp() * s
+        (2.0 * std::f64::consts::PI).sqrt() * libm::pow(t, x + 0.5) * libm::exp(-t) * s
     }
 }
 
@@ -166,7 +166,7 @@ fn check_at_checkpoints(kind: Kind, order: f64, h: f64, n: usize, every: usize, 
     let u = input_samples(input, h, n);
     let w = gl_weights(a, n);
     let y_bounded = run_bounded(kind, order, h, &u);
-    let scale = h.powf(-a);
+    let scale = libm::pow(h, -a);
     let ks: Vec<usize> = (0..n).step_by(every).chain([n - 1]).collect();
     let y_ref: Vec<f64> = ks.iter().map(|&k| scale * (0..=k).map(|j| w[j] * u[k - j]).sum::<f64>()).collect();
     let y_b: Vec<f64> = ks.iter().map(|&k| y_bounded[k]).collect();
@@ -218,7 +218,7 @@ fn fractional_impulse_response_matches_gl_weights() {
             let a = gl_exponent(kind, order);
             let w = gl_weights(a, n);
             let mut op = BoundedGl::new(kind, order, h).unwrap();
-            let scale = h.powf(-a);
+            let scale = libm::pow(h, -a);
             let (mut max_rel, mut l1_err, mut l1) = (0.0f64, 0.0, 0.0);
             for (j, wj) in w.iter().enumerate() {
                 let w_hat = op.step(if j == 0 { 1.0 } else { 0.0 }) / scale;
@@ -244,7 +244,7 @@ fn fractional_impulse_response_matches_gl_weights() {
 
 /// D^a t^b = Gamma(b+1)/Gamma(b+1-a) t^(b-a), with a signed (a < 0: the integral I^{-a}).
 fn power_law_exact(a: f64, b: f64, t: f64) -> f64 {
-    gamma(b + 1.0) / gamma(b + 1.0 - a) * t.powf(b - a)
+    gamma(b + 1.0) / gamma(b + 1.0 - a) * libm::pow(t, b - a)
 }
 
 /// Error at t = 1 of the operator applied to samples of t^b. (b = a is avoided in the
@@ -256,12 +256,12 @@ fn power_law_error(kind: Kind, order: f64, b: f64, steps: usize, full: bool) -> 
     if full {
         let mut op = FullGl::new(kind, order, h).unwrap();
         for k in 0..=steps {
-            y = op.step((k as f64 * h).powf(b));
+            y = op.step(libm::pow(k as f64 * h, b));
         }
     } else {
         let mut op = BoundedGl::new(kind, order, h).unwrap();
         for k in 0..=steps {
-            y = op.step((k as f64 * h).powf(b));
+            y = op.step(libm::pow(k as f64 * h, b));
         }
     }
     (y - power_law_exact(a, b, 1.0)).abs()
@@ -274,7 +274,7 @@ fn fractional_closed_forms_converge_first_order() {
             for b in [0.0, 1.0, 1.5, 2.0] {
                 let errs: Vec<f64> =
                     [1000, 2000, 4000, 8000].iter().map(|&n| power_law_error(kind, order, b, n, false)).collect();
-                let rates: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+                let rates: Vec<f64> = errs.windows(2).map(|e| libm::log2(e[0] / e[1])).collect();
                 let exact = power_law_exact(gl_exponent(kind, order), b, 1.0);
                 if kind == Kind::Derivative && order == 1.0 && b <= 1.0 {
                     // The backward difference is exact on 1 and t at t = 1 (k >= 1).
@@ -371,7 +371,7 @@ fn fractional_state_is_bounded() {
     let mut op = BoundedGl::new(Kind::Integral, 0.6, 1e-3).unwrap();
     let before = op.state_len();
     for k in 0..100_000 {
-        op.step((k as f64 * 1e-3).sin());
+        op.step(libm::sin(k as f64 * 1e-3));
     }
     assert_eq!(op.state_len(), before);
     assert_eq!(op.steps(), 100_000);

@@ -351,7 +351,7 @@ impl Surface {
     fn step(&mut self, g: &SurfaceGains, surface: SurfaceReading, e: [f64; 3], edot: [f64; 3]) -> SurfaceOutput {
         let g1: [f64; 3] = std::array::from_fn(|i| g.c1[i] * sig(e[i], g.d_exp));
         let g2: [f64; 3] = std::array::from_fn(|i| match surface {
-            SurfaceReading::SignOutside => g.c2[i] * e[i].abs().powf(g.i_exp),
+            SurfaceReading::SignOutside => g.c2[i] * libm::pow(e[i].abs(), g.i_exp),
             SurfaceReading::SignInside => g.c2[i] * sig(e[i], g.i_exp),
         });
         let Some(op_g2) = self.int_g2.as_mut() else {
@@ -371,7 +371,7 @@ impl Surface {
         let int_g1 = step_axes(&mut self.int_g1, g1);
         let int_g2 = step_axes(op_g2, g2);
         let printed_t2 = self.t2_as_printed.as_mut().map(|op| {
-            let singular = e.map(|e| e.abs().max(g.singular_floor).powf(g.i_exp - 1.0));
+            let singular = e.map(|e| libm::pow(e.abs().max(g.singular_floor), g.i_exp - 1.0));
             step_axes(op, std::array::from_fn(|i| g.c2[i] * g.i_exp * singular[i]))
         });
         let output = SurfaceOutput {
@@ -585,8 +585,8 @@ mod tests {
             let (mut max_s, mut max_f) = (0.0f64, 0.0f64);
             for k in 0..20_000 {
                 let t = k as f64 * h;
-                let e = [0.1 * (1.3 * t).sin(), 0.05 * (0.7 * t).cos(), 0.02 * (2.1 * t).sin() + 0.01];
-                let edot = [0.13 * (1.3 * t).cos(), -0.035 * (0.7 * t).sin(), 0.042 * (2.1 * t).cos()];
+                let e = [0.1 * libm::sin(1.3 * t), 0.05 * libm::cos(0.7 * t), 0.02 * libm::sin(2.1 * t) + 0.01];
+                let edot = [0.13 * libm::cos(1.3 * t), -0.035 * libm::sin(0.7 * t), 0.042 * libm::cos(2.1 * t)];
                 let a = merged.step(&g, SurfaceReading::SignInside, e, edot);
                 let b = separate.step(&g, SurfaceReading::SignInside, e, edot);
                 for i in 0..3 {

@@ -255,10 +255,10 @@ mod tests {
         let mut area = 0.0;
         for k in 1..=200 {
             let y = d.step(1.0);
-            let exact = (1.0 / (tau + h)) * (tau / (tau + h)).powi(k - 1);
+            let exact = (1.0 / (tau + h)) * libm::pow(tau / (tau + h), f64::from(k - 1));
             assert!((y - exact).abs() < 1e-12 * exact.max(1.0));
             let t = (k - 1) as f64 * h;
-            let continuous = (-t / tau).exp() / tau;
+            let continuous = libm::exp(-t / tau) / tau;
             assert!((y - continuous).abs() < 0.06 * (1.0 / tau), "k={k}: {y} vs {continuous}");
             area += y * h;
         }

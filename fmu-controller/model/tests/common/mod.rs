@@ -54,7 +54,7 @@ impl MiniQuad {
         if t < 10.0 {
             return ([0.0, 0.0, 0.049], [0.0; 3]);
         }
-        let s = (w * (t - 10.0)).sin();
+        let s = libm::sin(w * (t - 10.0));
         ([self.com_amplitude * s, 0.0, 0.049], [-self.com_amplitude * w * w * s, 0.0, 0.0])
     }
 
