@@ -1,5 +1,5 @@
-//! The FMU archive: a reproducible zip with `modelDescription.xml` and
-//! `binaries/<platform>/<modelIdentifier>.so` (FMI 2.0: `linux64`, FMI 3.0: `x86_64-linux`).
+//! The FMU archive: a reproducible zip with `modelDescription.xml` and one binary per platform,
+//! `binaries/<platform>/<modelIdentifier>.<so|dll>` (the folders of [`crate::platforms`]).
 
 use std::fs;
 use std::io::{Cursor, Read, Write};
@@ -44,18 +44,39 @@ pub fn entries(model_identifier: &str, model_description_xml: &str, library: Vec
     entries_for(FmiVersion::Fmi2, model_identifier, model_description_xml, library)
 }
 
-/// The entries of the FMU `model_identifier` of FMI version `version`, in archive order.
+/// The entries of the FMU `model_identifier` of FMI version `version` with its x86-64 Linux
+/// binary only, in archive order.
 pub fn entries_for(
     version: FmiVersion,
     model_identifier: &str,
     model_description_xml: &str,
     library: Vec<u8>,
 ) -> Vec<Entry> {
-    let platform = version.platform();
-    vec![
-        Entry { name: "modelDescription.xml".into(), contents: model_description_xml.as_bytes().to_vec(), mode: 0o644 },
-        Entry { name: format!("binaries/{platform}/{model_identifier}.so"), contents: library, mode: 0o755 },
-    ]
+    let binary = Binary { folder: version.platform(), file_name: format!("{model_identifier}.so"), contents: library };
+    entries_with_binaries(model_description_xml, vec![binary])
+}
+
+/// One platform's binary of an FMU: `binaries/<folder>/<file_name>`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Binary {
+    /// The platform folder (`linux64`, `win64`, `x86_64-linux`, ...).
+    pub folder: &'static str,
+    /// `<modelIdentifier>.so` or `<modelIdentifier>.dll`.
+    pub file_name: String,
+    pub contents: Vec<u8>,
+}
+
+/// The entries of an FMU with `binaries`, in archive order: the description, then the
+/// binaries in the order given.
+pub fn entries_with_binaries(model_description_xml: &str, binaries: Vec<Binary>) -> Vec<Entry> {
+    let description =
+        Entry { name: "modelDescription.xml".into(), contents: model_description_xml.as_bytes().to_vec(), mode: 0o644 };
+    let binaries = binaries.into_iter().map(|b| Entry {
+        name: format!("binaries/{}/{}", b.folder, b.file_name),
+        contents: b.contents,
+        mode: 0o755,
+    });
+    std::iter::once(description).chain(binaries).collect()
 }
 
 /// The zip archive of `entries`, byte-for-byte reproducible: deflate, a fixed timestamp
@@ -138,14 +159,19 @@ pub fn write_fmu_for(
     model_description_xml: &str,
     library: Vec<u8>,
 ) -> Result<(PathBuf, u64), String> {
-    let entries = entries_for(version, model_identifier, model_description_xml, library);
-    let bytes = archive(&entries)?;
+    write_entries(out_dir, model_identifier, &entries_for(version, model_identifier, model_description_xml, library))
+}
+
+/// Writes `<out_dir>/<model_identifier>.fmu` holding `entries` (through a temporary file, so a
+/// failed run never leaves a truncated FMU), verifies it and returns its path and size.
+pub fn write_entries(out_dir: &Path, model_identifier: &str, entries: &[Entry]) -> Result<(PathBuf, u64), String> {
+    let bytes = archive(entries)?;
     fs::create_dir_all(out_dir).map_err(|e| format!("creating {}: {e}", out_dir.display()))?;
     let path = out_dir.join(format!("{model_identifier}.fmu"));
     let partial = out_dir.join(format!(".{model_identifier}.fmu.partial"));
     fs::write(&partial, &bytes).map_err(|e| format!("writing {}: {e}", partial.display()))?;
     fs::rename(&partial, &path).map_err(|e| format!("renaming {} to {}: {e}", partial.display(), path.display()))?;
     let written = fs::read(&path).map_err(|e| format!("reading back {}: {e}", path.display()))?;
-    verify(&written, &entries).map_err(|e| format!("{}: {e}", path.display()))?;
+    verify(&written, entries).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok((path, written.len() as u64))
 }

@@ -13,6 +13,7 @@
 pub mod cross_check;
 pub mod descriptions;
 pub mod fmu;
+pub mod platforms;
 pub mod registry;
 pub mod workspace;
 pub mod xml;

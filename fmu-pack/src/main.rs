@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_pack::descriptions::{self, Written};
-use fmu_pack::fmu::FmiVersion;
 use fmu_pack::registry::{self, Entry};
+use fmu_pack::platforms::{self, Platform};
 use fmu_pack::{fmu, workspace, xml, xml3};
 
 const USAGE: &str = "\
@@ -24,6 +24,7 @@ Commands:
   descriptions  Write (or --check) the committed modelDescription/<modelIdentifier>.xml files
   list          List the registered FMUs
   cross-check   Write the FMI Cross-Check packages of every FMU
+  cargo         Run cargo for a foreign platform with the toolchain that builds it (tests under Wine, qemu)
   help          Print this help, or the help of a command
 
 Run 'fmu-pack <COMMAND> --help' for the options of a command.";
@@ -41,7 +42,11 @@ Options:
                       (FMI 3.0) (default: dist/ at the workspace root)
   --debug             Use the debug profile instead of --release
   --no-cargo          Do not run cargo build: package the libraries already built
-  --target-dir DIR    Cargo target directory (default: CARGO_TARGET_DIR, or what cargo metadata says)
+  --target-dir DIR    Cargo target directory (default: CARGO_TARGET_DIR, or what cargo metadata says);
+                      foreign platforms build into DIR/cross/<rust target>/
+  --platforms LIST    all (default), host, or a comma-separated list of linux64, win64,
+                      aarch64-linux (FMI 3.0 only: FMI 2.0 has no folder for it); the
+                      FMU_PACK_PLATFORMS variable sets the default
   -h, --help          Print this help";
 
 const DESCRIPTIONS_USAGE: &str = "\
@@ -73,6 +78,20 @@ Options:
   --out DIR     Root of the cross-check repository to write
   --fmus DIR    Folder of the current <modelIdentifier>.fmu files (default: dist/ at the workspace root)
   -h, --help    Print this help";
+
+const CARGO_USAGE: &str = "\
+Run cargo for a foreign platform, with the toolchain `fmu-pack build` uses for it: adds
+--target and --target-dir <target>/cross (and -Zbuild-std with Debian's Rust), and for tests
+the runner (scripts/wine-run for win64, qemu-aarch64 for aarch64-linux) and bindgen's clang
+include folder.
+
+Usage: fmu-pack cargo --platform NAME -- CARGO_ARGS...
+
+Example: fmu-pack cargo --platform win64 -- test --release -p fmu-plant --test conformance
+
+Options:
+  --platform NAME   win64 or aarch64-linux
+  -h, --help        Print this help";
 
 /// Why a command stopped.
 #[derive(Debug)]
@@ -121,6 +140,7 @@ fn run(args: Vec<OsString>) -> CommandResult {
         "descriptions" => descriptions(args),
         "list" => list(args),
         "cross-check" => cross_check(args),
+        "cargo" => cross_cargo(args),
         "-h" | "--help" => {
             args.finish("")?;
             println!("{USAGE}");
@@ -135,6 +155,7 @@ fn run(args: Vec<OsString>) -> CommandResult {
                 Some("descriptions") => DESCRIPTIONS_USAGE,
                 Some("list") => LIST_USAGE,
                 Some("cross-check") => CROSS_CHECK_USAGE,
+                Some("cargo") => CARGO_USAGE,
                 Some(other) => return Err(Failure::Usage(format!("unknown command '{other}'"), "")),
             };
             println!("{text}");
@@ -236,11 +257,13 @@ fn unknown(arg: Arg, command: &'static str) -> Failure {
 fn build(mut args: Args) -> CommandResult {
     const CMD: &str = "build";
     let (mut out, mut debug, mut no_cargo, mut target_dir, mut names) = (None, false, false, None, Vec::new());
+    let mut selection = std::env::var(platforms::PLATFORMS_VARIABLE).ok().filter(|s| !s.trim().is_empty());
     while let Some(arg) = args.next(CMD)? {
         match arg {
             Arg::Long(name, inline) => match name.as_str() {
                 "out" => out = Some(PathBuf::from(args.value(&name, inline, CMD)?)),
                 "target-dir" => target_dir = Some(PathBuf::from(args.value(&name, inline, CMD)?)),
+                "platforms" => selection = Some(args.value(&name, inline, CMD)?),
                 "debug" => {
                     flag_without_value(&name, inline, CMD)?;
                     debug = true;
@@ -259,6 +282,7 @@ fn build(mut args: Args) -> CommandResult {
     }
     registry::check()?;
     let selected = registry::select(&names).map_err(|e| Failure::Usage(e, CMD))?;
+    let platforms = platforms::parse(selection.as_deref().unwrap_or("all")).map_err(|e| Failure::Usage(e, CMD))?;
     let root = workspace::root()?;
 
     // Describe first: a broken variable table fails before a long build.
@@ -273,34 +297,92 @@ fn build(mut args: Args) -> CommandResult {
     }
 
     let packages: Vec<&str> = selected.iter().map(|e| e.library.package).collect::<BTreeSet<_>>().into_iter().collect();
-    if !no_cargo {
-        workspace::cargo_build(&root, &packages, !debug, target_dir.as_deref())?;
-    }
     let target_dir = match target_dir {
         Some(dir) => dir,
         None => workspace::target_dir(&root)?,
     };
-    let profile_dir = target_dir.join(if debug { "debug" } else { "release" });
+    let profile = if debug { "debug" } else { "release" };
+    if !no_cargo {
+        workspace::cargo_build(&root, &packages, !debug, Some(&target_dir))?;
+    }
+    for platform in platforms.iter().filter(|p| !p.is_host()) {
+        if !no_cargo {
+            let toolchain = platforms::toolchain(platform)?;
+            workspace::cross_build(&root, &packages, platform, &toolchain, !debug, &target_dir)?;
+        }
+    }
+    let library_dir = |platform: &Platform| {
+        if platform.is_host() {
+            target_dir.join(profile)
+        } else {
+            target_dir.join("cross").join(platform.rust_target).join(profile)
+        }
+    };
     let out = out.unwrap_or_else(|| root.join("dist"));
 
     for (entry, description, text, text3) in fmus {
-        let library_path = profile_dir.join(entry.library.file_name);
-        let library = fs::read(&library_path).map_err(|e| {
-            let hint = if no_cargo { " (built? try without --no-cargo)" } else { "" };
-            format!(
-                "reading the library of FMU '{}' ({}): {}: {e}{hint}",
-                entry.model_identifier(),
-                entry.library.package,
-                library_path.display()
-            )
-        })?;
-        let (path, size) = fmu::write_fmu(&out, entry.model_identifier(), &text, library.clone())?;
+        let mut fmi2_binaries = Vec::new();
+        let mut fmi3_binaries = Vec::new();
+        for platform in &platforms {
+            let library_path = library_dir(platform).join(platform.library_file_name(entry.library.package));
+            let library = fs::read(&library_path).map_err(|e| {
+                let hint = if no_cargo { " (built? try without --no-cargo)" } else { "" };
+                format!(
+                    "reading the {} library of FMU '{}' ({}): {}: {e}{hint}",
+                    platform.name,
+                    entry.model_identifier(),
+                    entry.library.package,
+                    library_path.display()
+                )
+            })?;
+            let file_name = platform.binary_name(entry.model_identifier());
+            if let Some(folder) = platform.fmi2_folder {
+                fmi2_binaries.push(fmu::Binary { folder, file_name: file_name.clone(), contents: library.clone() });
+            }
+            fmi3_binaries.push(fmu::Binary { folder: platform.fmi3_folder, file_name, contents: library });
+        }
+        let id = entry.model_identifier();
+        let (path, size) = fmu::write_entries(&out, id, &fmu::entries_with_binaries(&text, fmi2_binaries))?;
         println!("{}  {size} bytes  {}", path.display(), description.guid);
-        let fmi3_out = out.join("fmi3");
-        let (path, size) = fmu::write_fmu_for(FmiVersion::Fmi3, &fmi3_out, entry.model_identifier(), &text3, library)?;
+        let fmi3 = fmu::entries_with_binaries(&text3, fmi3_binaries);
+        let (path, size) = fmu::write_entries(&out.join("fmi3"), id, &fmi3)?;
         println!("{}  {size} bytes  {}", path.display(), description.guid);
     }
     Ok(())
+}
+
+fn cross_cargo(mut args: Args) -> CommandResult {
+    const CMD: &str = "cargo";
+    let mut platform = None;
+    let mut cargo_args = Vec::new();
+    while let Some(arg) = args.next(CMD)? {
+        match arg {
+            Arg::Long(name, inline) if name == "platform" => platform = Some(args.value(&name, inline, CMD)?),
+            Arg::Long(name, None) if name == "help" => return help(CARGO_USAGE),
+            Arg::Short('h') if cargo_args.is_empty() => return help(CARGO_USAGE),
+            Arg::Positional(value) if args.only_positionals => cargo_args.push(value),
+            arg => return Err(unknown(arg, CMD)),
+        }
+    }
+    let name = platform.ok_or_else(|| Failure::Usage("--platform NAME is required".into(), CMD))?;
+    let platform = platforms::ALL
+        .iter()
+        .copied()
+        .find(|p| p.name == name && !p.is_host())
+        .ok_or_else(|| Failure::Usage(format!("'{name}' is not a foreign platform (win64, aarch64-linux)"), CMD))?;
+    if cargo_args.is_empty() {
+        return Err(Failure::Usage("no cargo arguments after --".into(), CMD));
+    }
+    let root = workspace::root()?;
+    let toolchain = platforms::toolchain(platform)?;
+    let target_dir = workspace::target_dir(&root)?.join("cross");
+    let subcommand = cargo_args.remove(0);
+    let mut runner = platforms::cargo_command(&toolchain, platform, &target_dir, &subcommand);
+    runner.args(&cargo_args).current_dir(&root);
+    runner.envs(platforms::test_environment(platform, &root));
+    eprintln!("running {runner:?}");
+    let status = runner.status().map_err(|e| format!("running cargo for {}: {e}", platform.name))?;
+    if status.success() { Ok(()) } else { Err(Failure::Reported) }
 }
 
 fn descriptions(mut args: Args) -> CommandResult {
@@ -390,7 +472,7 @@ fn list(mut args: Args) -> CommandResult {
             let description = entry.describe()?;
             Ok([
                 entry.model_identifier().to_string(),
-                format!("{} ({})", entry.library.package, entry.library.file_name),
+                format!("{} ({})", entry.library.package, platforms::LINUX64.library_file_name(entry.library.package)),
                 description.guid,
                 description.variables.len().to_string(),
             ])

@@ -1,7 +1,8 @@
 //! The FMUs this workspace produces.
 //!
 //! Each [`Library`] is one cdylib crate of the workspace; it provides one or more FMUs. Its
-//! shared library is copied into each of its FMUs as `binaries/linux64/<modelIdentifier>.so`,
+//! shared library, built for each platform, is copied into each of its FMUs as
+//! `binaries/<platform>/<modelIdentifier>.<so|dll>`,
 //! next to that FMU's own modelDescription.xml (the library tells its models apart by the
 //! GUID that `fmi2Instantiate` receives).
 //!
@@ -86,10 +87,9 @@ fn model_identifier<M: Model>() -> &'static str {
 /// One cdylib crate of the workspace and the FMUs it provides.
 #[derive(Debug)]
 pub struct Library {
-    /// Cargo package name: `cargo build -p <package> --lib`.
+    /// Cargo package name: `cargo build -p <package> --lib`; the file name of its shared library
+    /// on each platform follows from it (`Platform::library_file_name`).
     pub package: &'static str,
-    /// File name of the built shared library in `<target-dir>/<profile>/`.
-    pub file_name: &'static str,
     pub models: &'static [FmuModel],
 }
 
@@ -100,17 +100,17 @@ pub struct Library {
 /// - another model of an existing library: one more `fmu::<Type>()` in its `models`;
 /// - a new library: one more `Library { .. }` line.
 pub const LIBRARIES: &[Library] = &[
-    Library { package: "fmu-example", file_name: "libfmu_example.so", models: &[fmu::<fmi2::example::Oscillator>()] },
+    Library { package: "fmu-example", models: &[fmu::<fmi2::example::Oscillator>()] },
     // The plant.
     Library {
         package: "fmu-plant",
-        file_name: "libfmu_plant.so",
+       
         models: &[fmu::<aerial_manipulator::fmu::AerialManipulatorFmu>()],
     },
     // The three controllers from one library: the law is picked from the GUID.
     Library {
         package: "fmu-controller",
-        file_name: "libfmu_controller.so",
+       
         models: &[
             fmu::<controllers::fmu::FoftsmcFmu>(),
             fmu::<controllers::fmu::FtsmcFmu>(),
@@ -118,7 +118,7 @@ pub const LIBRARIES: &[Library] = &[
         ],
     },
     // Measurement noise between plant and controller.
-    Library { package: "fmu-sensors", file_name: "libfmu_sensors.so", models: &[fmu::<sensors::Sensors>()] },
+    Library { package: "fmu-sensors", models: &[fmu::<sensors::Sensors>()] },
 ];
 
 /// An FMU of the registry together with the library that provides it.
@@ -203,11 +203,8 @@ pub fn check() -> Result<(), String> {
         if library.models.is_empty() {
             return Err(format!("library '{}' provides no FMU", library.package));
         }
-        if !library.file_name.ends_with(".so") || library.file_name.contains('/') {
-            return Err(format!(
-                "library file name '{}' of '{}' is not a .so file name",
-                library.file_name, library.package
-            ));
+        if library.package.is_empty() || !library.package.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+            return Err(format!("library package name '{}' is not a cargo package name", library.package));
         }
     }
     Ok(())
@@ -223,13 +220,6 @@ mod tests {
         assert!(entries().iter().any(|e| e.model_identifier() == "Oscillator"));
         for entry in entries() {
             entry.describe().unwrap();
-        }
-    }
-
-    #[test]
-    fn library_file_names_follow_cargo_convention() {
-        for library in LIBRARIES {
-            assert_eq!(library.file_name, format!("lib{}.so", library.package.replace('-', "_")));
         }
     }
 

@@ -5,6 +5,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+use crate::platforms::{self, Platform, Toolchain};
+
 /// The workspace root: the nearest directory above the current one whose Cargo.toml has a
 /// `[workspace]` table and which holds `fmu-pack/`; otherwise the workspace this binary was
 /// built from.
@@ -101,6 +103,33 @@ pub fn cargo_build(root: &Path, packages: &[&str], release: bool, target_dir: Op
     let status = command.status().map_err(|e| format!("running cargo build: {e}"))?;
     if !status.success() {
         return Err(format!("cargo build failed ({status})"));
+    }
+    Ok(())
+}
+
+/// Builds the libraries of `packages` for the foreign `platform` with `toolchain`, into
+/// `<target_dir>/cross/<rust target>/<profile>/`.
+pub fn cross_build(
+    root: &Path,
+    packages: &[&str],
+    platform: &Platform,
+    toolchain: &Toolchain,
+    release: bool,
+    target_dir: &Path,
+) -> Result<(), String> {
+    let mut command = platforms::cargo_command(toolchain, platform, &target_dir.join("cross"), "build");
+    command.current_dir(root);
+    if release {
+        command.arg("--release");
+    }
+    for package in packages {
+        command.args(["-p", package]);
+    }
+    command.arg("--lib");
+    eprintln!("running {command:?} ({} binaries, toolchain: {toolchain:?})", platform.name);
+    let status = command.status().map_err(|e| format!("running cargo build for {}: {e}", platform.name))?;
+    if !status.success() {
+        return Err(format!("cargo build for {} ({}) failed ({status})", platform.name, platform.rust_target));
     }
     Ok(())
 }
