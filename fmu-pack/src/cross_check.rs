@@ -157,12 +157,9 @@ fn sensor_inputs(n: usize) -> Result<Table, String> {
         .iter()
         .map(|name| {
             let plant_output = name.strip_suffix("_true").unwrap_or(name);
-            measured
-                .names
-                .iter()
-                .position(|m| *m == plant_output)
-                .map(|i| i + 1)
-                .ok_or_else(|| format!("Sensors input '{name}': the controller receives no plant output '{plant_output}'"))
+            measured.names.iter().position(|m| *m == plant_output).map(|i| i + 1).ok_or_else(|| {
+                format!("Sensors input '{name}': the controller receives no plant output '{plant_output}'")
+            })
         })
         .collect::<Result<Vec<usize>, String>>()?;
     let rows = measured.rows.iter().map(|row| with_time(row[0], columns.iter().map(|&i| row[i]).collect())).collect();

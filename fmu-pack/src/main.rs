@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_pack::descriptions::{self, Written};
-use fmu_pack::registry::{self, Entry};
 use fmu_pack::platforms::{self, Platform};
+use fmu_pack::registry::{self, Entry};
 use fmu_pack::{fmu, workspace, xml, xml3};
 
 const USAGE: &str = "\

@@ -143,15 +143,13 @@ fn has_std(rustc: &Path, target: &str) -> bool {
         return false;
     }
     let dir = PathBuf::from(String::from_utf8_lossy(&output.stdout).trim());
-    std::fs::read_dir(dir).is_ok_and(|entries| {
-        entries.flatten().any(|e| e.file_name().to_string_lossy().starts_with("libstd-"))
-    })
+    std::fs::read_dir(dir)
+        .is_ok_and(|entries| entries.flatten().any(|e| e.file_name().to_string_lossy().starts_with("libstd-")))
 }
 
 /// Whether `program` is an executable on the PATH.
 fn on_path(program: &str) -> bool {
-    std::env::var_os("PATH")
-        .is_some_and(|path| std::env::split_paths(&path).any(|dir| dir.join(program).is_file()))
+    std::env::var_os("PATH").is_some_and(|path| std::env::split_paths(&path).any(|dir| dir.join(program).is_file()))
 }
 
 /// The toolchain that builds `platform`'s binaries here, or what to install.

@@ -102,15 +102,11 @@ pub struct Library {
 pub const LIBRARIES: &[Library] = &[
     Library { package: "fmu-example", models: &[fmu::<fmi2::example::Oscillator>()] },
     // The plant.
-    Library {
-        package: "fmu-plant",
-       
-        models: &[fmu::<aerial_manipulator::fmu::AerialManipulatorFmu>()],
-    },
+    Library { package: "fmu-plant", models: &[fmu::<aerial_manipulator::fmu::AerialManipulatorFmu>()] },
     // The three controllers from one library: the law is picked from the GUID.
     Library {
         package: "fmu-controller",
-       
+
         models: &[
             fmu::<controllers::fmu::FoftsmcFmu>(),
             fmu::<controllers::fmu::FtsmcFmu>(),
@@ -203,7 +199,9 @@ pub fn check() -> Result<(), String> {
         if library.models.is_empty() {
             return Err(format!("library '{}' provides no FMU", library.package));
         }
-        if library.package.is_empty() || !library.package.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') {
+        if library.package.is_empty()
+            || !library.package.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
             return Err(format!("library package name '{}' is not a cargo package name", library.package));
         }
     }

@@ -33,7 +33,10 @@ STANDARDS = pytest.mark.parametrize(
 @STANDARDS
 def test_layout(dist, fmu_name, folder, platform, version):
     with zipfile.ZipFile(dist / folder / f"{fmu_name}.fmu") as z:
-        assert z.namelist() == ["modelDescription.xml", f"binaries/{platform}/{fmu_name}.so"]
+        names = z.namelist()
+        assert names[0] == "modelDescription.xml"
+        # The host binary first; the other platforms' are checked in test_platforms.py.
+        assert names[1] == f"binaries/{platform}/{fmu_name}.so"
         committed = (REPO / "modelDescription" / folder / f"{fmu_name}.xml").read_bytes()
         assert z.read("modelDescription.xml") == committed, "modelDescription/ is stale"
         assert f'fmiVersion="{version}"'.encode() in committed

@@ -18,6 +18,7 @@ import functools
 import os
 import pathlib
 import shutil
+import struct
 import subprocess
 import zipfile
 
@@ -124,6 +125,33 @@ def run_loop(platform: str, dist, tmp, drivers, controller: str, stop=40.0, save
     return out
 
 
+def plant_output_names(dist) -> list[str]:
+    md = read_model_description(str(dist / "AerialManipulator.fmu"))
+    return [v.name for v in md.modelVariables if v.causality == "output"]
+
+
+def rows_equal_reference(output: str, names: list[str], controller: str) -> None:
+    """The driver's rows equal the committed reference (tests/reference/<controller>.csv, every
+    50 ms, exact %.17g values) in every plant output the reference holds."""
+    with open(REPO / "tests" / "reference" / f"{controller}.csv") as f:
+        header = f.readline().strip().split(",")
+        f.readline()  # units
+        reference = {round(float(r[0]) * 1000): r for r in (line.strip().split(",") for line in f)}
+    checked = 0
+    for line in output.splitlines():
+        if not line.startswith("row "):
+            continue
+        _, t, *values = line.split()
+        ref = reference[round(float(t) * 1000)]
+        for name, hex_bits in zip(names, values):
+            if name in header:
+                got = struct.unpack(">d", bytes.fromhex(hex_bits))[0]
+                want = float(ref[header.index(name)])
+                assert got == want, f"{controller} {name} at t = {t} s: {got!r} != reference {want!r}"
+                checked += 1
+    assert checked >= 800 * 20, checked
+
+
 def first_difference(a: str, b: str) -> str:
     for la, lb in zip(a.splitlines(), b.splitlines()):
         if la != lb:
@@ -142,6 +170,7 @@ def test_closed_loop_bit_identical_to_linux(dist, drivers, work, controller, pla
     host = run_loop(HOST[fmi], dist, work, drivers, controller)
     foreign = run_loop(platform, dist, work, drivers, controller)
     assert len(host.splitlines()) == 40_000 // 50 + 2
+    rows_equal_reference(host, plant_output_names(dist), controller)
     assert foreign == host, f"{platform} differs from {HOST[fmi]} for {controller}: {first_difference(foreign, host)}"
 
 
@@ -189,3 +218,43 @@ def test_tools_present():
         pytest.skip("FMUs built for the host only (FMU_PACK_PLATFORMS=host)")
     for tool in ("gcc", "x86_64-w64-mingw32-gcc", "aarch64-linux-gnu-gcc", "wine", "qemu-aarch64"):
         assert shutil.which(tool), f"{tool} not found: run scripts/setup"
+
+
+def pe_exports(dll: pathlib.Path) -> set[str]:
+    """The names in a PE file's export table (objdump -p)."""
+    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True, check=True)
+    names, in_table = set(), False
+    for line in out.stdout.splitlines():
+        if line.startswith("[Ordinal/Name Pointer] Table"):
+            in_table = True
+        elif in_table and line.strip().startswith("["):
+            names.add(line.split()[-1])
+        elif in_table and not line.strip():
+            break
+    return names
+
+
+def pe_imports(dll: pathlib.Path) -> set[str]:
+    out = subprocess.run(["x86_64-w64-mingw32-objdump", "-p", str(dll)], capture_output=True, text=True, check=True)
+    return {line.split(":", 1)[1].strip().lower() for line in out.stdout.splitlines() if "DLL Name:" in line}
+
+
+def elf_exports(so: pathlib.Path) -> set[str]:
+    out = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True)
+    return {p[2].split("@")[0] for p in (line.split() for line in out.stdout.splitlines()) if p[1] not in ("w", "U")}
+
+
+# Windows system DLLs a Windows 10 machine has; nothing else may be imported (no mingw runtime
+# DLL that a user would have to install).
+SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll", "advapi32.dll",
+               "msvcrt.dll", "api-ms-win-core-synch-l1-2-0.dll", "bcrypt.dll", "shell32.dll", "ole32.dll"}
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_windows_binaries_export_what_linux_exports_and_import_only_system_dlls(dist, fmu_names, work, fmi):
+    host, windows = HOST[fmi], {2: "win64", 3: "x86_64-windows"}[fmi]
+    for name in fmu_names:
+        folder = unpacked(fmu_path(dist, name, fmi), work)
+        so, dll = binary(folder, host, name), binary(folder, windows, name)
+        assert pe_exports(dll) == elf_exports(so), name
+        assert pe_imports(dll) <= SYSTEM_DLLS, f"{name}: imports {sorted(pe_imports(dll) - SYSTEM_DLLS)}"

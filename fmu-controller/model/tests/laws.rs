@@ -82,8 +82,9 @@ fn ftsmc_surface_on_its_sliding_dynamics() {
     params.position.h2 = [0.0; 3];
     let g = params.position;
     let f = |e: f64| -(g.c1[0] * sig(e, g.d_exp) + g.c2[0] * sig(e, g.i_exp));
-    let fprime =
-        |e: f64| -(g.c1[0] * g.d_exp * libm::pow(e.abs(), g.d_exp - 1.0) + g.c2[0] * g.i_exp * libm::pow(e.abs(), g.i_exp - 1.0));
+    let fprime = |e: f64| {
+        -(g.c1[0] * g.d_exp * libm::pow(e.abs(), g.d_exp - 1.0) + g.c2[0] * g.i_exp * libm::pow(e.abs(), g.i_exp - 1.0))
+    };
     let mut law = Foftsmc::new(params, H).unwrap();
     let r = Reference::default();
     let mut e: f64 = 0.3;

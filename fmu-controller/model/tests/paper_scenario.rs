@@ -32,7 +32,11 @@ fn assert_converged(name: &str, trace: &Trace) {
     assert!(last >= T_END - 2.0 * H, "{name}: stopped (diverged) at t = {last}");
     let m = trace.final_measurement;
     assert!((m.position_world[2] + 1.0).abs() < 0.02, "{name}: final position {:?}", m.position_world);
-    assert!(libm::hypot(m.position_world[0], m.position_world[1]) < 0.3, "{name}: final position {:?}", m.position_world);
+    assert!(
+        libm::hypot(m.position_world[0], m.position_world[1]) < 0.3,
+        "{name}: final position {:?}",
+        m.position_world
+    );
     let s = stats(trace, 0.0);
     // bounded: within 0.3 m and 0.2 rad of the reference over the whole flight
     for i in 0..3 {
