@@ -206,6 +206,7 @@ static unsigned char *serialize(Fmu *f, size_t *size) {
     else check(f->get_state3(f->instance, &state), "fmi3GetFMUState");
     check(f->state_size(f->instance, state, size), "SerializedFMUStateSize");
     unsigned char *bytes = malloc(*size);
+    if (!bytes) die("out of memory for a state of %zu bytes", *size);
     if (f->fmi == 2) check(f->serialize2(f->instance, state, (char *)bytes, *size), "fmi2SerializeFMUstate");
     else check(f->serialize3(f->instance, state, bytes, *size), "fmi3SerializeFMUState");
     return bytes;
@@ -289,36 +290,40 @@ int main(int argc, char **argv) {
     check(plant.exit_init(plant.instance), "ExitInitializationMode (plant)");
     check(controller.exit_init(controller.instance), "ExitInitializationMode (controller)");
 
-    long k0 = 0;
+    /* The state file, the same on every platform: int64 step, uint64 sizes of the plant's and
+     * the controller's serialized states (little-endian on all three platforms), the states. */
+    int64_t k0 = 0;
     if (load_file[0]) {
         FILE *f = fopen(load_file, "rb");
         if (!f) die("cannot open %s", load_file);
-        size_t sizes[2];
+        uint64_t sizes[2];
         if (fread(&k0, sizeof k0, 1, f) != 1 || fread(sizes, sizeof sizes, 1, f) != 1) die("%s: bad header", load_file);
         unsigned char *bytes[2];
         for (int i = 0; i < 2; i++) {
-            bytes[i] = malloc(sizes[i]);
-            if (fread(bytes[i], 1, sizes[i], f) != sizes[i]) die("%s: truncated", load_file);
+            if (sizes[i] > ((uint64_t)1 << 30)) die("%s: state size %" PRIu64 " is implausible", load_file, sizes[i]);
+            bytes[i] = malloc((size_t)sizes[i]);
+            if (!bytes[i] || fread(bytes[i], 1, (size_t)sizes[i], f) != sizes[i]) die("%s: truncated", load_file);
         }
         fclose(f);
-        restore(&plant, bytes[0], sizes[0]);
-        restore(&controller, bytes[1], sizes[1]);
+        restore(&plant, bytes[0], (size_t)sizes[0]);
+        restore(&controller, bytes[1], (size_t)sizes[1]);
         free(bytes[0]);
         free(bytes[1]);
     }
 
     uint64_t hash = 0xcbf29ce484222325ULL;
-    long steps = (long)(stop / h + 0.5);
-    long save_step = save_time >= 0.0 ? (long)(save_time / h + 0.5) : -1;
-    for (long k = k0; k < steps; k++) {
+    int64_t steps = (int64_t)(stop / h + 0.5);
+    int64_t save_step = save_time >= 0.0 ? (int64_t)(save_time / h + 0.5) : -1;
+    for (int64_t k = k0; k < steps; k++) {
         double t = (double)k * h;
         if (k == save_step) {
             size_t sizes[2];
             unsigned char *bytes[2] = {serialize(&plant, &sizes[0]), serialize(&controller, &sizes[1])};
+            uint64_t header_sizes[2] = {sizes[0], sizes[1]};
             FILE *f = fopen(save_file, "wb");
             if (!f) die("cannot write %s", save_file);
             fwrite(&k, sizeof k, 1, f);
-            fwrite(sizes, sizeof sizes, 1, f);
+            fwrite(header_sizes, sizeof header_sizes, 1, f);
             fwrite(bytes[0], 1, sizes[0], f);
             fwrite(bytes[1], 1, sizes[1], f);
             fclose(f);

@@ -50,7 +50,7 @@ def fmu_path(dist: pathlib.Path, name: str, fmi: int) -> pathlib.Path:
 
 def platform_path(platform: str, path: pathlib.Path) -> str:
     """A path as the driver on `platform` sees it (Wine maps / to drive Z:)."""
-    return f"Z:{path}" if PLATFORMS[platform][3] else str(path)
+    return f"Z:{path}" if PLATFORMS[platform][1] == ".dll" else str(path)
 
 
 @pytest.fixture(scope="session")
