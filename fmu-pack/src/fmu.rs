@@ -1,5 +1,6 @@
 //! The FMU archive: a reproducible zip with `modelDescription.xml` and
-//! `binaries/<platform>/<modelIdentifier>.so` (FMI 2.0: `linux64`, FMI 3.0: `x86_64-linux`).
+//! `binaries/<platform>/<modelIdentifier>.so` (FMI 2.0: `linux64`, FMI 3.0: `x86_64-linux`); `fmu-pack build`
+//! adds `documentation/` ([`crate::documentation`]).
 
 use std::fs;
 use std::io::{Cursor, Read, Write};
@@ -138,14 +139,18 @@ pub fn write_fmu_for(
     model_description_xml: &str,
     library: Vec<u8>,
 ) -> Result<(PathBuf, u64), String> {
-    let entries = entries_for(version, model_identifier, model_description_xml, library);
-    let bytes = archive(&entries)?;
+    write_entries(out_dir, model_identifier, &entries_for(version, model_identifier, model_description_xml, library))
+}
+
+/// Writes `entries` as `<out_dir>/<model_identifier>.fmu`, as [`write_fmu`] does.
+pub fn write_entries(out_dir: &Path, model_identifier: &str, entries: &[Entry]) -> Result<(PathBuf, u64), String> {
+    let bytes = archive(entries)?;
     fs::create_dir_all(out_dir).map_err(|e| format!("creating {}: {e}", out_dir.display()))?;
     let path = out_dir.join(format!("{model_identifier}.fmu"));
     let partial = out_dir.join(format!(".{model_identifier}.fmu.partial"));
     fs::write(&partial, &bytes).map_err(|e| format!("writing {}: {e}", partial.display()))?;
     fs::rename(&partial, &path).map_err(|e| format!("renaming {} to {}: {e}", partial.display(), path.display()))?;
     let written = fs::read(&path).map_err(|e| format!("reading back {}: {e}", path.display()))?;
-    verify(&written, &entries).map_err(|e| format!("{}: {e}", path.display()))?;
+    verify(&written, entries).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok((path, written.len() as u64))
 }

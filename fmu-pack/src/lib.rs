@@ -4,6 +4,7 @@
 //! - [`xml`]: modelDescription.xml from `fmi2::describe`;
 //! - [`xml3`]: the FMI 3.0 modelDescription.xml from the same description;
 //! - [`fmu`]: the reproducible FMU zip archive;
+//! - [`documentation`]: `documentation/index.html` and the licenses inside each FMU;
 //! - [`descriptions`]: the committed `modelDescription/` folder (write, drift check);
 //! - [`workspace`]: workspace root, cargo build, target directory;
 //! - [`cross_check`]: the FMI Cross-Check packages (references computed from the models).
@@ -12,6 +13,7 @@
 
 pub mod cross_check;
 pub mod descriptions;
+pub mod documentation;
 pub mod fmu;
 pub mod registry;
 pub mod workspace;

@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use fmu_pack::descriptions::{self, Written};
 use fmu_pack::fmu::FmiVersion;
 use fmu_pack::registry::{self, Entry};
-use fmu_pack::{fmu, workspace, xml, xml3};
+use fmu_pack::{documentation, fmu, workspace, xml, xml3};
 
 const USAGE: &str = "\
 fmu-pack: builds the FMUs of this workspace and their modelDescription.xml files
@@ -294,11 +294,16 @@ fn build(mut args: Args) -> CommandResult {
                 library_path.display()
             )
         })?;
-        let (path, size) = fmu::write_fmu(&out, entry.model_identifier(), &text, library.clone())?;
-        println!("{}  {size} bytes  {}", path.display(), description.guid);
-        let fmi3_out = out.join("fmi3");
-        let (path, size) = fmu::write_fmu_for(FmiVersion::Fmi3, &fmi3_out, entry.model_identifier(), &text3, library)?;
-        println!("{}  {size} bytes  {}", path.display(), description.guid);
+        let id = entry.model_identifier();
+        for (version, dir, text, library) in [
+            (FmiVersion::Fmi2, out.clone(), &text, library.clone()),
+            (FmiVersion::Fmi3, out.join("fmi3"), &text3, library),
+        ] {
+            let mut entries = fmu::entries_for(version, id, text, library);
+            entries.extend(documentation::entries(&description, version));
+            let (path, size) = fmu::write_entries(&dir, id, &entries)?;
+            println!("{}  {size} bytes  {}", path.display(), description.guid);
+        }
     }
     Ok(())
 }

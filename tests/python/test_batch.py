@@ -1,8 +1,8 @@
 """Batch sweeps (aerialfmu.batch, console script aerialfmu-batch) on dask.distributed.
 
-* The cluster: `dask scheduler` and `dask worker` started exactly as the README's cluster block
-  says (read from README.md, only the port replaced by a free one; the environment without
-  PYTHONPATH; working directory the repository), and the README's `aerialfmu-batch run
+* The cluster: `dask scheduler` and `dask worker` started exactly as the cluster block of
+  docs/batch.md says (read from the page, only the port replaced by a free one; the environment
+  without PYTHONPATH; working directory the repository), and its `aerialfmu-batch run
   --scheduler` command run as written (only --out moved to a temporary folder).
 * test_cluster_matches_local_and_serial: one sweep three ways -- serial in-process (cold
   starts), embedded LocalCluster (2 worker processes, warm start at 9 s) and that cluster
@@ -39,6 +39,7 @@ import pytest
 from aerialfmu.batch import results as results_mod, runner, sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.cosim.errors import ConfigError
+from helpers.docs import tested_block
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
@@ -112,17 +113,16 @@ def serial_reference(tmp_path_factory):
 
 
 def readme_cluster_commands(port: int) -> list[list[str]]:
-    """The README's cluster block (after its marker comment), continuation lines joined, the
-    default port 8786 replaced by `port`, trailing '&' dropped: [argv, ...] in order."""
-    text = (REPO / "README.md").read_text()
-    block = text.split("<!-- cluster commands:", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    """The cluster block of docs/batch.md (marked `tested: cluster`), continuation lines
+    joined, the default port 8786 replaced by `port`, trailing '&' dropped: [argv, ...] in order."""
+    block = tested_block("docs/batch.md", "cluster")
     lines = block.replace("\\\n", " ").splitlines()
     return [shlex.split(line.replace("8786", str(port)).rstrip(" &")) for line in lines if line.strip()]
 
 
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    """The README's `dask scheduler` and `dask worker` commands as written (free port)."""
+    """The documented `dask scheduler` and `dask worker` commands as written (free port)."""
     from distributed import Client
 
     tmp = tmp_path_factory.mktemp("cluster")
@@ -168,7 +168,7 @@ def run_cli(args, timeout=120):
 
 
 def test_readme_cluster_command_runs_as_written(tmp_path, cluster):
-    """The README's `aerialfmu-batch run ... --scheduler` line, only --out moved to tmp_path."""
+    """The documented `aerialfmu-batch run ... --scheduler` line, only --out moved to tmp_path."""
     argv = list(cluster["batch_command"])
     argv[argv.index("--out") + 1] = str(tmp_path / "readme")
     r = subprocess.run(argv, env=ENV, cwd=REPO, capture_output=True, text=True, timeout=300)

@@ -24,6 +24,9 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 FMUTOOL = pathlib.Path(sys.executable).with_name("fmutool")
 
 
+# The documentation entries after the binaries (tests/python/test_fmu_documentation.py checks them).
+DOCUMENTATION = ["documentation/index.html", "documentation/licenses/LICENSE-MIT", "documentation/licenses/LICENSE-APACHE"]
+
 # (folder under dist/ and modelDescription/, binaries platform folder, FMI version)
 STANDARDS = pytest.mark.parametrize(
     "folder, platform, version", [(".", "linux64", "2.0"), ("fmi3", "x86_64-linux", "3.0")], ids=["fmi2", "fmi3"]
@@ -33,7 +36,7 @@ STANDARDS = pytest.mark.parametrize(
 @STANDARDS
 def test_layout(dist, fmu_name, folder, platform, version):
     with zipfile.ZipFile(dist / folder / f"{fmu_name}.fmu") as z:
-        assert z.namelist() == ["modelDescription.xml", f"binaries/{platform}/{fmu_name}.so"]
+        assert z.namelist() == ["modelDescription.xml", f"binaries/{platform}/{fmu_name}.so", *DOCUMENTATION]
         committed = (REPO / "modelDescription" / folder / f"{fmu_name}.xml").read_bytes()
         assert z.read("modelDescription.xml") == committed, "modelDescription/ is stale"
         assert f'fmiVersion="{version}"'.encode() in committed

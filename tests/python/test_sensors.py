@@ -1,6 +1,6 @@
 """The Sensors FMU between plant and controller, through FMPy.
 
-- Wiring by the naming scheme (README, "Sensors"): for every Sensors input `NAME_true`,
+- Wiring by the naming scheme (docs/models.md, "The sensors"): for every Sensors input `NAME_true`,
   plant.NAME -> sensors.NAME_true and sensors.NAME -> controller.NAME; every other controller
   input from the plant output of the same name; controller outputs -> plant inputs by name.
 - With zero noise the plant -> Sensors -> controller loop is bit-identical to plant ->
@@ -29,7 +29,7 @@ from fmpy.validation import validate_fmu
 H = 1e-3
 STEPS = 3000  # 3 s: take-off, while the fractional memories fill and the loops react to noise
 
-# Motion capture + IMU (the README's preset, the `sensors::motion_capture_imu()` values).
+# Motion capture + IMU (the preset of docs/models.md, the `sensors::motion_capture_imu()` values).
 NOISY = {
     "sigma_position": 5e-4, "sample_period_position": 5e-3,
     "sigma_attitude": 1e-3, "sample_period_attitude": 5e-3,

@@ -1,6 +1,6 @@
 """The Sensors naming scheme in the FMPy scenario CLI (``aerialfmu-scenario run --sensors``).
 
-The scheme (README, "The sensors"; aerialfmu.cosim.sensors) is one set of connections derived
+The scheme (docs/models.md, "The sensors"; aerialfmu.cosim.sensors) is one set of connections derived
 from the three modelDescriptions; the Rust master implements it separately
 (``fmu-master run --sensors``). Checked here, each on a 5 s run (5000 steps of 1 ms):
 
@@ -31,7 +31,7 @@ from aerialfmu.cosim.master import Result
 DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 T = "5"
 CONTROLLER = "Ftsmc"
-#: Motion capture + IMU (README, "The sensors"), a bias on the velocities, a seed.
+#: Motion capture + IMU (docs/models.md, "The sensors"), a bias on the velocities, a seed.
 NOISE_SET = {"sigma_position": "5e-4", "sample_period_position": "5e-3", "sigma_attitude": "1e-3",
              "sample_period_attitude": "5e-3", "sigma_rate": "2.6e-3", "sample_period_rate": "1e-3",
              "bias_velocity": "0.02"}

@@ -1,0 +1,150 @@
+"""README.md and docs/: links, anchors, tested command blocks, and the README's examples.
+
+- Every relative link and image in README.md and docs/**/*.md resolves to a file or folder of
+  the repository, and every #anchor to a heading of its target page (GitHub's anchor rules,
+  `helpers.docs.slug`).
+- Every block marked `<!-- tested: NAME -->` is read by some test under tests/ through
+  `tested_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
+  are not checked.
+- The README's FMPy and Python API blocks run as written (in a folder whose dist/ is a fresh
+  `fmu-pack build` and whose examples/ is the repository's).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import pathlib
+import re
+import subprocess
+import sys
+
+import pytest
+
+from helpers.docs import REPO, anchors, blocks, links, pages, slug, tested_block
+
+TESTS = REPO / "tests"
+TESTED_BLOCK_CALL = re.compile(r"""tested_block\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
+README_MAX_LINES = 250
+
+
+def relative(page: pathlib.Path) -> str:
+    return page.relative_to(REPO).as_posix()
+
+
+@pytest.mark.parametrize(
+    "heading, anchor",
+    [
+        ("FMI 2.0 (`fmi2`)", "fmi-20-fmi2"),
+        ("The plant: `AerialManipulator`", "the-plant-aerialmanipulator"),
+        ("The controllers: `Foftsmc`, `Ftsmc`, `Pid`", "the-controllers-foftsmc-ftsmc-pid"),
+        ("`scripts/bench`", "scriptsbench"),
+        ("Checking a run from another tool: `aerialfmu-compare`", "checking-a-run-from-another-tool-aerialfmu-compare"),
+        ("Table 3 as a distribution: the Monte Carlo study", "table-3-as-a-distribution-the-monte-carlo-study"),
+        ("The paper's comparison", "the-papers-comparison"),
+        ("A [linked](x.md) *emphasis* snake_case", "a-linked-emphasis-snake_case"),
+        ("Errors — über µs", "errors--über-µs"),
+    ],
+)
+def test_slug_follows_github(heading, anchor):
+    assert slug(heading) == anchor
+
+
+def test_pages_are_found():
+    names = {relative(p) for p in pages()}
+    assert {"README.md", "docs/models.md", "docs/masters.md", "docs/batch.md", "docs/study/README.md"} <= names
+
+
+@pytest.mark.parametrize("page", pages(), ids=relative)
+def test_relative_links_and_anchors_resolve(page):
+    problems = []
+    for target in links(page):
+        if re.match(r"^[a-z][a-z0-9+.-]*:", target):  # https:, mailto:, ...
+            continue
+        path, _, anchor = target.partition("#")
+        resolved = (page.parent / path).resolve() if path else page
+        if REPO not in resolved.parents and resolved != REPO:
+            problems.append(f"{target}: outside the repository")
+            continue
+        if not resolved.exists():
+            problems.append(f"{target}: no such file")
+            continue
+        if anchor:
+            if resolved.suffix != ".md":
+                problems.append(f"{target}: an anchor into a file that is not Markdown")
+            elif anchor not in anchors(resolved):
+                problems.append(f"{target}: no heading '#{anchor}' in {relative(resolved)}")
+    assert not problems, f"{relative(page)}:\n" + "\n".join(problems)
+
+
+def tested_block_calls() -> set[tuple[str, str]]:
+    """(page, name) of every tested_block(PAGE, NAME) call with two string literals in the tests."""
+    calls = set()
+    for path in TESTS.rglob("*.py"):
+        if path.name == "docs.py" and path.parent.name == "helpers":
+            continue
+        calls.update(TESTED_BLOCK_CALL.findall(path.read_text()))
+    return calls
+
+
+def marked_blocks() -> set[tuple[str, str]]:
+    marked = set()
+    for page in pages():
+        names = [b.tested for b in blocks(page) if b.tested]
+        assert len(names) == len(set(names)), f"{relative(page)}: a tested marker is used twice: {names}"
+        marked.update((relative(page), name) for name in names)
+    return marked
+
+
+def test_every_tested_block_is_read_by_a_test():
+    marked, calls = marked_blocks(), tested_block_calls()
+    assert ("docs/batch.md", "cluster") in marked  # the cluster commands of test_batch.py
+    unread = sorted(marked - calls)
+    assert not unread, f"blocks marked as tested that no test reads with tested_block(): {unread}"
+    missing = sorted(calls - marked)
+    assert not missing, f"tested_block() calls without a marked block: {missing}"
+
+
+def test_an_unmarked_block_is_not_a_tested_one(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("text\n\n```sh\necho unmarked\n```\n\n<!-- tested: x -->\n```sh\necho marked\n```\n")
+    assert [(b.tested, b.text) for b in blocks(page)] == [(None, "echo unmarked\n"), ("x", "echo marked\n")]
+
+
+def test_readme_stays_short():
+    lines = (REPO / "README.md").read_text().splitlines()
+    assert len(lines) <= README_MAX_LINES, f"README.md has {len(lines)} lines; move detail into docs/"
+
+
+@pytest.fixture
+def user_folder(tmp_path, dist):
+    """A working directory as a user's repository root: dist/ freshly built, examples/."""
+    (tmp_path / "dist").symlink_to(dist, target_is_directory=True)
+    (tmp_path / "examples").symlink_to(REPO / "examples", target_is_directory=True)
+    return tmp_path
+
+
+def run_python(code: str, cwd: pathlib.Path) -> subprocess.CompletedProcess:
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # as a user's shell
+    return subprocess.run([sys.executable, "-c", code], cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+
+
+def test_readme_fmpy_example_runs(user_folder):
+    r = run_python(tested_block("README.md", "fmpy"), user_folder)
+    assert r.returncode == 0, r.stderr
+    assert "arm_q1_amplitude" in r.stdout  # fmpy.dump lists the parameters
+    t, z, theta = (float(v) for v in r.stdout.strip().splitlines()[-1].split())
+    assert t == 2.0 and z > 0.0 and theta != 0.0  # open loop: it falls (NED z > 0) and tips
+
+
+def test_readme_python_api_example_runs(user_folder):
+    r = run_python(tested_block("README.md", "python-api"), user_folder)
+    assert r.returncode == 0, r.stderr
+    unit_line, rms_line, sweep_line = r.stdout.strip().splitlines()[-3:]
+    assert unit_line.split()[0] == "rad" and 0.0 < float(rms_line) < 0.01
+    assert sweep_line.split()[:2] == ["12", "0"]
+    with open(user_folder / "out" / "api" / "Foftsmc.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0][0] == "time" and rows[1][0] == "s" and float(rows[-1][0]) == 12.0
+    with open(user_folder / "out" / "api" / "sweep" / "results.csv", newline="") as f:
+        assert {r["status"] for r in csv.DictReader(f)} == {"ok"}
