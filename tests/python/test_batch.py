@@ -39,7 +39,7 @@ import pytest
 from aerialfmu.batch import results as results_mod, runner, sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.cosim.errors import ConfigError
-from helpers.docs import tested_block
+from helpers.docs import marked_block
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
@@ -115,7 +115,7 @@ def serial_reference(tmp_path_factory):
 def readme_cluster_commands(port: int) -> list[list[str]]:
     """The cluster block of docs/batch.md (marked `tested: cluster`), continuation lines
     joined, the default port 8786 replaced by `port`, trailing '&' dropped: [argv, ...] in order."""
-    block = tested_block("docs/batch.md", "cluster")
+    block = marked_block("docs/batch.md", "cluster")
     lines = block.replace("\\\n", " ").splitlines()
     return [shlex.split(line.replace("8786", str(port)).rstrip(" &")) for line in lines if line.strip()]
 

@@ -4,7 +4,7 @@
   the repository, and every #anchor to a heading of its target page (GitHub's anchor rules,
   `helpers.docs.slug`).
 - Every block marked `<!-- tested: NAME -->` is read by some test under tests/ through
-  `tested_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
+  `marked_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
   are not checked.
 - The README's FMPy and Python API blocks run as written (in a folder whose dist/ is a fresh
   `fmu-pack build` and whose examples/ is the repository's).
@@ -21,10 +21,10 @@ import sys
 
 import pytest
 
-from helpers.docs import REPO, anchors, blocks, links, pages, slug, tested_block
+from helpers.docs import REPO, anchors, blocks, links, marked_block, pages, slug
 
 TESTS = REPO / "tests"
-TESTED_BLOCK_CALL = re.compile(r"""tested_block\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
+MARKED_BLOCK_CALL = re.compile(r"""marked_block\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
 README_MAX_LINES = 250
 
 
@@ -55,35 +55,57 @@ def test_pages_are_found():
     assert {"README.md", "docs/models.md", "docs/masters.md", "docs/batch.md", "docs/study/README.md"} <= names
 
 
-@pytest.mark.parametrize("page", pages(), ids=relative)
-def test_relative_links_and_anchors_resolve(page):
+def link_problems(page: pathlib.Path, root: pathlib.Path = REPO) -> list[str]:
+    """The relative links of `page` that do not resolve inside `root`, and the anchors that name
+    no heading of their target page."""
     problems = []
     for target in links(page):
         if re.match(r"^[a-z][a-z0-9+.-]*:", target):  # https:, mailto:, ...
             continue
         path, _, anchor = target.partition("#")
         resolved = (page.parent / path).resolve() if path else page
-        if REPO not in resolved.parents and resolved != REPO:
+        if root not in resolved.parents and resolved != root:
             problems.append(f"{target}: outside the repository")
-            continue
-        if not resolved.exists():
+        elif not resolved.exists():
             problems.append(f"{target}: no such file")
-            continue
-        if anchor:
-            if resolved.suffix != ".md":
-                problems.append(f"{target}: an anchor into a file that is not Markdown")
-            elif anchor not in anchors(resolved):
-                problems.append(f"{target}: no heading '#{anchor}' in {relative(resolved)}")
+        elif anchor and resolved.suffix != ".md":
+            problems.append(f"{target}: an anchor into a file that is not Markdown")
+        elif anchor and anchor not in anchors(resolved):
+            problems.append(f"{target}: no heading '#{anchor}' in {resolved.relative_to(root)}")
+    return problems
+
+
+@pytest.mark.parametrize("page", pages(), ids=relative)
+def test_relative_links_and_anchors_resolve(page):
+    problems = link_problems(page)
     assert not problems, f"{relative(page)}:\n" + "\n".join(problems)
 
 
-def tested_block_calls() -> set[tuple[str, str]]:
-    """(page, name) of every tested_block(PAGE, NAME) call with two string literals in the tests."""
+def test_broken_links_and_anchors_are_found(tmp_path):
+    (tmp_path / "docs").mkdir()
+    (tmp_path / "docs" / "other.md").write_text("# The plant: `AerialManipulator`\n\n## Twice\n\n## Twice\n")
+    page = tmp_path / "docs" / "page.md"
+    page.write_text(
+        "# Here\n\n[ok](other.md#the-plant-aerialmanipulator) [ok](other.md#twice-1) [ok](#here) "
+        "[web](https://example.org/x) ![img](../docs) `[code](nowhere.md)`\n\n"
+        "[a](missing.md) [b](other.md#nope) [c](#there) [d](../../outside.md)\n\n"
+        "```sh\n[in a block](nowhere.md)\n```\n"
+    )
+    assert link_problems(page, root=tmp_path) == [
+        "missing.md: no such file",
+        "other.md#nope: no heading '#nope' in docs/other.md",
+        "#there: no heading '#there' in docs/page.md",
+        "../../outside.md: outside the repository",
+    ]
+
+
+def marked_block_calls() -> set[tuple[str, str]]:
+    """(page, name) of every marked_block(PAGE, NAME) call with two string literals in the tests."""
     calls = set()
     for path in TESTS.rglob("*.py"):
         if path.name == "docs.py" and path.parent.name == "helpers":
             continue
-        calls.update(TESTED_BLOCK_CALL.findall(path.read_text()))
+        calls.update(MARKED_BLOCK_CALL.findall(path.read_text()))
     return calls
 
 
@@ -96,13 +118,13 @@ def marked_blocks() -> set[tuple[str, str]]:
     return marked
 
 
-def test_every_tested_block_is_read_by_a_test():
-    marked, calls = marked_blocks(), tested_block_calls()
+def test_every_marked_block_is_read_by_a_test():
+    marked, calls = marked_blocks(), marked_block_calls()
     assert ("docs/batch.md", "cluster") in marked  # the cluster commands of test_batch.py
     unread = sorted(marked - calls)
-    assert not unread, f"blocks marked as tested that no test reads with tested_block(): {unread}"
+    assert not unread, f"blocks marked as tested that no test reads with marked_block(): {unread}"
     missing = sorted(calls - marked)
-    assert not missing, f"tested_block() calls without a marked block: {missing}"
+    assert not missing, f"marked_block() calls without a marked block: {missing}"
 
 
 def test_an_unmarked_block_is_not_a_tested_one(tmp_path):
@@ -130,15 +152,15 @@ def run_python(code: str, cwd: pathlib.Path) -> subprocess.CompletedProcess:
 
 
 def test_readme_fmpy_example_runs(user_folder):
-    r = run_python(tested_block("README.md", "fmpy"), user_folder)
+    r = run_python(marked_block("README.md", "fmpy"), user_folder)
     assert r.returncode == 0, r.stderr
-    assert "arm_q1_amplitude" in r.stdout  # fmpy.dump lists the parameters
+    assert "Step Size          0.001" in r.stdout and "F_cd_z" in r.stdout  # fmpy.dump's experiment and outputs
     t, z, theta = (float(v) for v in r.stdout.strip().splitlines()[-1].split())
     assert t == 2.0 and z > 0.0 and theta != 0.0  # open loop: it falls (NED z > 0) and tips
 
 
 def test_readme_python_api_example_runs(user_folder):
-    r = run_python(tested_block("README.md", "python-api"), user_folder)
+    r = run_python(marked_block("README.md", "python-api"), user_folder)
     assert r.returncode == 0, r.stderr
     unit_line, rms_line, sweep_line = r.stdout.strip().splitlines()[-3:]
     assert unit_line.split()[0] == "rad" and 0.0 < float(rms_line) < 0.01

@@ -3,7 +3,7 @@
 - `pages()`: README.md and every Markdown page under docs/.
 - Tested blocks: a fenced block whose previous line is the marker `<!-- tested: NAME -->` is a
   command block that some test runs as written; the test reads it with
-  `tested_block("PAGE", "NAME")` (PAGE relative to the repository), and test_docs.py checks
+  `marked_block("PAGE", "NAME")` (PAGE relative to the repository), and test_docs.py checks
   that every marker is read by some test under tests/.
 - `anchors(page)`: the heading anchors GitHub generates for a page.
 """
@@ -57,7 +57,7 @@ def blocks(page: pathlib.Path) -> list[Block]:
     return out
 
 
-def tested_block(page: str, name: str) -> str:
+def marked_block(page: str, name: str) -> str:
     """The text of the block marked `<!-- tested: name -->` in `page` (relative to the
     repository, e.g. "docs/batch.md"); fails unless exactly one block has that marker."""
     found = [b for b in blocks(REPO / page) if b.tested == name]
