@@ -6,7 +6,7 @@
 - Every block marked `<!-- tested: NAME -->` is read by some test under tests/ through
   `marked_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
   are not checked.
-- The README's FMPy and Python API blocks run as written (in a folder whose dist/ is a fresh
+- The README's FMPy and Python API blocks, and the generic master's of docs/masters.md, run as written (in a folder whose dist/ is a fresh
   `fmu-pack build` and whose examples/ is the repository's).
 """
 
@@ -170,3 +170,10 @@ def test_readme_python_api_example_runs(user_folder):
     assert rows[0][0] == "time" and rows[1][0] == "s" and float(rows[-1][0]) == 12.0
     with open(user_folder / "out" / "api" / "sweep" / "results.csv", newline="") as f:
         assert {r["status"] for r in csv.DictReader(f)} == {"ok"}
+
+
+def test_generic_master_example_runs(user_folder):
+    r = run_python(marked_block("docs/masters.md", "cosimulation"), user_folder)
+    assert r.returncode == 0, r.stderr
+    rows, z, unit = r.stdout.split()
+    assert int(rows) == 2001 and -1.1 < float(z) < -0.9 and unit == "m"  # 20 s every 10 ms; hover at 1 m (NED)
