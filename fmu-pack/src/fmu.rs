@@ -1,5 +1,6 @@
-//! The FMU archive: a reproducible zip with `modelDescription.xml` and one binary per platform,
-//! `binaries/<platform>/<modelIdentifier>.<so|dll>` (the folders of [`crate::platforms`]).
+//! The FMU archive: a reproducible zip with `modelDescription.xml`, one binary per platform,
+//! `binaries/<platform>/<modelIdentifier>.<so|dll>` (the folders of [`crate::platforms`]), and
+//! `documentation/` ([`crate::documentation`]).
 
 use std::fs;
 use std::io::{Cursor, Read, Write};

@@ -10,9 +10,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use fmu_pack::descriptions::{self, Written};
+use fmu_pack::fmu::FmiVersion;
 use fmu_pack::platforms::{self, Platform};
 use fmu_pack::registry::{self, Entry};
-use fmu_pack::{fmu, workspace, xml, xml3};
+use fmu_pack::{documentation, fmu, workspace, xml, xml3};
 
 const USAGE: &str = "\
 fmu-pack: builds the FMUs of this workspace and their modelDescription.xml files
@@ -342,11 +343,15 @@ fn build(mut args: Args) -> CommandResult {
             fmi3_binaries.push(fmu::Binary { folder: platform.fmi3_folder, file_name, contents: library });
         }
         let id = entry.model_identifier();
-        let (path, size) = fmu::write_entries(&out, id, &fmu::entries_with_binaries(&text, fmi2_binaries))?;
-        println!("{}  {size} bytes  {}", path.display(), description.guid);
-        let fmi3 = fmu::entries_with_binaries(&text3, fmi3_binaries);
-        let (path, size) = fmu::write_entries(&out.join("fmi3"), id, &fmi3)?;
-        println!("{}  {size} bytes  {}", path.display(), description.guid);
+        for (version, dir, text, binaries) in [
+            (FmiVersion::Fmi2, out.clone(), &text, fmi2_binaries),
+            (FmiVersion::Fmi3, out.join("fmi3"), &text3, fmi3_binaries),
+        ] {
+            let mut entries = fmu::entries_with_binaries(text, binaries);
+            entries.extend(documentation::entries(&description, version));
+            let (path, size) = fmu::write_entries(&dir, id, &entries)?;
+            println!("{}  {size} bytes  {}", path.display(), description.guid);
+        }
     }
     Ok(())
 }
