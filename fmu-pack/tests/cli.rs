@@ -164,12 +164,22 @@ fn build_without_cargo_packages_the_built_library() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("target");
     let out = dir.path().join("out");
-    fs::create_dir_all(target.join("debug")).unwrap();
+    // A stand-in library per platform, each with its own bytes.
     let library = b"\x7fELF stand-in for the cdylib".repeat(100);
-    fs::write(target.join("debug/libfmu_example.so"), &library).unwrap();
+    let dll = b"MZ stand-in for the Windows DLL".repeat(100);
+    let aarch64 = b"\x7fELF stand-in for the aarch64 cdylib".repeat(100);
+    for (dir, file, bytes) in [
+        ("debug", "libfmu_example.so", &library),
+        ("cross/x86_64-pc-windows-gnu/debug", "fmu_example.dll", &dll),
+        ("cross/aarch64-unknown-linux-gnu/debug", "libfmu_example.so", &aarch64),
+    ] {
+        fs::create_dir_all(target.join(dir)).unwrap();
+        fs::write(target.join(dir).join(file), bytes).unwrap();
+    }
+    let build =
+        ["build", "--no-cargo", "--debug", "--platforms", "all", "--target-dir", arg(&target), "--out", arg(&out)];
 
-    let o =
-        fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out), "Oscillator"]);
+    let o = fmu_pack(&[&build[..], &["Oscillator"]].concat());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let fmu = out.join("Oscillator.fmu");
     let size = fs::metadata(&fmu).unwrap().len();
@@ -181,19 +191,61 @@ fn build_without_cargo_packages_the_built_library() {
         format!("{}  {size} bytes  {guid}\n{}  {size3} bytes  {guid}\n", fmu.display(), fmu3.display())
     );
 
-    // One library, two archives: binaries/linux64 (FMI 2.0) and binaries/x86_64-linux (FMI 3.0).
-    for (archive, so_path) in [(&fmu, "binaries/linux64/Oscillator.so"), (&fmu3, "binaries/x86_64-linux/Oscillator.so")]
-    {
+    // One library per platform, two archives: FMI 2.0 has folders for x86-64 Linux and
+    // Windows only, FMI 3.0 for aarch64 Linux too.
+    let binaries = |archive: &Path| -> Vec<(String, Vec<u8>)> {
         let mut zip = zip::ZipArchive::new(fs::File::open(archive).unwrap()).unwrap();
-        let mut so = Vec::new();
-        std::io::Read::read_to_end(&mut zip.by_name(so_path).unwrap(), &mut so).unwrap();
-        assert_eq!(so, library, "{so_path}");
-    }
+        let mut found = Vec::new();
+        for index in 0..zip.len() {
+            let mut file = zip.by_index(index).unwrap();
+            let name = String::from_utf8_lossy(file.name_raw()).into_owned();
+            if name.starts_with("binaries/") {
+                let mut bytes = Vec::new();
+                std::io::Read::read_to_end(&mut file, &mut bytes).unwrap();
+                found.push((name, bytes));
+            }
+        }
+        found
+    };
+    assert_eq!(
+        binaries(&fmu),
+        [
+            ("binaries/linux64/Oscillator.so".to_string(), library.clone()),
+            ("binaries/win64/Oscillator.dll".into(), dll.clone())
+        ]
+    );
+    assert_eq!(
+        binaries(&fmu3),
+        [
+            ("binaries/x86_64-linux/Oscillator.so".to_string(), library.clone()),
+            ("binaries/x86_64-windows/Oscillator.dll".into(), dll.clone()),
+            ("binaries/aarch64-linux/Oscillator.so".into(), aarch64.clone()),
+        ]
+    );
+
+    // The host platform only.
+    let host_out = dir.path().join("host");
+    let o = fmu_pack(&[
+        "build",
+        "--no-cargo",
+        "--debug",
+        "--platforms",
+        "host",
+        "--target-dir",
+        arg(&target),
+        "--out",
+        arg(&host_out),
+        "Oscillator",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        binaries(&host_out.join("Oscillator.fmu")),
+        [("binaries/linux64/Oscillator.so".to_string(), library.clone())]
+    );
 
     // Same inputs, same bytes.
     let (first, first3) = (fs::read(&fmu).unwrap(), fs::read(&fmu3).unwrap());
-    let o =
-        fmu_pack(&["build", "--no-cargo", "--debug", "--target-dir", arg(&target), "--out", arg(&out), "Oscillator"]);
+    let o = fmu_pack(&[&build[..], &["Oscillator"]].concat());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(fs::read(&fmu).unwrap(), first);
     assert_eq!(fs::read(&fmu3).unwrap(), first3);
@@ -203,4 +255,9 @@ fn build_without_cargo_packages_the_built_library() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert!(err.contains("FMU 'Oscillator'") && err.contains("release/libfmu_example.so"), "{err}");
+
+    // So is an unknown platform (exit 2, usage).
+    let o = fmu_pack(&["build", "--no-cargo", "--platforms", "linux64,darwin", "--target-dir", arg(&target)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown platform 'darwin'"), "{}", stderr(&o));
 }
