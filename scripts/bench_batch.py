@@ -88,7 +88,7 @@ def main() -> int:
     t_cold = time.perf_counter() - t0
     t0 = time.perf_counter()
     ws = s.prefix("bench-warm", {"plant": {}, "controller": {}}, args.stop, 1e-3, args.prefix)
-    runner._WARM[ws.key] = ws
+    runner.add_warm_starts({ws.key: ws})
     t_prefix = time.perf_counter() - t0
     t0 = time.perf_counter()
     warm = [runner.run_case({**t, "warm": ws.key}) for t in ts]

@@ -138,7 +138,7 @@ def _interleaved(runs: dict, blocks: int, steps: int) -> dict:
 def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
     """set(4 inputs) + doStep + get(25 outputs) per step through aerialfmu.fmu's instances."""
     from aerialfmu.cosim.scenario import CONTROLLER_COMMANDS, PLANT_OUTPUTS
-    from aerialfmu.fmu import load_fmu, new_instance
+    from aerialfmu.fmu import load_fmu, new_instance, typed_functions
 
     def plant(version: int, label: str):
         u = new_instance(label, load_fmu(fmu_path(dist, "AerialManipulator", version)))
@@ -172,7 +172,7 @@ def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
 
     def inline(key):
         u = units[key]
-        f = u.slave._functions
+        f = typed_functions(u.slave)
         s64, step, g64 = f["fmi3SetFloat64"], f["fmi3DoStep"], f["fmi3GetFloat64"]
         out = [ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double()]
         pe, pt, pr, pl = (ctypes.pointer(x) for x in out)

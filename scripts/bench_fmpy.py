@@ -21,6 +21,7 @@ import tempfile
 import time
 
 from aerialfmu.cosim import master, scenario
+from aerialfmu.fmu import typed_functions
 
 NOOP_C = "int noop_do_step(void *c, double t, double h, int flag) { (void)c; (void)t; (void)h; (void)flag; return 0; }\n"
 
@@ -63,7 +64,8 @@ def round_trip(dist: pathlib.Path, noop) -> tuple[float, float]:
             fmu.doStep(k * 1e-3, 1e-3)
         samples.append((time.perf_counter() - start) / n * 1e9)
     high_level = statistics.median(samples)
-    get_real, set_real = fmu._functions["fmi2GetReal"], fmu._functions["fmi2SetReal"]
+    functions = typed_functions(fmu)
+    get_real, set_real = functions["fmi2GetReal"], functions["fmi2SetReal"]
     c = fmu.component
     out_vr = (ctypes.c_uint * len(outputs))(*outputs)
     out_buf = (ctypes.c_double * len(outputs))()
@@ -86,7 +88,7 @@ def round_trip(dist: pathlib.Path, noop) -> tuple[float, float]:
 def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: int = 5) -> tuple[float, float]:
     """Best wall time of the 40 s scenario's loop, as is and with every doStep replaced by
     `noop` (FMPy's floor); the two are interleaved so that both see the same machine load."""
-    original = master._Unit.instantiate
+    original = master.MasterUnit.instantiate
     replace = False
 
     def instantiate(self, *args, **kwargs):
@@ -94,7 +96,7 @@ def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: in
         if replace:
             self.do_step = noop
 
-    master._Unit.instantiate = instantiate
+    master.MasterUnit.instantiate = instantiate
     real, floor = [], []
     try:
         for _ in range(repeats):
@@ -103,7 +105,7 @@ def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: in
             replace = True
             floor.append(scenario.run(controller, dist=dist, record_every=10).info["wall_time_loop_s"])
     finally:
-        master._Unit.instantiate = original
+        master.MasterUnit.instantiate = original
     return min(real), min(floor)
 
 

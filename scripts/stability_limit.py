@@ -34,7 +34,7 @@ import numpy as np
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 from aerialfmu.cosim import metrics
-from aerialfmu.cosim.master import Result
+from aerialfmu.cosim.result import Result
 
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 STEPS_MS = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0)

@@ -5,7 +5,7 @@
 members either way, so the masters' loops and set-up do not depend on the version:
 
 - `Fmi2Instance` on FMPy's `FMU2Slave`, instantiated with the process's immortal logger
-  (cosim.fmpy_logging; FMPy's FMI 2 logger proxy is process-global);
+  (aerialfmu.fmpy_logging; FMPy's FMI 2 logger proxy is process-global);
 - `Fmi3Instance` on FMPy's `FMU3Slave`, with a logger callback held by the instance (the FMI 3
   logger is not variadic and needs no proxy).
 
@@ -24,7 +24,7 @@ step than FMPy's typed fmi2 pointers). `api` names the C functions for error mes
 
 Variable types are named "Real"/"Integer" by FMPy for FMI 2.0 and "Float64"/"Int32" for FMI
 3.0, and an FMI 3.0 unit sits on the declared type: `is_real`, `value_kind` and `unit_of` are
-the one place that knows. FMPy's private `_functions` is read here only.
+the one place that knows. FMPy's private `_functions` is read here only (`typed_functions`).
 """
 
 from __future__ import annotations
@@ -41,8 +41,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aerialfmu.cosim import fmpy_logging
-from aerialfmu.cosim.errors import CosimError
+from aerialfmu import fmpy_logging
+from aerialfmu.errors import CosimError
 
 STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
 #: Statuses above this are failures (fmi2Warning = fmi3Warning = 1).
@@ -163,6 +163,13 @@ def load_fmu(path: str | os.PathLike) -> FmuFile:
     return f
 
 
+def typed_functions(slave) -> Mapping[str, Callable]:
+    """The ctypes function pointers FMPy loaded and typed for an FMU2Slave / FMU3Slave, by C
+    name ("fmi2DoStep"). FMPy keeps them in a private attribute; this is the one place that
+    reads it."""
+    return slave._functions
+
+
 # ---------------------------------------------------------------------------------------
 # Instances
 # ---------------------------------------------------------------------------------------
@@ -278,7 +285,7 @@ class Fmi2Instance(_Instance):
         except Exception as e:  # noqa: BLE001
             raise CosimError(self.failure(f"cannot instantiate {self.file.path.name}: {e}")) from e
         self.component = self.slave.component
-        f = self.slave._functions  # the ctypes function pointers FMPy loaded and typed
+        f = typed_functions(self.slave)
         self.get_real = f["fmi2GetReal"]
         self.set_real = f["fmi2SetReal"]
         self.do_step = f["fmi2DoStep"]
@@ -355,7 +362,7 @@ class Fmi3Instance(_Instance):
         except Exception as e:  # noqa: BLE001
             raise CosimError(self.failure(f"cannot instantiate {self.file.path.name}: {e}")) from e
         self.component = component = self.slave.component
-        f = self.slave._functions  # the ctypes function pointers FMPy loaded and typed
+        f = typed_functions(self.slave)
         typed_step = f["fmi3DoStep"]
         self._typed = f["fmi3GetFloat64"], f["fmi3SetFloat64"]
         self._untyped = {}

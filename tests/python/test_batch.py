@@ -38,7 +38,7 @@ import pytest
 
 from aerialfmu.batch import results as results_mod, runner, sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
-from aerialfmu.cosim.errors import ConfigError
+from aerialfmu.errors import ConfigError
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
@@ -269,7 +269,7 @@ def test_warm_equals_cold_through_sweep_traces(tmp_path):
     """The same through run_sweep: full traces (--traces) of warm and cold runs, bit for bit."""
     sweep_file = write_sweep(tmp_path, q1="[0.6]")
     sw = sweep_mod.load(sweep_file, DIST)
-    from aerialfmu.cosim.master import Result
+    from aerialfmu.cosim.result import Result
 
     a = run_sweep(sw, tmp_path / "warm", serial=True, traces=tmp_path / "tw", progress=False)
     b = run_sweep(sw, tmp_path / "cold", serial=True, cold=True, traces=tmp_path / "tc", progress=False)
@@ -535,7 +535,7 @@ def test_issue11_traces_thinned_parquet(tmp_path):
     import pandas as pd
     import pyarrow.parquet as pq
 
-    from aerialfmu.cosim.master import Result
+    from aerialfmu.cosim.result import Result
 
     p = write_short(tmp_path, stop=3.0)
     full = run_sweep(sweep_mod.load(p, DIST), tmp_path / "a", serial=True, progress=False,
@@ -625,7 +625,7 @@ def test_sensors_sweep_warm_equals_cold_and_the_fmpy_master(tmp_path):
     cases (the three FMU states serialized at 9 s) equal cold ones bit for bit, a cold case
     equals the FMPy master on the same three FMUs (aerialfmu.cosim.sensors), and the noise
     moves the numbers (the same sweep without Sensors differs)."""
-    from aerialfmu.cosim.master import Result
+    from aerialfmu.cosim.result import Result
     from aerialfmu.cosim.sensors import sensors_cosimulation
 
     path = tmp_path / "sensors.toml"

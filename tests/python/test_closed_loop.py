@@ -38,7 +38,7 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 from aerialfmu.cosim import metrics, scenario
-from aerialfmu.cosim.master import Result
+from aerialfmu.cosim.result import Result
 
 DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 REFERENCE = REPO / "tests" / "reference"

@@ -33,7 +33,8 @@ from aerialfmu.batch import sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.cosim import cli as cosim_cli
 from aerialfmu.cosim import scenario
-from aerialfmu.cosim.master import CoSimulation, Result
+from aerialfmu.cosim.master import CoSimulation
+from aerialfmu.cosim.result import Result
 from aerialfmu.fmu import Fmi2Instance, Fmi3Instance, is_real, load_fmu, new_instance, unit_of
 
 REPO = pathlib.Path(__file__).resolve().parents[2]

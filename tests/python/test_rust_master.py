@@ -17,7 +17,8 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
-from aerialfmu.cosim import master, scenario
+from aerialfmu.cosim import scenario
+from aerialfmu.cosim.result import Result
 
 DIST = REPO / "dist"
 TOL = 1e-12
@@ -33,7 +34,7 @@ def test_rust_master_equals_fmpy_master(master_bin, controller, algorithm, tmp_p
          "--algorithm", algorithm, "--out", str(out)],
         capture_output=True, text=True, cwd=REPO)
     assert proc.returncode == 0, proc.stderr
-    rust = master.Result.read_csv(out)
+    rust = Result.read_csv(out)
     fmpy = scenario.run(controller, dist=DIST, settings=scenario.Settings(algorithm=algorithm))
     common = [n for n in fmpy.names if n in rust]
     assert len(common) >= 30, f"too few common columns: {common}"

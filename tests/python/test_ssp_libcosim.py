@@ -42,7 +42,7 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 from aerialfmu.cosim import scenario
-from aerialfmu.cosim.master import Result
+from aerialfmu.cosim.result import Result
 
 sys.path.insert(0, str(REPO / "scripts"))  # the script scripts/ssp_build.py
 import ssp_build  # noqa: E402

@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 
 from aerialfmu.cosim.cli import positive_float, positive_int
-from aerialfmu.cosim.errors import ConfigError, CosimError
+from aerialfmu.errors import ConfigError, CosimError, run_command
 from aerialfmu.cosim.scenario import PLANT
 
 from . import results as results_mod
@@ -105,7 +105,7 @@ def _cmd_cases(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from aerialfmu.cosim.master import load_fmu
+    from aerialfmu.fmu import load_fmu
 
     from . import plot
 
@@ -152,15 +152,6 @@ def _cmd_run(args) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    try:
-        return {"cases": _cmd_cases, "plot": _cmd_plot, "run": _cmd_run}[args.cmd](args)
-    except ConfigError as e:
-        print(f"batch: error: {e}", file=sys.stderr)
-        return 2
-    except CosimError as e:
-        print(f"batch: error: {e}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("batch: interrupted; the finished cases are in the results file: rerun the same command to resume",
-              file=sys.stderr)
-        return 130
+    commands = {"cases": _cmd_cases, "plot": _cmd_plot, "run": _cmd_run}
+    return run_command("batch", lambda: commands[args.cmd](args),
+                       "batch: interrupted; the finished cases are in the results file: rerun the same command to resume")

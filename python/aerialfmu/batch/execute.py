@@ -4,13 +4,8 @@ write each result row as it arrives.
 Execution
 ---------
 * serial (``--serial``): every case in this process, in enumeration order (the reference).
-* default: an embedded ``LocalCluster(n_workers=<cores>, threads_per_worker=1, processes=True)``;
-  its worker processes are started with SIGINT ignored, so Ctrl-C reaches only this process
-  (which closes the cluster) and not every worker with a KeyboardInterrupt traceback.
-* ``--scheduler tcp://HOST:PORT``: an existing cluster. Scheduler and workers unpickle the
-  tasks, so they need this package installed (the same environment everywhere, README); that
-  is checked before anything is submitted, with a one-line message when it is missing. A bad
-  address or an unreachable scheduler is a ConfigError after ``connect_timeout`` seconds.
+* default: an embedded LocalCluster, one single-threaded worker process per core;
+* ``--scheduler tcp://HOST:PORT``: an existing cluster (batch.cluster: both, and the checks).
 
 The FMU files and the warm-start states travel as bytes inside a WorkerPlugin (BatchAssets),
 which the scheduler also hands to workers that join or restart later; it is unregistered when
@@ -23,34 +18,24 @@ lost; a rerun skips the case ids already in the results file.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
-import logging
 import os
-import signal
 import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from aerialfmu.cosim.errors import ConfigError, CosimError
+from aerialfmu.errors import ConfigError, CosimError
 from aerialfmu.cosim.scenario import PLANT
 from aerialfmu.cosim.sensors import SENSORS
 
+from . import cluster, runner
 from . import results as results_mod
-from . import runner
 from .sweep import Sweep, check_case_values
 
 TRACE_FORMATS = ("parquet", "csv")
-
-
-def _cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover
-        return os.cpu_count() or 1
 
 
 @dataclass
@@ -226,7 +211,7 @@ def run_sweep(
                 for t in tasks:
                     if t["controller"] == controller:
                         t["warm"] = key
-            runner._WARM.update(warm)
+            runner.add_warm_starts(warm)
 
     try:
         if serial or not tasks:
@@ -234,7 +219,17 @@ def run_sweep(
                 r = runner.run_case(t)
                 emit(r["row"], r["trace"])
         else:
-            _run_dask(tasks, emit, assets, warm, scheduler, n_workers, retries, connect_timeout, notes)
+            def lost(worker: str, running: list[dict]) -> None:
+                _note(notes, f"lost worker {worker}: {len(running)} running case(s) rescheduled "
+                             "on the other workers; the sweep goes on")
+
+            def failed(t: dict, error: str) -> None:
+                emit({"case_id": t["id"], "index": t["index"], "status": "error", "error": error,
+                      "warm_start": bool(t["warm"]), "wall_time_s": 0.0, "worker": "", "pid": ""})
+
+            cluster.run_tasks(runner.run_case, tasks, lambda t: f"batch-case-{t['id']}",
+                              lambda r: emit(r["row"], r["trace"]), failed, runner.BatchAssets(assets, warm),
+                              scheduler, n_workers, connect_timeout, retries, on_lost_worker=lost)
     finally:
         writer.close()
 
@@ -248,115 +243,3 @@ def run_sweep(
                          units=plot_mod.units_of(sweep.variables, sweep.names))
     return Outcome(results_path, len(cases), skipped, len(written), sum(r["status"] != "ok" for r in written),
                    bool(warm), time.perf_counter() - t_wall, notes, written, all_rows, metric)
-
-
-@contextlib.contextmanager
-def _sigint_ignored():
-    """SIGINT ignored in this block (main thread only): processes started here inherit it,
-    and cleanup is not broken off by a second Ctrl-C."""
-    if sys.platform == "win32" or signal.getsignal(signal.SIGINT) is None:  # pragma: no cover
-        yield
-        return
-    try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread: leave signals alone
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-
-
-def _connect(scheduler: str, timeout: float):
-    """A Client of the scheduler at `scheduler`, with the cluster checked: ConfigError when the
-    address is bad or nothing answers within `timeout` s, CosimError when the cluster cannot run
-    this package's tasks (not installed on the scheduler or on workers) or has no worker."""
-    from distributed import Client
-
-    quiet = logging.getLogger("distributed")
-    level = quiet.level
-    quiet.setLevel(logging.CRITICAL)  # the failure is reported below, in one line
-    try:
-        client = Client(scheduler, timeout=timeout)
-    except (OSError, TimeoutError, ValueError, TypeError) as e:
-        raise ConfigError(f"cannot connect to the scheduler {scheduler!r} within {timeout:g} s "
-                          f"(--connect-timeout): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from None
-    finally:
-        quiet.setLevel(level)
-    try:
-        try:
-            client.wait_for_workers(1, timeout=timeout)
-        except TimeoutError:
-            raise CosimError(f"the scheduler {scheduler} has no worker (waited {timeout:g} s, --connect-timeout)") from None
-        def import_error() -> str:  # nested, so cloudpickle sends it by value: no aerialfmu needed there
-            import importlib
-
-            try:
-                importlib.import_module("aerialfmu.batch.runner")
-                return ""
-            except Exception as e:  # noqa: BLE001 - reported below
-                return f"{type(e).__name__}: {e}"
-
-        where = {"scheduler": client.run_on_scheduler(import_error), **client.run(import_error)}
-        missing = {w: e for w, e in where.items() if e}
-        if missing:
-            w, e = next(iter(missing.items()))
-            raise CosimError(f"{len(missing)} of {len(where)} cluster processes (scheduler and workers) cannot import "
-                             f"aerialfmu ({w}: {e}): install this package in the environment that runs "
-                             "`dask scheduler` and `dask worker` (README, 'Batch sweeps on Dask')")
-    except BaseException:
-        client.close()
-        raise
-    return client
-
-
-def _run_dask(tasks, emit, assets, warm, scheduler, n_workers, retries, connect_timeout, notes) -> None:
-    from distributed import Client, LocalCluster, as_completed
-
-    cluster = None
-    if scheduler:
-        client = _connect(scheduler, connect_timeout)
-    else:
-        with _sigint_ignored():  # the worker processes inherit SIG_IGN: Ctrl-C is ours to handle
-            cluster = LocalCluster(n_workers=n_workers or _cores(), threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
-        client = Client(cluster, timeout=connect_timeout)
-    plugin = runner.BatchAssets(assets, warm)
-    by_key = {}
-    try:
-        def worker_removed(event) -> None:
-            _, msg = event
-            if msg.get("action") == "remove-worker" and not msg.get("expected"):
-                lost = [by_key[k]["id"] for k in msg.get("processing-tasks", ()) if k in by_key]
-                _note(notes, f"lost worker {msg.get('worker')}: {len(lost)} running case(s) rescheduled "
-                             "on the other workers; the sweep goes on")
-
-        client.subscribe_topic("all", worker_removed)
-        client.register_plugin(plugin, name=plugin.name)
-        futures = []
-        for t in tasks:
-            f = client.submit(runner.run_case, t, key=f"batch-case-{t['id']}-{plugin.nonce}", retries=retries,
-                              pure=False)
-            by_key[f.key] = t
-            futures.append(f)
-        for f in as_completed(futures):
-            t = by_key[f.key]
-            try:
-                r = f.result()
-                emit(r["row"], r["trace"])
-            except Exception as e:  # noqa: BLE001 - KilledWorker, lost data, ...: failures are data
-                emit({"case_id": t["id"], "index": t["index"], "status": "error",
-                      "error": f"task failed on the cluster: {type(e).__name__}: {e}",
-                      "warm_start": bool(t["warm"]), "wall_time_s": 0.0, "worker": "", "pid": ""})
-            f.release()
-    finally:
-        with _sigint_ignored():
-            with contextlib.suppress(Exception):
-                client.unsubscribe_topic("all")
-                client.unregister_worker_plugin(plugin.name)
-            with contextlib.suppress(Exception):
-                client.close()
-            if cluster is not None:
-                with contextlib.suppress(Exception):
-                    cluster.close()

@@ -15,27 +15,21 @@ import os
 from pathlib import Path
 
 from aerialfmu.cosim import metrics
-from aerialfmu.cosim.errors import ConfigError
+from aerialfmu.errors import ConfigError
 
 BASE = ["case_id", "index", "controller", "status", "error", "warm_start", "wall_time_s", "worker", "pid"]
-KINDS = ("max", "rms", "l2", "t_max")
-
-
-def metric_columns(stop_time: float) -> list[str]:
-    windows = [(0.0, stop_time)] + ([(10.0, stop_time)] if stop_time > 10.0 else [])
-    return [f"{axis}.{kind}@{metrics.window_label(a, b)}"
-            for a, b in windows for axis in metrics.AXES for kind in KINDS]
 
 
 def default_metric(stop_time: float) -> str:
-    """The summary's metric: y RMS over [10 s, T] (the arm moves from 10 s), or over [0, T]
-    for runs that end by 10 s."""
-    window = (10.0, stop_time) if stop_time > 10.0 else (0.0, stop_time)
-    return f"y.rms@{metrics.window_label(*window)}"
+    """The summary's metric: y RMS over the last default window ([10 s, T]: the arm moves from
+    10 s; [0, T] for runs that end by 10 s)."""
+    return metrics.column("y", "rms", metrics.window_label(*metrics.default_windows(0.0, stop_time)[-1]))
 
 
 def columns(parameter_names: list[str], stop_time: float) -> list[str]:
-    return BASE + list(parameter_names) + metric_columns(stop_time)
+    """The results file's columns: BASE, the swept parameters, every metric of the default windows."""
+    windows = [metrics.window_label(a, b) for a, b in metrics.default_windows(0.0, stop_time)]
+    return BASE + list(parameter_names) + metrics.columns(windows)
 
 
 def _fmt(v) -> str:
@@ -71,15 +65,22 @@ def drop_rows(path: str | os.PathLike, case_ids: set[str]) -> int:
     kept = [r for r in rows if r["case_id"] not in case_ids]
     if header is None or len(kept) == len(rows):
         return 0
+    write_table(path, header, kept)
+    return len(rows) - len(kept)
+
+
+def write_table(path: str | os.PathLike, cols: list[str], rows: list[dict]) -> None:
+    """Writes `path` with the header `cols` and one line per row (values formatted as the
+    Writer does; a missing one empty), atomically: a temporary file, fsync, then rename."""
+    path = Path(path)
     tmp = path.with_name(path.name + ".tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
-        w.writerows([r[c] for c in header] for r in kept)
+        w.writerow(cols)
+        w.writerows([_fmt(r.get(c)) for c in cols] for r in rows)
         f.flush()
         os.fsync(f.fileno())
     tmp.replace(path)
-    return len(rows) - len(kept)
 
 
 class Writer:

@@ -2,17 +2,17 @@
 
 Everything here runs in the process that simulates (a dask worker, or the client itself in
 serial mode). A worker process keeps one `Session` (plant + controller instances, and a
-Sensors FMU's when the sweep has one) per set of FMU files, keyed by the files' sha256; between cases the instances are reset (fmi2Reset /
-fmi3Reset) and every start value of the case is set again (a reset returns all variables to
+Sensors FMU's when the sweep has one) per set of FMU files, keyed by the files' sha256;
+between cases the instances are reset (fmi2Reset / fmi3Reset) and every start value of the case is set again (a reset returns all variables to
 their defaults). A case that fails discards its session (the instances may be in Error), the
 next case instantiates afresh. Either FMU may be an FMI 2.0 or an FMI 3.0 one (mixed pairs
 included): aerialfmu.fmu picks the instance class, the loop is the same.
 
-The loop is the same Gauss-Seidel step as cosim.master, controller first (with a Sensors FMU:
-sensors, controller, plant, wired by the Sensors naming scheme); the row at t_k is recorded
-just before the plant steps, with t_k = k * h computed from the *global* step index
-k, also after a warm start: a restored case sees exactly the communication points of a cold
-one, which keeps warm == cold bit for bit.
+A Session runs the scenario's plan (cosim.scenario.setup) in the loop of cosim.plan, as the
+FMPy master does: controller first (with a Sensors FMU: sensors, controller, plant, wired by
+the Sensors naming scheme); the row at t_k is recorded just before the plant steps, with
+t_k = k * h computed from the *global* step index k, also after a warm start: a restored case
+sees exactly the communication points of a cold one, which keeps warm == cold bit for bit.
 """
 
 from __future__ import annotations
@@ -26,14 +26,14 @@ from pathlib import Path
 
 import numpy as np
 
-from aerialfmu.cosim import fmpy_logging, metrics
-from aerialfmu.cosim.errors import ConfigError, CosimError
-from aerialfmu.cosim.master import Result, gauss_seidel_steps, step_plan
-from aerialfmu.cosim.scenario import PLANT_OUTPUTS
-from aerialfmu.cosim.sensors import SENSORS_ORDER, sensors_connections
-from aerialfmu.fmu import STATUS_NAMES, is_real, load_fmu, new_instance, unit_of
-
-ORDER = ("controller", "plant")
+from aerialfmu import fmpy_logging
+from aerialfmu.cosim import metrics, scenario
+from aerialfmu.cosim.plan import Loop
+from aerialfmu.cosim.result import Result
+from aerialfmu.cosim.scenario import PLANT
+from aerialfmu.cosim.sensors import SENSORS
+from aerialfmu.errors import ConfigError, CosimError
+from aerialfmu.fmu import STATUS_NAMES, load_fmu
 
 # ---------------------------------------------------------------------------------------
 # Assets: FMU files and warm-start states, shipped as bytes (no shared file system)
@@ -45,6 +45,19 @@ _WARM: dict[str, "WarmStart"] = {}      # warm-start key -> state
 
 def sha256(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
+
+
+def fmu_path(sha: str) -> Path:
+    """The local path of the FMU with this hash (installed by install_assets in this process)."""
+    try:
+        return _FMU_PATHS[sha]
+    except KeyError:
+        raise CosimError("FMU assets are not installed in this process (worker plugin missing)") from None
+
+
+def add_warm_starts(warm: dict[str, WarmStart]) -> None:
+    """Registers warm-start states in this process (the client's own, in serial runs)."""
+    _WARM.update(warm)
 
 
 @dataclass
@@ -110,22 +123,22 @@ class BatchAssets(WorkerPlugin):
 
 
 class Unit:
-    """Mixed into one FMU instance of a Session (role "plant" or "controller"; the instance
-    class of the FMU's version, aerialfmu.fmu.new_instance); its errors are one line (they go
-    into a results.csv cell) with the last three lines of the FMU's log. `unit(role, path)`
-    makes one."""
+    """Mixed into one FMU instance of a Session (role "plant", "controller" or "sensors"; the
+    instance class of the FMU's version, aerialfmu.fmu.new_instance); its errors are one line
+    (they go into a results.csv cell) with the last three lines of the FMU's log."""
 
     @property
     def role(self) -> str:
-        return self.name
+        return self.name  # type: ignore[attr-defined]
 
     def log_message(self, status: int, category: str, text: str) -> None:
-        self.log.append(f"[{self.role}] {STATUS_NAMES.get(status, status)}: {text}")
+        self.log.append(f"[{self.role}] {STATUS_NAMES.get(status, status)}: {text}")  # type: ignore[attr-defined]
 
     def fail(self, what: str, t: float | None = None) -> CosimError:
         at = f" at t = {t!r}" if t is not None else ""
-        tail = " | ".join(list(self.log)[-3:])
-        return CosimError(f"{self.role} ({self.file.model_identifier}): {what}{at}" + (f" | {tail}" if tail else ""))
+        tail = " | ".join(list(self.log)[-3:])  # type: ignore[attr-defined]
+        model = self.file.model_identifier  # type: ignore[attr-defined]
+        return CosimError(f"{self.role} ({model}): {what}{at}" + (f" | {tail}" if tail else ""))
 
     def call(self, what: str, fn, *args):
         try:
@@ -133,22 +146,9 @@ class Unit:
         except Exception as e:  # noqa: BLE001 - FMPy raises FMICallException
             raise self.fail(f"{what} failed: {e}") from e
 
-    def get(self, t: float) -> None:
-        if self.n_out and self.get_real(self.component, self.out_vr, self.n_out, self.out_buf) > 1:
-            raise self.call_error("GetReal", 3, t)
-
-    def set(self, t: float) -> None:
-        if self.n_in and self.set_real(self.component, self.in_vr, self.n_in, self.in_buf) > 1:
-            raise self.call_error("SetReal", 3, t)
-
     def call_error(self, fn: str, status: int, t: float) -> CosimError:
         """The error of a per-step call (`fn`: GetReal, SetReal, DoStep), one line."""
-        return self.fail(f"{self.api[fn]} returned {STATUS_NAMES.get(status, status)}", t)
-
-
-def unit(role: str, path: Path) -> Unit:
-    """The Unit of `role` for the FMU at `path` (FMI 2.0 or 3.0)."""
-    return new_instance(role, load_fmu(path), mixin=Unit, log_lines=20)
+        return self.fail(f"{self.api[fn]} returned {STATUS_NAMES.get(status, status)}", t)  # type: ignore[attr-defined]
 
 
 # ---------------------------------------------------------------------------------------
@@ -157,66 +157,21 @@ def unit(role: str, path: Path) -> Unit:
 # ---------------------------------------------------------------------------------------
 
 
-def _connections(files: dict) -> list[tuple[str, str, str, str]]:
-    """(src role, src var, dst role, dst var): by name for plant + controller (as cosim's
-    automatic connections: Real output -> Real input of the same name), by the Sensors naming
-    scheme (aerialfmu.cosim.sensors) with a Sensors FMU."""
-    if "sensors" in files:
-        text = sensors_connections(files["plant"], files["sensors"], files["controller"])
-        return [tuple(x for side in c.split("->") for x in side.split(".", 1)) for c in text]
-    out = []
-    for dst, src in (("controller", "plant"), ("plant", "controller")):
-        for v in files[dst].model_description.modelVariables:
-            sv = files[src].variables.get(v.name)
-            if v.causality == "input" and is_real(v) and sv is not None and sv.causality == "output" and is_real(sv):
-                out.append((src, v.name, dst, v.name))
-    return out
-
-
 class Session:
-    """The units of `paths` ({role: .fmu}) stepped in ORDER (SENSORS_ORDER with a "sensors"
-    role), each unit's inputs set from the latest outputs of the others before it steps."""
+    """The scenario's plan (cosim.scenario.setup) on `paths` ({role: .fmu}; with a "sensors"
+    role plant -> Sensors -> controller), its instances kept between cases and reset.
+    `algorithm` and `record` as the scenario's (default: Gauss-Seidel, the plant outputs and
+    the controller's Real outputs)."""
 
-    def __init__(self, paths: dict[str, Path]):
-        self.order = SENSORS_ORDER if "sensors" in paths else ORDER
-        self.units = {role: unit(role, paths[role]) for role in self.order}
-        connections = _connections({role: u.file for role, u in self.units.items()})
-        for src, src_var, dst, dst_var in connections:
-            self.units[dst].in_names.append(dst_var)
-            if src_var not in self.units[src].out_names:
-                self.units[src].out_names.append(src_var)
-        # Recorded columns: the scenario's default (plant outputs, then controller outputs).
-        ctrl = self.units["controller"]
-        self.columns = [("plant", n) for n in PLANT_OUTPUTS] + [
-            ("controller", v.name) for v in ctrl.file.model_description.modelVariables
-            if v.causality == "output" and is_real(v)]
-        for role, n in self.columns:
-            if n not in self.units[role].out_names:
-                self.units[role].out_names.append(n)
-        for u in self.units.values():
-            u.prepare_buffers()
-        # Gathers: per destination, per source unit, (source out index, destination in index).
-        self.gathers: dict[str, list[tuple[object, np.ndarray, np.ndarray]]] = {}
-        for dst in self.order:
-            d = self.units[dst]
-            for src in self.order:
-                pairs = [(self.units[src].out_names.index(sv), d.in_names.index(dv))
-                         for s_role, sv, d_role, dv in connections if (s_role, d_role) == (src, dst)]
-                if pairs:
-                    self.gathers.setdefault(dst, []).append(
-                        (self.units[src], np.array([p[0] for p in pairs], dtype=np.intp),
-                         np.array([p[1] for p in pairs], dtype=np.intp)))
-        count: dict[str, int] = {}
-        for _, n in self.columns:
-            count[n] = count.get(n, 0) + 1
-        self.names = ["time"] + [n if count[n] == 1 else f"{r}.{n}" for r, n in self.columns]
-        self.units_of = ["s"] + [unit_of(self.units[r].file.variables[n]) or "1" for r, n in self.columns]
-        self.rec = []
-        for role in ("plant", "controller"):
-            u = self.units[role]
-            si = [u.out_names.index(n) for r, n in self.columns if r == role]
-            di = [1 + j for j, (r, _) in enumerate(self.columns) if r == role]
-            self.rec.append((u.out_np, np.array(si, dtype=np.intp), np.array(di, dtype=np.intp)))
+    def __init__(self, paths: dict[str, Path], algorithm: str = "gauss-seidel", record: list[str] | None = None):
+        controller = load_fmu(paths["controller"]).model_identifier
+        by_model = {PLANT: paths["plant"], controller: paths["controller"]}
+        if "sensors" in paths:
+            by_model[SENSORS] = paths["sensors"]
+        self.setup = scenario.setup(controller, by_model, algorithm=algorithm, record=record,
+                                    sensors="sensors" in paths)
+        self.loop = Loop(self.setup, Unit, log_lines=20)
+        self.names = list(self.setup.names)
         self.live = False
         self.cases_run = 0
 
@@ -224,71 +179,39 @@ class Session:
         """Fresh instances the first time, reset (fmi2Reset / fmi3Reset) afterwards."""
         fmpy_logging.reassert()
         if not self.live:
-            for role in self.order:
-                self.units[role].instantiate(f"batch.{role}.{os.getpid()}")
+            self.loop.instantiate(f"batch.{os.getpid()}.")
             self.live = True
         else:
-            for role in self.order:
-                self.units[role].reset()
+            self.loop.reset()
 
     def close(self) -> None:
-        for u in self.units.values():
-            u.free()
+        self.loop.free()
         self.live = False
 
-    def _gather(self, u) -> None:
-        for src, si, di in self.gathers.get(u.role, ()):
-            u.in_np[di] = src.out_np[si]
-
-    def _init(self, values: dict[str, dict], stop_time: float) -> None:
-        order = [self.units[r] for r in self.order]
-        for u in order:
-            u.setup_experiment(0.0, stop_time)
-            u.set_start_values(values.get(u.role, {}))
-            u.enter_initialization_mode()
-        for u in order:
-            u.get(0.0)
-        for u in order:
-            self._gather(u)
-            u.set(0.0)
-        for u in order:
-            u.exit_initialization_mode()
-            u.get(0.0)
-
-    def _loop(self, data: np.ndarray, k0: int, k1: int, h: float, row: int) -> int:
-        """Steps k0..k1-1 (t_k = k h), recording row (k - k0 + row) before the plant (the last
-        unit) steps: cosim.master's Gauss-Seidel step."""
-        plan = step_plan([self.units[r] for r in self.order], self.gathers)
-        return gauss_seidel_steps(plan, self.rec, data, 0.0, h, k0, k1, row)
-
-    def _final_row(self, data: np.ndarray, row: int, t: float) -> None:
-        r = data[row]
-        r[0] = t
-        for src, si, di in self.rec:
-            r[di] = src[si]
+    def _result(self, data: np.ndarray) -> Result:
+        return Result(list(self.names), list(self.setup.units), data)
 
     def cold(self, values: dict[str, dict], stop_time: float, step: float) -> Result:
         n = round(stop_time / step)
         self._ready()
         data = np.empty((n + 1, len(self.names)))
-        self._init(values, stop_time)
-        row = self._loop(data, 0, n, step, 0)
-        self._final_row(data, row, stop_time)
+        self.loop.initialize(0.0, stop_time, values)
+        row = self.loop.run(data, 0.0, step, 0, n, 0)
+        self.loop.record_row(data, row, stop_time)
         self.cases_run += 1
-        return Result(list(self.names), list(self.units_of), data)
+        return self._result(data)
 
     def prefix(self, key: str, values: dict[str, dict], stop_time: float, step: float, until: float) -> WarmStart:
-        """Simulates [0, until] once and serializes both states."""
+        """Simulates [0, until] once and serializes every unit's state."""
         k0 = round(until / step)
         self._ready()
         data = np.empty((k0, len(self.names)))
-        self._init(values, stop_time)
-        self._loop(data, 0, k0, step, 0)
+        self.loop.initialize(0.0, stop_time, values)
+        self.loop.run(data, 0.0, step, 0, k0, 0)
         states = {}
-        for role in self.order:
-            u = self.units[role]
+        for u in self.loop.order:
             st = u.get_fmu_state()
-            states[role] = u.serialize_fmu_state(st)
+            states[u.role] = u.serialize_fmu_state(st)
             u.free_fmu_state(st)
         self.cases_run += 1
         return WarmStart(key, k0, states, data, list(self.names), values)
@@ -297,52 +220,55 @@ class Session:
         """Restores the prefix state (SetFMUstate on a reset instance: the restored state is
         StepComplete at t_w), sets the case's values that differ from the prefix's (the swept
         ones: tunable, checked by Sweep.warm_start_problem; the fixed ones are in the state),
-        continues to stop_time."""
+        continues to stop_time (t_k = k h from the global step index k: a warm case sees
+        exactly the communication points of a cold one)."""
         n = round(stop_time / step)
         if ws.names != self.names:
             raise CosimError("warm-start state was recorded with other columns")
         self._ready()
-        for role in self.order:
-            u = self.units[role]
+        for u in self.loop.order:
             st = u.states.get(ws.key)
             if st is None:  # deserialize once per instance, reuse the handle for every case
-                st = u.deserialize_fmu_state(ws.states[role])
+                st = u.deserialize_fmu_state(ws.states[u.role])
                 u.states[ws.key] = st
             u.set_fmu_state(st)
-        for role in self.order:
-            prefix = ws.values.get(role, {})
-            self.units[role].set_start_values({n: v for n, v in values.get(role, {}).items()
-                                               if n not in prefix or prefix[n] != v})
-        t0 = ws.k0 * step
-        for role in self.order:
-            self.units[role].get(t0)
+        for u in self.loop.order:
+            prefix = ws.values.get(u.role, {})
+            u.set_start_values({n: v for n, v in values.get(u.role, {}).items() if n not in prefix or prefix[n] != v})
+        self.loop.read_outputs(ws.k0 * step)
         data = np.empty((n + 1, len(self.names)))
         data[: ws.k0] = ws.prefix
-        row = self._loop(data, ws.k0, n, step, ws.k0)
-        self._final_row(data, row, stop_time)
+        row = self.loop.run(data, 0.0, step, ws.k0, n, ws.k0)
+        self.loop.record_row(data, row, stop_time)
         self.cases_run += 1
-        return Result(list(self.names), list(self.units_of), data)
+        return self._result(data)
 
 
-_SESSIONS: dict[tuple[str, str, str | None], Session] = {}
+SessionKey = tuple[str, str, str | None, str, tuple[str, ...] | None]
+_SESSIONS: dict[SessionKey, Session] = {}
 
 
-def session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> Session:
+def _session_key(plant_sha: str, ctrl_sha: str, sensors_sha: str | None, algorithm: str,
+                 record: list[str] | None) -> SessionKey:
+    return (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
+
+
+def session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None, algorithm: str = "gauss-seidel",
+            record: list[str] | None = None) -> Session:
     """This process's Session of the FMU files with these hashes (a Sensors FMU if given)."""
-    key = (plant_sha, ctrl_sha, sensors_sha)
+    key = _session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record)
     s = _SESSIONS.get(key)
     if s is None:
         shas = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {})}
-        try:
-            paths = {role: _FMU_PATHS[sha] for role, sha in shas.items()}
-        except KeyError:
-            raise CosimError("FMU assets are not installed in this process (worker plugin missing)") from None
-        s = _SESSIONS[key] = Session(paths)
+        paths = {role: fmu_path(sha) for role, sha in shas.items()}
+        s = _SESSIONS[key] = Session(paths, algorithm, record)
     return s
 
 
-def drop_session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> None:
-    s = _SESSIONS.pop((plant_sha, ctrl_sha, sensors_sha), None)
+def drop_session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None, algorithm: str = "gauss-seidel",
+                 record: list[str] | None = None) -> None:
+    """Closes and forgets the Session (after a failed case: its instances may be in Error)."""
+    s = _SESSIONS.pop(_session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record), None)
     if s is not None:
         s.close()
 
@@ -353,12 +279,12 @@ def drop_session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) 
 
 
 def flat_metrics(result: Result) -> dict[str, float]:
-    """metrics.compute as flat columns '<axis>.<kind>@<window>' (kind max, rms, l2, t_max)."""
+    """metrics.compute as flat columns (metrics.column: '<axis>.<kind>@<window>')."""
     out = {}
     for window, axes in metrics.compute(result).items():
         for axis, m in axes.items():
-            for kind in ("max", "rms", "l2", "t_max"):
-                out[f"{axis}.{kind}@{window}"] = m[kind]
+            for kind in metrics.KINDS:
+                out[metrics.column(axis, kind, window)] = m[kind]
     return out
 
 

@@ -63,12 +63,12 @@ from pathlib import Path
 
 import numpy as np
 
-from aerialfmu.cosim.errors import ConfigError, read_toml, unknown_name_message
-from aerialfmu.cosim.master import check_settable, coerce_value, load_fmu, value_kind
-from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STEP, STOP_TIME
+from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
+from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, ROLES, STEP, STOP_TIME, fmu_paths
+from aerialfmu.cosim.values import check_settable, coerce_value
+from aerialfmu.fmu import load_fmu, value_kind
 from aerialfmu.cosim.sensors import SENSORS
 
-ROLES = ("plant", "controller", "sensors")
 MODES = ("grid", "random")
 _SWEEP_KEYS = {"controller", "stop_time", "step", "seed", "mode", "samples", "warm_start_until", "sensors"}
 _PARAM_KEYS = {"values", "min", "max", "num", "distribution", "mean", "std"}
@@ -207,16 +207,6 @@ def _typed(var, v):
     if kind == "boolean":
         return bool(v)
     return str(v)
-
-
-def fmu_paths(dist: str | os.PathLike, controllers, plant_dist: str | os.PathLike | None = None,
-              sensors: bool = False) -> dict[str, Path]:
-    """modelIdentifier -> .fmu path: the plant in `plant_dist` (default `dist`), the controllers
-    (and the Sensors FMU, if `sensors`) in `dist`."""
-    dist = Path(dist)
-    plant = Path(plant_dist) if plant_dist is not None else dist
-    return {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers},
-            **({SENSORS: dist / f"{SENSORS}.fmu"} if sensors else {})}
 
 
 def _grid_values(name, spec) -> list:

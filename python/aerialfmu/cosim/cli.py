@@ -17,8 +17,9 @@ from pathlib import Path
 
 from . import metrics as metrics_mod
 from . import report, scenario
-from .errors import ConfigError, CosimError
-from .master import ALGORITHMS, Result
+from aerialfmu.errors import ConfigError, CosimError, run_command
+from .plan import ALGORITHMS
+from .result import Result
 
 
 EPILOG_SET = """\
@@ -279,7 +280,7 @@ def cmd_report(args) -> int:
     results = {}
     for c in args.controllers:
         if c not in scenario.CONTROLLERS:
-            from .errors import unknown_name_message
+            from aerialfmu.errors import unknown_name_message
 
             raise ConfigError(unknown_name_message("controller", c, "this scenario", scenario.CONTROLLERS))
         p = args.out / f"{c}.csv"
@@ -307,14 +308,5 @@ def cmd_reference(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    try:
-        return {"run": cmd_run, "report": cmd_report, "reference": cmd_reference}[args.command](args)
-    except ConfigError as e:
-        print(f"cosim: error: {e}", file=sys.stderr)
-        return e.exit_code
-    except CosimError as e:
-        print(f"cosim: error: {e}", file=sys.stderr)
-        return e.exit_code
-    except KeyboardInterrupt:
-        print("\ncosim: interrupted", file=sys.stderr)
-        return 130
+    commands = {"run": cmd_run, "report": cmd_report, "reference": cmd_reference}
+    return run_command("cosim", lambda: commands[args.command](args), "\ncosim: interrupted")

@@ -23,12 +23,15 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .errors import ConfigError
+from aerialfmu.errors import ConfigError
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
 UNITS = {"x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad"}
 REFERENCE_OF = {"x": "x_r", "y": "y_r", "z": "z_r", "phi": None, "theta": None, "psi": "psi_r"}
-KINDS = ("max", "rms", "l2")
+#: What `summarize` gives per axis and window (and the order of the batch results' columns).
+KINDS = ("max", "rms", "l2", "t_max")
+#: The second default window starts here (the arm moves from 10 s: cosim.scenario).
+LATE_WINDOW_START = 10.0
 
 
 def window_label(t_start: float, t_end: float) -> str:
@@ -37,6 +40,22 @@ def window_label(t_start: float, t_end: float) -> str:
 
 def _fmt_time(t: float) -> str:
     return f"{t:g}"
+
+
+def default_windows(t_start: float, t_end: float) -> list[tuple[float, float]]:
+    """[t_start, T] and, for runs beyond LATE_WINDOW_START, [LATE_WINDOW_START, T]."""
+    late = [(LATE_WINDOW_START, t_end)] if t_end > LATE_WINDOW_START else []
+    return [(t_start, t_end), *late]
+
+
+def column(axis: str, kind: str, window: str) -> str:
+    """A metric's flat column name in the results files: '<axis>.<kind>@<window>' (x.rms@10-40)."""
+    return f"{axis}.{kind}@{window}"
+
+
+def columns(windows: Sequence[str], kinds: Sequence[str] = KINDS) -> list[str]:
+    """The flat column names of `kinds`, window by window, axis by axis (AXES), kind by kind."""
+    return [column(axis, kind, w) for w in windows for axis in AXES for kind in kinds]
 
 
 def errors(result) -> dict[str, np.ndarray]:
@@ -66,11 +85,11 @@ def summarize(t: np.ndarray, e: np.ndarray) -> dict[str, float]:
 def compute(result, windows: Sequence[tuple[float, float]] | None = None) -> dict[str, dict[str, dict[str, float]]]:
     """{window label: {axis: {max, rms, l2, t_max}}} for one run.
 
-    Default windows: [0, T] and [10 s, T], T the last recorded time."""
+    Default windows: default_windows(t_0, T), T the last recorded time."""
     t = np.asarray(result["time"], dtype=float)
     T = float(t[-1])
     if windows is None:
-        windows = [(float(t[0]), T), (10.0, T)] if T > 10.0 else [(float(t[0]), T)]
+        windows = default_windows(float(t[0]), T)
     errs = errors(result)
     out: dict[str, dict[str, dict[str, float]]] = {}
     for a, b in windows:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import CosimError
+from aerialfmu.errors import CosimError
 from .metrics import AXES, REFERENCE_OF, errors, ordering
 
 DEFAULT_PAPER = Path(__file__).resolve().parent / "paper_table3.md"  # the table as printed, committed

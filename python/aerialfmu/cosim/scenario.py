@@ -2,7 +2,7 @@
 
 Take-off from the origin to hover at z = -1 m (the controllers' built-in 5 s C3 reference),
 arm motion by eq. (26) from t = 10 s (the plant's defaults), t in [0, 40] s, h = 1 ms,
-Gauss-Seidel with the controller stepped first (see master.py).
+Gauss-Seidel with the controller stepped first (see cosim.plan).
 
 Start values are addressed by role: ``plant.NAME`` for the plant, ``controller.NAME`` for
 every selected controller that declares NAME (an error if none does), or
@@ -23,8 +23,13 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .errors import ConfigError, read_toml, unknown_name_message
-from .master import ALGORITHMS, CoSimulation, Connection, Result, check_settable, coerce_value, is_real, load_fmu
+from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
+from aerialfmu.fmu import is_real, load_fmu
+
+from .master import CoSimulation
+from .plan import ALGORITHMS, Setup
+from .result import Result
+from .values import Connection, check_settable, coerce_value
 from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
 
 PLANT = "AerialManipulator"
@@ -198,7 +203,7 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
     return runs
 
 
-def build(
+def setup(
     controller: str,
     paths: Mapping[str, Path],
     start_values: Mapping[str, Mapping[str, object]] | None = None,
@@ -209,8 +214,8 @@ def build(
     *,
     sensors: bool = False,
     extra_record: Sequence[str] = (),
-) -> CoSimulation:
-    """The co-simulation of `controller` with the plant, stepped controller first.
+) -> Setup:
+    """The plan of `controller` with the plant, stepped controller first.
 
     `record`: the columns (CoSimulation's `record`); default the plant outputs PLANT_OUTPUTS and
     the controller's Real outputs, under their bare names. `extra_record`: more columns, as
@@ -253,7 +258,7 @@ def build(
                                                            ("controller", controller))}
         scheme = sensors_connections(files["plant"], files["sensors"], files["controller"]) if auto_connect else []
         by_role = {"plant": paths[PLANT], "sensors": paths[SENSORS], "controller": paths[controller]}
-        return CoSimulation(
+        return Setup.build(
             {role: by_role[role] for role in SENSORS_ORDER},
             connections=list(scheme) + list(connections),
             auto_connect=False,
@@ -263,7 +268,7 @@ def build(
             record=record,
             names=names,
         )
-    return CoSimulation(
+    return Setup.build(
         {"controller": paths[controller], "plant": paths[PLANT]},
         connections=connections,
         auto_connect=auto_connect,
@@ -273,6 +278,23 @@ def build(
         record=record,
         names=names,
     )
+
+
+def build(
+    controller: str,
+    paths: Mapping[str, Path],
+    start_values: Mapping[str, Mapping[str, object]] | None = None,
+    connections: Sequence[str | Connection] = (),
+    auto_connect: bool = True,
+    algorithm: str = "gauss-seidel",
+    record: Sequence[str] | None = None,
+    *,
+    sensors: bool = False,
+    extra_record: Sequence[str] = (),
+) -> CoSimulation:
+    """The FMPy master on `setup`'s plan (same arguments)."""
+    return CoSimulation.of(setup(controller, paths, start_values, connections, auto_connect, algorithm, record,
+                                 sensors=sensors, extra_record=extra_record))
 
 
 def run(

@@ -12,7 +12,10 @@ bit for bit.
 
 from __future__ import annotations
 
-from .errors import ConfigError
+from aerialfmu.errors import ConfigError
+from aerialfmu.fmu import is_real, load_fmu
+
+from .master import CoSimulation
 
 SENSORS = "Sensors"
 #: The stepping order of the three units.
@@ -44,14 +47,14 @@ def sensors_connections(plant, sensors, controller) -> list[str]:
             raise ConfigError(f"the Sensors FMU has the input {n}{TRUE_SUFFIX} but no output {n!r}")
         out.append(f"plant.{n}->sensors.{n}{TRUE_SUFFIX}")
     for v in controller.model_description.modelVariables:
-        if v.causality != "input" or v.type not in ("Real", "Float64"):
+        if v.causality != "input" or not is_real(v):
             continue
         if v.name in measured:
             out.append(f"sensors.{v.name}->controller.{v.name}")
         elif _is_output(plant, v.name):
             out.append(f"plant.{v.name}->controller.{v.name}")
     for v in plant.model_description.modelVariables:
-        if v.causality == "input" and v.type in ("Real", "Float64") and _is_output(controller, v.name):
+        if v.causality == "input" and is_real(v) and _is_output(controller, v.name):
             out.append(f"controller.{v.name}->plant.{v.name}")
     return out
 
@@ -60,8 +63,6 @@ def sensors_cosimulation(plant, sensors, controller, **options):
     """The FMPy master (aerialfmu.cosim.master.CoSimulation) on plant -> Sensors -> controller:
     the three FMU paths, stepped in SENSORS_ORDER, wired by the naming scheme only (no automatic
     connections); `options` are CoSimulation's (algorithm, start_values, record)."""
-    from .master import CoSimulation, load_fmu
-
     paths = {"plant": plant, "sensors": sensors, "controller": controller}
     files = {role: load_fmu(p) for role, p in paths.items()}
     return CoSimulation({role: paths[role] for role in SENSORS_ORDER},

@@ -27,8 +27,8 @@ from dataclasses import asdict
 from pathlib import Path
 
 from aerialfmu.cosim.cli import positive_float, positive_int
-from aerialfmu.cosim.errors import ConfigError, CosimError
-from aerialfmu.cosim.master import load_fmu
+from aerialfmu.errors import ConfigError, CosimError, run_command
+from aerialfmu.fmu import load_fmu
 from aerialfmu.fmu import is_real
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
 
@@ -148,13 +148,7 @@ def _cmd_report(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     args = _parser().parse_args(argv)
-    try:
-        if args.cmd == "run":
-            return _cmd_run(args, argv)
-        return {"cases": _cmd_cases, "report": _cmd_report}[args.cmd](args)
-    except (ConfigError, CosimError) as e:  # a bad request (2), or a failure (1)
-        print(f"study: error: {e}", file=sys.stderr)
-        return 2 if isinstance(e, ConfigError) else 1
-    except KeyboardInterrupt:
-        print("study: interrupted", file=sys.stderr)
-        return 130
+    if args.cmd == "run":
+        return run_command("study", lambda: _cmd_run(args, argv))
+    commands = {"cases": _cmd_cases, "report": _cmd_report}
+    return run_command("study", lambda: commands[args.cmd](args))

@@ -4,15 +4,15 @@ Engines (one per worker process, kept between cases):
 
 * ``native``: the Rust master through the extension ``aerialfmu_native`` (crate
   master/python): one call per case, FMUs loaded once per process, the GIL released.
-* ``fmpy``: the FMPy master ``aerialfmu.cosim.master.CoSimulation`` in this process.
+* ``fmpy``: the batch runner's FMPy Session (``aerialfmu.batch.runner``: the scenario's plan
+  in the loop of ``aerialfmu.cosim.plan``), instances kept per process and reset between cases.
 
 Both run the scenario's plant + controller, controller first; with the Sensors FMU: sensors,
-controller, plant, wired by the Sensors naming scheme (``aerialfmu.cosim.sensors``, explicit
-connections for the FMPy master; ``fmu_master::run_with_sensors`` for the native one). Both
-record only the columns the metrics need (RECORD) and give the same bits
-(tests/python/test_native_engine.py and test_study.py).
+controller, plant, wired by the Sensors naming scheme (``aerialfmu.cosim.sensors``;
+``fmu_master::run_with_sensors`` for the native one). Both record only the columns the metrics
+need (RECORD) and give the same bits (tests/python/test_native_engine.py and test_study.py).
 
-Dask: the batch runner's machinery (aerialfmu.batch): an embedded LocalCluster with one
+Dask: the batch runner's (aerialfmu.batch.cluster): an embedded LocalCluster with one
 single-threaded worker process per core, or ``--scheduler``; the FMU files travel as bytes in
 the batch package's worker plugin, so no shared file system is needed. One task per case.
 
@@ -24,8 +24,6 @@ refused a step, or non-finite outputs), ``error`` (a bad request).
 
 from __future__ import annotations
 
-import csv
-import os
 import sys
 import tempfile
 import time
@@ -34,27 +32,26 @@ from pathlib import Path
 
 import numpy as np
 
-from aerialfmu.batch import runner
+from aerialfmu.batch import cluster, runner
+from aerialfmu.batch.results import write_table
 from aerialfmu.cosim import metrics
-from aerialfmu.cosim.errors import ConfigError, CosimError
-from aerialfmu.cosim.scenario import PLANT, build
-from aerialfmu.cosim.sensors import SENSORS, sensors_cosimulation
+from aerialfmu.cosim.plan import check_start_values
+from aerialfmu.cosim.scenario import PLANT
+from aerialfmu.cosim.sensors import SENSORS
+from aerialfmu.errors import ConfigError, CosimError
 
 from .families import Case
 
 ENGINES = ("native", "fmpy")
 POSITION_BOUND = 0.5   # m, as scripts/stability_limit.py
 ATTITUDE_BOUND = 0.2   # rad
-KINDS = ("rms", "max")
+#: The metrics reported per axis (of metrics.KINDS).
+REPORTED_KINDS = ("rms", "max")
 #: The recorded columns the metrics need (plant outputs, the reference the controller tracked).
 RECORD = [f"plant.{a}" for a in metrics.AXES] + ["controller.x_r", "controller.y_r", "controller.z_r",
                                                   "controller.psi_r"]
 BASE_COLUMNS = ["case_id", "family", "configuration", "index", "controller", "engine", "status", "error",
                 "wall_time_s", "worker"]
-
-
-def metric_columns(window: str) -> list[str]:
-    return [f"{axis}.{kind}@{window}" for axis in metrics.AXES for kind in KINDS]
 
 
 def native_available() -> bool:
@@ -78,28 +75,32 @@ class NativeEngine:
 
         self.engine = aerialfmu_native.Engine()
 
-    def run(self, case: Case, paths: dict[str, Path], stop_time: float):
+    def run(self, case: Case, shas: dict[str, str], stop_time: float):
         parameters = {f"plant.{k}": v for k, v in case.plant.items()}
         sensors = None
         if case.sensors is not None:
             parameters.update({f"sensors.{k}": v for k, v in case.sensors.items()})
-            sensors = str(paths[SENSORS])
-        return self.engine.run_case(str(paths[PLANT]), str(paths[case.controller]), parameters,
-                                    stop_time=stop_time, step=case.step, algorithm=case.algorithm,
+            sensors = str(runner.fmu_path(shas[SENSORS]))
+        return self.engine.run_case(str(runner.fmu_path(shas[PLANT])), str(runner.fmu_path(shas[case.controller])),
+                                    parameters, stop_time=stop_time, step=case.step, algorithm=case.algorithm,
                                     record_every=1, sensors_fmu=sensors, record=RECORD)
 
 
 class FmpyEngine:
+    """The batch runner's Session of the case's FMUs, algorithm and RECORD (one per process)."""
+
     name = "fmpy"
 
-    def run(self, case: Case, paths: dict[str, Path], stop_time: float):
-        values = {"plant": dict(case.plant)}
-        if case.sensors is None:
-            sim = build(case.controller, paths, values, algorithm=case.algorithm, record=RECORD)
-        else:
-            sim = sensors_cosimulation(paths[PLANT], paths[SENSORS], paths[case.controller], algorithm=case.algorithm,
-                                       start_values={**values, "sensors": dict(case.sensors)}, record=RECORD)
-        return sim.run(stop_time, case.step, instance_prefix=f"study.{case.controller}.")
+    def run(self, case: Case, shas: dict[str, str], stop_time: float):
+        key = (shas[PLANT], shas[case.controller], shas[SENSORS] if case.sensors is not None else None,
+               case.algorithm, RECORD)
+        s = runner.session(*key)
+        values = {"plant": dict(case.plant), **({"sensors": dict(case.sensors)} if case.sensors is not None else {})}
+        try:
+            return s.cold(check_start_values(s.setup.files, values), stop_time, case.step)
+        except Exception:
+            runner.drop_session(*key)  # instances may be in Error: start afresh
+            raise
 
 
 _ENGINES: dict[str, object] = {}
@@ -133,17 +134,16 @@ def run_case(task: dict) -> dict:
     row = {"case_id": case.id, "family": case.family, "configuration": case.configuration, "index": case.index,
            "controller": case.controller, "engine": "", "status": "", "error": "", "worker": runner.worker_name()}
     try:
-        paths = {m: runner._FMU_PATHS[sha] for m, sha in task["shas"].items()}
         engine = engine_for(task["engine"])
         row["engine"] = engine.name
-        columns = engine.run(case, paths, task["stop_time"])
+        columns = engine.run(case, task["shas"], task["stop_time"])
         if not all(np.all(np.isfinite(columns[n])) for n in ["time", *metrics.AXES]):
             raise CosimError("non-finite values in the recorded outputs")
         m = metrics.compute(columns, [(task["window_start"], task["stop_time"])])[window]
         row["status"] = verdict(m)
         for axis in metrics.AXES:
-            for kind in KINDS:
-                row[f"{axis}.{kind}@{window}"] = m[axis][kind]
+            for kind in REPORTED_KINDS:
+                row[metrics.column(axis, kind, window)] = m[axis][kind]
     except (ConfigError, ValueError, KeyError) as e:
         row["status"], row["error"] = "error", f"{type(e).__name__}: {e}"
     except Exception as e:  # noqa: BLE001 - the run stopped (RuntimeError, CosimError): data
@@ -212,55 +212,18 @@ def run_study(cases: list[Case], out: Path, dist: Path, engine: str, stop_time: 
 
 
 def write_rows(path: Path, rows: list[dict], window: str) -> None:
-    cols = BASE_COLUMNS + metric_columns(window)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f, lineterminator="\n")
-        w.writerow(cols)
-        for r in rows:
-            w.writerow([repr(r[c]) if isinstance(r.get(c), float) else r.get(c, "") for c in cols])
-    tmp.replace(path)
+    write_table(path, BASE_COLUMNS + metrics.columns([window], REPORTED_KINDS), rows)
 
 
 def _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout) -> None:
-    import logging
+    def failed(t: dict, error: str) -> None:
+        c = t["case"]
+        emit({"case_id": c.id, "family": c.family, "configuration": c.configuration, "index": c.index,
+              "controller": c.controller, "engine": t["engine"], "status": "error", "error": error,
+              "wall_time_s": 0.0, "worker": ""})
 
-    from distributed import Client, LocalCluster, as_completed
-
-    from aerialfmu.batch import execute
-
-    cluster = None
-    if scheduler:
-        client = execute._connect(scheduler, connect_timeout)
-    else:
-        with execute._sigint_ignored():
-            cluster = LocalCluster(n_workers=n_workers or execute._cores(), threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
-        client = Client(cluster, timeout=connect_timeout)
-    plugin = runner.BatchAssets(assets, {})
-    try:
-        client.register_plugin(plugin, name=plugin.name)
-        futures = {client.submit(run_case, t, key=f"study-{t['case'].id}-{plugin.nonce}", pure=False, retries=1): t
-                   for t in tasks}
-        for f in as_completed(futures):
-            t = futures[f]
-            try:
-                emit(f.result())
-            except Exception as e:  # noqa: BLE001 - a lost worker, ...: failures are data
-                c = t["case"]
-                emit({"case_id": c.id, "family": c.family, "configuration": c.configuration, "index": c.index,
-                      "controller": c.controller, "engine": t["engine"], "status": "error",
-                      "error": f"task failed on the cluster: {type(e).__name__}: {e}", "wall_time_s": 0.0,
-                      "worker": ""})
-            f.release()
-    finally:
-        with execute._sigint_ignored():
-            for close in (lambda: client.unregister_worker_plugin(plugin.name), client.close,
-                          *((cluster.close,) if cluster is not None else ())):
-                try:
-                    close()
-                except Exception:  # noqa: BLE001 - best-effort cleanup
-                    pass
+    cluster.run_tasks(run_case, tasks, lambda t: f"study-{t['case'].id}", emit, failed,
+                      runner.BatchAssets(assets, {}), scheduler, n_workers, connect_timeout, retries=1)
 
 
 def case_to_dict(case: Case) -> dict:

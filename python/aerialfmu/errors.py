@@ -1,9 +1,10 @@
-"""Exceptions of the co-simulation package and the exit codes the CLI maps them to."""
+"""Exceptions of the aerialfmu package and the exit codes its command-line tools map them to."""
 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+import sys
+from collections.abc import Callable, Iterable
 
 
 class CosimError(Exception):
@@ -51,3 +52,17 @@ def read_toml(path, what: str) -> dict:
         raise ConfigError(f"{what} not found: {path}") from None
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(f"{path}: invalid TOML: {e}") from None
+
+
+def run_command(prog: str, command: Callable[[], int], interrupted: str | None = None) -> int:
+    """The exit code of a command-line tool's `command`: its own, or that of the error it
+    raised (ConfigError 2, CosimError 1), printed as one line "PROG: error: ..."; 130 after
+    Ctrl-C, printing `interrupted` (default "PROG: interrupted")."""
+    try:
+        return command()
+    except CosimError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print(interrupted or f"{prog}: interrupted", file=sys.stderr)
+        return 130
