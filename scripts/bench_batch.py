@@ -31,20 +31,42 @@ REPO = Path(__file__).resolve().parents[1]
 
 def tasks(n, stop, shas, warm=None):
     amps = np.linspace(0.1, 0.9, n)
-    return [{"id": f"bench{i}", "index": i, "values": {"plant": {"arm_q1_amplitude": float(a)}, "controller": {}},
-             "stop_time": stop, "step": 1e-3, "plant_sha": shas["plant"], "ctrl_sha": shas["controller"],
-             "warm": warm, "trace": False} for i, a in enumerate(amps)]
+    return [
+        {
+            "id": f"bench{i}",
+            "index": i,
+            "values": {"plant": {"arm_q1_amplitude": float(a)}, "controller": {}},
+            "stop_time": stop,
+            "step": 1e-3,
+            "plant_sha": shas["plant"],
+            "ctrl_sha": shas["controller"],
+            "warm": warm,
+            "trace": False,
+        }
+        for i, a in enumerate(amps)
+    ]
 
 
 def throughput(n_workers, ts, assets):
     from distributed import Client, LocalCluster, wait
 
-    with LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address="127.0.0.1:0", silence_logs=40) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=n_workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0",
+            silence_logs=40,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         client.register_plugin(runner.BatchAssets(assets, {}), name="bench-assets")
         workers = list(client.scheduler_info()["workers"])
-        warm_up = [client.submit(runner.run_case, {**ts[0], "id": f"w{i}"}, workers=[w], pure=False)
-                   for i, w in enumerate(workers)]
+        warm_up = [
+            client.submit(runner.run_case, {**ts[0], "id": f"w{i}"}, workers=[w], pure=False)
+            for i, w in enumerate(workers)
+        ]
         wait(warm_up)
         t0 = time.perf_counter()
         futs = [client.submit(runner.run_case, t, pure=False) for t in ts]
@@ -76,8 +98,10 @@ def main() -> int:
     for n in (1, 2):
         rate, dt, per = throughput(n, ts, assets)
         rates[n] = rate
-        print(f"{n} worker(s): {args.cases} cold {args.stop:g} s cases in {dt:.2f} s = {rate:.2f} cases/s "
-              f"(cases per worker: {sorted(per.values())}); load average now {os.getloadavg()[0]:.2f}")
+        print(
+            f"{n} worker(s): {args.cases} cold {args.stop:g} s cases in {dt:.2f} s = {rate:.2f} cases/s "
+            f"(cases per worker: {sorted(per.values())}); load average now {os.getloadavg()[0]:.2f}"
+        )
     print(f"2-worker / 1-worker throughput: {rates[2] / rates[1]:.2f}x (target >= 1.7x)")
 
     # Warm starts, in-process.
@@ -94,11 +118,17 @@ def main() -> int:
     warm = [runner.run_case({**t, "warm": ws.key}) for t in ts]
     t_warm = time.perf_counter() - t0
     same = all(all(a["row"][k] == b["row"][k] for k in a["row"] if "@" in k) for a, b in zip(cold, warm))
-    print(f"serial, {args.cases} cases of {args.stop:g} s: cold {t_cold:.2f} s ({t_cold / args.cases * 1e3:.0f} ms/case); "
-          f"warm from {args.prefix:g} s: prefix {t_prefix:.2f} s once + {t_warm:.2f} s "
-          f"({t_warm / args.cases * 1e3:.0f} ms/case)")
-    print(f"warm-start speed-up: {t_cold / t_warm:.2f}x per case, {t_cold / (t_warm + t_prefix):.2f}x including the prefix; "
-          f"metrics identical: {same}")
+    print(
+        f"serial, {args.cases} cases of {args.stop:g} s: "
+        f"cold {t_cold:.2f} s ({t_cold / args.cases * 1e3:.0f} ms/case); "
+        f"warm from {args.prefix:g} s: prefix {t_prefix:.2f} s once + {t_warm:.2f} s "
+        f"({t_warm / args.cases * 1e3:.0f} ms/case)"
+    )
+    print(
+        f"warm-start speed-up: {t_cold / t_warm:.2f}x per case, "
+        f"{t_cold / (t_warm + t_prefix):.2f}x including the prefix; "
+        f"metrics identical: {same}"
+    )
     print(f"load average after: {os.getloadavg()}")
     return 0
 

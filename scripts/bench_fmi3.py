@@ -47,8 +47,11 @@ def raw_do_step(unit: Unit, instance=True):
     dll, c = unit.slave.dll, (unit.slave.component if instance else None)
     if unit.version == 3:
         f = dll.fmi3DoStep
-        f.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_bool] + [
-            ctypes.POINTER(ctypes.c_bool)] * 3 + [ctypes.POINTER(ctypes.c_double)]
+        f.argtypes = (
+            [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_bool]
+            + [ctypes.POINTER(ctypes.c_bool)] * 3
+            + [ctypes.POINTER(ctypes.c_double)]
+        )
         flags = [ctypes.c_bool() for _ in range(3)]
         last = ctypes.c_double()
         refs = [ctypes.byref(x) for x in flags] + [ctypes.byref(last)]
@@ -80,6 +83,7 @@ def bench(dist: pathlib.Path, name: str, blocks: int, steps: int) -> None:
         def run(k0, n):
             for j in range(k0, k0 + n):
                 assert step(j * STEP) == 0
+
         return run
 
     def ctypes_call_only(version):
@@ -88,6 +92,7 @@ def bench(dist: pathlib.Path, name: str, blocks: int, steps: int) -> None:
         def run(k0, n):
             for j in range(k0, k0 + n):
                 assert step(j * STEP) == 3  # fmi2Error / fmi3Error: NULL instance
+
         return run
 
     def round_trip(version):
@@ -99,6 +104,7 @@ def bench(dist: pathlib.Path, name: str, blocks: int, steps: int) -> None:
                 u.set(inputs[version], values)
                 u.step(j * STEP, STEP)
                 u.get(outputs[version])
+
         return run
 
     cases = (
@@ -110,13 +116,15 @@ def bench(dist: pathlib.Path, name: str, blocks: int, steps: int) -> None:
         runs = {v: make(v) for v in (2, 3)}
         samples = {2: [], 3: []}
         for block in range(blocks):
-            for v in ((2, 3) if block % 2 == 0 else (3, 2)):
+            for v in (2, 3) if block % 2 == 0 else (3, 2):
                 samples[v].append(per_step_ns(runs[v], steps, k[v]))
                 k[v] += steps if make is not ctypes_call_only else 0  # the FMU's time advanced
         m2, m3 = statistics.median(samples[2]), statistics.median(samples[3])
         spread = lambda s: f"{min(s) / 1e3:.2f}-{max(s) / 1e3:.2f}"  # noqa: E731
-        print(f"{name:18s} {label:28s} FMI 2.0 {m2 / 1e3:8.2f} us [{spread(samples[2])}]  "
-              f"FMI 3.0 {m3 / 1e3:8.2f} us [{spread(samples[3])}]  ratio 3/2 {m3 / m2:.3f}")
+        print(
+            f"{name:18s} {label:28s} FMI 2.0 {m2 / 1e3:8.2f} us [{spread(samples[2])}]  "
+            f"FMI 3.0 {m3 / 1e3:8.2f} us [{spread(samples[3])}]  ratio 3/2 {m3 / m2:.3f}"
+        )
     for u in units.values():
         u.free()
 
@@ -151,8 +159,11 @@ def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
         u.in_np[:] = [float(u.file.variables[n].start) for n in CONTROLLER_COMMANDS]  # hover thrust
         return u
 
-    units = {"FMI 2.0 Fmi2Instance": plant(2, "fmi2"), "FMI 3.0 Fmi3Instance": plant(3, "fmi3"),
-             "FMI 3.0 typed inline": plant(3, "fmi3typed")}
+    units = {
+        "FMI 2.0 Fmi2Instance": plant(2, "fmi2"),
+        "FMI 3.0 Fmi3Instance": plant(3, "fmi3"),
+        "FMI 3.0 typed inline": plant(3, "fmi3typed"),
+    }
     k = dict.fromkeys(units, 0)
 
     def wrapped(key):
@@ -168,6 +179,7 @@ def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
                     raise RuntimeError(u.failure(f"{key}: a call failed at step {j}"))
             k[key] += n
             return (time.perf_counter_ns() - start) / n
+
         return run
 
     def inline(key):
@@ -184,11 +196,17 @@ def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
             k0 = k[key]
             start = time.perf_counter_ns()
             for j in range(k0, k0 + n):
-                if s64(c, ivr, ni, ib, ni) > 1 or step(c, j * STEP, STEP, 1, pe, pt, pr, pl) > 1 \
-                        or terminate.value or early.value or g64(c, ovr, no, ob, no) > 1:
+                if (
+                    s64(c, ivr, ni, ib, ni) > 1
+                    or step(c, j * STEP, STEP, 1, pe, pt, pr, pl) > 1
+                    or terminate.value
+                    or early.value
+                    or g64(c, ovr, no, ob, no) > 1
+                ):
                     raise RuntimeError(f"{key}: a call failed at step {j}")
             k[key] += n
             return (time.perf_counter_ns() - start) / n
+
         return run
 
     runs = {key: (inline if "inline" in key else wrapped)(key) for key in units}
@@ -196,8 +214,10 @@ def instance_calls(dist: pathlib.Path, blocks: int, steps: int) -> None:
     m2 = statistics.median(samples["FMI 2.0 Fmi2Instance"])
     for key, s in samples.items():
         m = statistics.median(s)
-        print(f"{'AerialManipulator':18s} set+doStep+get {key:22s} {m / 1e3:8.2f} us [{_spread(s)}]  "
-              f"vs FMI 2.0: {m / m2:.3f} ({(m - m2) / 1e3:+.2f} us)")
+        print(
+            f"{'AerialManipulator':18s} set+doStep+get {key:22s} {m / 1e3:8.2f} us [{_spread(s)}]  "
+            f"vs FMI 2.0: {m / m2:.3f} ({(m - m2) / 1e3:+.2f} us)"
+        )
     for u in units.values():
         u.free()
 
@@ -207,14 +227,24 @@ def master_loop(dist: pathlib.Path, repeats: int, stop_time: float = 5.0) -> Non
     from aerialfmu.cosim import scenario
 
     dists = {"FMI 2.0": dist, "FMI 3.0": dist / "fmi3"}
-    runs = {key: (lambda n, d=d: scenario.run("Foftsmc", d, stop_time=stop_time, record_every=10)
-                  .info["wall_time_loop_s"] * 1e9 / round(stop_time / STEP)) for key, d in dists.items()}
+    runs = {
+        key: (
+            lambda n, d=d: (
+                scenario.run("Foftsmc", d, stop_time=stop_time, record_every=10).info["wall_time_loop_s"]
+                * 1e9
+                / round(stop_time / STEP)
+            )
+        )
+        for key, d in dists.items()
+    }
     samples = _interleaved(runs, repeats, 0)
     m2 = statistics.median(samples["FMI 2.0"])
     for key, s in samples.items():
         m = statistics.median(s)
-        print(f"{'Foftsmc loop':18s} FMPy master per step {key:16s} {m / 1e3:8.2f} us [{_spread(s)}]  "
-              f"vs FMI 2.0: {m / m2:.3f} ({(m - m2) / 1e3:+.2f} us; {repeats} runs of {stop_time:g} s)")
+        print(
+            f"{'Foftsmc loop':18s} FMPy master per step {key:16s} {m / 1e3:8.2f} us [{_spread(s)}]  "
+            f"vs FMI 2.0: {m / m2:.3f} ({(m - m2) / 1e3:+.2f} us; {repeats} runs of {stop_time:g} s)"
+        )
 
 
 def main() -> int:
@@ -226,7 +256,9 @@ def main() -> int:
     for name in ("AerialManipulator", "Foftsmc"):
         for version in (2, 3):
             if not fmu_path(args.dist, name, version).is_file():
-                print(f"bench_fmi3: {fmu_path(args.dist, name, version)} not found: run fmu-pack build", file=sys.stderr)
+                print(
+                    f"bench_fmi3: {fmu_path(args.dist, name, version)} not found: run fmu-pack build", file=sys.stderr
+                )
                 return 1
     with open("/proc/loadavg") as f:
         print("load average:", " ".join(f.read().split()[:3]))

@@ -23,7 +23,9 @@ import time
 from aerialfmu.cosim import master, scenario
 from aerialfmu.fmu import typed_functions
 
-NOOP_C = "int noop_do_step(void *c, double t, double h, int flag) { (void)c; (void)t; (void)h; (void)flag; return 0; }\n"
+NOOP_C = (
+    "int noop_do_step(void *c, double t, double h, int flag) { (void)c; (void)t; (void)h; (void)flag; return 0; }\n"
+)
 
 
 def noop_do_step():
@@ -112,25 +114,39 @@ def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: in
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dist", default="dist", type=pathlib.Path)
-    parser.add_argument("--native-plant-ns", type=float, help="the plant's native fmi2DoStep cost [ns] (from the Rust bench)")
+    parser.add_argument(
+        "--native-plant-ns", type=float, help="the plant's native fmi2DoStep cost [ns] (from the Rust bench)"
+    )
     args = parser.parse_args()
     noop = noop_do_step()
 
     high_level, raw = round_trip(args.dist, noop)
-    print(f"FMPy round trip getReal(25) + setReal(4) + doStep, no-op doStep: {high_level:.0f} ns (FMU2Slave methods), "
-          f"{raw:.0f} ns (raw ctypes pointers)")
+    print(
+        f"FMPy round trip getReal(25) + setReal(4) + doStep, no-op doStep: {high_level:.0f} ns (FMU2Slave methods), "
+        f"{raw:.0f} ns (raw ctypes pointers)"
+    )
     if args.native_plant_ns:
-        print(f"plant native fmi2DoStep {args.native_plant_ns:.0f} ns / FMPy round trip: "
-              f"{args.native_plant_ns / high_level:.3f} (FMU2Slave methods), {args.native_plant_ns / raw:.3f} (raw ctypes)")
+        print(
+            f"plant native fmi2DoStep {args.native_plant_ns:.0f} ns / FMPy round trip: "
+            f"{args.native_plant_ns / high_level:.3f} (FMU2Slave methods), "
+            f"{args.native_plant_ns / raw:.3f} (raw ctypes)"
+        )
 
     stop = scenario.STOP_TIME
-    print(f"\n40 s scenario through the FMPy master (aerialfmu.cosim), h = 1 ms, loop wall time (best of 5, interleaved):")
-    print(f"{'controller':10} {'FMPy master':>12} {'FMPy floor':>11} {'FMU work':>9} {'share':>6} {'RTF':>6} {'RTF floor':>9}")
+    print(
+        "\n40 s scenario through the FMPy master (aerialfmu.cosim), h = 1 ms, loop wall time (best of 5, interleaved):"
+    )
+    print(
+        f"{'controller':10} {'FMPy master':>12} {'FMPy floor':>11} {'FMU work':>9} {'share':>6} {'RTF':>6} "
+        f"{'RTF floor':>9}"
+    )
     for controller in scenario.CONTROLLERS:
         total, floor = scenario_loop_seconds(args.dist, controller, noop)
         work = total - floor
-        print(f"{controller:10} {total:11.3f}s {floor:10.3f}s {work:8.3f}s {work / total:6.1%} "
-              f"{stop / total:5.0f}x {stop / floor:8.0f}x")
+        print(
+            f"{controller:10} {total:11.3f}s {floor:10.3f}s {work:8.3f}s {work / total:6.1%} "
+            f"{stop / total:5.0f}x {stop / floor:8.0f}x"
+        )
     return 0
 
 

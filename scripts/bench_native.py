@@ -67,13 +67,19 @@ def main() -> int:
             if name == "native":
                 x_native = x_end
             elif x_end != x_native:
-                print(f"bench_native: engines disagree at amplitude {a}: x({args.stop}) {x_native!r} vs {x_end!r}",
-                      file=sys.stderr)
+                print(
+                    f"bench_native: engines disagree at amplitude {a}: x({args.stop}) {x_native!r} vs {x_end!r}",
+                    file=sys.stderr,
+                )
                 return 1
     rates = {name: args.cases / t for name, t in spent.items()}
-    print(f"{args.cases} cases of {args.stop:g} s at 1 ms, {args.controller}, load average "
-          f"{load_before:.1f} -> {os.getloadavg()[0]:.1f}")
-    print(f"native engine (aerialfmu_native): {rates['native']:.2f} cases/s ({spent['native'] / args.cases:.3f} s/case)")
+    print(
+        f"{args.cases} cases of {args.stop:g} s at 1 ms, {args.controller}, load average "
+        f"{load_before:.1f} -> {os.getloadavg()[0]:.1f}"
+    )
+    print(
+        f"native engine (aerialfmu_native): {rates['native']:.2f} cases/s ({spent['native'] / args.cases:.3f} s/case)"
+    )
     print(f"FMPy master (scripts/cosim):      {rates['fmpy']:.2f} cases/s ({spent['fmpy'] / args.cases:.3f} s/case)")
     print(f"ratio native / FMPy: {rates['native'] / rates['fmpy']:.2f}x (target >= 3x)")
     return 0

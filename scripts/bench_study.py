@@ -57,15 +57,30 @@ def scaling_rounds(tasks: list[dict], assets: dict, rounds: int) -> dict[str, li
 
     warm = [next(t for t in tasks if t["case"].controller == c) for c in sorted({t["case"].controller for t in tasks})]
     rates: dict[str, list[float]] = {k: [] for k in ("in-process", "dask 1", "dask 2", "pool 2")}
-    kw = dict(threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address="127.0.0.1:0",
-              silence_logs=logging.ERROR)
-    with LocalCluster(n_workers=1, **kw) as c1, Client(c1) as k1, LocalCluster(n_workers=2, **kw) as c2, \
-            Client(c2) as k2, multiprocessing.get_context("spawn").Pool(2, _pool_init, (assets, warm)) as pool:
+    kw = dict(
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address="127.0.0.1:0",
+        silence_logs=logging.ERROR,
+    )
+    with (
+        LocalCluster(n_workers=1, **kw) as c1,
+        Client(c1) as k1,
+        LocalCluster(n_workers=2, **kw) as c2,
+        Client(c2) as k2,
+        multiprocessing.get_context("spawn").Pool(2, _pool_init, (assets, warm)) as pool,
+    ):
         for client in (k1, k2):
             plugin = run.runner.BatchAssets(assets, {})
             client.register_plugin(plugin, name=plugin.name)
-            client.gather([client.submit(run.run_case, t, workers=[w], pure=False)
-                           for w in client.scheduler_info()["workers"] for t in warm])
+            client.gather(
+                [
+                    client.submit(run.run_case, t, workers=[w], pure=False)
+                    for w in client.scheduler_info()["workers"]
+                    for t in warm
+                ]
+            )
         pool.map(abs, range(8))  # both processes started and warmed up
         for _ in range(rounds):
             t0 = time.perf_counter()
@@ -92,8 +107,11 @@ def main() -> int:
         print("bench_study: --cases must be >= 1", file=sys.stderr)
         return 2
     dist = Path(args.dist)
-    cases = [c for c in families.cases(args.cases, 1, ["numerical"], nominal_plant=cli.nominal_plant(dist))
-             if c.family == "numerical"]
+    cases = [
+        c
+        for c in families.cases(args.cases, 1, ["numerical"], nominal_plant=cli.nominal_plant(dist))
+        if c.family == "numerical"
+    ]
     shas, assets = run.fmu_assets(dist, sorted({c.controller for c in cases}))
     run.runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-")))
     tasks = [{"case": c, "shas": shas, "stop_time": args.stop, "window_start": 10.0} for c in cases]
@@ -123,15 +141,22 @@ def main() -> int:
         "pool 2 / (2 x in-process)": [p / (2 * i) for p, i in zip(r["pool 2"], r["in-process"])],
         "dask 2 / pool 2": [d / p for d, p in zip(r["dask 2"], r["pool 2"])],
     }
-    lines = [f"{len(tasks)} cases ({args.cases} numerical cases x 3 controllers) of {args.stop:g} s at 1 ms, "
-             f"load average {load_before:.1f} -> {os.getloadavg()[0]:.1f}"]
+    lines = [
+        f"{len(tasks)} cases ({args.cases} numerical cases x 3 controllers) of {args.stop:g} s at 1 ms, "
+        f"load average {load_before:.1f} -> {os.getloadavg()[0]:.1f}"
+    ]
     lines += [f"in-process {e} engine: {rate[e]:.2f} cases/s ({1 / rate[e]:.3f} s/case)" for e in run.ENGINES]
     lines += [f"ratio native / FMPy: {rate['native'] / rate['fmpy']:.2f}x (target >= 3x)"]
-    lines += [f"scaling, native engine, {args.rounds} interleaved rounds of the {len(tasks)} cases "
-              "(median [min-max] of the rounds):"]
+    lines += [
+        f"scaling, native engine, {args.rounds} interleaved rounds of the {len(tasks)} cases "
+        "(median [min-max] of the rounds):"
+    ]
     lines += [f"  {k:<12} {statistics.median(v):6.2f} cases/s [{min(v):.2f}-{max(v):.2f}]" for k, v in r.items()]
-    lines += [f"  {k:<26} {statistics.median(v):6.1%} [{min(v):.1%}-{max(v):.1%}]"
-              + (" (target >= 85 %)" if k.startswith("dask 2 / (2") else "") for k, v in per_round.items()]
+    lines += [
+        f"  {k:<26} {statistics.median(v):6.1%} [{min(v):.1%}-{max(v):.1%}]"
+        + (" (target >= 85 %)" if k.startswith("dask 2 / (2") else "")
+        for k, v in per_round.items()
+    ]
     print("\n".join(lines))
     return 0
 

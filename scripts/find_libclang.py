@@ -104,8 +104,11 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     library, searched = find_libclang(args.root.rstrip("/"))
     if library is None:
-        print(f"libclang not found (searched {len(searched)} directories for "
-              f"{', '.join(FILE_PATTERNS)}, excluding libclang-cpp)", file=sys.stderr)
+        print(
+            f"libclang not found (searched {len(searched)} directories for "
+            f"{', '.join(FILE_PATTERNS)}, excluding libclang-cpp)",
+            file=sys.stderr,
+        )
         return 1
     print(library)
     return 0

@@ -59,10 +59,10 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
     controller outputs...] for k = 0 .. n (names of the controller's outputs are prefixed
     ``controller.`` where the plant has an output of the same name; there is none today)."""
     import fmpy
+    from libcosimpy._internal import get_last_error_message
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimSlave import CosimLocalSlave
-    from libcosimpy._internal import get_last_error_message
 
     if controller not in CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}; expected one of {', '.join(CONTROLLERS)}")
@@ -82,8 +82,10 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
             raise LibcosimError(f"FMU not found: {path}")
         md = fmpy.read_model_description(str(path), validate=False)
         if md.fmiVersion != "2.0":  # checked here: libcosimpy 0.0.6 crashes (SIGSEGV) on an FMI 3.0 FMU
-            raise LibcosimError(f"{path} is an FMI {md.fmiVersion} FMU; libcosim (libcosimpy 0.0.6) runs FMI 1.0 "
-                                "and 2.0 FMUs only (use the FMI 2.0 FMUs in dist/)")
+            raise LibcosimError(
+                f"{path} is an FMI {md.fmiVersion} FMU; libcosim (libcosimpy 0.0.6) runs FMI 1.0 "
+                "and 2.0 FMUs only (use the FMI 2.0 FMUs in dist/)"
+            )
         slave = CosimLocalSlave(fmu_path=str(path.resolve()), instance_name=role)
         index = execution.add_local_slave(local_slave=slave)
         if index < 0:
@@ -96,24 +98,32 @@ def run_loop(controller: str, dist=REPO / "dist", stop_time: float = STOP_TIME, 
         src_out = {v.name: v for v in src["outs"]}
         for v in dst["ins"]:
             if v.name in src_out:
-                rc = execution.connect_real_variables(src["index"], src_out[v.name].valueReference,
-                                                      dst["index"], v.valueReference)
+                rc = execution.connect_real_variables(
+                    src["index"], src_out[v.name].valueReference, dst["index"], v.valueReference
+                )
                 if rc < 0:
                     raise LibcosimError(f"cannot connect {v.name}: {get_last_error_message()}")
 
     plant_names = {v.name for v in p["outs"]}
-    columns = [(units[role]["index"], v.valueReference,
-                f"controller.{v.name}" if role == "controller" and v.name in plant_names else v.name, v.unit or "1")
-               for role in ("plant", "controller") for v in units[role]["outs"]]
+    columns = [
+        (
+            units[role]["index"],
+            v.valueReference,
+            f"controller.{v.name}" if role == "controller" and v.name in plant_names else v.name,
+            v.unit or "1",
+        )
+        for role in ("plant", "controller")
+        for v in units[role]["outs"]
+    ]
     return _observe_and_run(execution, columns, n_steps, step_ns, stop_ns, step)
 
 
 def _observe_and_run(execution, columns, n_steps: int, step_ns: int, stop_ns: int, step: float):
     """Observes `columns` ((slave index, value reference, name, unit)), simulates to `stop_ns`
     and returns (names, units, data, info) as run_loop."""
+    from libcosimpy._internal import get_last_error_message
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimObserver import CosimObserver
-    from libcosimpy._internal import get_last_error_message
 
     observer = CosimObserver.create_time_series(buffer_size=n_steps + 2)
     if execution.add_observer(observer=observer) < 0:
@@ -128,8 +138,10 @@ def _observe_and_run(execution, columns, n_steps: int, step_ns: int, stop_ns: in
     wall = time.perf_counter() - t0
     status = execution.status()
     if status.current_time != stop_ns:
-        raise LibcosimError(f"libcosim stopped at {status.current_time} ns, not {stop_ns} ns "
-                            f"(error code {status.error_code}: {get_last_error_message()})")
+        raise LibcosimError(
+            f"libcosim stopped at {status.current_time} ns, not {stop_ns} ns "
+            f"(error code {status.error_code}: {get_last_error_message()})"
+        )
 
     data = np.empty((n_steps + 1, 1 + len(columns)))
     times = None
@@ -141,8 +153,10 @@ def _observe_and_run(execution, columns, n_steps: int, step_ns: int, stop_ns: in
         t_ns, steps, values = observer.time_series_real_samples(index, vr, from_step=1, sample_count=n_steps)
         t_ns, steps, values = list(t0_ns) + list(t_ns), list(steps0) + list(steps), list(values0) + list(values)
         if len(values) != n_steps + 1 or list(steps) != list(range(n_steps + 1)):
-            raise LibcosimError(f"observer returned {len(values)} samples of {name} for steps "
-                                f"{steps[:1]}..{steps[-1:]}; expected steps 0..{n_steps}")
+            raise LibcosimError(
+                f"observer returned {len(values)} samples of {name} for steps "
+                f"{steps[:1]}..{steps[-1:]}; expected steps 0..{n_steps}"
+            )
         if times is None:
             times = np.asarray(t_ns, dtype=np.int64)
             if not np.array_equal(times, np.arange(n_steps + 1, dtype=np.int64) * step_ns):
@@ -165,9 +179,9 @@ def run_ssp(ssp, stop_time: float = STOP_TIME, step: float = STEP):
     import zipfile
 
     import fmpy
+    from libcosimpy._internal import get_last_error_message
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy._internal import get_last_error_message
 
     ssp = Path(ssp)
     if not ssp.is_file():
@@ -182,13 +196,17 @@ def run_ssp(ssp, stop_time: float = STOP_TIME, step: float = STEP):
     try:
         with zipfile.ZipFile(ssp) as zf:
             root = ET.fromstring(zf.read("SystemStructure.ssd"))
-            components = [(c.get("name"), c.get("source")) for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", ns)]
+            components = [
+                (c.get("name"), c.get("source")) for c in root.iterfind("ssd:System/ssd:Elements/ssd:Component", ns)
+            ]
             mds = {}
             for name, source in components:
                 zf.extract(source, tmp)
                 md = fmpy.read_model_description(str(tmp / source), validate=False)
                 if md.fmiVersion != "2.0":  # libcosimpy 0.0.6 crashes (SIGSEGV) on an FMI 3.0 FMU
-                    raise LibcosimError(f"{ssp}: {source} is an FMI {md.fmiVersion} FMU; libcosim runs FMI 1.0/2.0 only")
+                    raise LibcosimError(
+                        f"{ssp}: {source} is an FMI {md.fmiVersion} FMU; libcosim runs FMI 1.0/2.0 only"
+                    )
                 mds[name] = md
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

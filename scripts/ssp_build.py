@@ -56,8 +56,9 @@ them. With three Components fmpy.ssp is still a Jacobi master with every connect
 from the plant outputs of the step before, so a transparent Sensors FMU delays the measured
 channels by one more step than the two-component SSP (``F_cd_*``, ``tau_cd_*`` come from the
 plant directly): the three-component run does not equal the two-component one
-(tests/python/test_ssp_libcosim.py checks it against a Jacobi loop with that wiring instead). fmpy.ssp runs FMI 1.0 and 2.0 components only: it
-opens every other FMU with FMU2Slave, which fails on an FMI 3.0 FMU (no binaries/linux64).
+(tests/python/test_ssp_libcosim.py checks it against a Jacobi loop with that wiring instead).
+fmpy.ssp runs FMI 1.0 and 2.0 components only: it opens every other FMU with FMU2Slave, which
+fails on an FMI 3.0 FMU (no binaries/linux64).
 """
 
 from __future__ import annotations
@@ -73,10 +74,11 @@ from types import SimpleNamespace
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))  # aerialfmu from this checkout when it is not installed
-from aerialfmu.errors import ConfigError  # noqa: E402
-from aerialfmu.cosim.values import check_settable, coerce_value  # noqa: E402
 from aerialfmu.cosim.sensors import SENSORS, SENSORS_ORDER, sensors_connections  # noqa: E402
+from aerialfmu.cosim.values import check_settable, coerce_value  # noqa: E402
+from aerialfmu.errors import ConfigError  # noqa: E402
 from aerialfmu.fmu import INTEGER_RANGES, is_real, unit_of, value_kind  # noqa: E402
+
 PLANT = "AerialManipulator"
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 #: Component names in the SSD (the same unit names as aerialfmu.cosim).
@@ -160,9 +162,15 @@ def parameter_values(md, values: dict[str, object], where: str) -> list[tuple[st
     return out
 
 
-def system_structure(controller: str, plant_md, controller_md, stop_time: float = STOP_TIME,
-                     step: float = STEP, sensors_md=None,
-                     sensors_values: dict[str, object] | None = None) -> bytes:
+def system_structure(
+    controller: str,
+    plant_md,
+    controller_md,
+    stop_time: float = STOP_TIME,
+    step: float = STEP,
+    sensors_md=None,
+    sensors_values: dict[str, object] | None = None,
+) -> bytes:
     """The SystemStructure.ssd document (UTF-8 bytes). With `sensors_md` (the Sensors FMU's
     modelDescription): the three-component system, `sensors_values` an inline ParameterBinding
     of the sensors Component."""
@@ -177,26 +185,35 @@ def system_structure(controller: str, plant_md, controller_md, stop_time: float 
         description = f"AerialManipulator closed loop with the {controller} controller"
     else:
         cons = connections_through_sensors(plant_md, sensors_md, controller_md)
-        by_role = {SENSORS_COMPONENT: (SENSORS, sensors_md), CONTROLLER_COMPONENT: (controller, controller_md),
-                   PLANT_COMPONENT: (PLANT, plant_md)}
+        by_role = {
+            SENSORS_COMPONENT: (SENSORS, sensors_md),
+            CONTROLLER_COMPONENT: (controller, controller_md),
+            PLANT_COMPONENT: (PLANT, plant_md),
+        }
         components = tuple((role, *by_role[role]) for role in SENSORS_ORDER)
         name = f"{controller}SensorsLoop"
-        description = (f"AerialManipulator closed loop with the {controller} controller, measured through the "
-                       "Sensors FMU (the Sensors naming scheme)")
-    bindings = {SENSORS_COMPONENT: parameter_values(sensors_md, sensors_values, SENSORS_COMPONENT)} \
-        if sensors_values else {}
+        description = (
+            f"AerialManipulator closed loop with the {controller} controller, measured through the "
+            "Sensors FMU (the Sensors naming scheme)"
+        )
+    bindings = (
+        {SENSORS_COMPONENT: parameter_values(sensors_md, sensors_values, SENSORS_COMPONENT)} if sensors_values else {}
+    )
     connected_inputs = {(e, c) for _, _, e, c in cons}
 
-    root = ET.Element(_q("ssd", "SystemStructureDescription"),
-                      {"version": "1.0", "name": name,
-                       "generationTool": "scripts/ssp_build.py"})
+    root = ET.Element(
+        _q("ssd", "SystemStructureDescription"),
+        {"version": "1.0", "name": name, "generationTool": "scripts/ssp_build.py"},
+    )
     system = ET.SubElement(root, _q("ssd", "System"), {"name": name, "description": description})
     elements = ET.SubElement(system, _q("ssd", "Elements"))
     units_used: dict[str, object] = {}
     for comp_name, ident, md in components:
-        comp = ET.SubElement(elements, _q("ssd", "Component"),
-                             {"name": comp_name, "type": "application/x-fmu-sharedlibrary",
-                              "source": f"resources/{ident}.fmu"})
+        comp = ET.SubElement(
+            elements,
+            _q("ssd", "Component"),
+            {"name": comp_name, "type": "application/x-fmu-sharedlibrary", "source": f"resources/{ident}.fmu"},
+        )
         connectors = ET.SubElement(comp, _q("ssd", "Connectors"))
         ins, outs = _real_ports(md)
         unit_defs = {u.name: u for u in md.unitDefinitions}
@@ -215,8 +232,11 @@ def system_structure(controller: str, plant_md, controller_md, stop_time: float 
         if bindings.get(comp_name):
             pbs = ET.SubElement(comp, _q("ssd", "ParameterBindings"))
             pb = ET.SubElement(pbs, _q("ssd", "ParameterBinding"), {"type": "application/x-ssp-parameter-set"})
-            ps = ET.SubElement(ET.SubElement(pb, _q("ssd", "ParameterValues")), _q("ssv", "ParameterSet"),
-                               {"version": "1.0", "name": f"{comp_name}_start_values"})
+            ps = ET.SubElement(
+                ET.SubElement(pb, _q("ssd", "ParameterValues")),
+                _q("ssv", "ParameterSet"),
+                {"version": "1.0", "name": f"{comp_name}_start_values"},
+            )
             params = ET.SubElement(ps, _q("ssv", "Parameters"))
             for pname, ptype, ptext, punit in bindings[comp_name]:
                 attrs = {"value": ptext}
@@ -227,8 +247,11 @@ def system_structure(controller: str, plant_md, controller_md, stop_time: float 
                 ET.SubElement(ET.SubElement(params, _q("ssv", "Parameter"), {"name": pname}), _q("ssv", ptype), attrs)
     connections = ET.SubElement(system, _q("ssd", "Connections"))
     for se, sc, ee, ec in cons:
-        ET.SubElement(connections, _q("ssd", "Connection"),
-                      {"startElement": se, "startConnector": sc, "endElement": ee, "endConnector": ec})
+        ET.SubElement(
+            connections,
+            _q("ssd", "Connection"),
+            {"startElement": se, "startConnector": sc, "endElement": ee, "endConnector": ec},
+        )
 
     if units_used:
         units = ET.SubElement(root, _q("ssd", "Units"))
@@ -244,10 +267,12 @@ def system_structure(controller: str, plant_md, controller_md, stop_time: float 
                         base[a] = repr(float(val)) if a in ("factor", "offset") else str(int(val))
             ET.SubElement(u, _q("ssc", "BaseUnit"), base)
 
-    de = ET.SubElement(root, _q("ssd", "DefaultExperiment"),
-                       {"startTime": repr(START_TIME), "stopTime": repr(float(stop_time))})
-    ann = ET.SubElement(ET.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"),
-                        {"type": "com.opensimulationplatform"})
+    de = ET.SubElement(
+        root, _q("ssd", "DefaultExperiment"), {"startTime": repr(START_TIME), "stopTime": repr(float(stop_time))}
+    )
+    ann = ET.SubElement(
+        ET.SubElement(de, _q("ssd", "Annotations")), _q("ssc", "Annotation"), {"type": "com.opensimulationplatform"}
+    )
     alg = ET.SubElement(ann, _q("osp", "Algorithm"))
     ET.SubElement(alg, _q("osp", "FixedStepAlgorithm"), {"baseStepSize": repr(float(step))})
     ET.indent(root)
@@ -285,9 +310,16 @@ def parameter_set(ssp: str | os.PathLike):
     return out
 
 
-def build_ssp(controller: str, dist: str | os.PathLike = REPO / "dist", out: str | os.PathLike | None = None,
-              stop_time: float = STOP_TIME, step: float = STEP, plant_dist: str | os.PathLike | None = None,
-              sensors: bool = False, sensors_values: dict[str, object] | None = None) -> Path:
+def build_ssp(
+    controller: str,
+    dist: str | os.PathLike = REPO / "dist",
+    out: str | os.PathLike | None = None,
+    stop_time: float = STOP_TIME,
+    step: float = STEP,
+    plant_dist: str | os.PathLike | None = None,
+    sensors: bool = False,
+    sensors_values: dict[str, object] | None = None,
+) -> Path:
     """Writes the SSP of `controller` + plant; returns its path (default DIST/<controller>Loop.ssp).
     `dist`: the folder of the FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not
     `dist` (a mixed pair). `sensors`: plant -> DIST/Sensors.fmu -> controller (default path
@@ -332,20 +364,39 @@ def build_ssp(controller: str, dist: str | os.PathLike = REPO / "dist", out: str
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description="Write dist/<Controller>Loop.ssp: plant + controller as an SSP 1.0 archive.")
-    ap.add_argument("controllers", nargs="*", default=list(CONTROLLERS), metavar="CONTROLLER",
-                    help=f"one or more of {', '.join(CONTROLLERS)} (default: all)")
-    ap.add_argument("--dist", default=str(REPO / "dist"),
-                    help="directory with the FMUs: dist/ (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
+    ap = argparse.ArgumentParser(
+        description="Write dist/<Controller>Loop.ssp: plant + controller as an SSP 1.0 archive."
+    )
+    ap.add_argument(
+        "controllers",
+        nargs="*",
+        default=list(CONTROLLERS),
+        metavar="CONTROLLER",
+        help=f"one or more of {', '.join(CONTROLLERS)} (default: all)",
+    )
+    ap.add_argument(
+        "--dist",
+        default=str(REPO / "dist"),
+        help="directory with the FMUs: dist/ (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)",
+    )
     ap.add_argument("--plant-dist", default=None, help="directory of the plant FMU when not --dist (a mixed pair)")
     ap.add_argument("--out", help="output .ssp path (only with one controller; default DIST/<Controller>Loop.ssp)")
     ap.add_argument("--stop-time", type=float, default=STOP_TIME, help="DefaultExperiment stopTime (default 40)")
-    ap.add_argument("--sensors", action="store_true",
-                    help="three components: plant -> DIST/Sensors.fmu -> controller, wired by the Sensors naming "
-                         "scheme (default output DIST/<Controller>SensorsLoop.ssp)")
-    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="sensors.NAME=VALUE",
-                    help="a Sensors start value, written as an inline SSP ParameterBinding of the sensors "
-                         "component (repeatable; needs --sensors)")
+    ap.add_argument(
+        "--sensors",
+        action="store_true",
+        help="three components: plant -> DIST/Sensors.fmu -> controller, wired by the Sensors naming "
+        "scheme (default output DIST/<Controller>SensorsLoop.ssp)",
+    )
+    ap.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="sensors.NAME=VALUE",
+        help="a Sensors start value, written as an inline SSP ParameterBinding of the sensors "
+        "component (repeatable; needs --sensors)",
+    )
     args = ap.parse_args(argv)
     if args.out and len(args.controllers) != 1:
         ap.error("--out needs exactly one controller")
@@ -357,15 +408,26 @@ def main(argv=None) -> int:
         lhs, eq, value = item.partition("=")
         target, dot, name = lhs.strip().partition(".")
         if not eq or target != SENSORS_COMPONENT or not name.strip() or not value.strip():
-            ap.error(f"--set {item!r}: expected sensors.NAME=VALUE (only the Sensors FMU takes start values "
-                     "here; fmpy.ssp ignores parameter bindings anyway)")
+            ap.error(
+                f"--set {item!r}: expected sensors.NAME=VALUE (only the Sensors FMU takes start values "
+                "here; fmpy.ssp ignores parameter bindings anyway)"
+            )
         values[name.strip()] = value.strip()
     if values and not args.sensors:
         ap.error(f"--set sensors.{next(iter(values))} needs --sensors (the Sensors FMU in the system)")
     try:
         for c in args.controllers:
-            print(build_ssp(c, args.dist, args.out, args.stop_time, plant_dist=args.plant_dist,
-                            sensors=args.sensors, sensors_values=values))
+            print(
+                build_ssp(
+                    c,
+                    args.dist,
+                    args.out,
+                    args.stop_time,
+                    plant_dist=args.plant_dist,
+                    sensors=args.sensors,
+                    sensors_values=values,
+                )
+            )
     except ConfigError as e:
         print(f"ssp_build: error: {e}", file=sys.stderr)
         return 2

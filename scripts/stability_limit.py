@@ -52,16 +52,38 @@ def master_binary() -> pathlib.Path:
     return target / "release" / "fmu-master"
 
 
-def run_case(binary: pathlib.Path, dist: pathlib.Path, controller: str, step: float, algorithm: str,
-             stop_time: float, workdir: pathlib.Path) -> dict:
+def run_case(
+    binary: pathlib.Path,
+    dist: pathlib.Path,
+    controller: str,
+    step: float,
+    algorithm: str,
+    stop_time: float,
+    workdir: pathlib.Path,
+) -> dict:
     """One run; returns its verdict and errors over [WINDOW_START, T]."""
     out = workdir / f"{controller}_{algorithm}_{step:g}.csv"
     stop_time = round(math.floor(stop_time / step + 1e-9) * step, 12)
     proc = subprocess.run(
-        [str(binary), "run", "--plant", str(dist / "AerialManipulator.fmu"), "--controller",
-         str(dist / f"{controller}.fmu"), "--stop-time", repr(stop_time), "--step", repr(step),
-         "--algorithm", algorithm, "--out", str(out)],
-        capture_output=True, text=True)
+        [
+            str(binary),
+            "run",
+            "--plant",
+            str(dist / "AerialManipulator.fmu"),
+            "--controller",
+            str(dist / f"{controller}.fmu"),
+            "--stop-time",
+            repr(stop_time),
+            "--step",
+            repr(step),
+            "--algorithm",
+            algorithm,
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+    )
     case = {"controller": controller, "step": step, "algorithm": algorithm, "stop_time": stop_time}
     if proc.returncode == 2:
         raise RuntimeError(f"fmu-master refused the request: {proc.stderr.strip()}")
@@ -107,7 +129,8 @@ def markdown(cases: list[dict], stop_time: float, command: str) -> str:
         f"{ATTITUDE_BOUND:g} rad; diverged = the plant stopped the run (the stop time is the largest multiple "
         f"of the step not beyond {stop_time:g} s). Regenerate with `{command}`.",
         "",
-        "| controller | ordering | step (ms) | verdict | θ RMS (mrad) | x RMS (m) | worst position error (m) | worst attitude error (mrad) |",
+        "| controller | ordering | step (ms) | verdict | θ RMS (mrad) | x RMS (m) | worst position error (m) "
+        "| worst attitude error (mrad) |",
         "|---|---|---:|---|---:|---:|---:|---:|",
     ]
     for x in cases:
@@ -116,18 +139,31 @@ def markdown(cases: list[dict], stop_time: float, command: str) -> str:
             at = x["reason"].rsplit(" at t = ", 1)
             x = x | {"verdict": f"diverged (t = {float(at[1]):.3g} s)" if len(at) == 2 else "diverged"}
         else:
-            numbers = [f"{x['theta_rms'] * 1e3:.3g}", f"{x['x_rms']:.2g}", f"{x['worst_position']:.2g}",
-                       f"{x['worst_attitude'] * 1e3:.3g}"]
-        lines.append(f"| {x['controller']} | {x['algorithm']} | {x['step'] * 1e3:g} | {x['verdict']} | "
-                     + " | ".join(numbers) + " |")
-    lines += ["", "Stability limit (longest stable step, with every shorter step stable):", "",
-              "| controller | " + " | ".join(ALGORITHMS) + " |", "|---|" + "---:|" * len(ALGORITHMS)]
+            numbers = [
+                f"{x['theta_rms'] * 1e3:.3g}",
+                f"{x['x_rms']:.2g}",
+                f"{x['worst_position']:.2g}",
+                f"{x['worst_attitude'] * 1e3:.3g}",
+            ]
+        lines.append(
+            f"| {x['controller']} | {x['algorithm']} | {x['step'] * 1e3:g} | {x['verdict']} | "
+            + " | ".join(numbers)
+            + " |"
+        )
+    lines += [
+        "",
+        "Stability limit (longest stable step, with every shorter step stable):",
+        "",
+        "| controller | " + " | ".join(ALGORITHMS) + " |",
+        "|---|" + "---:|" * len(ALGORITHMS),
+    ]
     for controller in dict.fromkeys(x["controller"] for x in cases):
         cells = []
         for algorithm in ALGORITHMS:
             limit = limits.get((controller, algorithm))
-            cells.append("-" if (controller, algorithm) not in limits else
-                         ("none" if limit is None else f"{limit * 1e3:g} ms"))
+            cells.append(
+                "-" if (controller, algorithm) not in limits else ("none" if limit is None else f"{limit * 1e3:g} ms")
+            )
         lines.append(f"| {controller} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -153,8 +189,10 @@ def main(argv: list[str] | None = None) -> int:
             parser.error(f"unknown ordering {a!r} (expected {', '.join(ALGORITHMS)})")
     missing = [n for n in ("AerialManipulator", *controllers) if not (dist / f"{n}.fmu").is_file()]
     if missing:
-        print(f"stability_limit: no {', '.join(missing)}.fmu in {dist} (cargo run --release -p fmu-pack -- build)",
-              file=sys.stderr)
+        print(
+            f"stability_limit: no {', '.join(missing)}.fmu in {dist} (cargo run --release -p fmu-pack -- build)",
+            file=sys.stderr,
+        )
         return 1
     binary = master_binary()
     cases = []
@@ -163,8 +201,10 @@ def main(argv: list[str] | None = None) -> int:
             for algorithm in algorithms:
                 for step in steps:
                     case = run_case(binary, dist, controller, step, algorithm, args.stop_time, pathlib.Path(tmp))
-                    print(f"stability_limit: {controller} {algorithm} {step * 1e3:g} ms: {case['verdict']}",
-                          file=sys.stderr)
+                    print(
+                        f"stability_limit: {controller} {algorithm} {step * 1e3:g} ms: {case['verdict']}",
+                        file=sys.stderr,
+                    )
                     cases.append(case)
     command = "python scripts/stability_limit.py" + (f" --out {args.out}" if args.out else "")
     text = markdown(cases, args.stop_time, command)

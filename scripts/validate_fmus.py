@@ -23,7 +23,10 @@ def main() -> int:
         compliant = check.returncode == 0 and "No semantic error" in check.stdout + check.stderr
         status = "ok" if not problems and compliant else "FAILED"
         failed |= status != "ok"
-        print(f"validate: {str(fmu.relative_to(dist)):29} FMPy: {len(problems)} problems, fmutool: {'compliant' if compliant else 'NOT compliant'}  [{status}]")
+        print(
+            f"validate: {str(fmu.relative_to(dist)):29} FMPy: {len(problems)} problems, "
+            f"fmutool: {'compliant' if compliant else 'NOT compliant'}  [{status}]"
+        )
         for p in problems:
             print(f"    {p}")
         if not compliant:

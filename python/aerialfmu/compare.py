@@ -127,11 +127,11 @@ def read_table(path: str | Path, strip_prefix: bool = False) -> Table:
 class SignalReport:
     name: str
     passed: bool
-    samples: int          # result samples inside the reference's time span
+    samples: int  # result samples inside the reference's time span
     outliers: int
-    worst_excess: float   # largest distance outside the tube (signal unit); 0 when inside
-    worst_time: float     # where (s)
-    dy_needed: float      # smallest dy without outliers at this dx (inf: a 0 signal off by > 0.5)
+    worst_excess: float  # largest distance outside the tube (signal unit); 0 when inside
+    worst_time: float  # where (s)
+    dy_needed: float  # smallest dy without outliers at this dx (inf: a 0 signal off by > 0.5)
 
 
 def _excess(t, y, t_band, y_min, y_max) -> np.ndarray:
@@ -155,14 +155,12 @@ def check_signal(name, t, y, t_ref, y_ref, num, dx, dy, allowed_outliers) -> Sig
     excess0 = float(np.nanmax(_excess(t, y, t0, lo0, hi0))) if inside.any() else 0.0
     span = float(np.ptp(np.interp(t0, t_ref, y_ref)))
     scale = span if span > 0 else abs(float(y_ref[0]))
-    if excess0 <= 0:
-        dy_needed = 0.0
-    else:
-        dy_needed = excess0 / scale if scale > 0 else math.inf
+    dy_needed = 0.0 if excess0 <= 0 else (excess0 / scale if scale > 0 else math.inf)
     n_out = int(np.sum(outliers))
     n = int(np.sum(inside))
-    return SignalReport(name, n_out <= allowed_outliers * n, n, n_out, max(float(excess[k]), 0.0) if n else 0.0,
-                        float(t[k]), dy_needed)
+    return SignalReport(
+        name, n_out <= allowed_outliers * n, n, n_out, max(float(excess[k]), 0.0) if n else 0.0, float(t[k]), dy_needed
+    )
 
 
 def at_reference_times(result: Table, reference: Table) -> Table:
@@ -195,6 +193,7 @@ def has_metric_columns(table: Table) -> bool:
 
 def check_metrics(result: Table, reference: Table, bands: dict[str, float], atol: float) -> list[MetricReport]:
     """Table 3 metrics of the result, sampled at the reference's times, against the reference's."""
+
     def columns(table: Table) -> dict[str, np.ndarray]:
         return {"time": table.time, **{c: table.column(c) for c in METRIC_COLUMNS}}
 
@@ -223,10 +222,20 @@ class Comparison:
         return all(s.passed for s in self.signals) and all(m.passed for m in self.metrics)
 
 
-def compare(result: Table, reference: Table, signals: list[str] | None = None, num: int | None = None,
-            dx: int = DEFAULT_DX, dy: float = DEFAULT_DY, allowed_outliers: float = 0.0,
-            metrics: bool | None = None, rms_band: float = DEFAULT_RMS_BAND, max_band: float = DEFAULT_MAX_BAND,
-            metric_atol: float = DEFAULT_METRIC_ATOL, resample: bool = True) -> Comparison:
+def compare(
+    result: Table,
+    reference: Table,
+    signals: list[str] | None = None,
+    num: int | None = None,
+    dx: int = DEFAULT_DX,
+    dy: float = DEFAULT_DY,
+    allowed_outliers: float = 0.0,
+    metrics: bool | None = None,
+    rms_band: float = DEFAULT_RMS_BAND,
+    max_band: float = DEFAULT_MAX_BAND,
+    metric_atol: float = DEFAULT_METRIC_ATOL,
+    resample: bool = True,
+) -> Comparison:
     """Every reference signal (or `signals`) through the tube, sampled at the reference's times
     when `resample`; the metrics when `metrics` is True, or None and both tables have the
     metric columns."""
@@ -243,8 +252,12 @@ def compare(result: Table, reference: Table, signals: list[str] | None = None, n
     num = num or len(reference.time)
     if resample:
         result = at_reference_times(result, reference)
-    reports = [check_signal(n, result.time, result.column(n), reference.time, reference.column(n), num, dx, dy,
-                            allowed_outliers) for n in names]
+    reports = [
+        check_signal(
+            n, result.time, result.column(n), reference.time, reference.column(n), num, dx, dy, allowed_outliers
+        )
+        for n in names
+    ]
     if metrics is None:
         metrics = has_metric_columns(result) and has_metric_columns(reference)
     elif metrics and not (has_metric_columns(result) and has_metric_columns(reference)):
@@ -257,19 +270,28 @@ def _print_report(c: Comparison, result: Table, reference: Table, dx: int, dy: f
     print(f"result {result.path} vs reference {reference.path}: tube dx = {dx} samples, dy = {dy:g}", file=out)
     print(f"{'signal':<12} {'':4} {'outliers':>14} {'worst excess':>13} {'at t (s)':>9} {'dy needed':>10}", file=out)
     for s in c.signals:
-        print(f"{s.name:<12} {'ok' if s.passed else 'FAIL':4} {s.outliers:>6} / {s.samples:<6}"
-              f" {s.worst_excess:>13.3g} {s.worst_time:>9.4g} {s.dy_needed:>10.3g}", file=out)
+        print(
+            f"{s.name:<12} {'ok' if s.passed else 'FAIL':4} {s.outliers:>6} / {s.samples:<6}"
+            f" {s.worst_excess:>13.3g} {s.worst_time:>9.4g} {s.dy_needed:>10.3g}",
+            file=out,
+        )
     failed = [s for s in c.signals if not s.passed]
     if failed:
         w = max(failed, key=lambda s: s.dy_needed)
-        print(f"worst signal: {w.name}, {w.outliers} samples outside the tube, up to {w.worst_excess:.3g} at "
-              f"t = {w.worst_time:g} s (passes from dy = {w.dy_needed:.3g})", file=out)
+        print(
+            f"worst signal: {w.name}, {w.outliers} samples outside the tube, up to {w.worst_excess:.3g} at "
+            f"t = {w.worst_time:g} s (passes from dy = {w.dy_needed:.3g})",
+            file=out,
+        )
     if c.metrics:
         print("Table 3 metrics (|result - reference| <= band |reference| + metric-atol):", file=out)
         for m in c.metrics:
             rel = abs(m.result - m.reference) / abs(m.reference) if m.reference else math.inf
-            print(f"  {m.window:<6} {m.axis:<6} {m.kind:<4} {'ok' if m.passed else 'FAIL':4} result {m.result:>11.4g}"
-                  f"  reference {m.reference:>11.4g}  rel. diff {rel:>8.3g} (band {m.band:g})", file=out)
+            print(
+                f"  {m.window:<6} {m.axis:<6} {m.kind:<4} {'ok' if m.passed else 'FAIL':4} result {m.result:>11.4g}"
+                f"  reference {m.reference:>11.4g}  rel. diff {rel:>8.3g} (band {m.band:g})",
+                file=out,
+            )
     n_bad = len(failed) + sum(not m.passed for m in c.metrics)
     print("PASS" if c.passed else f"FAIL: {n_bad} checks failed", file=out)
 
@@ -289,27 +311,52 @@ def _positive_int(text: str) -> int:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="aerialfmu-compare", description=__doc__.split("\n\n")[0],
-                                epilog="Exit codes: 0 pass, 1 fail, 2 bad request.")
+    p = argparse.ArgumentParser(
+        prog="aerialfmu-compare",
+        description=__doc__.split("\n\n")[0],
+        epilog="Exit codes: 0 pass, 1 fail, 2 bad request.",
+    )
     p.add_argument("result", type=Path, help="result CSV (any tool)")
     p.add_argument("reference", type=Path, help="reference CSV, e.g. tests/reference/Foftsmc.csv")
     p.add_argument("--signals", help="comma-separated signals (default: every reference column)")
-    p.add_argument("--num", type=_positive_int, default=None,
-                   help=f"tube samples (default: the reference's sample count; FMPy's: {FMPY_NUM})")
+    p.add_argument(
+        "--num",
+        type=_positive_int,
+        default=None,
+        help=f"tube samples (default: the reference's sample count; FMPy's: {FMPY_NUM})",
+    )
     p.add_argument("--dx", type=_positive_int, default=DEFAULT_DX, help="tube width in samples (default %(default)s)")
-    p.add_argument("--dy", type=_fraction, default=DEFAULT_DY, help="tube height, fraction of the range (default %(default)s)")
-    p.add_argument("--allowed-outliers", type=_fraction, default=0.0,
-                   help="fraction of samples allowed outside the tube (default 0; FMPy's cross-check: 0.1)")
-    p.add_argument("--all-samples", dest="resample", action="store_false",
-                   help="test every result sample against the tube (default: the result at the reference's times)")
+    p.add_argument(
+        "--dy", type=_fraction, default=DEFAULT_DY, help="tube height, fraction of the range (default %(default)s)"
+    )
+    p.add_argument(
+        "--allowed-outliers",
+        type=_fraction,
+        default=0.0,
+        help="fraction of samples allowed outside the tube (default 0; FMPy's cross-check: 0.1)",
+    )
+    p.add_argument(
+        "--all-samples",
+        dest="resample",
+        action="store_false",
+        help="test every result sample against the tube (default: the result at the reference's times)",
+    )
     p.add_argument("--strip-prefix", action="store_true", help="match result columns 'component.name' by 'name'")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--metrics", dest="metrics", action="store_true", default=None, help="require the Table 3 metrics")
     g.add_argument("--no-metrics", dest="metrics", action="store_false", help="skip the Table 3 metrics")
-    p.add_argument("--rms-band", type=_fraction, default=DEFAULT_RMS_BAND, help="relative band of RMS (default %(default)s)")
-    p.add_argument("--max-band", type=_fraction, default=DEFAULT_MAX_BAND, help="relative band of max (default %(default)s)")
-    p.add_argument("--metric-atol", type=_fraction, default=DEFAULT_METRIC_ATOL,
-                   help="absolute slack of the metrics, m or rad (default %(default)s)")
+    p.add_argument(
+        "--rms-band", type=_fraction, default=DEFAULT_RMS_BAND, help="relative band of RMS (default %(default)s)"
+    )
+    p.add_argument(
+        "--max-band", type=_fraction, default=DEFAULT_MAX_BAND, help="relative band of max (default %(default)s)"
+    )
+    p.add_argument(
+        "--metric-atol",
+        type=_fraction,
+        default=DEFAULT_METRIC_ATOL,
+        help="absolute slack of the metrics, m or rad (default %(default)s)",
+    )
     p.add_argument("--json", type=Path, help="also write the report as JSON")
     return p
 
@@ -320,15 +367,35 @@ def main(argv=None) -> int:
         result = read_table(args.result, strip_prefix=args.strip_prefix)
         reference = read_table(args.reference)
         signals = [s.strip() for s in args.signals.split(",") if s.strip()] if args.signals else None
-        c = compare(result, reference, signals, args.num, args.dx, args.dy, args.allowed_outliers, args.metrics,
-                    args.rms_band, args.max_band, args.metric_atol, args.resample)
+        c = compare(
+            result,
+            reference,
+            signals,
+            args.num,
+            args.dx,
+            args.dy,
+            args.allowed_outliers,
+            args.metrics,
+            args.rms_band,
+            args.max_band,
+            args.metric_atol,
+            args.resample,
+        )
     except BadRequest as e:
         print(f"aerialfmu-compare: {e}", file=sys.stderr)
         return 2
     _print_report(c, result, reference, args.dx, args.dy)
     if args.json:
-        args.json.write_text(json.dumps({"passed": c.passed, "signals": [asdict(s) for s in c.signals],
-                                         "metrics": [asdict(m) for m in c.metrics]}, indent=1))
+        args.json.write_text(
+            json.dumps(
+                {
+                    "passed": c.passed,
+                    "signals": [asdict(s) for s in c.signals],
+                    "metrics": [asdict(m) for m in c.metrics],
+                },
+                indent=1,
+            )
+        )
     return 0 if c.passed else 1
 
 

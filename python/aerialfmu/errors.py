@@ -32,7 +32,7 @@ def close_matches(word: str, candidates: Iterable[str], n: int = 5) -> list[str]
 
 
 def unknown_name_message(kind: str, name: str, where: str, candidates: Iterable[str]) -> str:
-    """"unknown variable 'h1_q' in controller (Foftsmc); close matches: 'h1_x', ..."."""
+    """ "unknown variable 'h1_q' in controller (Foftsmc); close matches: 'h1_x', ..."."""
     matches = close_matches(name, candidates)
     hint = "; close matches: " + ", ".join(f"'{m}'" for m in matches) if matches else "; no close match"
     return f"unknown {kind} '{name}' in {where}{hint}"

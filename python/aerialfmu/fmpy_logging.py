@@ -24,8 +24,11 @@ def _dispatch(env, instance, status, category, message):
     name = instance.decode("utf-8", "replace") if instance else ""
     sink = _SINKS.get(name)
     if sink is not None:
-        sink(status, category.decode("utf-8", "replace") if category else "",
-             message.decode("utf-8", "replace") if message else "")
+        sink(
+            status,
+            category.decode("utf-8", "replace") if category else "",
+            message.decode("utf-8", "replace") if message else "",
+        )
 
 
 def register(instance_name: str, sink: Callable[[int, str, str], None]) -> None:

@@ -30,14 +30,15 @@ the one place that knows. FMPy's private `_functions` is read here only (`typed_
 from __future__ import annotations
 
 import atexit
+import contextlib
 import ctypes
-import functools
 import os
 import shutil
 from collections import deque
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -66,10 +67,16 @@ REAL_TYPES = frozenset({"Real", "Float64"})
 #: Integer types and their ranges. FMI 3.0 enumerations are Int64 (FMI 2.0: fmi2Integer); the
 #: check uses the narrower FMI 2.0 range for both.
 INTEGER_RANGES = {
-    "Integer": (-(2**31), 2**31 - 1), "Enumeration": (-(2**31), 2**31 - 1),
-    "Int8": (-(2**7), 2**7 - 1), "UInt8": (0, 2**8 - 1), "Int16": (-(2**15), 2**15 - 1),
-    "UInt16": (0, 2**16 - 1), "Int32": (-(2**31), 2**31 - 1), "UInt32": (0, 2**32 - 1),
-    "Int64": (-(2**63), 2**63 - 1), "UInt64": (0, 2**64 - 1),
+    "Integer": (-(2**31), 2**31 - 1),
+    "Enumeration": (-(2**31), 2**31 - 1),
+    "Int8": (-(2**7), 2**7 - 1),
+    "UInt8": (0, 2**8 - 1),
+    "Int16": (-(2**15), 2**15 - 1),
+    "UInt16": (0, 2**16 - 1),
+    "Int32": (-(2**31), 2**31 - 1),
+    "UInt32": (0, 2**32 - 1),
+    "Int64": (-(2**63), 2**63 - 1),
+    "UInt64": (0, 2**64 - 1),
 }
 
 
@@ -79,7 +86,7 @@ def is_real(var) -> bool:
 
 
 def value_kind(var) -> str | None:
-    """"real", "integer", "boolean" or "string" for a variable that takes a start value of
+    """ "real", "integer", "boolean" or "string" for a variable that takes a start value of
     that Python type (FMI 3.0 Float32 is "real"); None for the others (Binary, Clock)."""
     t = var.type
     if t in REAL_TYPES or t == "Float32":
@@ -112,8 +119,8 @@ class FmuFile:
 
     path: Path
     unzipdir: str
-    model_description: object
-    variables: dict[str, object]
+    model_description: Any  # fmpy.model_description.ModelDescription
+    variables: dict[str, Any]  # name -> fmpy ScalarVariable
 
     @property
     def model_identifier(self) -> str:
@@ -121,7 +128,7 @@ class FmuFile:
 
     @property
     def fmi_version(self) -> str:
-        """"2.0" or "3.0"."""
+        """ "2.0" or "3.0"."""
         return self.model_description.fmiVersion
 
 
@@ -155,8 +162,10 @@ def load_fmu(path: str | os.PathLike) -> FmuFile:
     except Exception as e:  # noqa: BLE001 - FMPy raises plain Exceptions
         raise CosimError(f"cannot read the modelDescription of {p}: {e}") from e
     if md.fmiVersion not in FMI_VERSIONS or md.coSimulation is None:
-        raise CosimError(f"{p} is not an FMI 2.0 or 3.0 Co-Simulation FMU (fmiVersion {md.fmiVersion}, "
-                         f"Co-Simulation {'yes' if md.coSimulation is not None else 'no'})")
+        raise CosimError(
+            f"{p} is not an FMI 2.0 or 3.0 Co-Simulation FMU (fmiVersion {md.fmiVersion}, "
+            f"Co-Simulation {'yes' if md.coSimulation is not None else 'no'})"
+        )
     unzipdir = fmpy.extract(str(p))
     f = FmuFile(p, unzipdir, md, {v.name: v for v in md.modelVariables})
     _EXTRACTED[key] = f
@@ -191,8 +200,8 @@ class _Instance:
     def __init__(self, name: str, fmu: FmuFile, log_lines: int = 50):
         self.name = name
         self.file = fmu
-        self.slave = None
-        self.component = None
+        self.slave: Any = None  # FMPy's FMU2Slave / FMU3Slave once instantiated
+        self.component: Any = None
         self.log: deque[str] = deque(maxlen=log_lines)
         self.out_names: list[str] = []
         self.in_names: list[str] = []
@@ -214,7 +223,42 @@ class _Instance:
         except Exception as e:  # noqa: BLE001 - FMICallException and friends
             raise CosimError(self.failure(f"{self.name}: {what} failed: {e}")) from e
 
-    def _setters(self) -> dict[str, Callable]:
+    # ---- what each version implements ----
+
+    #: The per-step calls (after `instantiate`), each returning the status.
+    get_real: Callable[[Any, Any, int, Any], int]
+    set_real: Callable[[Any, Any, int, Any], int]
+    do_step: Callable[[Any, float, float, int], int]
+
+    def instantiate(self, instance_name: str, logging_on: bool = False) -> None:
+        raise NotImplementedError
+
+    def setup_experiment(self, start_time: float, stop_time: float | None) -> None:
+        raise NotImplementedError
+
+    def enter_initialization_mode(self) -> None:
+        raise NotImplementedError
+
+    def get_fmu_state(self) -> Any:
+        raise NotImplementedError
+
+    def set_fmu_state(self, state: Any) -> None:
+        raise NotImplementedError
+
+    def free_fmu_state(self, state: Any) -> None:
+        raise NotImplementedError
+
+    def _free_state(self, state: Any) -> None:
+        raise NotImplementedError
+
+    def serialize_fmu_state(self, state: Any) -> bytes:
+        raise NotImplementedError
+
+    def deserialize_fmu_state(self, data: bytes) -> Any:
+        raise NotImplementedError
+
+    def _setters(self) -> dict[str, tuple[Callable, Callable]]:
+        """{variable type: (FMPy setter, Python cast)}."""
         raise NotImplementedError
 
     def set_start_values(self, values: Mapping[str, object]) -> None:
@@ -236,7 +280,9 @@ class _Instance:
         vrs = [self.file.variables[n].valueReference for n in names]
         n = len(vrs)
         buf = (ctypes.c_double * n)()
-        return n, (ctypes.c_uint * n)(*vrs), buf, np.frombuffer(buf, dtype=np.float64) if n else np.zeros(0)
+        # ctypes arrays export the buffer protocol; numpy's stubs do not list them.
+        view = np.frombuffer(buf, dtype=np.float64) if n else np.zeros(0)  # type: ignore[call-overload]
+        return n, (ctypes.c_uint * n)(*vrs), buf, view
 
     # ---- life cycle, FMU states: each version's FMPy methods ----
 
@@ -252,15 +298,11 @@ class _Instance:
         if self.slave is None:
             return
         for st in self.states.values():
-            try:
+            with contextlib.suppress(Exception):
                 self._free_state(st)
-            except Exception:  # noqa: BLE001
-                pass
         for fn in (self.slave.terminate, self.slave.freeInstance):
-            try:
+            with contextlib.suppress(Exception):
                 fn()
-            except Exception:  # noqa: BLE001
-                pass
         self.states.clear()
         self.slave = None
         self.component = None
@@ -270,16 +312,25 @@ class Fmi2Instance(_Instance):
     """One FMI 2.0 Co-Simulation instance (FMPy's FMU2Slave); the per-step calls are the raw
     ctypes pointers fmi2GetReal, fmi2SetReal, fmi2DoStep."""
 
-    api = {"ExitInitializationMode": "fmi2ExitInitializationMode", "Reset": "fmi2Reset", "DoStep": "fmi2DoStep",
-           "GetReal": "fmi2GetReal", "SetReal": "fmi2SetReal"}
+    api = {
+        "ExitInitializationMode": "fmi2ExitInitializationMode",
+        "Reset": "fmi2Reset",
+        "DoStep": "fmi2DoStep",
+        "GetReal": "fmi2GetReal",
+        "SetReal": "fmi2SetReal",
+    }
 
     def instantiate(self, instance_name: str, logging_on: bool = False) -> None:
         from fmpy.fmi2 import FMU2Slave
 
         md = self.file.model_description
         try:
-            self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self.file.unzipdir,
-                                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
+            self.slave = FMU2Slave(
+                guid=md.guid,
+                unzipDirectory=self.file.unzipdir,
+                modelIdentifier=md.coSimulation.modelIdentifier,
+                instanceName=instance_name,
+            )
             fmpy_logging.register(instance_name, self.log_message)
             self.slave.instantiate(callbacks=fmpy_logging.callbacks(), loggingOn=logging_on)
         except Exception as e:  # noqa: BLE001
@@ -292,8 +343,13 @@ class Fmi2Instance(_Instance):
 
     def _setters(self):
         s = self.slave
-        return {"Real": (s.setReal, float), "Integer": (s.setInteger, int), "Enumeration": (s.setInteger, int),
-                "Boolean": (s.setBoolean, bool), "String": (s.setString, str)}
+        return {
+            "Real": (s.setReal, float),
+            "Integer": (s.setInteger, int),
+            "Enumeration": (s.setInteger, int),
+            "Boolean": (s.setBoolean, bool),
+            "String": (s.setString, str),
+        }
 
     def setup_experiment(self, start_time: float, stop_time: float | None) -> None:
         self.call("fmi2SetupExperiment", self.slave.setupExperiment, None, start_time, stop_time)
@@ -337,12 +393,17 @@ class Fmi3Instance(_Instance):
     out-arguments, and, after `prepare_buffers`, the c_size_t lengths of the prepared buffers.
     A call with other buffers or another component takes FMPy's typed function."""
 
-    api = {"ExitInitializationMode": "fmi3ExitInitializationMode", "Reset": "fmi3Reset", "DoStep": "fmi3DoStep",
-           "GetReal": "fmi3GetFloat64", "SetReal": "fmi3SetFloat64"}
+    api = {
+        "ExitInitializationMode": "fmi3ExitInitializationMode",
+        "Reset": "fmi3Reset",
+        "DoStep": "fmi3DoStep",
+        "GetReal": "fmi3GetFloat64",
+        "SetReal": "fmi3SetFloat64",
+    }
 
     def __init__(self, name: str, fmu: FmuFile, log_lines: int = 50):
         super().__init__(name, fmu, log_lines)
-        self._times = (0.0, None)
+        self._times: tuple[float, float | None] = (0.0, None)
 
     def instantiate(self, instance_name: str, logging_on: bool = False) -> None:
         from fmpy.fmi3 import FMU3Slave
@@ -351,12 +412,19 @@ class Fmi3Instance(_Instance):
         sink = self.log_message
 
         def log(env, status, category, message):
-            sink(status, category.decode("utf-8", "replace") if category else "",
-                 message.decode("utf-8", "replace") if message else "")
+            sink(
+                status,
+                category.decode("utf-8", "replace") if category else "",
+                message.decode("utf-8", "replace") if message else "",
+            )
 
         try:
-            self.slave = FMU3Slave(guid=md.guid, unzipDirectory=self.file.unzipdir,
-                                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=instance_name)
+            self.slave = FMU3Slave(
+                guid=md.guid,
+                unzipDirectory=self.file.unzipdir,
+                modelIdentifier=md.coSimulation.modelIdentifier,
+                instanceName=instance_name,
+            )
             # FMU3Slave keeps the ctypes callback (slave.logMessage) as long as the slave lives.
             self.slave.instantiate(loggingOn=logging_on, logMessage=log)
         except Exception as e:  # noqa: BLE001
@@ -413,13 +481,13 @@ class Fmi3Instance(_Instance):
         get, put = self._untyped["fmi3GetFloat64"], self._untyped["fmi3SetFloat64"]
         if not hasattr(self, "out_buf"):  # not prepared yet
 
-            def get_real(c, vr, n, buf):
+            def get_any(c, vr, n, buf):
                 return typed_get(c, vr, n, buf, n)
 
-            def set_real(c, vr, n, buf):
+            def set_any(c, vr, n, buf):
                 return typed_set(c, vr, n, buf, n)
 
-            self.get_real, self.set_real = get_real, set_real
+            self.get_real, self.set_real = get_any, set_any
             return
         out_vr, out_buf, n_out, c_out = self.out_vr, self.out_buf, self.n_out, ctypes.c_size_t(self.n_out)
         in_vr, in_buf, n_in, c_in = self.in_vr, self.in_buf, self.n_in, ctypes.c_size_t(self.n_in)
@@ -442,9 +510,13 @@ class Fmi3Instance(_Instance):
 
     def _setters(self):
         s = self.slave
-        out = {"Float64": (s.setFloat64, float), "Float32": (s.setFloat32, float),
-               "Boolean": (s.setBoolean, bool), "String": (s.setString, str),
-               "Enumeration": (s.setInt64, int)}
+        out = {
+            "Float64": (s.setFloat64, float),
+            "Float32": (s.setFloat32, float),
+            "Boolean": (s.setBoolean, bool),
+            "String": (s.setString, str),
+            "Enumeration": (s.setInt64, int),
+        }
         for t in INTEGER_RANGES:
             if t.startswith(("Int", "UInt")) and t != "Integer":
                 out[t] = (getattr(s, f"set{t}"), int)
@@ -482,9 +554,15 @@ def instance_class(fmu: FmuFile) -> type[_Instance]:
     return Fmi3Instance if fmu.fmi_version == "3.0" else Fmi2Instance
 
 
-@functools.cache
+_MIXED: dict[tuple[type, type], type] = {}
+
+
 def _mixed(mixin: type, base: type) -> type:
-    return type(f"{mixin.__name__}[{base.__name__}]", (mixin, base), {"__module__": mixin.__module__})
+    """The class deriving from `mixin` and `base` (one per pair, so instances share it)."""
+    key = (mixin, base)
+    if key not in _MIXED:
+        _MIXED[key] = type(f"{mixin.__name__}[{base.__name__}]", (mixin, base), {"__module__": mixin.__module__})
+    return _MIXED[key]
 
 
 def new_instance(name: str, fmu: FmuFile, *, mixin: type | None = None, **kwargs) -> _Instance:

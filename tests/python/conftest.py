@@ -20,11 +20,14 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def registered_fmus() -> tuple[str, ...]:
     out = subprocess.run(
         ["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "list"],
-        cwd=REPO, check=True, capture_output=True, text=True,
+        cwd=REPO,
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout
     names = tuple(line.split()[0] for line in out.splitlines()[1:] if line.strip())
     assert names, f"`fmu-pack list` reported no FMUs:\n{out}"
@@ -39,7 +42,9 @@ def pytest_generate_tests(metafunc):
 @pytest.fixture(scope="session")
 def dist(tmp_path_factory) -> pathlib.Path:
     out = tmp_path_factory.mktemp("dist")
-    subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "build", "--out", str(out)], cwd=REPO, check=True)
+    subprocess.run(
+        ["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "build", "--out", str(out)], cwd=REPO, check=True
+    )
     for name in registered_fmus():
         assert (out / f"{name}.fmu").is_file(), f"fmu-pack build wrote no {name}.fmu"
     return out
@@ -56,8 +61,9 @@ def master_bin() -> pathlib.Path:
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
     if not target.is_absolute():
         target = REPO / target
-    proc = subprocess.run(["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO,
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        ["cargo", "build", "--release", "-q", "-p", "fmu-master"], cwd=REPO, capture_output=True, text=True
+    )
     assert proc.returncode == 0, f"cargo build -p fmu-master failed:\n{proc.stderr}"
     exe = target / "release" / "fmu-master"
     assert exe.is_file(), f"{exe} not found after cargo build (CARGO_TARGET_DIR={target})"

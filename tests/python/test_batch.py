@@ -36,7 +36,9 @@ import time
 import numpy as np
 import pytest
 
-from aerialfmu.batch import results as results_mod, runner, sweep as sweep_mod
+from aerialfmu.batch import results as results_mod
+from aerialfmu.batch import runner
+from aerialfmu.batch import sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.errors import ConfigError
 
@@ -129,13 +131,16 @@ def cluster(tmp_path_factory):
     port = free_port()
     addr = f"tcp://127.0.0.1:{port}"
     commands = readme_cluster_commands(port)
-    assert [c[:2] for c in commands] == [[".venv/bin/dask", "scheduler"], [".venv/bin/dask", "worker"],
-                                         [".venv/bin/aerialfmu-batch", "run"]], commands
+    assert [c[:2] for c in commands] == [
+        [".venv/bin/dask", "scheduler"],
+        [".venv/bin/dask", "worker"],
+        [".venv/bin/aerialfmu-batch", "run"],
+    ], commands
     procs = []
     logs = []
 
     def spawn(args, name):
-        log = open(tmp / f"{name}.log", "w")
+        log = open(tmp / f"{name}.log", "w")  # noqa: SIM115 - closed with the processes at the end
         logs.append(log)
         p = subprocess.Popen(args, env=ENV, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         procs.append(p)
@@ -197,8 +202,9 @@ def test_cluster_matches_local_and_serial(tmp_path, cluster, serial_reference):
     assert len({r["worker"] for r in local.values()}) == 2
     assert_same_metrics(local, serial_reference)
     # Existing scheduler through the CLI.
-    r = run_cli(["run", str(sweep_file), "--out", str(tmp_path / "remote"), "--scheduler", cluster["address"],
-                 "--progress"])
+    r = run_cli(
+        ["run", str(sweep_file), "--out", str(tmp_path / "remote"), "--scheduler", cluster["address"], "--progress"]
+    )
     assert r.returncode == 0, r.stderr
     assert "warm start: yes" in r.stdout
     assert "6/6 cases" in r.stderr  # the progress counter
@@ -218,12 +224,19 @@ def test_worker_killed_mid_sweep(tmp_path, cluster):
     sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1="[0.1, 0.3, 0.5, 0.7, 0.9]")
     ref = run_sweep(sweep_mod.load(sweep_file, DIST), tmp_path / "serial", serial=True, progress=False)
     out = tmp_path / "killed"
-    p = subprocess.Popen([str(BATCH), "run", str(sweep_file), "--out", str(out), "--scheduler",
-                          cluster["address"], "--no-progress"], env=ENV, cwd=REPO, stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    p = subprocess.Popen(
+        [str(BATCH), "run", str(sweep_file), "--out", str(out), "--scheduler", cluster["address"], "--no-progress"],
+        env=ENV,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     try:
-        victim = next(c for c in psutil.Process(cluster["worker"].pid).children()
-                      if "spawn_main" in " ".join(c.cmdline()))  # a worker process under its nanny
+        victim = next(
+            c for c in psutil.Process(cluster["worker"].pid).children() if "spawn_main" in " ".join(c.cmdline())
+        )  # a worker process under its nanny
         deadline = time.monotonic() + 60
         results = out / "results.csv"
         while not (results.is_file() and len(results.read_text().splitlines()) >= 3):  # header + 2 rows
@@ -244,7 +257,10 @@ def test_worker_killed_mid_sweep(tmp_path, cluster):
 
 
 def _session():
-    fm = {role: (DIST / f"{n}.fmu").read_bytes() for role, n in (("plant", "AerialManipulator"), ("controller", "Foftsmc"))}
+    fm = {
+        role: (DIST / f"{n}.fmu").read_bytes()
+        for role, n in (("plant", "AerialManipulator"), ("controller", "Foftsmc"))
+    }
     sha = {k: runner.sha256(v) for k, v in fm.items()}
     runner.install_assets({sha[k]: v for k, v in fm.items()}, {}, pathlib.Path(os.environ.get("TMPDIR", "/tmp")))
     return runner.session(sha["plant"], sha["controller"])
@@ -253,8 +269,10 @@ def _session():
 def test_warm_equals_cold_bit_for_bit():
     s = _session()
     ws = s.prefix("test-warm", {"plant": {}, "controller": {}}, 11.0, 1e-3, 9.0)
-    for values in ({"plant": {"arm_q1_amplitude": 0.9, "arm_q2_omega": 2.5}},
-                   {"plant": {"arm_q3_amplitude": 0.4, "arm_q3_omega": 2.0}}):
+    for values in (
+        {"plant": {"arm_q1_amplitude": 0.9, "arm_q2_omega": 2.5}},
+        {"plant": {"arm_q3_amplitude": 0.4, "arm_q3_omega": 2.0}},
+    ):
         cold = s.cold(values, 11.0, 1e-3)
         warm = s.warm(ws, values, 11.0, 1e-3)
         assert warm.names == cold.names and warm.data.shape == cold.data.shape == (11001, len(cold.names))
@@ -286,16 +304,20 @@ def test_cold_case_equals_cosim_master():
 
     s = _session()
     mine = s.cold({"plant": {"arm_q1_amplitude": 0.3}}, 11.0, 1e-3)
-    ref = scenario.run("Foftsmc", dist=DIST, stop_time=11.0,
-                       settings=scenario.parse_set(["plant.arm_q1_amplitude=0.3"]))
+    ref = scenario.run(
+        "Foftsmc", dist=DIST, stop_time=11.0, settings=scenario.parse_set(["plant.arm_q1_amplitude=0.3"])
+    )
     assert mine.names == ref.names
     assert np.array_equal(mine.data.view(np.uint64), ref.data.view(np.uint64))
 
 
 def test_failing_case_is_data(tmp_path, cluster):
     p = tmp_path / "f.toml"
-    p.write_text(SWEEP.format(stop=11.0, warm="warm_start_until = 9.0", q1="[0.2]").replace(
-        "values = [1.0, 2.5]", "values = [1.0, 1e200, 2.5]"))
+    p.write_text(
+        SWEEP.format(stop=11.0, warm="warm_start_until = 9.0", q1="[0.2]").replace(
+            "values = [1.0, 2.5]", "values = [1.0, 1e200, 2.5]"
+        )
+    )
     o = run_sweep(sweep_mod.load(p, DIST), tmp_path / "out", scheduler=cluster["address"], progress=False)
     rows = rows_by_id(o.results_path)
     status = {float(r["plant.arm_q2_omega"]): r for r in rows.values()}
@@ -312,6 +334,7 @@ def test_resume_skips_finished_cases(tmp_path, serial_reference):
     out.mkdir()
     # An interrupted run: header + 2 finished rows + a torn line.
     import io
+
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(next(iter(serial_reference.values()))), lineterminator="\n")
     w.writeheader()
@@ -332,7 +355,9 @@ def test_resume_skips_finished_cases(tmp_path, serial_reference):
 
 def test_unknown_names_exit_2(tmp_path):
     p = tmp_path / "bad.toml"
-    p.write_text(SWEEP.format(stop=11.0, warm="", q1="[0.2]").replace("plant.arm_q1_amplitude", "plant.arm_q1_amplitud"))
+    p.write_text(
+        SWEEP.format(stop=11.0, warm="", q1="[0.2]").replace("plant.arm_q1_amplitude", "plant.arm_q1_amplitud")
+    )
     r = run_cli(["run", str(p), "--out", str(tmp_path / "o"), "--serial"])
     assert r.returncode == 2 and "unknown variable 'arm_q1_amplitud'" in r.stderr and "arm_q1_amplitude" in r.stderr
     p.write_text(SWEEP.format(stop=11.0, warm="", q1="[0.2]").replace("plant.arm_q1_amplitude", "ctrl.h1_x"))
@@ -345,11 +370,21 @@ def test_enumeration_is_deterministic(tmp_path):
     sw = sweep_mod.load(write_sweep(tmp_path), DIST)
     cases = sw.cases()
     assert [(c.values["plant.arm_q1_amplitude"], c.values["plant.arm_q2_omega"]) for c in cases] == [
-        (0.2, 1.0), (0.2, 2.5), (0.6, 1.0), (0.6, 2.5), (1.0, 1.0), (1.0, 2.5)]  # last varies fastest
+        (0.2, 1.0),
+        (0.2, 2.5),
+        (0.6, 1.0),
+        (0.6, 2.5),
+        (1.0, 1.0),
+        (1.0, 2.5),
+    ]  # last varies fastest
     assert [c.id for c in cases] == [c.id for c in sweep_mod.load(write_sweep(tmp_path), DIST).cases()]
-    doc = {"sweep": {"controller": "Foftsmc", "stop_time": 11.0, "mode": "random", "samples": 3, "seed": 7},
-           "parameters": {"plant.arm_q1_amplitude": {"min": 0.0, "max": 1.0},
-                          "controller.h1_x": {"distribution": "normal", "mean": 1.0, "std": 0.1}}}
+    doc = {
+        "sweep": {"controller": "Foftsmc", "stop_time": 11.0, "mode": "random", "samples": 3, "seed": 7},
+        "parameters": {
+            "plant.arm_q1_amplitude": {"min": 0.0, "max": 1.0},
+            "controller.h1_x": {"distribution": "normal", "mean": 1.0, "std": 0.1},
+        },
+    }
     a = sweep_mod.from_dict(doc, DIST).cases()
     rng = np.random.Generator(np.random.PCG64(7))
     expect = []
@@ -384,9 +419,15 @@ def write_short(tmp_path, controller='"Foftsmc"', stop=2.0, mode="grid", extra="
 def test_issue11_controller_is_a_sweep_dimension(tmp_path):
     grid = sweep_mod.load(write_short(tmp_path, controller='["Foftsmc", "Pid"]'), DIST)
     assert [(c.controller, c.values["plant.arm_q1_amplitude"]) for c in grid.cases()] == [
-        ("Foftsmc", 0.2), ("Foftsmc", 0.6), ("Pid", 0.2), ("Pid", 0.6)]  # controllers outermost
-    rand = sweep_mod.load(write_short(tmp_path, controller='["Foftsmc", "Ftsmc", "Pid"]', mode="random",
-                                      extra="samples = 6\nseed = 3"), DIST)
+        ("Foftsmc", 0.2),
+        ("Foftsmc", 0.6),
+        ("Pid", 0.2),
+        ("Pid", 0.6),
+    ]  # controllers outermost
+    rand = sweep_mod.load(
+        write_short(tmp_path, controller='["Foftsmc", "Ftsmc", "Pid"]', mode="random", extra="samples = 6\nseed = 3"),
+        DIST,
+    )
     rng = np.random.Generator(np.random.PCG64(3))
     expect = []
     for _ in range(6):
@@ -394,8 +435,9 @@ def test_issue11_controller_is_a_sweep_dimension(tmp_path):
         expect.append((c, [0.2, 0.6][int(rng.integers(2))]))
     got = [(c.controller, c.values["plant.arm_q1_amplitude"]) for c in rand.cases()]
     assert got == list(dict.fromkeys(expect))  # duplicates run once
-    r = run_cli(["run", str(write_short(tmp_path, controller='["Foftsmc", "Pid"]')), "--out", str(tmp_path / "o"),
-                 "--serial"])
+    r = run_cli(
+        ["run", str(write_short(tmp_path, controller='["Foftsmc", "Pid"]')), "--out", str(tmp_path / "o"), "--serial"]
+    )
     assert r.returncode == 0, r.stderr
     rows = list(rows_by_id(tmp_path / "o" / "results.csv").values())
     assert sorted(x["controller"] for x in rows) == ["Foftsmc", "Foftsmc", "Pid", "Pid"]
@@ -418,8 +460,11 @@ def test_issue11_ranges_checked_at_validation(tmp_path):
         assert "plant.m_b: -1.0 is below its min 1e-9" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "o" / "results.csv").exists()
     swept = tmp_path / "swept.toml"
-    swept.write_text(SHORT.format(controller='"Foftsmc"', stop=2.0, mode="grid", extra="").replace(
-        'arm_q1_amplitude"]\nvalues = [0.2, 0.6]', 'dt_internal"]\nvalues = [0.001, 0.5]'))
+    swept.write_text(
+        SHORT.format(controller='"Foftsmc"', stop=2.0, mode="grid", extra="").replace(
+            'arm_q1_amplitude"]\nvalues = [0.2, 0.6]', 'dt_internal"]\nvalues = [0.001, 0.5]'
+        )
+    )
     r = run_cli(["cases", str(swept)])
     assert r.returncode == 2 and "case 1" in r.stderr and "plant.dt_internal: 0.5 is above its max" in r.stderr
     with pytest.raises(ConfigError, match="above its max"):
@@ -439,8 +484,19 @@ def test_issue11_every_case_failed_exits_1_with_the_errors(tmp_path):
 def test_issue11_bad_scheduler_address_one_line_exit_2(tmp_path, address):
     address = address.format(free=free_port())
     t0 = time.monotonic()
-    r = run_cli(["run", str(write_short(tmp_path)), "--out", str(tmp_path / "o"), "--scheduler", address,
-                 "--connect-timeout", "2"], timeout=60)
+    r = run_cli(
+        [
+            "run",
+            str(write_short(tmp_path)),
+            "--out",
+            str(tmp_path / "o"),
+            "--scheduler",
+            address,
+            "--connect-timeout",
+            "2",
+        ],
+        timeout=60,
+    )
     assert r.returncode == 2, r.stderr
     assert r.stderr.count("\n") == 1 and r.stderr.startswith("batch: error: cannot connect to the scheduler"), r.stderr
     assert time.monotonic() - t0 < 20  # bounded by --connect-timeout (plus start-up)
@@ -454,8 +510,10 @@ def test_issue11_exit_codes_as_documented(tmp_path):
     r = run_cli(["cases", str(tmp_path / "missing.toml")])
     assert r.returncode == 2 and "sweep file not found" in r.stderr
     one_fails = write_short(tmp_path, extra='[fixed]\n"plant.arm_t0" = 0.5', name="one.toml")
-    one_fails.write_text(one_fails.read_text().replace("values = [0.2, 0.6]", "values = [0.2]") +
-                         '[parameters."plant.arm_q2_omega"]\nvalues = [1.0, 1e200]\n')
+    one_fails.write_text(
+        one_fails.read_text().replace("values = [0.2, 0.6]", "values = [0.2]")
+        + '[parameters."plant.arm_q2_omega"]\nvalues = [1.0, 1e200]\n'
+    )
     r = run_cli(["run", str(one_fails), "--out", str(tmp_path / "p"), "--serial"])
     assert r.returncode == 0 and "1 ok, 1 failed" in r.stdout, r.stderr
     r = run_cli(["run", str(one_fails), "--out", str(tmp_path / "q"), "--serial", "--strict"])
@@ -493,8 +551,15 @@ def test_issue11_retry_errors_replaces_the_error_rows(tmp_path):
 def _interrupt_after_first_row(args, out, timeout=120):
     """Starts the CLI in its own process group, sends SIGINT to the whole group (as a terminal's
     Ctrl-C does) once a result row is written; returns (returncode, stderr)."""
-    p = subprocess.Popen([str(BATCH), *args], env=ENV, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True, start_new_session=True)
+    p = subprocess.Popen(
+        [str(BATCH), *args],
+        env=ENV,
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + timeout
         results = out / "results.csv"
@@ -514,8 +579,11 @@ def test_issue11_ctrl_c_prints_one_clean_line(tmp_path, mode, request):
     sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1=str([round(0.05 * i, 2) for i in range(1, 21)]))
     out = tmp_path / "o"
     args = ["run", str(sweep_file), "--out", str(out), "--no-progress"]
-    args += {"serial": ["--serial"], "local": ["--workers", "2"],
-             "scheduler": ["--scheduler", request.getfixturevalue("cluster")["address"] if mode == "scheduler" else ""]}[mode]
+    args += {
+        "serial": ["--serial"],
+        "local": ["--workers", "2"],
+        "scheduler": ["--scheduler", request.getfixturevalue("cluster")["address"] if mode == "scheduler" else ""],
+    }[mode]
     code, stderr = _interrupt_after_first_row(args, out)
     assert code == 130, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
@@ -538,10 +606,18 @@ def test_issue11_traces_thinned_parquet(tmp_path):
     from aerialfmu.cosim.result import Result
 
     p = write_short(tmp_path, stop=3.0)
-    full = run_sweep(sweep_mod.load(p, DIST), tmp_path / "a", serial=True, progress=False,
-                     traces=tmp_path / "csv", trace_format="csv")
-    thin = run_sweep(sweep_mod.load(p, DIST), tmp_path / "b", serial=True, progress=False,
-                     traces=tmp_path / "pq", trace_every=7)
+    full = run_sweep(
+        sweep_mod.load(p, DIST),
+        tmp_path / "a",
+        serial=True,
+        progress=False,
+        traces=tmp_path / "csv",
+        trace_format="csv",
+    )
+    thin = run_sweep(
+        sweep_mod.load(p, DIST), tmp_path / "b", serial=True, progress=False, traces=tmp_path / "pq", trace_every=7
+    )
+    assert [r["case_id"] for r in thin.rows] == [r["case_id"] for r in full.rows]
     for row in full.rows:
         ref = Result.read_csv(tmp_path / "csv" / f"{row['case_id']}.csv")
         path = tmp_path / "pq" / f"{row['case_id']}.parquet"
@@ -564,7 +640,9 @@ def test_issue11_plots_carry_units_and_legends_hide_no_data(tmp_path):
     p.write_text(SWEEP.format(stop=2.0, warm="", q1="[0.2, 0.6, 1.0]"))
     sw = sweep_mod.load(p, DIST)
     o = run_sweep(sw, tmp_path / "o", serial=True, progress=False, plot=False)
-    fig = plot.summary(o.all_rows, sw.names, "y.rms@0-2", tmp_path / "s.png", units=plot.units_of(sw.variables, sw.names))
+    fig = plot.summary(
+        o.all_rows, sw.names, "y.rms@0-2", tmp_path / "s.png", units=plot.units_of(sw.variables, sw.names)
+    )
     ax = fig.axes[0]
     assert ax.get_xlabel() == "plant.arm_q1_amplitude [rad]" and ax.get_ylabel() == "y.rms@0-2 [m]"
     assert fig.axes[1].get_xlabel() == "plant.arm_q2_omega [rad/s]"
@@ -586,20 +664,57 @@ def test_issue11_cluster_without_the_package_is_named(tmp_path):
     port = free_port()
     env = {**ENV, "PYTHONPATH": sysconfig.get_paths()["purelib"]}
     py = [str(REPO / ".venv" / "bin" / "python"), "-S", "-m"]
-    procs = [subprocess.Popen(py + args, env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                              start_new_session=True)
-             for args in (["distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
-                           "--dashboard-address", "127.0.0.1:0"],
-                          ["distributed.cli.dask_worker", f"tcp://127.0.0.1:{port}", "--nthreads", "1",
-                           "--dashboard-address", "127.0.0.1:0"])]
+    procs = [
+        subprocess.Popen(
+            py + args,
+            env=env,
+            cwd=tmp_path,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            start_new_session=True,
+        )
+        for args in (
+            [
+                "distributed.cli.dask_scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                str(port),
+                "--dashboard-address",
+                "127.0.0.1:0",
+            ],
+            [
+                "distributed.cli.dask_worker",
+                f"tcp://127.0.0.1:{port}",
+                "--nthreads",
+                "1",
+                "--dashboard-address",
+                "127.0.0.1:0",
+            ],
+        )
+    ]
     try:
-        r = run_cli(["run", str(write_short(tmp_path)), "--out", str(tmp_path / "o"), "--scheduler",
-                     f"tcp://127.0.0.1:{port}", "--connect-timeout", "30"])
+        r = run_cli(
+            [
+                "run",
+                str(write_short(tmp_path)),
+                "--out",
+                str(tmp_path / "o"),
+                "--scheduler",
+                f"tcp://127.0.0.1:{port}",
+                "--connect-timeout",
+                "30",
+            ]
+        )
     finally:
         for p in procs:
             stop_proc(p)
     assert r.returncode == 1, r.stderr
-    assert r.stderr.count("\n") == 1 and "cannot import aerialfmu" in r.stderr and "No module named 'aerialfmu'" in r.stderr
+    assert (
+        r.stderr.count("\n") == 1
+        and "cannot import aerialfmu" in r.stderr
+        and "No module named 'aerialfmu'" in r.stderr
+    )
     assert not any(rows_by_id(tmp_path / "o" / "results.csv"))
 
 
@@ -632,8 +747,7 @@ def test_sensors_sweep_warm_equals_cold_and_the_fmpy_master(tmp_path):
     path.write_text(SENSORS_SWEEP)
     sw = sweep_mod.load(path, DIST)
     warm = run_sweep(sw, tmp_path / "warm", serial=True, traces=tmp_path / "tw", progress=False, plot=False)
-    cold = run_sweep(sw, tmp_path / "cold", serial=True, cold=True, traces=tmp_path / "tc", progress=False,
-                     plot=False)
+    cold = run_sweep(sw, tmp_path / "cold", serial=True, cold=True, traces=tmp_path / "tc", progress=False, plot=False)
     assert warm.warm and not cold.warm and len(warm.rows) == 4
     assert all(r["status"] == "ok" for r in warm.rows + cold.rows), [r["error"] for r in warm.rows + cold.rows]
     warm_bits, cold_bits = metric_bits(rows_by_id(warm.results_path)), metric_bits(rows_by_id(cold.results_path))
@@ -641,16 +755,27 @@ def test_sensors_sweep_warm_equals_cold_and_the_fmpy_master(tmp_path):
     assert all(np.array_equal(warm_bits[cid], cold_bits[cid]) for cid in warm_bits)
     row = next(r for r in cold.rows if r["controller"] == "Ftsmc" and r["plant.arm_q1_amplitude"] == 0.9)
     trace = Result.read_parquet(tmp_path / "tc" / f"{row['case_id']}.parquet")
-    sim = sensors_cosimulation(DIST / "AerialManipulator.fmu", DIST / "Sensors.fmu", DIST / "Ftsmc.fmu",
-                               start_values={"plant": {"arm_q1_amplitude": 0.9},
-                                             "sensors": {k.split(".", 1)[1]: v for k, v in sw.fixed.items()}},
-                               record=["plant.x", "plant.theta", "controller.F", "controller.tau_y"])
+    sim = sensors_cosimulation(
+        DIST / "AerialManipulator.fmu",
+        DIST / "Sensors.fmu",
+        DIST / "Ftsmc.fmu",
+        start_values={
+            "plant": {"arm_q1_amplitude": 0.9},
+            "sensors": {k.split(".", 1)[1]: v for k, v in sw.fixed.items()},
+        },
+        record=["plant.x", "plant.theta", "controller.F", "controller.tau_y"],
+    )
     ref = sim.run(11.0, 1e-3)
     for name in ("x", "theta", "F", "tau_y"):
         assert np.array_equal(np.asarray(trace[name]).view(np.uint64), np.asarray(ref[name]).view(np.uint64)), name
-    plain = sweep_mod.from_dict({"sweep": {"controller": "Ftsmc", "stop_time": 11.0},
-                                 "parameters": {"plant.arm_q1_amplitude": {"values": [0.9]}}}, DIST)
-    assert plain.cases()[0].id != row["case_id"]   # the id says "with Sensors"
+    plain = sweep_mod.from_dict(
+        {
+            "sweep": {"controller": "Ftsmc", "stop_time": 11.0},
+            "parameters": {"plant.arm_q1_amplitude": {"values": [0.9]}},
+        },
+        DIST,
+    )
+    assert plain.cases()[0].id != row["case_id"]  # the id says "with Sensors"
     other = run_sweep(plain, tmp_path / "plain", serial=True, progress=False, plot=False).rows[0]
     assert other["theta.rms@0-11"] != row["theta.rms@0-11"]
 

@@ -51,7 +51,9 @@ WINDOW = "10-40"
 def _require_fmus():
     missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
     if missing:
-        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+        pytest.fail(
+            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
+        )
 
 
 @pytest.fixture(scope="module")
@@ -144,8 +146,12 @@ def test_start_value_reaches_the_fmu():
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([str(pathlib.Path(sys.executable).parent / "aerialfmu-scenario"), *args], cwd=REPO,
-                          capture_output=True, text=True)
+    return subprocess.run(
+        [str(pathlib.Path(sys.executable).parent / "aerialfmu-scenario"), *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
 
 
 @pytest.mark.parametrize(

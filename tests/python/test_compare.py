@@ -54,8 +54,8 @@ import os
 import pathlib
 import shutil
 import subprocess
-import zipfile
 import sys
+import zipfile
 
 import numpy as np
 import pytest
@@ -63,9 +63,10 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts"))  # the script scripts/ssp_build.py
 
+import ssp_build  # noqa: E402
+
 from aerialfmu import compare  # noqa: E402
 from aerialfmu.cosim import scenario  # noqa: E402
-import ssp_build  # noqa: E402
 
 DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 REFERENCE = REPO / "tests" / "reference"
@@ -86,7 +87,9 @@ SSP_CONTROLLERS = ("Pid",)  # fmpy.ssp steps in Python: 15 to 50 s per 40 s run
 def _require_fmus():
     missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
     if missing:
-        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+        pytest.fail(
+            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
+        )
 
 
 def cli(*args) -> subprocess.CompletedProcess:
@@ -164,12 +167,15 @@ def test_strip_prefix(tmp_path):
     assert cli(path, REFERENCE / "Pid.csv", "--strip-prefix").returncode == 0
 
 
-@pytest.mark.parametrize("args, message", [
-    (["nowhere.csv", REFERENCE / "Pid.csv"], "cannot read nowhere.csv"),
-    ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--signals", "x,thetta"], "no column 'thetta'"),
-    ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--dy", "-1"], "expected a number >= 0"),
-    ([REFERENCE / "Pid.csv", REPO / "README.md"], "README.md"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["nowhere.csv", REFERENCE / "Pid.csv"], "cannot read nowhere.csv"),
+        ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--signals", "x,thetta"], "no column 'thetta'"),
+        ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--dy", "-1"], "expected a number >= 0"),
+        ([REFERENCE / "Pid.csv", REPO / "README.md"], "README.md"),
+    ],
+)
 def test_bad_requests_exit_2(args, message):
     r = cli(*args)
     assert r.returncode == 2 and message in r.stderr, r.stderr
@@ -203,12 +209,26 @@ def build_container(controller: str, directory: pathlib.Path) -> pathlib.Path:
         shutil.copy(DIST / fmu, directory / fmu)
         rules.append(f"FMU;{fmu};;;")
     for fmu in fmus:
-        rules += [f"OUTPUT;{fmu};{v.name};;{v.name}" for v in fmpy.read_model_description(str(DIST / fmu)).modelVariables
-                  if v.causality == "output"]
+        rules += [
+            f"OUTPUT;{fmu};{v.name};;{v.name}"
+            for v in fmpy.read_model_description(str(DIST / fmu)).modelVariables
+            if v.causality == "output"
+        ]
     description = directory / f"{controller}Loop.csv"
     description.write_text("\n".join(rules) + "\n")
-    r = subprocess.run([str(pathlib.Path(PYTHON).parent / "fmucontainer"), "-container", f"{description}:{scenario.STEP}",
-                        "-fmu-directory", str(directory), "-sequential"], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [
+            str(pathlib.Path(PYTHON).parent / "fmucontainer"),
+            "-container",
+            f"{description}:{scenario.STEP}",
+            "-fmu-directory",
+            str(directory),
+            "-sequential",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     return description.with_suffix(".fmu")
 
@@ -246,8 +266,20 @@ def other_runs(tmp_path_factory) -> dict[tuple[str, str], pathlib.Path]:
         out[c, "step-0.5ms"] = d / f"{c}_h05.csv"
         scenario.run(c, DIST, step=5e-4, record_every=100).write_csv(out[c, "step-0.5ms"])
         out[c, "libcosim"] = d / f"{c}_libcosim.csv"
-        proc = subprocess.run([PYTHON, str(REPO / "scripts" / "libcosim_loop.py"), c, "--dist", str(DIST),
-                               "--out", str(out[c, "libcosim"])], capture_output=True, text=True, timeout=300)
+        proc = subprocess.run(
+            [
+                PYTHON,
+                str(REPO / "scripts" / "libcosim_loop.py"),
+                c,
+                "--dist",
+                str(DIST),
+                "--out",
+                str(out[c, "libcosim"]),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert proc.returncode == 0, proc.stderr[-3000:]
         out[c, "fmucontainer"] = d / f"{c}_container.csv"
         _write_container_result(c, out[c, "fmucontainer"])
@@ -263,8 +295,19 @@ def test_other_runs_pass_the_stated_tolerance(other_runs, controller, run):
     if (controller, run) not in other_runs:
         pytest.skip(f"{run} is run for {', '.join(SSP_CONTROLLERS)} only (CI time); measured: see the docstring")
     signals, dy, band, atol = TOLERANCES[controller]
-    args = [other_runs[controller, run], REFERENCE / f"{controller}.csv", "--dy", dy, "--metrics",
-            "--rms-band", band, "--max-band", band, "--metric-atol", atol]
+    args = [
+        other_runs[controller, run],
+        REFERENCE / f"{controller}.csv",
+        "--dy",
+        dy,
+        "--metrics",
+        "--rms-band",
+        band,
+        "--max-band",
+        band,
+        "--metric-atol",
+        atol,
+    ]
     if signals:
         args += ["--signals", ",".join(signals)]
     assert compare.main(list(map(str, args))) == 0

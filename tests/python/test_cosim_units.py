@@ -13,9 +13,9 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 from aerialfmu.cosim import metrics, report, scenario
-from aerialfmu.errors import ConfigError
 from aerialfmu.cosim.result import Result
 from aerialfmu.cosim.values import Connection
+from aerialfmu.errors import ConfigError
 
 
 def synthetic(amplitude: float = 1e-3, T: float = 40.0, h: float = 1e-3, psi_offset: float = 0.0) -> Result:

@@ -36,8 +36,26 @@ TIMEOUT = 600
 def xc_repo(dist, tmp_path_factory) -> pathlib.Path:
     """`fmu-pack cross-check --out REPO --fmus <the freshly built FMUs>`."""
     repo = tmp_path_factory.mktemp("xc") / "repo"
-    subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", "cross-check", "--out", str(repo),
-                    "--fmus", str(dist)], cwd=REPO, check=True, capture_output=True, text=True)
+    subprocess.run(
+        [
+            "cargo",
+            "run",
+            "--release",
+            "-q",
+            "-p",
+            "fmu-pack",
+            "--",
+            "cross-check",
+            "--out",
+            str(repo),
+            "--fmus",
+            str(dist),
+        ],
+        cwd=REPO,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     return repo
 
 
@@ -47,8 +65,12 @@ def model_dir(repo: pathlib.Path, model: str) -> pathlib.Path:
 
 
 def validate_vendor_repo(repo) -> subprocess.CompletedProcess:
-    return subprocess.run([PYTHON, "-m", "fmpy.cross_check.validate_vendor_repo", str(repo)],
-                          capture_output=True, text=True, timeout=TIMEOUT)
+    return subprocess.run(
+        [PYTHON, "-m", "fmpy.cross_check.validate_vendor_repo", str(repo)],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+    )
 
 
 # FMPy 0.3.32's cross-check plots each result with plotly when it writes --result_dir, and that
@@ -56,17 +78,34 @@ def validate_vendor_repo(repo) -> subprocess.CompletedProcess:
 # 0.06 for 19 rows) and needs kaleido + Chrome to write the PNG. So the run with --result_dir
 # has plot_result switched off (nothing else changed); the plain command, which writes only the
 # HTML report, runs as it is and its report is read.
-NO_PLOT = ("import runpy, sys; import fmpy.cross_check.cross_check as cc; cc.plot_result = lambda *a, **k: None; "
-           "sys.argv[0] = 'fmpy.cross_check'; runpy.run_module('fmpy.cross_check', run_name='__main__')")
+NO_PLOT = (
+    "import runpy, sys; import fmpy.cross_check.cross_check as cc; cc.plot_result = lambda *a, **k: None; "
+    "sys.argv[0] = 'fmpy.cross_check'; runpy.run_module('fmpy.cross_check', run_name='__main__')"
+)
 
 
 def cross_check(repo, results, *include) -> dict[str, str]:
     """FMPy's cross-check with --result_dir; returns {model: 'passed' | 'failed' | 'rejected'}."""
     results.mkdir(parents=True, exist_ok=True)
     args = ["--include", *include] if include else []
-    r = subprocess.run([PYTHON, "-c", NO_PLOT, "--fmus_dir", str(repo / "fmus"), "--result_dir", str(results),
-                        "--report", str(results / "report.html"), "--simulate", *args],
-                       capture_output=True, text=True, timeout=TIMEOUT)
+    r = subprocess.run(
+        [
+            PYTHON,
+            "-c",
+            NO_PLOT,
+            "--fmus_dir",
+            str(repo / "fmus"),
+            "--result_dir",
+            str(results),
+            "--report",
+            str(results / "report.html"),
+            "--simulate",
+            *args,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+    )
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-3000:]
     verdicts = {}
     for name in ("passed", "failed", "rejected"):
@@ -89,7 +128,8 @@ def test_layout(xc_repo):
     for model in MODELS:
         d = model_dir(xc_repo, model)
         assert sorted(p.name for p in d.iterdir()) == sorted(
-            [f"{model}.fmu", f"{model}_ref.csv", f"{model}_in.csv", f"{model}_ref.opt", "ReadMe.md"])
+            [f"{model}.fmu", f"{model}_ref.csv", f"{model}_in.csv", f"{model}_ref.opt", "ReadMe.md"]
+        )
         assert (d / f"{model}.fmu").stat().st_size <= 10e6
         for csv in d.glob("*.csv"):
             assert csv.stat().st_size <= 1e6, csv
@@ -109,8 +149,12 @@ def test_fmpy_cross_check_passes_every_fmu(xc_repo, tmp_path):
 def test_fmpy_cross_check_report_shows_no_outlier(xc_repo, tmp_path):
     """The plain command a user runs: `python -m fmpy.cross_check --fmus_dir fmus --simulate`."""
     report = tmp_path / "report.html"
-    r = subprocess.run([PYTHON, "-m", "fmpy.cross_check", "--fmus_dir", str(xc_repo / "fmus"), "--report", str(report),
-                        "--simulate"], capture_output=True, text=True, timeout=TIMEOUT)
+    r = subprocess.run(
+        [PYTHON, "-m", "fmpy.cross_check", "--fmus_dir", str(xc_repo / "fmus"), "--report", str(report), "--simulate"],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+    )
     assert r.returncode == 0, r.stderr[-3000:]
     assert report_results(report) == dict.fromkeys(MODELS, "label-success 100 %")
 
@@ -124,8 +168,13 @@ def test_fmpy_reproduces_the_reference_bit_for_bit(xc_repo, model):
     d = model_dir(xc_repo, model)
     ref = read_csv(d / f"{model}_ref.csv")
     opt = read_ref_opt_file(d / f"{model}_ref.opt")
-    result = fmpy.simulate_fmu(str(d / f"{model}.fmu"), stop_time=opt["StopTime"], step_size=opt["StepSize"],
-                               input=read_csv(d / f"{model}_in.csv"), output=list(ref.dtype.names[1:]))
+    result = fmpy.simulate_fmu(
+        str(d / f"{model}.fmu"),
+        stop_time=opt["StopTime"],
+        step_size=opt["StepSize"],
+        input=read_csv(d / f"{model}_in.csv"),
+        output=list(ref.dtype.names[1:]),
+    )
     assert np.array_equal(result["time"], ref["time"])
     for name in ref.dtype.names[1:]:
         assert np.array_equal(result[name], ref[name]), name
@@ -157,8 +206,9 @@ def test_a_column_that_is_no_variable_is_a_problem(xc_repo, tmp_path):
 
 def test_cross_check_cli_errors(tmp_path):
     def fmu_pack(*args):
-        return subprocess.run(["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", *args], cwd=REPO,
-                              capture_output=True, text=True)
+        return subprocess.run(
+            ["cargo", "run", "--release", "-q", "-p", "fmu-pack", "--", *args], cwd=REPO, capture_output=True, text=True
+        )
 
     r = fmu_pack("cross-check")
     assert r.returncode == 2 and "--out DIR" in r.stderr, r.stderr

@@ -22,9 +22,9 @@ import sys
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
-from fmpy.validation import validate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
 
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 STEP = 1e-3
@@ -129,7 +129,10 @@ def bits(a: np.ndarray) -> np.ndarray:
 def assert_bit_identical(a: np.ndarray, b: np.ndarray, what: str) -> None:
     assert a.shape == b.shape, f"{what}: shapes {a.shape} vs {b.shape}"
     differ = np.argwhere(bits(a) != bits(b))
-    assert differ.size == 0, f"{what}: first difference at (step, column) {tuple(differ[0])}: {a[tuple(differ[0])]!r} vs {b[tuple(differ[0])]!r}"
+    assert differ.size == 0, (
+        f"{what}: first difference at (step, column) {tuple(differ[0])}: "
+        f"{a[tuple(differ[0])]!r} vs {b[tuple(differ[0])]!r}"
+    )
 
 
 def fmu_path(dist: pathlib.Path, name: str, version: int) -> pathlib.Path:
@@ -159,6 +162,7 @@ def test_fmi3_description_matches_fmi2(dist, fmu_name):
     md2 = read_model_description(str(dist / f"{fmu_name}.fmu"))
     md3 = read_model_description(str(dist / "fmi3" / f"{fmu_name}.fmu"))
     assert md3.fmiVersion == "3.0" and md3.guid == md2.guid
+
     def unit(v):  # FMI 3.0: through the declared type
         return v.unit or (v.declaredType.unit if v.declaredType is not None else None)
 
@@ -175,8 +179,7 @@ def test_fmi3_description_matches_fmi2(dist, fmu_name):
 def test_fmpy_simulate_fmu_gives_the_fmi2_result(dist, fmu_name):
     """simulate_fmu on both versions (default experiment, first 2 s): the same numbers."""
     results = [
-        simulate_fmu(str(fmu_path(dist, fmu_name, version)), stop_time=2.0, output_interval=0.01)
-        for version in (2, 3)
+        simulate_fmu(str(fmu_path(dist, fmu_name, version)), stop_time=2.0, output_interval=0.01) for version in (2, 3)
     ]
     names = [n for n in results[0].dtype.names if n != "time"]
     assert names and names == [n for n in results[1].dtype.names if n != "time"]

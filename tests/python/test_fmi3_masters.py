@@ -78,12 +78,15 @@ def test_load_fmu_and_instances_by_version(dist):
 # the FMPy master
 
 
-@pytest.mark.parametrize("controller,algorithm,sets", [
-    ("Foftsmc", "gauss-seidel", ["plant.arm_t0=2.0", "plant.arm_start_mode=2", "controller.h1_x=0.03"]),
-    ("Ftsmc", "gauss-seidel", []),
-    ("Pid", "gauss-seidel", []),
-    ("Foftsmc", "jacobi", []),
-])
+@pytest.mark.parametrize(
+    "controller,algorithm,sets",
+    [
+        ("Foftsmc", "gauss-seidel", ["plant.arm_t0=2.0", "plant.arm_start_mode=2", "controller.h1_x=0.03"]),
+        ("Ftsmc", "gauss-seidel", []),
+        ("Pid", "gauss-seidel", []),
+        ("Foftsmc", "jacobi", []),
+    ],
+)
 def test_master_closed_loop_fmi3_equals_fmi2(dist, controller, algorithm, sets):
     """aerialfmu.cosim with FMI 3.0 plant + controller against FMI 2.0 ones, 5 s at 1 ms."""
     runs = {}
@@ -103,8 +106,19 @@ def test_mixed_pairs_through_the_scenario_cli(dist, tmp_path):
     runs = {"fmi2": (dist, None), "fmi3": (fmi3, None), "plant3": (dist, fmi3), "controller3": (fmi3, dist)}
     results = {}
     for label, (d, plant_d) in runs.items():
-        args = ["run", "--controllers", "Pid", "--stop-time", "3", "--dist", str(d), "--out", str(tmp_path / label),
-                "--no-figure", "--no-progress"] + (["--plant-dist", str(plant_d)] if plant_d else [])
+        args = [
+            "run",
+            "--controllers",
+            "Pid",
+            "--stop-time",
+            "3",
+            "--dist",
+            str(d),
+            "--out",
+            str(tmp_path / label),
+            "--no-figure",
+            "--no-progress",
+        ] + (["--plant-dist", str(plant_d)] if plant_d else [])
         assert cosim_cli.main(args) == 0, label
         results[label] = Result.read_csv(tmp_path / label / "Pid.csv")
     for label in ("fmi3", "plant3", "controller3"):
@@ -118,9 +132,14 @@ def test_fmi3_failures_are_named_by_their_fmi3_functions(dist, tmp_path):
     bad = {"arm_q2_omega": 1e200, "arm_t0": 0.1}
     with pytest.raises(Exception, match=r"(?s)fmi3DoStep returned Error at t = 0\.099.*non-finite"):
         CoSimulation({"controller": pid, "plant": plant}, start_values={"plant": bad}).run(1.0, 1e-3)
-    sw = sweep_mod.from_dict({"sweep": {"controller": "Pid", "stop_time": 1.0},
-                              "fixed": {"plant.arm_t0": 0.1},
-                              "parameters": {"plant.arm_q2_omega": {"values": [1.0, 1e200]}}}, dist=dist / "fmi3")
+    sw = sweep_mod.from_dict(
+        {
+            "sweep": {"controller": "Pid", "stop_time": 1.0},
+            "fixed": {"plant.arm_t0": 0.1},
+            "parameters": {"plant.arm_q2_omega": {"values": [1.0, 1e200]}},
+        },
+        dist=dist / "fmi3",
+    )
     rows = run_sweep(sw, tmp_path / "out", serial=True, progress=False, plot=False).rows
     assert [r["status"] for r in rows] == ["ok", "error"]
     assert "plant (AerialManipulator): fmi3DoStep returned Error at t = 0.099" in rows[1]["error"]
@@ -154,19 +173,34 @@ def test_batch_sweep_fmi3_gives_the_fmi2_metrics(dist, tmp_path):
     FMI 3.0 serialized states at 9 s), and a mixed pair (FMI 3.0 plant, cold): the same metrics."""
     sweep_file = tmp_path / "s.toml"
     sweep_file.write_text(SWEEP)
-    ref = run_sweep(sweep_mod.load(sweep_file, dist), tmp_path / "fmi2", serial=True, cold=True, progress=False,
-                    plot=False)
+    ref = run_sweep(
+        sweep_mod.load(sweep_file, dist), tmp_path / "fmi2", serial=True, cold=True, progress=False, plot=False
+    )
     expected = metric_bits(ref.rows)
     assert len(expected) == 4
 
-    args = ["run", str(sweep_file), "--out", str(tmp_path / "fmi3"), "--dist", str(dist / "fmi3"), "--serial",
-            "--no-progress"]
+    args = [
+        "run",
+        str(sweep_file),
+        "--out",
+        str(tmp_path / "fmi3"),
+        "--dist",
+        str(dist / "fmi3"),
+        "--serial",
+        "--no-progress",
+    ]
     assert batch_cli.main(args) == 0
     rows = results_mod.read(tmp_path / "fmi3" / "results.csv")[1]
     assert {r["warm_start"] for r in rows} == {"true"}
     got = metric_bits(rows)
-    mixed = run_sweep(sweep_mod.load(sweep_file, dist, plant_dist=dist / "fmi3"), tmp_path / "mixed", serial=True,
-                      cold=True, progress=False, plot=False)
+    mixed = run_sweep(
+        sweep_mod.load(sweep_file, dist, plant_dist=dist / "fmi3"),
+        tmp_path / "mixed",
+        serial=True,
+        cold=True,
+        progress=False,
+        plot=False,
+    )
     for label, bits in (("FMI 3.0, warm", got), ("FMI 3.0 plant + FMI 2.0 controller", metric_bits(mixed.rows))):
         assert set(bits) == set(expected), label
         for cid in expected:
@@ -196,8 +230,9 @@ def _run_ssp_with_master(ssp: pathlib.Path, work: pathlib.Path, stop_time: float
 def test_ssp_writer_with_fmi3_fmus(dist, tmp_path):
     """The SSP of the FMI 3.0 FMUs: schema-valid, the same SSD as the FMI 2.0 one, and its FMUs
     as wired there give the scenario's numbers (the FMI 2.0 FMPy master run) bit for bit."""
-    paths = {v: ssp_build.build_ssp("Foftsmc", d, tmp_path / f"Loop{v}.ssp")
-             for v, d in ((2, dist), (3, dist / "fmi3"))}
+    paths = {
+        v: ssp_build.build_ssp("Foftsmc", d, tmp_path / f"Loop{v}.ssp") for v, d in ((2, dist), (3, dist / "fmi3"))
+    }
     ssd = {}
     for v, p in paths.items():
         with zipfile.ZipFile(p) as zf:
@@ -227,7 +262,19 @@ def test_ssp_writer_with_fmi3_fmus(dist, tmp_path):
 def test_libcosim_loop_refuses_fmi3_fmus(dist):
     """libcosim (libcosimpy 0.0.6) runs FMI 1.0/2.0 only and crashes on an FMI 3.0 FMU: the
     script says so and exits 1 instead."""
-    done = subprocess.run([sys.executable, str(REPO / "scripts" / "libcosim_loop.py"), "Pid", "--dist",
-                           str(dist / "fmi3"), "--stop-time", "0.01"], capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(REPO / "scripts" / "libcosim_loop.py"),
+            "Pid",
+            "--dist",
+            str(dist / "fmi3"),
+            "--stop-time",
+            "0.01",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 1, done.stderr[-2000:]
     assert "FMI 3.0 FMU" in done.stderr and "FMI 1.0 and 2.0 FMUs only" in done.stderr

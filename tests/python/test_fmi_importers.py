@@ -39,44 +39,127 @@ CONTROLLERS = {"Foftsmc", "Ftsmc", "Pid"}
 
 # The FMI 2.0 functions an FMI 2.0 Co-Simulation FMU must export: 27 common + 7 CS ones.
 FMI2_COMMON = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging",
-    "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode",
-    "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString",
-    "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString",
-    "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative",
 ]
 FMI2_CS = [
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep", "fmi2CancelStep",
-    "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
 ]
 FMI2_CS_EXPORTS = FMI2_COMMON + FMI2_CS
 assert len(FMI2_CS_EXPORTS) == 34 and len(set(FMI2_CS_EXPORTS)) == 34
 # Every function of FMI 3.0.1's fmi3Functions.h (the standard requires all of them, even for
 # interface types the FMU lacks): the same library serves the FMI 3.0 archive (dist/fmi3/).
-FMI3_EXPORTS = ["fmi3" + name for name in """
-    GetVersion SetDebugLogging InstantiateModelExchange InstantiateCoSimulation
-    InstantiateScheduledExecution FreeInstance EnterInitializationMode ExitInitializationMode
-    EnterEventMode Terminate Reset
-    GetFloat32 GetFloat64 GetInt8 GetUInt8 GetInt16 GetUInt16 GetInt32 GetUInt32 GetInt64
-    GetUInt64 GetBoolean GetString GetBinary GetClock
-    SetFloat32 SetFloat64 SetInt8 SetUInt8 SetInt16 SetUInt16 SetInt32 SetUInt32 SetInt64
-    SetUInt64 SetBoolean SetString SetBinary SetClock
-    GetNumberOfVariableDependencies GetVariableDependencies
-    GetFMUState SetFMUState FreeFMUState SerializedFMUStateSize SerializeFMUState
-    DeserializeFMUState GetDirectionalDerivative GetAdjointDerivative
-    EnterConfigurationMode ExitConfigurationMode
-    GetIntervalDecimal GetIntervalFraction GetShiftDecimal GetShiftFraction SetIntervalDecimal
-    SetIntervalFraction SetShiftDecimal SetShiftFraction EvaluateDiscreteStates
-    UpdateDiscreteStates EnterContinuousTimeMode CompletedIntegratorStep SetTime
-    SetContinuousStates GetContinuousStateDerivatives GetEventIndicators GetContinuousStates
-    GetNominalsOfContinuousStates GetNumberOfEventIndicators GetNumberOfContinuousStates
-    EnterStepMode GetOutputDerivatives DoStep ActivateModelPartition""".split()]
+FMI3_EXPORTS = [
+    "fmi3" + name
+    for name in [
+        "GetVersion",
+        "SetDebugLogging",
+        "InstantiateModelExchange",
+        "InstantiateCoSimulation",
+        "InstantiateScheduledExecution",
+        "FreeInstance",
+        "EnterInitializationMode",
+        "ExitInitializationMode",
+        "EnterEventMode",
+        "Terminate",
+        "Reset",
+        "GetFloat32",
+        "GetFloat64",
+        "GetInt8",
+        "GetUInt8",
+        "GetInt16",
+        "GetUInt16",
+        "GetInt32",
+        "GetUInt32",
+        "GetInt64",
+        "GetUInt64",
+        "GetBoolean",
+        "GetString",
+        "GetBinary",
+        "GetClock",
+        "SetFloat32",
+        "SetFloat64",
+        "SetInt8",
+        "SetUInt8",
+        "SetInt16",
+        "SetUInt16",
+        "SetInt32",
+        "SetUInt32",
+        "SetInt64",
+        "SetUInt64",
+        "SetBoolean",
+        "SetString",
+        "SetBinary",
+        "SetClock",
+        "GetNumberOfVariableDependencies",
+        "GetVariableDependencies",
+        "GetFMUState",
+        "SetFMUState",
+        "FreeFMUState",
+        "SerializedFMUStateSize",
+        "SerializeFMUState",
+        "DeserializeFMUState",
+        "GetDirectionalDerivative",
+        "GetAdjointDerivative",
+        "EnterConfigurationMode",
+        "ExitConfigurationMode",
+        "GetIntervalDecimal",
+        "GetIntervalFraction",
+        "GetShiftDecimal",
+        "GetShiftFraction",
+        "SetIntervalDecimal",
+        "SetIntervalFraction",
+        "SetShiftDecimal",
+        "SetShiftFraction",
+        "EvaluateDiscreteStates",
+        "UpdateDiscreteStates",
+        "EnterContinuousTimeMode",
+        "CompletedIntegratorStep",
+        "SetTime",
+        "SetContinuousStates",
+        "GetContinuousStateDerivatives",
+        "GetEventIndicators",
+        "GetContinuousStates",
+        "GetNominalsOfContinuousStates",
+        "GetNumberOfEventIndicators",
+        "GetNumberOfContinuousStates",
+        "EnterStepMode",
+        "GetOutputDerivatives",
+        "DoStep",
+        "ActivateModelPartition",
+    ]
+]
 assert len(FMI3_EXPORTS) == 75 and len(set(FMI3_EXPORTS)) == 75
 EXPORTS = FMI2_CS_EXPORTS + FMI3_EXPORTS
 
@@ -213,20 +296,27 @@ def test_illegal_calls_raise_and_the_process_survives(fmu):
         "negative step": lambda i: (i.initialize(), i.slave.doStep(0.0, -h)),
         "NaN step": lambda i: (i.initialize(), i.slave.doStep(0.0, math.nan)),
         "unknown value reference": lambda i: (
-            i.initialize(), i.slave.getReal([max(v.valueReference for v in fmu.md.modelVariables) + 1000])
+            i.initialize(),
+            i.slave.getReal([max(v.valueReference for v in fmu.md.modelVariables) + 1000]),
         ),
     }
     if fmu.real_outputs:
-        cases["setReal on an output"] = lambda i: (i.initialize(), i.slave.setReal([fmu.real_outputs[0].valueReference], [1.0]))
-    fixed = [v for v in fmu.md.modelVariables if v.causality == "parameter" and v.variability == "fixed" and v.type == "Real"]
+        cases["setReal on an output"] = lambda i: (
+            i.initialize(),
+            i.slave.setReal([fmu.real_outputs[0].valueReference], [1.0]),
+        )
+    fixed = [
+        v for v in fmu.md.modelVariables if v.causality == "parameter" and v.variability == "fixed" and v.type == "Real"
+    ]
     if fixed:
         cases["setReal on a fixed parameter after initialization"] = lambda i: (
-            i.initialize(), i.slave.setReal([fixed[0].valueReference], [float(fixed[0].start)])
+            i.initialize(),
+            i.slave.setReal([fixed[0].valueReference], [float(fixed[0].start)]),
         )
     for what, call in cases.items():
         inst = fresh(fmu, what, init=False)
         try:
-            expect_error(lambda: call(inst), inst)
+            expect_error(lambda call=call, inst=inst: call(inst), inst)
         except AssertionError as e:
             raise AssertionError(f"{what}: {e}") from None
         inst.free()
@@ -315,8 +405,16 @@ def test_serialized_state_continues_in_a_fresh_process(fmu, tmp_path, init):
     a.free()
 
     out, out_state = tmp_path / "outputs.npy", tmp_path / "end.bin"
-    cmd = [PYTHON, str(HELPERS / "continue_from_state.py"), str(fmu.path), str(state_file),
-           str(k1), str(n), str(out), str(out_state)] + ([] if init else ["--no-init"])
+    cmd = [
+        PYTHON,
+        str(HELPERS / "continue_from_state.py"),
+        str(fmu.path),
+        str(state_file),
+        str(k1),
+        str(n),
+        str(out),
+        str(out_state),
+    ] + ([] if init else ["--no-init"])
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, f"helper failed (rc {proc.returncode}):\n{proc.stdout}\n{proc.stderr}"
     theirs = np.load(out)

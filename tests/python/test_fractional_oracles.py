@@ -29,10 +29,9 @@ import pathlib
 import subprocess
 import warnings
 
+import numfracpy
 import numpy as np
 import pytest
-
-import numfracpy
 from pycaputo.derivatives import RiemannLiouvilleDerivative
 from pycaputo.differentiation import diff
 from pycaputo.differentiation.grunwald_letnikov import GrunwaldLetnikov

@@ -36,8 +36,12 @@ class Unit:
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.inputs = [v.name for v in self.md.modelVariables if v.causality == "input" and v.type == "Real"]
         self.outputs = [v.name for v in self.md.modelVariables if v.causality == "output" and v.type == "Real"]
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(fmu_path)),
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=fmu_path.stem)
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(fmu_path)),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=fmu_path.stem,
+        )
         self.slave.instantiate()
         self.slave.setupExperiment(startTime=0.0)
         for name, value in (start or {}).items():
@@ -55,8 +59,9 @@ class Unit:
         self.slave.freeInstance()
 
 
-def closed_loop(dist: pathlib.Path, controller: str, stop_time: float, record_every: int,
-                exchange_during_initialization: bool) -> dict[str, np.ndarray]:
+def closed_loop(
+    dist: pathlib.Path, controller: str, stop_time: float, record_every: int, exchange_during_initialization: bool
+) -> dict[str, np.ndarray]:
     """Gauss-Seidel, controller first, rows as aerialfmu.cosim records them (before the plant steps)."""
     plant = Unit(dist / "AerialManipulator.fmu")
     ctrl = Unit(dist / f"{controller}.fmu")
@@ -155,11 +160,15 @@ def test_masters_with_and_without_initialization_exchange_agree_with_the_referen
     exchanging = closed_loop(dist, controller, stop_time, record_every, exchange_during_initialization=True)
     plain = closed_loop(dist, controller, stop_time, record_every, exchange_during_initialization=False)
     for name, values in exchanging.items():
-        assert np.array_equal(values, plain[name]), f"{name}: masters differ, first at row {np.argmax(values != plain[name])}"
+        assert np.array_equal(values, plain[name]), (
+            f"{name}: masters differ, first at row {np.argmax(values != plain[name])}"
+        )
     # The reference's last row is the stop time (held outputs); the loops record the rows before it.
     n = len(plain["time"])
     common = [name for name in reference if name in plain]
     assert len(common) == len(reference), sorted(set(reference) - set(common))
     for name in common:
         differs = reference[name][:n] != plain[name]
-        assert not differs.any(), f"{name}: differs from the reference, first at t = {plain['time'][np.argmax(differs)]}"
+        assert not differs.any(), (
+            f"{name}: differs from the reference, first at t = {plain['time'][np.argmax(differs)]}"
+        )

@@ -4,14 +4,14 @@ warning through the importer's logger (FMPy's, here), and none at the sample per
 from __future__ import annotations
 
 import pytest
-
 from helpers.fmi_harness import Instance, LoadedFmu
 
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 
 
-def warnings_after_steps(dist, controller: str, step: float, n_steps: int, logging_on: bool = False,
-                         disable_warnings: bool = False) -> list:
+def warnings_after_steps(
+    dist, controller: str, step: float, n_steps: int, logging_on: bool = False, disable_warnings: bool = False
+) -> list:
     inst = Instance(LoadedFmu.open(dist / f"{controller}.fmu"), f"{controller}-h{step}")
     try:
         if logging_on:

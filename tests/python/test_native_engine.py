@@ -46,17 +46,27 @@ def test_native_engine_equals_fmpy_master_bit_for_bit(dist, engine, controller):
     assert_same_bits(native, fmpy, controller)
 
 
-@pytest.mark.parametrize("controller, algorithm, step, record_every", [
-    ("Ftsmc", "jacobi", 1e-3, 1),
-    ("Pid", "jacobi", 2e-3, 1),
-    ("Foftsmc", "gauss-seidel", 5e-4, 7),
-])
+@pytest.mark.parametrize(
+    "controller, algorithm, step, record_every",
+    [
+        ("Ftsmc", "jacobi", 1e-3, 1),
+        ("Pid", "jacobi", 2e-3, 1),
+        ("Foftsmc", "gauss-seidel", 5e-4, 7),
+    ],
+)
 def test_other_algorithms_and_steps_equal_fmpy_master(dist, engine, controller, algorithm, step, record_every):
     """The co-simulation family of a robustness study (12 s, a parameter set too)."""
     settings = scenario.Settings(algorithm=algorithm)
     settings.add("plant", "arm_q1_amplitude", 0.3)
-    native = engine.run_case(fmu(dist, "AerialManipulator"), fmu(dist, controller), {"plant.arm_q1_amplitude": 0.3},
-                             stop_time=12.0, step=step, algorithm=algorithm, record_every=record_every)
+    native = engine.run_case(
+        fmu(dist, "AerialManipulator"),
+        fmu(dist, controller),
+        {"plant.arm_q1_amplitude": 0.3},
+        stop_time=12.0,
+        step=step,
+        algorithm=algorithm,
+        record_every=record_every,
+    )
     fmpy = scenario.run(controller, dist=dist, stop_time=12.0, step=step, record_every=record_every, settings=settings)
     assert_same_bits(native, fmpy, f"{controller} {algorithm} {step}")
 
@@ -65,19 +75,23 @@ def test_parameters_and_loaded_fmus_are_kept(dist, engine):
     plant, controller = fmu(dist, "AerialManipulator"), fmu(dist, "Pid")
     base = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3, record_every=10)
     assert len(base["time"]) == 201 and base["time"][-1] == 2.0
-    moved = engine.run_case(plant, controller, {"plant.x0": 0.25, "controller.takeoff_x": 0.25}, stop_time=2.0,
-                            step=1e-3, record_every=10)
+    moved = engine.run_case(
+        plant, controller, {"plant.x0": 0.25, "controller.takeoff_x": 0.25}, stop_time=2.0, step=1e-3, record_every=10
+    )
     assert moved["x"][0] == 0.25 and not np.array_equal(moved["x"], base["x"])
     again = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3, record_every=10)
     assert all(np.array_equal(again[k], base[k]) for k in base)
     assert plant in map(str, engine.loaded()) and controller in map(str, engine.loaded())
 
 
-@pytest.mark.parametrize("bad, error, text", [
-    ({"plant.no_such_parameter": 1.0}, ValueError, "no_such_parameter"),
-    ({"pilot.x0": 1.0}, ValueError, "plant.NAME=VALUE"),
-    ({"plant.x0": [1.0]}, ValueError, "expected a float"),
-])
+@pytest.mark.parametrize(
+    "bad, error, text",
+    [
+        ({"plant.no_such_parameter": 1.0}, ValueError, "no_such_parameter"),
+        ({"pilot.x0": 1.0}, ValueError, "plant.NAME=VALUE"),
+        ({"plant.x0": [1.0]}, ValueError, "expected a float"),
+    ],
+)
 def test_bad_requests_raise_value_error(dist, engine, bad, error, text):
     with pytest.raises(error, match=text):
         engine.run_case(fmu(dist, "AerialManipulator"), fmu(dist, "Pid"), bad, stop_time=0.01, step=1e-3)
@@ -102,13 +116,19 @@ def test_sensors_chain_equals_the_fmpy_master_bit_for_bit(dist, engine):
 
     sensors_start = {**families.SENSOR_PRESET, "seed": 12345}
     paths = {"plant": dist / "AerialManipulator.fmu", "sensors": dist / "Sensors.fmu", "controller": dist / "Ftsmc.fmu"}
-    sim = sensors_cosimulation(paths["plant"], paths["sensors"], paths["controller"],
-                               start_values={"sensors": sensors_start})
+    sim = sensors_cosimulation(
+        paths["plant"], paths["sensors"], paths["controller"], start_values={"sensors": sensors_start}
+    )
     fmpy = sim.run(12.0, 1e-3)
-    native = engine.run_case(str(paths["plant"]), str(paths["controller"]),
-                             {f"sensors.{k}": v for k, v in sensors_start.items()}, stop_time=12.0, step=1e-3,
-                             sensors_fmu=str(paths["sensors"]))
-    assert sorted(native) == sorted(fmpy.names)          # same columns, same names (plant.x, sensors.x, ...)
+    native = engine.run_case(
+        str(paths["plant"]),
+        str(paths["controller"]),
+        {f"sensors.{k}": v for k, v in sensors_start.items()},
+        stop_time=12.0,
+        step=1e-3,
+        sensors_fmu=str(paths["sensors"]),
+    )
+    assert sorted(native) == sorted(fmpy.names)  # same columns, same names (plant.x, sensors.x, ...)
     assert_same_bits(native, fmpy, "sensors chain")
     # The noise reaches the controller: its measured x differs from the plant's.
     assert not np.array_equal(native["plant.x"], native["sensors.x"])
@@ -117,7 +137,9 @@ def test_sensors_chain_equals_the_fmpy_master_bit_for_bit(dist, engine):
 def test_record_selects_columns_with_the_same_bits(dist, engine):
     plant, controller = fmu(dist, "AerialManipulator"), fmu(dist, "Foftsmc")
     full = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3)
-    some = engine.run_case(plant, controller, {}, stop_time=2.0, step=1e-3, record=["plant.x", "theta", "controller.x_r"])
+    some = engine.run_case(
+        plant, controller, {}, stop_time=2.0, step=1e-3, record=["plant.x", "theta", "controller.x_r"]
+    )
     assert list(some) == ["time", "x", "theta", "x_r"]
     assert all(np.array_equal(some[k].view(np.uint64), full[k].view(np.uint64)) for k in some)
     with pytest.raises(ValueError, match="no FMU has a Real output 'nope'"):

@@ -31,9 +31,7 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 M_B = 2.65
 J_B = 0.05 * np.eye(3)
 MASSES = [0.238, 0.123, 0.118, 0.224]
-COMS = np.array(
-    [[-6.8, 0.3, -48.8], [107.1, -10.6, 0.5], [94.3, 0.0, 0.5], [60.5, 6.1, 0.0]]
-) * 1e-3
+COMS = np.array([[-6.8, 0.3, -48.8], [107.1, -10.6, 0.5], [94.3, 0.0, 0.5], [60.5, 6.1, 0.0]]) * 1e-3
 # Table 1 prints the same tensor for all four links (copy error in the paper; used as given).
 I_LINK = np.array([[290.2, 0.3, 32.5], [0.3, 324.2, 2.1], [32.5, 2.1, 141.3]]) * 1e-6
 ALPHA = [0.0, -np.pi / 2, 0.0, 0.0]
@@ -59,9 +57,7 @@ def build_model(gravity: float) -> pin.Model:
         r = rot_x(ALPHA[i])
         placement = pin.SE3(r, r @ np.array([A_PREV[i], 0.0, D[i]]))
         parent = model.addJoint(parent, pin.JointModelRZ(), placement, f"joint{i + 1}")
-        model.appendBodyToJoint(
-            parent, pin.Inertia(MASSES[i], COMS[i].copy(), I_LINK.copy()), pin.SE3.Identity()
-        )
+        model.appendBodyToJoint(parent, pin.Inertia(MASSES[i], COMS[i].copy(), I_LINK.copy()), pin.SE3.Identity())
     model.gravity = pin.Motion(np.array([0.0, 0.0, gravity]), np.zeros(3))
     return model
 

@@ -29,10 +29,26 @@ TOL = 1e-12
 def test_rust_master_equals_fmpy_master(master_bin, controller, algorithm, tmp_path):
     out = tmp_path / f"{controller}.csv"
     proc = subprocess.run(
-        [str(master_bin), "run", "--plant", str(DIST / "AerialManipulator.fmu"),
-         "--controller", str(DIST / f"{controller}.fmu"), "--stop-time", "40", "--step", "1e-3",
-         "--algorithm", algorithm, "--out", str(out)],
-        capture_output=True, text=True, cwd=REPO)
+        [
+            str(master_bin),
+            "run",
+            "--plant",
+            str(DIST / "AerialManipulator.fmu"),
+            "--controller",
+            str(DIST / f"{controller}.fmu"),
+            "--stop-time",
+            "40",
+            "--step",
+            "1e-3",
+            "--algorithm",
+            algorithm,
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert proc.returncode == 0, proc.stderr
     rust = Result.read_csv(out)
     fmpy = scenario.run(controller, dist=DIST, settings=scenario.Settings(algorithm=algorithm))
@@ -51,7 +67,19 @@ def test_rust_master_equals_fmpy_master(master_bin, controller, algorithm, tmp_p
 
 def test_unknown_variable_is_a_usage_error(master_bin):
     proc = subprocess.run(
-        [str(master_bin), "run", "--plant", str(DIST / "AerialManipulator.fmu"), "--controller",
-         str(DIST / "Pid.fmu"), "--set", "plant.m_bb=3"], capture_output=True, text=True, cwd=REPO)
+        [
+            str(master_bin),
+            "run",
+            "--plant",
+            str(DIST / "AerialManipulator.fmu"),
+            "--controller",
+            str(DIST / "Pid.fmu"),
+            "--set",
+            "plant.m_bb=3",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+    )
     assert proc.returncode == 2, proc
     assert "m_bb" in proc.stderr and "m_b" in proc.stderr, proc.stderr

@@ -31,10 +31,14 @@ STEPS = 3000  # 3 s: take-off, while the fractional memories fill and the loops 
 
 # Motion capture + IMU (the README's preset, the `sensors::motion_capture_imu()` values).
 NOISY = {
-    "sigma_position": 5e-4, "sample_period_position": 5e-3,
-    "sigma_attitude": 1e-3, "sample_period_attitude": 5e-3,
-    "sigma_velocity": 1e-2, "sample_period_velocity": 5e-3,
-    "sigma_rate": 2.6e-3, "sample_period_rate": 1e-3,
+    "sigma_position": 5e-4,
+    "sample_period_position": 5e-3,
+    "sigma_attitude": 1e-3,
+    "sample_period_attitude": 5e-3,
+    "sigma_velocity": 1e-2,
+    "sample_period_velocity": 5e-3,
+    "sigma_rate": 2.6e-3,
+    "sample_period_rate": 1e-3,
 }
 
 
@@ -46,8 +50,12 @@ class Unit:
         self.md = read_model_description(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.types = {v.name: v.type for v in self.md.modelVariables}
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(str(path), str(tmp / name)),
-                               modelIdentifier=name, instanceName=name)
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=extract(str(path), str(tmp / name)),
+            modelIdentifier=name,
+            instanceName=name,
+        )
         self.slave.instantiate()
         self.slave.setupExperiment(startTime=0.0)
         for key, value in (start or {}).items():
@@ -155,8 +163,11 @@ def test_noise_is_reproducible_by_seed(dist, tmp_path):
     assert not np.array_equal(a, c), "different seeds gave the same trajectory"
     assert np.isfinite(a).all() and np.isfinite(c).all()
     # The noise moves the trajectory, but the loop still flies: within 5 cm of the clean run.
-    z = [v.name for v in read_model_description(str(dist / "AerialManipulator.fmu")).modelVariables
-         if v.causality == "output" and v.type == "Real"].index("z")
+    z = [
+        v.name
+        for v in read_model_description(str(dist / "AerialManipulator.fmu")).modelVariables
+        if v.causality == "output" and v.type == "Real"
+    ].index("z")
     deviation = np.abs(a[:, z] - clean[:, z]).max()
     print(f"largest z deviation from the clean run: {deviation:.3e} m")
     assert 0.0 < deviation < 0.05, deviation
@@ -229,7 +240,7 @@ def test_noise_is_the_documented_algorithm(dist, tmp_path):
         # Python's math.log is glibc's, the FMU's the libm crate's (musl's algorithm, the same
         # on every platform): they differ in the last bit for a few arguments (measured: 8 of
         # 600 numbers by 1-2 ulp). Same signs, so the bit patterns' distance is the ulp count.
-        ulps = np.abs(bits(got[:, 3 * g:3 * g + 3]).astype(np.int64) - bits(ref).astype(np.int64))
+        ulps = np.abs(bits(got[:, 3 * g : 3 * g + 3]).astype(np.int64) - bits(ref).astype(np.int64))
         assert ulps.max() <= 4 and (ulps == 0).mean() > 0.9, (groups[g], ulps.max(), (ulps != 0).sum())
     assert abs(got.mean()) < 0.1 and 0.85 < got.std() < 1.15
 
@@ -276,8 +287,21 @@ def test_serialized_state_continues_the_noise_in_a_fresh_process(dist, tmp_path)
     (tmp_path / "state.bin").write_bytes(sensors.slave.serializeFMUstate(state))
     mine = steps(123, 200)
     out = tmp_path / "theirs.npy"
-    proc = subprocess.run([sys.executable, "-c", FRESH_PROCESS, str(dist / "Sensors.fmu"), str(tmp_path / "state.bin"),
-                           "123", "200", str(out)], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            FRESH_PROCESS,
+            str(dist / "Sensors.fmu"),
+            str(tmp_path / "state.bin"),
+            "123",
+            "200",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     theirs = np.load(out)
     assert np.array_equal(bits(mine), bits(theirs))

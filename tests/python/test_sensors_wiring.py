@@ -32,9 +32,15 @@ DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 T = "5"
 CONTROLLER = "Ftsmc"
 #: Motion capture + IMU (README, "The sensors"), a bias on the velocities, a seed.
-NOISE_SET = {"sigma_position": "5e-4", "sample_period_position": "5e-3", "sigma_attitude": "1e-3",
-             "sample_period_attitude": "5e-3", "sigma_rate": "2.6e-3", "sample_period_rate": "1e-3",
-             "bias_velocity": "0.02"}
+NOISE_SET = {
+    "sigma_position": "5e-4",
+    "sample_period_position": "5e-3",
+    "sigma_attitude": "1e-3",
+    "sample_period_attitude": "5e-3",
+    "sigma_rate": "2.6e-3",
+    "sample_period_rate": "1e-3",
+    "bias_velocity": "0.02",
+}
 NOISE_TOML = {"sigma_velocity": 1e-2, "sample_period_velocity": 5e-3, "seed": 7}
 EXTRA = ["sensors.x", "sensors.theta"]
 
@@ -43,14 +49,17 @@ def _require_fmus():
     paths = scenario.fmu_paths(DIST, [CONTROLLER], sensors=True).values()
     missing = [p for p in paths if not p.is_file()]
     if missing:
-        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+        pytest.fail(
+            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
+        )
 
 
 def scenario_cli(*args: str) -> subprocess.CompletedProcess:
     """`aerialfmu-scenario` of this checkout (python -m aerialfmu.cosim with this python/ first)."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO / "python"), os.environ.get("PYTHONPATH", "")])}
-    return subprocess.run([sys.executable, "-m", "aerialfmu.cosim", *args], cwd=REPO, env=env,
-                          capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "aerialfmu.cosim", *args], cwd=REPO, env=env, capture_output=True, text=True, timeout=120
+    )
 
 
 def read_csv(path: pathlib.Path) -> tuple[list[str], list[str], np.ndarray]:
@@ -75,27 +84,63 @@ def test_scenario_cli_with_noise_equals_rust_master(master_bin, tmp_path):
     cfg.write_text("[sensors]\n" + "".join(f"{k} = {v!r}\n" for k, v in NOISE_TOML.items()))
     out = tmp_path / "fmpy"
     sets = [a for k, v in NOISE_SET.items() for a in ("--set", f"sensors.{k}={v}")]
-    r = scenario_cli("run", "--controllers", CONTROLLER, "--dist", str(DIST), "--stop-time", T, "--sensors",
-                     "--config", str(cfg), *sets, "--record", ",".join(EXTRA), "--out", str(out),
-                     "--no-figure", "--no-progress")
+    r = scenario_cli(
+        "run",
+        "--controllers",
+        CONTROLLER,
+        "--dist",
+        str(DIST),
+        "--stop-time",
+        T,
+        "--sensors",
+        "--config",
+        str(cfg),
+        *sets,
+        "--record",
+        ",".join(EXTRA),
+        "--out",
+        str(out),
+        "--no-figure",
+        "--no-progress",
+    )
     assert r.returncode == 0, r.stderr
     assert "with Sensors" in r.stderr, r.stderr
     names, units, fmpy = read_csv(out / f"{CONTROLLER}.csv")
     # The default columns keep their names (the metrics read x, theta, ...); the extra ones are unit.NAME.
     default = ["time"] + scenario.PLANT_OUTPUTS
-    assert names[:len(default)] == default and names[-len(EXTRA):] == EXTRA, names
+    assert names[: len(default)] == default and names[-len(EXTRA) :] == EXTRA, names
     assert (out / "metrics.json").is_file()
 
     # The same columns from the Rust master: --record as unit.NAME (it prefixes a name two
     # columns share with the unit: plant.x beside sensors.x).
-    record = [("plant." if n in scenario.PLANT_OUTPUTS else "controller.") + n for n in names[1:-len(EXTRA)]] + EXTRA
+    record = [("plant." if n in scenario.PLANT_OUTPUTS else "controller.") + n for n in names[1 : -len(EXTRA)]] + EXTRA
     rust_csv = tmp_path / "rust.csv"
     all_sets = {**NOISE_SET, **{k: str(v) for k, v in NOISE_TOML.items()}}
-    p = subprocess.run([str(master_bin), "run", "--plant", str(DIST / f"{scenario.PLANT}.fmu"),
-                        "--controller", str(DIST / f"{CONTROLLER}.fmu"), "--sensors", str(DIST / "Sensors.fmu"),
-                        "--stop-time", T, "--step", "1e-3", "--record", ",".join(record), "--out", str(rust_csv),
-                        *[a for k, v in all_sets.items() for a in ("--set", f"sensors.{k}={v}")]],
-                       capture_output=True, text=True, cwd=REPO, timeout=60)
+    p = subprocess.run(
+        [
+            str(master_bin),
+            "run",
+            "--plant",
+            str(DIST / f"{scenario.PLANT}.fmu"),
+            "--controller",
+            str(DIST / f"{CONTROLLER}.fmu"),
+            "--sensors",
+            str(DIST / "Sensors.fmu"),
+            "--stop-time",
+            T,
+            "--step",
+            "1e-3",
+            "--record",
+            ",".join(record),
+            "--out",
+            str(rust_csv),
+            *[a for k, v in all_sets.items() for a in ("--set", f"sensors.{k}={v}")],
+        ],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        timeout=60,
+    )
     assert p.returncode == 0, p.stderr
     rust_names, rust_units, rust = read_csv(rust_csv)
     shared = {e.split(".", 1)[1] for e in EXTRA}
@@ -113,8 +158,20 @@ def test_scenario_cli_sensors_defaults_equal_the_plain_run(tmp_path):
     _require_fmus()
     runs = {}
     for label, extra in (("plain", []), ("sensors", ["--sensors"])):
-        r = scenario_cli("run", "--controllers", CONTROLLER, "--dist", str(DIST), "--stop-time", T, *extra,
-                         "--out", str(tmp_path / label), "--no-figure", "--no-progress")
+        r = scenario_cli(
+            "run",
+            "--controllers",
+            CONTROLLER,
+            "--dist",
+            str(DIST),
+            "--stop-time",
+            T,
+            *extra,
+            "--out",
+            str(tmp_path / label),
+            "--no-figure",
+            "--no-progress",
+        )
         assert r.returncode == 0, r.stderr
         runs[label] = read_csv(tmp_path / label / f"{CONTROLLER}.csv")
     (names, units, plain), (s_names, s_units, sensors) = runs["plain"], runs["sensors"]
@@ -141,8 +198,20 @@ def test_sensors_settings_without_sensors_are_bad_requests(tmp_path, args, expec
     cfg = tmp_path / "s.toml"
     cfg.write_text("[sensors]\nseed = 3\n")
     out = tmp_path / "out"
-    r = scenario_cli("run", "--controllers", CONTROLLER, "--dist", str(DIST), "--stop-time", "0.01", "--out",
-                     str(out), "--no-figure", "--no-progress", *[a.format(cfg=cfg) for a in args])
+    r = scenario_cli(
+        "run",
+        "--controllers",
+        CONTROLLER,
+        "--dist",
+        str(DIST),
+        "--stop-time",
+        "0.01",
+        "--out",
+        str(out),
+        "--no-figure",
+        "--no-progress",
+        *[a.format(cfg=cfg) for a in args],
+    )
     assert r.returncode == 2, (r.returncode, r.stderr)
     for text in expected:
         assert text in r.stderr, r.stderr

@@ -39,12 +39,15 @@ def test_libclang_cpp_alone_is_not_libclang(tmp_path):
     assert found(tmp_path) is None
 
 
-@pytest.mark.parametrize("relative", [
-    "usr/lib/llvm-14/lib/libclang-14.0.6.so",       # Debian's libclang1-14
-    "usr/lib/x86_64-linux-gnu/libclang-14.so.1",
-    "usr/lib/libclang.so",
-    "usr/local/llvm-17/lib/libclang.so.17",
-])
+@pytest.mark.parametrize(
+    "relative",
+    [
+        "usr/lib/llvm-14/lib/libclang-14.0.6.so",  # Debian's libclang1-14
+        "usr/lib/x86_64-linux-gnu/libclang-14.so.1",
+        "usr/lib/libclang.so",
+        "usr/local/llvm-17/lib/libclang.so.17",
+    ],
+)
 def test_libclang_is_found_where_clang_sys_looks(tmp_path, relative):
     library(tmp_path, "usr/lib/x86_64-linux-gnu/libclang-cpp.so.14")
     assert found(tmp_path) is None
@@ -77,10 +80,18 @@ def test_libclang_path_is_the_only_place_searched_when_set(tmp_path):
 
 def test_command_line_exit_codes(tmp_path):
     library(tmp_path, "usr/lib/x86_64-linux-gnu/libclang-cpp.so.14")
-    missing = subprocess.run([sys.executable, str(SCRIPT), "--root", str(tmp_path)], capture_output=True, text=True,
-                             env={"PATH": "/usr/bin:/bin"})
+    missing = subprocess.run(
+        [sys.executable, str(SCRIPT), "--root", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env={"PATH": "/usr/bin:/bin"},
+    )
     assert missing.returncode == 1 and "libclang not found" in missing.stderr
     lib = library(tmp_path, "usr/lib/llvm-14/lib/libclang-14.0.6.so")
-    present = subprocess.run([sys.executable, str(SCRIPT), "--root", str(tmp_path)], capture_output=True, text=True,
-                             env={"PATH": "/usr/bin:/bin"})
+    present = subprocess.run(
+        [sys.executable, str(SCRIPT), "--root", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env={"PATH": "/usr/bin:/bin"},
+    )
     assert present.returncode == 0 and present.stdout.strip() == str(lib)

@@ -56,14 +56,16 @@ COMMANDS = ["F", "tau_x", "tau_y", "tau_z"]
 COLUMNS = scenario.PLANT_OUTPUTS + COMMANDS
 STATES = ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r"]
 POSE = ["x", "y", "z", "phi", "theta", "psi"]  # m, rad
-RATES = ["vx", "vy", "vz", "p", "q", "r"]     # m/s, rad/s
+RATES = ["vx", "vy", "vz", "p", "q", "r"]  # m/s, rad/s
 CONTROLLERS = ("Foftsmc", "Pid")
 
 
 def _require_fmus():
     missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
     if missing:
-        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+        pytest.fail(
+            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
+        )
 
 
 # ---------------------------------------------------------------------------------------
@@ -71,8 +73,16 @@ def _require_fmus():
 # ---------------------------------------------------------------------------------------
 
 
-def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool, sensors: dict | None = None,
-                dist: pathlib.Path | None = None, init_passes: int = 1) -> np.ndarray:
+def jacobi_loop(
+    controller: str,
+    n: int,
+    times,
+    steps,
+    init_exchange: bool,
+    sensors: dict | None = None,
+    dist: pathlib.Path | None = None,
+    init_passes: int = 1,
+) -> np.ndarray:
     """Rows k = 0..n-1: COLUMNS after step k (plant outputs at t_{k+1}, the command computed in
     step k). `times(k)`, `steps(k)`: the communication point and step size of step k.
     `init_exchange`: in Initialization Mode, read every unit's outputs and set every unit's
@@ -97,9 +107,12 @@ def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool, sens
         md = fmpy.read_model_description(path, validate=False)
         slave = FMU2Slave(guid=md.guid, unzipDirectory=fmpy.extract(path), modelIdentifier=ident, instanceName=role)
         var = {v.name: v for v in md.modelVariables}
-        units[role] = {"s": slave, "var": var,
-                       "ins": [v.name for v in md.modelVariables if v.causality == "input" and v.type == "Real"],
-                       "outs": [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]}
+        units[role] = {
+            "s": slave,
+            "var": var,
+            "ins": [v.name for v in md.modelVariables if v.causality == "input" and v.type == "Real"],
+            "outs": [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"],
+        }
     c, p = units["controller"], units["plant"]
     # wiring: per unit, the (source unit, source output) of each of its connected inputs
     measured = set()
@@ -117,7 +130,7 @@ def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool, sens
         u["ovr"] = [u["var"][x].valueReference for x in u["outs"]]
         u["s"].instantiate()
         u["s"].setupExperiment(startTime=0.0)
-        for name, value in ((sensors or {}).items() if role == "sensors" else ()):
+        for name, value in (sensors or {}).items() if role == "sensors" else ():
             v = u["var"][name]
             if v.type == "Real":
                 u["s"].setReal([v.valueReference], [float(value)])
@@ -150,8 +163,11 @@ def jacobi_loop(controller: str, n: int, times, steps, init_exchange: bool, sens
             for u in units.values():
                 u["s"].doStep(t, h)
             out = {r: outputs(u) for r, u in units.items()}
-            rows[k] = ([out["plant"][x] for x in scenario.PLANT_OUTPUTS] + [out["controller"][x] for x in COMMANDS]
-                       + [out["sensors"][x] for x in extra])
+            rows[k] = (
+                [out["plant"][x] for x in scenario.PLANT_OUTPUTS]
+                + [out["controller"][x] for x in COMMANDS]
+                + [out["sensors"][x] for x in extra]
+            )
     finally:
         for u in units.values():
             u["s"].terminate()
@@ -205,7 +221,7 @@ def master_jacobi() -> dict[str, np.ndarray]:
     out = {}
     for c in CONTROLLERS:
         r = scenario.run(c, DIST, stop_time=T, settings=scenario.Settings(algorithm="jacobi"))
-        out[c] = np.array([r[n][1:N + 1] for n in COLUMNS]).T
+        out[c] = np.array([r[n][1 : N + 1] for n in COLUMNS]).T
     return out
 
 
@@ -220,15 +236,20 @@ def test_ssp_archive_layout(tmp_path):
 
     path = ssp_build.build_ssp("Foftsmc", DIST, tmp_path / "FoftsmcLoop.ssp")
     with zipfile.ZipFile(path) as zf:
-        assert sorted(zf.namelist()) == ["SystemStructure.ssd", "resources/AerialManipulator.fmu",
-                                         "resources/Foftsmc.fmu"]
+        assert sorted(zf.namelist()) == [
+            "SystemStructure.ssd",
+            "resources/AerialManipulator.fmu",
+            "resources/Foftsmc.fmu",
+        ]
         assert zf.read("resources/Foftsmc.fmu") == (DIST / "Foftsmc.fmu").read_bytes()
         xml = zf.read("SystemStructure.ssd").decode()
     assert 'version="1.0"' in xml and 'stopTime="40.0"' in xml and 'baseStepSize="0.001"' in xml
     ssd = read_ssd(str(path))  # validates against the SSP 1.0 schema
     comps = find_components(ssd.system)
-    assert [(c.name, c.source) for c in comps] == [("controller", "resources/Foftsmc.fmu"),
-                                                   ("plant", "resources/AerialManipulator.fmu")]
+    assert [(c.name, c.source) for c in comps] == [
+        ("controller", "resources/Foftsmc.fmu"),
+        ("plant", "resources/AerialManipulator.fmu"),
+    ]
     cons = {(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)}
     expected = {("plant", n, "controller", n) for n in STATES + [f"{k}_cd_{a}" for k in ("F", "tau") for a in "xyz"]}
     expected |= {("controller", n, "plant", n) for n in COMMANDS}
@@ -239,12 +260,16 @@ def test_ssp_archive_layout(tmp_path):
 
 def test_ssp_build_cli(tmp_path):
     out = tmp_path / "p.ssp"
-    r = subprocess.run([PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Pid", "--dist", str(DIST), "--out", str(out)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Pid", "--dist", str(DIST), "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert out.is_file() and r.stdout.strip() == str(out)
-    r = subprocess.run([PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Nope", "--out", str(out)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [PYTHON, str(REPO / "scripts" / "ssp_build.py"), "Nope", "--out", str(out)], capture_output=True, text=True
+    )
     assert r.returncode == 2 and "Nope" in r.stderr
 
 
@@ -304,7 +329,12 @@ def test_master_jacobi_is_the_same_loop_with_exchange_and_kh(master_jacobi, cont
 
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_fmpy_ssp_agrees_with_master(ssp_runs, master_jacobi, controller):
-    check_windows(ssp_runs[controller], master_jacobi[controller], SSP_TOL[controller], f"fmpy.ssp vs aerialfmu.cosim ({controller})")
+    check_windows(
+        ssp_runs[controller],
+        master_jacobi[controller],
+        SSP_TOL[controller],
+        f"fmpy.ssp vs aerialfmu.cosim ({controller})",
+    )
 
 
 # ---------------------------------------------------------------------------------------
@@ -329,11 +359,21 @@ def libcosim_runs(tmp_path_factory) -> dict[str, np.ndarray]:
     out = {}
     for c in CONTROLLERS:
         csv = d / f"{c}.csv"
-        cmd = [PYTHON, str(REPO / "scripts" / "libcosim_loop.py"), c, "--dist", str(DIST),
-               "--stop-time", str(T), "--out", str(csv)]
+        cmd = [
+            PYTHON,
+            str(REPO / "scripts" / "libcosim_loop.py"),
+            c,
+            "--dist",
+            str(DIST),
+            "--stop-time",
+            str(T),
+            "--out",
+            str(csv),
+        ]
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         assert proc.returncode == 0, (
-            f"libcosim run failed with rc {proc.returncode} (negative = killed by signal)\n{proc.stderr[-3000:]}")
+            f"libcosim run failed with rc {proc.returncode} (negative = killed by signal)\n{proc.stderr[-3000:]}"
+        )
         r = Result.read_csv(csv)
         assert len(r.time) == N + 1 and r.time[-1] == T
         out[c] = np.array([r[n][1:] for n in COLUMNS]).T
@@ -344,8 +384,14 @@ def libcosim_runs(tmp_path_factory) -> dict[str, np.ndarray]:
 def test_libcosim_is_jacobi_with_nanosecond_time(libcosim_runs, controller):
     """Bit for bit: libcosim = the Jacobi loop with the initial exchange, t_k = (k*10^6 ns)/1e9
     and h_k = t_{k+1} - t_k."""
-    rows = jacobi_loop(controller, N, _libcosim_time, lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
-                       init_exchange=True, init_passes=2)  # (one pass gives the same numbers here)
+    rows = jacobi_loop(
+        controller,
+        N,
+        _libcosim_time,
+        lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
+        init_exchange=True,
+        init_passes=2,
+    )  # (one pass gives the same numbers here)
     assert_bit_identical(libcosim_runs[controller], rows, f"libcosim vs the Jacobi loop ({controller})")
 
 
@@ -373,8 +419,15 @@ def test_libcosim_agrees_with_master(libcosim_runs, master_jacobi, controller):
 T_S = 4.0  # s (take-off; each fmpy.ssp run of the three components is about 0.6 s per simulated s)
 N_S = round(T_S / H)
 SENSORS_CONTROLLER = "Foftsmc"  # the sliding-mode chattering turns any difference into a large one
-SENSORS_NOISE = {"sigma_position": 5e-4, "sample_period_position": 5e-3, "sigma_attitude": 1e-3,
-                 "sigma_rate": 2.6e-3, "sample_period_rate": 1e-3, "bias_velocity": 0.02, "seed": 7}
+SENSORS_NOISE = {
+    "sigma_position": 5e-4,
+    "sample_period_position": 5e-3,
+    "sigma_attitude": 1e-3,
+    "sigma_rate": 2.6e-3,
+    "sample_period_rate": 1e-3,
+    "bias_velocity": 0.02,
+    "seed": 7,
+}
 
 
 def _sensor_outputs() -> list[str]:
@@ -406,18 +459,23 @@ def test_ssp_with_sensors_archive(tmp_path):
     from fmpy.ssp.ssd import find_components, get_connections, read_ssd, validate_tree
     from lxml import etree
 
-    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
-                               sensors_values=SENSORS_NOISE)
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True, sensors_values=SENSORS_NOISE)
     with zipfile.ZipFile(path) as zf:
-        assert sorted(zf.namelist()) == ["SystemStructure.ssd", "resources/AerialManipulator.fmu",
-                                         f"resources/{SENSORS_CONTROLLER}.fmu", "resources/Sensors.fmu"]
+        assert sorted(zf.namelist()) == [
+            "SystemStructure.ssd",
+            "resources/AerialManipulator.fmu",
+            f"resources/{SENSORS_CONTROLLER}.fmu",
+            "resources/Sensors.fmu",
+        ]
         assert zf.read("resources/Sensors.fmu") == (DIST / "Sensors.fmu").read_bytes()
         xml = zf.read("SystemStructure.ssd")
     ssd = read_ssd(str(path))  # validates against the SSP 1.0 schema
     comps = find_components(ssd.system)
-    assert [(c.name, c.source) for c in comps] == [("sensors", "resources/Sensors.fmu"),
-                                                   ("controller", f"resources/{SENSORS_CONTROLLER}.fmu"),
-                                                   ("plant", "resources/AerialManipulator.fmu")]
+    assert [(c.name, c.source) for c in comps] == [
+        ("sensors", "resources/Sensors.fmu"),
+        ("controller", f"resources/{SENSORS_CONTROLLER}.fmu"),
+        ("plant", "resources/AerialManipulator.fmu"),
+    ]
     cons = {(a.parent.name, a.name, b.parent.name, b.name) for a, b in get_connections(ssd.system)}
     expected = {("plant", n, "sensors", f"{n}_true") for n in STATES}
     expected |= {("sensors", n, "controller", n) for n in STATES}
@@ -429,7 +487,8 @@ def test_ssp_with_sensors_archive(tmp_path):
     [binding] = sensors.parameterBindings
     [values] = binding.parameterValues
     assert {p.name: (p.type, float(p.value)) for p in values.parameters} == {
-        k: ("Integer" if k == "seed" else "Real", float(v)) for k, v in SENSORS_NOISE.items()}
+        k: ("Integer" if k == "seed" else "Real", float(v)) for k, v in SENSORS_NOISE.items()
+    }
     assert [p.name for p in ssp_build.parameter_set(path).parameters] == [f"sensors.{k}" for k in SENSORS_NOISE]
     # The SSD schema (XML Schema 1.0) takes anything inside ParameterValues: a ParameterSet
     # without its required version passes it, the SSV schema check of validate_ssd does not.
@@ -449,8 +508,11 @@ def test_ssp_build_cli_sensors(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:  # values without the Sensors FMU
         ssp_build.main(["Pid", "--dist", str(DIST), "--set", "sensors.seed=3", "--out", str(out)])
     assert e.value.code == 2 and "--sensors" in capsys.readouterr().err
-    for bad, text in (("sensors.sigma_position=-1", "below its min"), ("sensors.sigma_pos=1", "sigma_position"),
-                      ("sensors.seed=2.5", "expected an integer")):
+    for bad, text in (
+        ("sensors.sigma_position=-1", "below its min"),
+        ("sensors.sigma_pos=1", "sigma_position"),
+        ("sensors.seed=2.5", "expected an integer"),
+    ):
         assert ssp_build.main(["Pid", "--dist", str(DIST), "--sensors", "--set", bad, "--out", str(out)]) == 2
         assert text in capsys.readouterr().err
 
@@ -469,7 +531,7 @@ def test_fmpy_ssp_with_sensors_is_the_jacobi_loop_through_sensors(tmp_path):
         measured, true = rows[:, names.index(f"sensors.{x}")], rows[:, COLUMNS.index(x)]
         assert measured[0] == 0.0 and np.array_equal(measured[1:], true[:-1]), x
     two = jacobi_loop(SENSORS_CONTROLLER, N_S, lambda k: ts[k], lambda k: H, init_exchange=False)
-    assert not np.array_equal(rows[:, :len(COLUMNS)], two)
+    assert not np.array_equal(rows[:, : len(COLUMNS)], two)
 
 
 def test_fmpy_ssp_applies_the_bindings_only_as_parameter_set(tmp_path):
@@ -477,8 +539,7 @@ def test_fmpy_ssp_applies_the_bindings_only_as_parameter_set(tmp_path):
     simulate_ssp(parameter_set=ssp_build.parameter_set(path)) they apply: the Jacobi loop with
     those Sensors start values, bit for bit."""
     _require_sensors()
-    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
-                               sensors_values=SENSORS_NOISE)
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True, sensors_values=SENSORS_NOISE)
     n = N_S // 2
     ts = _accumulated(n, H)
     names = COLUMNS + [f"sensors.{x}" for x in _sensor_outputs()]
@@ -486,8 +547,7 @@ def test_fmpy_ssp_applies_the_bindings_only_as_parameter_set(tmp_path):
     defaults = jacobi_loop(SENSORS_CONTROLLER, n, lambda k: ts[k], lambda k: H, init_exchange=False, sensors={})
     assert_bit_identical(ignored, defaults, "fmpy.ssp without parameter_set vs the Sensors defaults", names)
     applied = _fmpy_ssp_rows(path, n, parameter_set=ssp_build.parameter_set(path))
-    noisy = jacobi_loop(SENSORS_CONTROLLER, n, lambda k: ts[k], lambda k: H, init_exchange=False,
-                        sensors=SENSORS_NOISE)
+    noisy = jacobi_loop(SENSORS_CONTROLLER, n, lambda k: ts[k], lambda k: H, init_exchange=False, sensors=SENSORS_NOISE)
     assert_bit_identical(applied, noisy, "fmpy.ssp with parameter_set vs the Jacobi loop with noise", names)
     assert not np.array_equal(applied, ignored)
 
@@ -502,18 +562,37 @@ def test_libcosim_runs_the_sensors_ssp_with_its_bindings(tmp_path):
     count agrees, the exchange is at its fixed point after one). aerialfmu.cosim and fmu-master
     exchange once, so with noise their first command differs from libcosim's."""
     _require_sensors()
-    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True,
-                               sensors_values=SENSORS_NOISE)
+    path = ssp_build.build_ssp(SENSORS_CONTROLLER, DIST, tmp_path / "s.ssp", sensors=True, sensors_values=SENSORS_NOISE)
     csv = tmp_path / "libcosim.csv"
-    proc = subprocess.run([PYTHON, str(REPO / "scripts" / "libcosim_loop.py"), "--ssp", str(path),
-                           "--stop-time", str(T_S), "--out", str(csv)], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [
+            PYTHON,
+            str(REPO / "scripts" / "libcosim_loop.py"),
+            "--ssp",
+            str(path),
+            "--stop-time",
+            str(T_S),
+            "--out",
+            str(csv),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, f"rc {proc.returncode}\n{proc.stderr[-3000:]}"
     r = Result.read_csv(csv)
     assert len(r.time) == N_S + 1
     cols = [("plant." if x in scenario.PLANT_OUTPUTS else "controller.") + x for x in COLUMNS]
     cols += [f"sensors.{x}" for x in _sensor_outputs()]
     rows = np.array([r[c][1:] for c in cols]).T
-    ref = jacobi_loop(SENSORS_CONTROLLER, N_S, _libcosim_time, lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
-                      init_exchange=True, sensors=SENSORS_NOISE, init_passes=3)
+    ref = jacobi_loop(
+        SENSORS_CONTROLLER,
+        N_S,
+        _libcosim_time,
+        lambda k: _libcosim_time(k + 1) - _libcosim_time(k),
+        init_exchange=True,
+        sensors=SENSORS_NOISE,
+        init_passes=3,
+    )
     assert_bit_identical(rows, ref, "libcosim (SSP, 3 components) vs the Jacobi loop through Sensors", cols)
     assert np.any(r["sensors.x"] != r["plant.x"])  # the noise of the binding is there

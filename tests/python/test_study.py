@@ -55,7 +55,7 @@ def test_every_family_and_controller_finished(study):
             assert sel, (family, controller)
             assert all(r["status"] in ("stable", "unstable") for r in sel), [(r["status"], r["error"]) for r in sel]
             assert all(float(r[f"theta.rms@{WINDOW}"]) > 0 for r in sel)
-    assert {r["engine"] for r in rows} == {"native"}   # the sensor family too (plant -> Sensors -> controller)
+    assert {r["engine"] for r in rows} == {"native"}  # the sensor family too (plant -> Sensors -> controller)
     # The perturbed families do move the statistics (a last-bit change of the initial state
     # moves FOFTSMC's sliding-mode switching), and the nominal case is not among them.
     foftsmc = {(r["family"], r["index"]): r[f"theta.rms@{WINDOW}"] for r in rows if r["controller"] == "Foftsmc"}
@@ -64,19 +64,24 @@ def test_every_family_and_controller_finished(study):
 
 
 def test_common_random_numbers_and_seed():
-    nominal = {n: 1.0 for n in ["m_b", "J_b_xx", "J_b_yy", "J_b_zz"] + [
-        f"link{j}_{p}" for j in families.LINKS
-        for p in ("mass", *families.INERTIA_ELEMENTS, *families.COM_AXES)]}
+    nominal = {
+        n: 1.0
+        for n in ["m_b", "J_b_xx", "J_b_yy", "J_b_zz"]
+        + [f"link{j}_{p}" for j in families.LINKS for p in ("mass", *families.INERTIA_ELEMENTS, *families.COM_AXES)]
+    }
     a = families.cases(3, 1, nominal_plant=nominal)
     by = {}
     for c in a:
         by.setdefault((c.family, c.index), []).append(c)
     for (family, index), same in by.items():
         assert len(same) == 3
-        assert all((c.plant, c.sensors, c.algorithm, c.step) == (same[0].plant, same[0].sensors, same[0].algorithm,
-                                                                  same[0].step) for c in same), (family, index)
+        assert all(
+            (c.plant, c.sensors, c.algorithm, c.step)
+            == (same[0].plant, same[0].sensors, same[0].algorithm, same[0].step)
+            for c in same
+        ), (family, index)
     b = families.cases(5, 1, nominal_plant=nominal)
-    assert [c.id for c in b if c.index < 3] == [c.id for c in a]     # more cases extend fewer
+    assert [c.id for c in b if c.index < 3] == [c.id for c in a]  # more cases extend fewer
     other = families.cases(3, 2, nominal_plant=nominal)
     assert {c.id for c in other if c.family != "nominal"}.isdisjoint({c.id for c in a})
     model = [c.plant for c in a if c.family == "model"]
@@ -89,8 +94,11 @@ def test_common_random_numbers_and_seed():
 @pytest.mark.parametrize("family,index", [("numerical", 1), ("model", 0), ("cosim", 3), ("sensor", 1)])
 def test_native_engine_equals_fmpy_engine(dist, family, index):
     nominal = cli.nominal_plant(dist)
-    case = next(c for c in families.cases(index + 1, 7, [family], ["Foftsmc"], nominal)
-                if c.family == family and c.index == index)
+    case = next(
+        c
+        for c in families.cases(index + 1, 7, [family], ["Foftsmc"], nominal)
+        if c.family == family and c.index == index
+    )
     if family == "cosim":
         assert case.algorithm == "jacobi"
     if family == "sensor":
@@ -108,8 +116,15 @@ def test_native_engine_equals_fmpy_engine(dist, family, index):
 
 def test_report(study):
     text = (study / "dask" / "report" / "README.md").read_text()
-    for heading in ("## How sensitive", "## nominal", "## numerical", "## model", "## sensor",
-                    "## cosim: gauss-seidel 0.5 ms", "## cosim: gauss-seidel 1 ms"):
+    for heading in (
+        "## How sensitive",
+        "## nominal",
+        "## numerical",
+        "## model",
+        "## sensor",
+        "## cosim: gauss-seidel 0.5 ms",
+        "## cosim: gauss-seidel 1 ms",
+    ):
         assert heading in text, heading
     assert "P(FOFTSMC < FTSMC)" in text and "95 % CI of the mean" in text
     for family in families.FAMILIES:
@@ -117,12 +132,15 @@ def test_report(study):
 
 
 def test_paired_probability_wilson_interval():
-    rows = [{"index": str(i), "controller": c, "status": "stable", "x.rms@a": str(v)}
-            for i, (a, b) in enumerate([(1, 2), (1, 2), (3, 2), (1, 2)]) for c, v in (("Foftsmc", a), ("Ftsmc", b))]
+    rows = [
+        {"index": str(i), "controller": c, "status": "stable", "x.rms@a": str(v)}
+        for i, (a, b) in enumerate([(1, 2), (1, 2), (3, 2), (1, 2)])
+        for c, v in (("Foftsmc", a), ("Ftsmc", b))
+    ]
     rows.append({"index": "9", "controller": "Ftsmc", "status": "diverged", "x.rms@a": ""})
     rows.append({"index": "9", "controller": "Foftsmc", "status": "stable", "x.rms@a": "5"})
     d = report.paired(rows, "Foftsmc", "Ftsmc", "x.rms@a")
-    assert (d["k"], d["n"]) == (4, 5)   # the diverged FTSMC run loses
+    assert (d["k"], d["n"]) == (4, 5)  # the diverged FTSMC run loses
     assert d["ci_low"] < 0.8 < d["ci_high"] < 1.0
 
 
@@ -130,8 +148,11 @@ def test_fmi3_fmus_give_the_fmi2_metrics(dist):
     """`aerialfmu-study run --dist dist/fmi3`: both engines on the FMI 3.0 FMUs give the FMI 2.0
     metrics bit for bit (a model case and a Sensors case)."""
     fmi3 = dist / "fmi3"
-    cases = [c for c in families.cases(1, 7, ["model", "sensor"], ["Ftsmc"], cli.nominal_plant(dist))
-             if c.family != "nominal"]
+    cases = [
+        c
+        for c in families.cases(1, 7, ["model", "sensor"], ["Ftsmc"], cli.nominal_plant(dist))
+        if c.family != "nominal"
+    ]
     assert cli.nominal_plant(fmi3) == cli.nominal_plant(dist)
     metrics = {}
     for version, d in (("2", dist), ("3", fmi3)):
@@ -139,8 +160,9 @@ def test_fmi3_fmus_give_the_fmi2_metrics(dist):
         run.runner.install_assets(assets, {}, dist.parent / f"study-assets-{version}")
         for case in cases:
             for engine in run.ENGINES:
-                row = run.run_case({"case": case, "shas": shas, "engine": engine, "stop_time": 12.0,
-                                    "window_start": 10.0})
+                row = run.run_case(
+                    {"case": case, "shas": shas, "engine": engine, "stop_time": 12.0, "window_start": 10.0}
+                )
                 assert row["status"] == "stable", row["error"]
                 metrics[(version, case.family, engine)] = [row[k] for k in row if "@" in k]
     reference = metrics[("2", "model", "native")]

@@ -21,8 +21,8 @@ import sys
 from pathlib import Path
 
 from aerialfmu.cosim.cli import positive_float, positive_int
-from aerialfmu.errors import ConfigError, CosimError, run_command
 from aerialfmu.cosim.scenario import PLANT
+from aerialfmu.errors import ConfigError, run_command
 
 from . import results as results_mod
 from . import sweep as sweep_mod
@@ -37,22 +37,33 @@ exit codes:
   130  interrupted (Ctrl-C): finished cases are in the results file; rerun to resume
 """
 
-PROGRESS_HELP = ("show the progress line on stderr, 'batch: DONE/TOTAL cases, F failed, R cases/s, eta S s' "
-                 "(redrawn in place on a terminal, else one line per 10%% of the cases); default: only when "
-                 "stderr is a terminal")
+PROGRESS_HELP = (
+    "show the progress line on stderr, 'batch: DONE/TOTAL cases, F failed, R cases/s, eta S s' "
+    "(redrawn in place on a terminal, else one line per 10%% of the cases); default: only when "
+    "stderr is a terminal"
+)
 
 
 def _dist_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--dist", default="dist",
-                   help="directory of the FMUs: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
-    p.add_argument("--plant-dist", default=None, metavar="DIR",
-                   help="directory of the plant FMU when not --dist (a mixed pair, e.g. --plant-dist dist/fmi3)")
+    p.add_argument(
+        "--dist", default="dist", help="directory of the FMUs: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)"
+    )
+    p.add_argument(
+        "--plant-dist",
+        default=None,
+        metavar="DIR",
+        help="directory of the plant FMU when not --dist (a mixed pair, e.g. --plant-dist dist/fmi3)",
+    )
 
 
 def _parser() -> argparse.ArgumentParser:
     fmt = argparse.RawDescriptionHelpFormatter
-    ap = argparse.ArgumentParser(prog="aerialfmu-batch", description="Batch co-simulation sweeps on dask.distributed",
-                                 epilog=EXIT_CODES, formatter_class=fmt)
+    ap = argparse.ArgumentParser(
+        prog="aerialfmu-batch",
+        description="Batch co-simulation sweeps on dask.distributed",
+        epilog=EXIT_CODES,
+        formatter_class=fmt,
+    )
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a sweep", epilog=EXIT_CODES, formatter_class=fmt)
     r.add_argument("sweep", help="sweep definition (TOML)")
@@ -61,29 +72,50 @@ def _parser() -> argparse.ArgumentParser:
     g = r.add_mutually_exclusive_group()
     g.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://127.0.0.1:8786")
     g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
-    r.add_argument("--workers", type=positive_int, default=None,
-                   help="LocalCluster size (default: the number of cores)")
-    r.add_argument("--connect-timeout", type=positive_float, default=10.0,
-                   help="seconds to wait for the scheduler and its first worker (default 10)")
+    r.add_argument(
+        "--workers", type=positive_int, default=None, help="LocalCluster size (default: the number of cores)"
+    )
+    r.add_argument(
+        "--connect-timeout",
+        type=positive_float,
+        default=10.0,
+        help="seconds to wait for the scheduler and its first worker (default 10)",
+    )
     r.add_argument("--traces", help="directory for the trace of every case (<case_id>.parquet or .csv)")
-    r.add_argument("--trace-every", type=positive_int, default=1,
-                   help="record every K-th communication step in the traces, and the last (default 1)")
-    r.add_argument("--trace-format", choices=("parquet", "csv"), default="parquet",
-                   help="traces as Parquet (zstd, pyarrow; units in the field metadata; default) or as the "
-                        "cosim CSV (names line, units line, %%.17g rows)")
+    r.add_argument(
+        "--trace-every",
+        type=positive_int,
+        default=1,
+        help="record every K-th communication step in the traces, and the last (default 1)",
+    )
+    r.add_argument(
+        "--trace-format",
+        choices=("parquet", "csv"),
+        default="parquet",
+        help="traces as Parquet (zstd, pyarrow; units in the field metadata; default) or as the "
+        "cosim CSV (names line, units line, %%.17g rows)",
+    )
     r.add_argument("--cold", action="store_true", help="no warm start even if the sweep allows one")
-    r.add_argument("--retry-errors", action="store_true",
-                   help="on resume, run failed cases again (their old rows are replaced)")
+    r.add_argument(
+        "--retry-errors", action="store_true", help="on resume, run failed cases again (their old rows are replaced)"
+    )
     r.add_argument("--retries", type=int, default=2, help="dask retries per task (default 2)")
-    r.add_argument("--metric", default=None,
-                   help="metric of the summary plot and table ({T} = stop time; default y.rms@10-{T}, "
-                        "or y.rms@0-{T} when T <= 10 s)")
+    r.add_argument(
+        "--metric",
+        default=None,
+        help="metric of the summary plot and table ({T} = stop time; default y.rms@10-{T}, "
+        "or y.rms@0-{T} when T <= 10 s)",
+    )
     r.add_argument("--strict", action="store_true", help="exit 3 when a case failed")
     pr = r.add_mutually_exclusive_group()
     pr.add_argument("--progress", dest="progress", action="store_true", default=None, help=PROGRESS_HELP)
     pr.add_argument("--no-progress", dest="progress", action="store_false", help="no progress line")
-    c = sub.add_parser("cases", help="list the cases of a sweep (values checked against the FMUs)",
-                       epilog=EXIT_CODES, formatter_class=fmt)
+    c = sub.add_parser(
+        "cases",
+        help="list the cases of a sweep (values checked against the FMUs)",
+        epilog=EXIT_CODES,
+        formatter_class=fmt,
+    )
     c.add_argument("sweep")
     _dist_options(c)
     p = sub.add_parser("plot", help="summary plot from a results directory", epilog=EXIT_CODES, formatter_class=fmt)
@@ -98,9 +130,11 @@ def _cmd_cases(args) -> int:
     for c in sw.cases():
         print(json.dumps({"index": c.index, "case_id": c.id, "controller": c.controller, **c.values}))
     problem = sw.warm_start_problem()
-    print(f"# {sw.mode}: {len(sw.cases())} cases; warm start: "
-          f"{'at ' + format(sw.warm_start_until, 'g') + ' s' if not problem else 'no (' + problem + ')'}",
-          file=sys.stderr)
+    print(
+        f"# {sw.mode}: {len(sw.cases())} cases; warm start: "
+        f"{'at ' + format(sw.warm_start_until, 'g') + ' s' if not problem else 'no (' + problem + ')'}",
+        file=sys.stderr,
+    )
     return 0
 
 
@@ -119,12 +153,18 @@ def _cmd_plot(args) -> int:
         raise ConfigError(f"unknown metric {metric!r}")
     variables = {}
     for role, model in [("plant", PLANT), ("sensors", "Sensors")] + [
-            ("controller", c) for c in sorted({r["controller"] for r in rows})]:
+        ("controller", c) for c in sorted({r["controller"] for r in rows})
+    ]:
         path = Path(args.dist) / f"{model}.fmu"
         if path.is_file():
             f = load_fmu(path)
-            variables.update({n: f.variables[n.split(".", 1)[1]] for n in params
-                              if n.startswith(role + ".") and n.split(".", 1)[1] in f.variables})
+            variables.update(
+                {
+                    n: f.variables[n.split(".", 1)[1]]
+                    for n in params
+                    if n.startswith(role + ".") and n.split(".", 1)[1] in f.variables
+                }
+            )
     plot.summary(rows, params, metric, Path(args.out) / "summary.png", units=plot.units_of(variables, params))
     print(Path(args.out) / "summary.png")
     return 0
@@ -135,14 +175,28 @@ def _cmd_run(args) -> int:
     from .execute import run_sweep
 
     sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
-    o = run_sweep(sw, args.out, scheduler=args.scheduler, n_workers=args.workers, serial=args.serial,
-                  traces=args.traces, trace_every=args.trace_every, trace_format=args.trace_format,
-                  cold=args.cold, progress=args.progress, retry_errors=args.retry_errors, retries=args.retries,
-                  plot_metric=args.metric, connect_timeout=args.connect_timeout)
-    print(f"batch: {o.total} cases: {o.ran} run now ({o.errors} failed), {o.skipped} already done; "
-          f"warm start: {'yes' if o.warm else 'no'}; {o.wall_time_s:.1f} s; results {o.results_path}")
+    o = run_sweep(
+        sw,
+        args.out,
+        scheduler=args.scheduler,
+        n_workers=args.workers,
+        serial=args.serial,
+        traces=args.traces,
+        trace_every=args.trace_every,
+        trace_format=args.trace_format,
+        cold=args.cold,
+        progress=args.progress,
+        retry_errors=args.retry_errors,
+        retries=args.retries,
+        plot_metric=args.metric,
+        connect_timeout=args.connect_timeout,
+    )
+    print(
+        f"batch: {o.total} cases: {o.ran} run now ({o.errors} failed), {o.skipped} already done; "
+        f"warm start: {'yes' if o.warm else 'no'}; {o.wall_time_s:.1f} s; results {o.results_path}"
+    )
     if o.all_rows:
-        unit = plot.metric_label(o.metric)[len(o.metric):].strip(" []")
+        unit = plot.metric_label(o.metric)[len(o.metric) :].strip(" []")
         print(results_mod.summary_table(o.all_rows, o.metric, sw.names, unit))
     if o.ran and o.errors == o.ran:
         print(f"batch: error: every case that ran failed ({o.errors})", file=sys.stderr)
@@ -153,5 +207,8 @@ def _cmd_run(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     commands = {"cases": _cmd_cases, "plot": _cmd_plot, "run": _cmd_run}
-    return run_command("batch", lambda: commands[args.cmd](args),
-                       "batch: interrupted; the finished cases are in the results file: rerun the same command to resume")
+    return run_command(
+        "batch",
+        lambda: commands[args.cmd](args),
+        "batch: interrupted; the finished cases are in the results file: rerun the same command to resume",
+    )

@@ -21,6 +21,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Iterator
+from typing import Any
 
 from aerialfmu.errors import ConfigError, CosimError
 
@@ -63,15 +64,20 @@ def connect(scheduler: str, timeout: float):
     try:
         client = Client(scheduler, timeout=timeout)
     except (OSError, TimeoutError, ValueError, TypeError) as e:
-        raise ConfigError(f"cannot connect to the scheduler {scheduler!r} within {timeout:g} s "
-                          f"(--connect-timeout): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from None
+        raise ConfigError(
+            f"cannot connect to the scheduler {scheduler!r} within {timeout:g} s "
+            f"(--connect-timeout): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+        ) from None
     finally:
         quiet.setLevel(level)
     try:
         try:
             client.wait_for_workers(1, timeout=timeout)
         except TimeoutError:
-            raise CosimError(f"the scheduler {scheduler} has no worker (waited {timeout:g} s, --connect-timeout)") from None
+            raise CosimError(
+                f"the scheduler {scheduler} has no worker (waited {timeout:g} s, --connect-timeout)"
+            ) from None
+
         def import_error() -> str:  # nested, so cloudpickle sends it by value: no aerialfmu needed there
             import importlib
 
@@ -84,10 +90,12 @@ def connect(scheduler: str, timeout: float):
         where = {"scheduler": client.run_on_scheduler(import_error), **client.run(import_error)}
         missing = {w: e for w, e in where.items() if e}
         if missing:
-            w, e = next(iter(missing.items()))
-            raise CosimError(f"{len(missing)} of {len(where)} cluster processes (scheduler and workers) cannot import "
-                             f"aerialfmu ({w}: {e}): install this package in the environment that runs "
-                             "`dask scheduler` and `dask worker` (README, 'Batch sweeps on Dask')")
+            worker, error = next(iter(missing.items()))
+            raise CosimError(
+                f"{len(missing)} of {len(where)} cluster processes (scheduler and workers) cannot import "
+                f"aerialfmu ({worker}: {error}): install this package in the environment that runs "
+                "`dask scheduler` and `dask worker` (README, 'Batch sweeps on Dask')"
+            )
     except BaseException:
         client.close()
         raise
@@ -95,10 +103,10 @@ def connect(scheduler: str, timeout: float):
 
 
 def run_tasks(
-    fn: Callable[[dict], object],
+    fn: Callable[[dict], Any],
     tasks: list[dict],
     key_of: Callable[[dict], str],
-    on_result: Callable[[object], None],
+    on_result: Callable[[Any], None],
     on_failure: Callable[[dict, str], None],
     plugin,
     scheduler: str | None,
@@ -119,8 +127,14 @@ def run_tasks(
         client = connect(scheduler, connect_timeout)
     else:
         with sigint_ignored():  # the worker processes inherit SIG_IGN: Ctrl-C is ours to handle
-            local = LocalCluster(n_workers=n_workers or cores(), threads_per_worker=1, processes=True,
-                                 host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+            local = LocalCluster(
+                n_workers=n_workers or cores(),
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address="127.0.0.1:0",
+                silence_logs=logging.ERROR,
+            )
         client = Client(local, timeout=connect_timeout)
     by_key: dict[str, dict] = {}
     try:

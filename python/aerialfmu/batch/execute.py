@@ -26,10 +26,11 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from aerialfmu.errors import ConfigError, CosimError
 from aerialfmu.cosim.scenario import PLANT
 from aerialfmu.cosim.sensors import SENSORS
+from aerialfmu.errors import ConfigError, CosimError
 
 from . import cluster, runner
 from . import results as results_mod
@@ -48,9 +49,9 @@ class Outcome:
     warm: bool
     wall_time_s: float
     notes: list[str] = field(default_factory=list)
-    rows: list[dict] = field(default_factory=list)   # the rows written by this run
+    rows: list[dict] = field(default_factory=list)  # the rows written by this run
     all_rows: list[dict] = field(default_factory=list)  # every row of this sweep in the results file
-    metric: str | None = None                         # the plotted metric
+    metric: str = ""  # the plotted metric
 
 
 class Progress:
@@ -74,8 +75,7 @@ class Progress:
         dt = time.perf_counter() - self.t0
         rate = self.done / dt if dt > 0 else 0.0
         eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-        line = (f"batch: {self.done}/{self.total} cases, {self.errors} failed, "
-                f"{rate:.2f} cases/s, eta {eta:.0f} s")
+        line = f"batch: {self.done}/{self.total} cases, {self.errors} failed, {rate:.2f} cases/s, eta {eta:.0f} s"
         if self.tty:
             sys.stderr.write("\r" + line.ljust(70))
             if self.done == self.total:
@@ -88,7 +88,6 @@ class Progress:
         sys.stderr.flush()
 
 
-
 def _note(notes: list[str], text: str) -> None:
     notes.append(text)
     print(f"batch: note: {text}", file=sys.stderr)
@@ -96,10 +95,15 @@ def _note(notes: list[str], text: str) -> None:
 
 def prefix_key(sweep: Sweep, plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> str:
     """The warm-start prefix's identity: the FMU builds, the time grid and the fixed values."""
-    doc = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {}),
-           "stop": repr(sweep.stop_time),
-           "step": repr(sweep.step), "until": repr(sweep.warm_start_until),
-           "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())}}
+    doc = {
+        "plant": plant_sha,
+        "controller": ctrl_sha,
+        **({"sensors": sensors_sha} if sensors_sha else {}),
+        "stop": repr(sweep.stop_time),
+        "step": repr(sweep.step),
+        "until": repr(sweep.warm_start_until),
+        "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())},
+    }
     return "warm-" + hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -133,8 +137,10 @@ def run_sweep(
     cols = results_mod.columns(sweep.names, sweep.stop_time)
     metric = (plot_metric or results_mod.default_metric(sweep.stop_time)).replace("{T}", f"{sweep.stop_time:g}")
     if metric not in cols:
-        raise ConfigError(f"unknown metric {metric!r}; the metrics are '<axis>.<kind>@<window>', e.g. "
-                          f"{results_mod.default_metric(sweep.stop_time)!r}")
+        raise ConfigError(
+            f"unknown metric {metric!r}; the metrics are '<axis>.<kind>@<window>', e.g. "
+            f"{results_mod.default_metric(sweep.stop_time)!r}"
+        )
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     notes: list[str] = []
@@ -142,8 +148,11 @@ def run_sweep(
     case_by_id = {c.id: c for c in cases}
     results_path = out / "results.csv"
     if retry_errors:  # the failed cases run again: their rows go first (one row per case)
-        failed = {r["case_id"] for r in results_mod.read(results_path)[1]
-                  if r["status"] != "ok" and r["case_id"] in case_by_id}
+        failed = {
+            r["case_id"]
+            for r in results_mod.read(results_path)[1]
+            if r["status"] != "ok" and r["case_id"] in case_by_id
+        }
         if failed:
             print(f"batch: retrying {len(failed)} failed cases (their rows are replaced)", file=sys.stderr)
             results_mod.drop_rows(results_path, failed)
@@ -181,10 +190,22 @@ def run_sweep(
         prog.update(row["status"])
 
     sensors_sha = shas.get(SENSORS) if sweep.sensors else None
-    tasks = [{"id": c.id, "index": c.index, "values": check_case_values(sweep, c.controller, c.values),
-              "stop_time": sweep.stop_time, "step": sweep.step, "plant_sha": shas[PLANT],
-              "ctrl_sha": shas[c.controller], "sensors_sha": sensors_sha, "warm": None,
-              "trace_every": trace_every if trace_dir else None, "controller": c.controller} for c in pending]
+    tasks: list[dict[str, Any]] = [
+        {
+            "id": c.id,
+            "index": c.index,
+            "values": check_case_values(sweep, c.controller, c.values),
+            "stop_time": sweep.stop_time,
+            "step": sweep.step,
+            "plant_sha": shas[PLANT],
+            "ctrl_sha": shas[c.controller],
+            "sensors_sha": sensors_sha,
+            "warm": None,
+            "trace_every": trace_every if trace_dir else None,
+            "controller": c.controller,
+        }
+        for c in pending
+    ]
 
     # Warm start: the common prefix of each controller once, here.
     warm: dict[str, runner.WarmStart] = {}
@@ -199,15 +220,23 @@ def run_sweep(
                 try:
                     s = runner.session(*fmus)
                     t0 = time.perf_counter()
-                    warm[key] = s.prefix(key, check_case_values(sweep, controller, {}), sweep.stop_time,
-                                         sweep.step, sweep.warm_start_until)
+                    warm[key] = s.prefix(
+                        key,
+                        check_case_values(sweep, controller, {}),
+                        sweep.stop_time,
+                        sweep.step,
+                        sweep.warm_start_until,
+                    )
                 except CosimError as e:
                     runner.drop_session(*fmus)
                     _note(notes, f"cold-starting the {controller} cases: the warm-start prefix failed: {e}")
                     continue
-                print(f"batch: warm start ({controller}): prefix [0, {sweep.warm_start_until:g}] s simulated "
-                      f"once in {time.perf_counter() - t0:.2f} s; states "
-                      f"{', '.join(f'{r} {len(b)} B' for r, b in warm[key].states.items())}", file=sys.stderr)
+                print(
+                    f"batch: warm start ({controller}): prefix [0, {sweep.warm_start_until:g}] s simulated "
+                    f"once in {time.perf_counter() - t0:.2f} s; states "
+                    f"{', '.join(f'{r} {len(b)} B' for r, b in warm[key].states.items())}",
+                    file=sys.stderr,
+                )
                 for t in tasks:
                     if t["controller"] == controller:
                         t["warm"] = key
@@ -219,17 +248,41 @@ def run_sweep(
                 r = runner.run_case(t)
                 emit(r["row"], r["trace"])
         else:
+
             def lost(worker: str, running: list[dict]) -> None:
-                _note(notes, f"lost worker {worker}: {len(running)} running case(s) rescheduled "
-                             "on the other workers; the sweep goes on")
+                _note(
+                    notes,
+                    f"lost worker {worker}: {len(running)} running case(s) rescheduled "
+                    "on the other workers; the sweep goes on",
+                )
 
-            def failed(t: dict, error: str) -> None:
-                emit({"case_id": t["id"], "index": t["index"], "status": "error", "error": error,
-                      "warm_start": bool(t["warm"]), "wall_time_s": 0.0, "worker": "", "pid": ""})
+            def cluster_failure(t: dict, error: str) -> None:
+                emit(
+                    {
+                        "case_id": t["id"],
+                        "index": t["index"],
+                        "status": "error",
+                        "error": error,
+                        "warm_start": bool(t["warm"]),
+                        "wall_time_s": 0.0,
+                        "worker": "",
+                        "pid": "",
+                    }
+                )
 
-            cluster.run_tasks(runner.run_case, tasks, lambda t: f"batch-case-{t['id']}",
-                              lambda r: emit(r["row"], r["trace"]), failed, runner.BatchAssets(assets, warm),
-                              scheduler, n_workers, connect_timeout, retries, on_lost_worker=lost)
+            cluster.run_tasks(
+                runner.run_case,
+                tasks,
+                lambda t: f"batch-case-{t['id']}",
+                lambda r: emit(r["row"], r["trace"]),
+                cluster_failure,
+                runner.BatchAssets(assets, warm),
+                scheduler,
+                n_workers,
+                connect_timeout,
+                retries,
+                on_lost_worker=lost,
+            )
     finally:
         writer.close()
 
@@ -238,8 +291,24 @@ def run_sweep(
     if plot and all_rows:
         from . import plot as plot_mod
 
-        plot_mod.summary(all_rows, sweep.names, metric, out / "summary.png",
-                         title=f"{', '.join(sweep.controllers)}: {Path(sweep.source).name}",
-                         units=plot_mod.units_of(sweep.variables, sweep.names))
-    return Outcome(results_path, len(cases), skipped, len(written), sum(r["status"] != "ok" for r in written),
-                   bool(warm), time.perf_counter() - t_wall, notes, written, all_rows, metric)
+        plot_mod.summary(
+            all_rows,
+            sweep.names,
+            metric,
+            out / "summary.png",
+            title=f"{', '.join(sweep.controllers)}: {Path(sweep.source).name}",
+            units=plot_mod.units_of(sweep.variables, sweep.names),
+        )
+    return Outcome(
+        results_path,
+        len(cases),
+        skipped,
+        len(written),
+        sum(r["status"] != "ok" for r in written),
+        bool(warm),
+        time.perf_counter() - t_wall,
+        notes,
+        written,
+        all_rows,
+        metric,
+    )

@@ -32,8 +32,14 @@ def _label(name: str, units: dict[str, str]) -> str:
     return f"{name} [{units.get(name) or '1'}]"
 
 
-def summary(rows: list[dict], parameters: list[str], metric: str, path: str | os.PathLike, title: str = "",
-            units: dict[str, str] | None = None):
+def summary(
+    rows: list[dict],
+    parameters: list[str],
+    metric: str,
+    path: str | os.PathLike,
+    title: str = "",
+    units: dict[str, str] | None = None,
+):
     """Writes the plot to `path` and returns the (closed) matplotlib Figure."""
     import matplotlib
 

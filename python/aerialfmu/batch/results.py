@@ -93,8 +93,10 @@ class Writer:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         header, _ = read(self.path)
         if header is not None and header != cols:
-            raise ConfigError(f"{self.path} holds results with other columns (another sweep?); "
-                              "choose another --out or delete the file")
+            raise ConfigError(
+                f"{self.path} holds results with other columns (another sweep?); "
+                "choose another --out or delete the file"
+            )
         if self.path.is_file() and self.path.stat().st_size:
             # A torn last line (the process died mid-write): cut it before appending.
             with open(self.path, "rb+") as f:
@@ -102,7 +104,7 @@ class Writer:
                 if not data.endswith(b"\n"):
                     f.truncate(data.rfind(b"\n") + 1)
         new = not self.path.is_file() or self.path.stat().st_size == 0
-        self.f = open(self.path, "a", newline="")
+        self.f = open(self.path, "a", newline="")  # noqa: SIM115 - open until close(), one row per write
         self.w = csv.writer(self.f, lineterminator="\n")
         if new:
             self.w.writerow(cols)
@@ -137,8 +139,10 @@ def summary_table(rows: list[dict], metric: str, parameters: list[str], unit: st
         width = max(len(metric) + len(unit) + 3, 10)
         for label, r in (("best", ranked[0]), ("worst", ranked[-1])):
             values = ", ".join(f"{p} = {r[p]}" for p in parameters)
-            lines.append(f"  {label:<5} {metric + (f' [{unit}]' if unit else ''):<{width}} = "
-                         f"{float(r[metric]):<12.4g} case {r['case_id']} ({r.get('controller', '')}; {values})")
+            lines.append(
+                f"  {label:<5} {metric + (f' [{unit}]' if unit else ''):<{width}} = "
+                f"{float(r[metric]):<12.4g} case {r['case_id']} ({r.get('controller', '')}; {values})"
+            )
     errors = distinct_errors(rows)
     if errors:
         lines.append(f"  first errors ({len(errors)} distinct shown):")

@@ -2,8 +2,9 @@
 
 Everything here runs in the process that simulates (a dask worker, or the client itself in
 serial mode). A worker process keeps one `Session` (plant + controller instances, and a
-Sensors FMU's when the sweep has one) per set of FMU files, keyed by the files' sha256;
-between cases the instances are reset (fmi2Reset / fmi3Reset) and every start value of the case is set again (a reset returns all variables to
+Sensors FMU's when the sweep has one) per set of FMU files (keyed by the files' sha256), per
+algorithm and recorded columns; between cases the instances are reset (fmi2Reset /
+fmi3Reset) and every start value of the case is set again (a reset returns all variables to
 their defaults). A case that fails discards its session (the instances may be in Error), the
 next case instantiates afresh. Either FMU may be an FMI 2.0 or an FMI 3.0 one (mixed pairs
 included): aerialfmu.fmu picks the instance class, the loop is the same.
@@ -39,8 +40,8 @@ from aerialfmu.fmu import STATUS_NAMES, load_fmu
 # Assets: FMU files and warm-start states, shipped as bytes (no shared file system)
 # ---------------------------------------------------------------------------------------
 
-_FMU_PATHS: dict[str, Path] = {}       # sha256 -> local .fmu path in this process
-_WARM: dict[str, "WarmStart"] = {}      # warm-start key -> state
+_FMU_PATHS: dict[str, Path] = {}  # sha256 -> local .fmu path in this process
+_WARM: dict[str, WarmStart] = {}  # warm-start key -> state
 
 
 def sha256(data: bytes) -> str:
@@ -67,8 +68,8 @@ class WarmStart:
 
     key: str
     k0: int
-    states: dict[str, bytes]      # role -> serialized FMU state (fmi2/fmi3 SerializeFMUstate bytes)
-    prefix: np.ndarray            # rows 0..k0-1, columns as the Session records them
+    states: dict[str, bytes]  # role -> serialized FMU state (fmi2/fmi3 SerializeFMUstate bytes)
+    prefix: np.ndarray  # rows 0..k0-1, columns as the Session records them
     names: list[str]
     values: dict[str, dict] = field(default_factory=dict)  # the start values the prefix ran with
 
@@ -94,7 +95,7 @@ def install_assets(fmus: dict[str, bytes], warm: dict[str, WarmStart], directory
 try:
     from distributed.diagnostics.plugin import WorkerPlugin
 except ImportError:  # pragma: no cover - serial use without distributed
-    WorkerPlugin = object
+    WorkerPlugin = object  # type: ignore[misc,assignment]
 
 
 class BatchAssets(WorkerPlugin):
@@ -168,8 +169,9 @@ class Session:
         by_model = {PLANT: paths["plant"], controller: paths["controller"]}
         if "sensors" in paths:
             by_model[SENSORS] = paths["sensors"]
-        self.setup = scenario.setup(controller, by_model, algorithm=algorithm, record=record,
-                                    sensors="sensors" in paths)
+        self.setup = scenario.setup(
+            controller, by_model, algorithm=algorithm, record=record, sensors="sensors" in paths
+        )
         self.loop = Loop(self.setup, Unit, log_lines=20)
         self.names = list(self.setup.names)
         self.live = False
@@ -211,7 +213,7 @@ class Session:
         states = {}
         for u in self.loop.order:
             st = u.get_fmu_state()
-            states[u.role] = u.serialize_fmu_state(st)
+            states[u.name] = u.serialize_fmu_state(st)
             u.free_fmu_state(st)
         self.cases_run += 1
         return WarmStart(key, k0, states, data, list(self.names), values)
@@ -229,12 +231,12 @@ class Session:
         for u in self.loop.order:
             st = u.states.get(ws.key)
             if st is None:  # deserialize once per instance, reuse the handle for every case
-                st = u.deserialize_fmu_state(ws.states[u.role])
+                st = u.deserialize_fmu_state(ws.states[u.name])
                 u.states[ws.key] = st
             u.set_fmu_state(st)
         for u in self.loop.order:
-            prefix = ws.values.get(u.role, {})
-            u.set_start_values({n: v for n, v in values.get(u.role, {}).items() if n not in prefix or prefix[n] != v})
+            prefix = ws.values.get(u.name, {})
+            u.set_start_values({n: v for n, v in values.get(u.name, {}).items() if n not in prefix or prefix[n] != v})
         self.loop.read_outputs(ws.k0 * step)
         data = np.empty((n + 1, len(self.names)))
         data[: ws.k0] = ws.prefix
@@ -248,13 +250,19 @@ SessionKey = tuple[str, str, str | None, str, tuple[str, ...] | None]
 _SESSIONS: dict[SessionKey, Session] = {}
 
 
-def _session_key(plant_sha: str, ctrl_sha: str, sensors_sha: str | None, algorithm: str,
-                 record: list[str] | None) -> SessionKey:
+def _session_key(
+    plant_sha: str, ctrl_sha: str, sensors_sha: str | None, algorithm: str, record: list[str] | None
+) -> SessionKey:
     return (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
 
 
-def session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None, algorithm: str = "gauss-seidel",
-            record: list[str] | None = None) -> Session:
+def session(
+    plant_sha: str,
+    ctrl_sha: str,
+    sensors_sha: str | None = None,
+    algorithm: str = "gauss-seidel",
+    record: list[str] | None = None,
+) -> Session:
     """This process's Session of the FMU files with these hashes (a Sensors FMU if given)."""
     key = _session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record)
     s = _SESSIONS.get(key)
@@ -265,8 +273,13 @@ def session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None, algor
     return s
 
 
-def drop_session(plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None, algorithm: str = "gauss-seidel",
-                 record: list[str] | None = None) -> None:
+def drop_session(
+    plant_sha: str,
+    ctrl_sha: str,
+    sensors_sha: str | None = None,
+    algorithm: str = "gauss-seidel",
+    record: list[str] | None = None,
+) -> None:
     """Closes and forgets the Session (after a failed case: its instances may be in Error)."""
     s = _SESSIONS.pop(_session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record), None)
     if s is not None:
@@ -304,8 +317,15 @@ def run_case(task: dict) -> dict:
     sensors_sha (optional: plant -> Sensors -> controller), warm: key or None, trace_every: k
     (return every k-th row and the last) or None}"""
     t_start = time.perf_counter()
-    row = {"case_id": task["id"], "index": task["index"], "status": "ok", "error": "",
-           "warm_start": bool(task.get("warm")), "worker": worker_name(), "pid": os.getpid()}
+    row = {
+        "case_id": task["id"],
+        "index": task["index"],
+        "status": "ok",
+        "error": "",
+        "warm_start": bool(task.get("warm")),
+        "worker": worker_name(),
+        "pid": os.getpid(),
+    }
     trace = None
     try:
         values = task["values"]

@@ -60,14 +60,15 @@ import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, ROLES, STEP, STOP_TIME, fmu_paths
-from aerialfmu.cosim.values import check_settable, coerce_value
-from aerialfmu.fmu import load_fmu, value_kind
 from aerialfmu.cosim.sensors import SENSORS
+from aerialfmu.cosim.values import check_settable, coerce_value
+from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
+from aerialfmu.fmu import load_fmu, value_kind
 
 MODES = ("grid", "random")
 _SWEEP_KEYS = {"controller", "stop_time", "step", "seed", "mode", "samples", "warm_start_until", "sensors"}
@@ -76,29 +77,29 @@ _PARAM_KEYS = {"values", "min", "max", "num", "distribution", "mean", "std"}
 
 @dataclass(frozen=True)
 class Case:
-    index: int                      # position in the enumeration
-    id: str                         # stable hash of the values (see module doc)
-    values: dict                    # {"plant.NAME": value, ...} swept values
-    controller: str                 # the controller FMU's modelIdentifier
+    index: int  # position in the enumeration
+    id: str  # stable hash of the values (see module doc)
+    values: dict  # {"plant.NAME": value, ...} swept values
+    controller: str  # the controller FMU's modelIdentifier
 
 
 @dataclass
 class Sweep:
-    controllers: list[str]                      # one, or several: a sweep dimension
+    controllers: list[str]  # one, or several: a sweep dimension
     stop_time: float
     step: float
     mode: str
     seed: int
     samples: int | None
     warm_start_until: float | None
-    fixed: dict[str, object]                    # {"plant.NAME": value}
-    parameters: dict[str, dict]                 # {"plant.NAME": spec}, file order
+    fixed: dict[str, object]  # {"plant.NAME": value}
+    parameters: dict[str, dict]  # {"plant.NAME": spec}, file order
     source: str = "<dict>"
     dist: Path = Path("dist")
-    plant_dist: Path | None = None              # the plant's folder when not `dist` (mixed pairs)
-    sensors: bool = False                       # plant -> Sensors (dist/Sensors.fmu) -> controller
+    plant_dist: Path | None = None  # the plant's folder when not `dist` (mixed pairs)
+    sensors: bool = False  # plant -> Sensors (dist/Sensors.fmu) -> controller
     #: controller -> {"plant.NAME" | "controller.NAME": ScalarVariable} of every fixed or swept name
-    variables_of: dict[str, dict[str, object]] = field(default_factory=dict)
+    variables_of: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     @property
     def names(self) -> list[str]:
@@ -123,12 +124,18 @@ class Sweep:
         arm parameters are tunable only until arm_t0)."""
         if self.warm_start_until is None:
             return "no warm_start_until"
-        bad = sorted({(n, v.causality, v.variability) for variables in self.variables_of.values()
-                      for n, v in variables.items() if n in self.parameters and v.variability != "tunable"})
+        bad = sorted(
+            {
+                (n, v.causality, v.variability)
+                for variables in self.variables_of.values()
+                for n, v in variables.items()
+                if n in self.parameters and v.variability != "tunable"
+            }
+        )
         if bad:
             kinds = ", ".join(f"{n} ({causality}, {variability})" for n, causality, variability in bad)
             return f"swept variables that are not tunable parameters: {kinds}"
-        arm_t0 = self.fixed.get("plant.arm_t0", _start(self.variables.get("plant.arm_t0")))
+        arm_t0: Any = self.fixed.get("plant.arm_t0", _start(self.variables.get("plant.arm_t0")))
         if arm_t0 is not None and not self.warm_start_until < float(arm_t0):
             return f"warm_start_until = {self.warm_start_until} is not before plant.arm_t0 = {arm_t0}"
         return None
@@ -144,7 +151,7 @@ class Sweep:
                     combos.append((controller, dict(zip(self.parameters, combo))))
         else:
             rng = np.random.Generator(np.random.PCG64(self.seed))
-            for _ in range(self.samples):
+            for _ in range(self.samples or 0):
                 controller = self.controllers[0]
                 if len(self.controllers) > 1:
                     controller = self.controllers[int(rng.integers(len(self.controllers)))]
@@ -157,7 +164,8 @@ class Sweep:
                     else:
                         d[n] = float(rng.uniform(s["min"], s["max"]))
                 combos.append((controller, d))
-        out, seen = [], set()
+        out: list[Case] = []
+        seen: set[str] = set()
         for controller, d in combos:
             d = {n: _typed(self.variables[n], v) for n, v in d.items()}
             cid = self.case_id(controller, d)
@@ -230,19 +238,24 @@ def split_name(name: str, where: str, sensors: bool = True) -> tuple[str, str]:
     return role, var
 
 
-def load(path: str | os.PathLike, dist: str | os.PathLike = "dist", plant_dist: str | os.PathLike | None = None) -> Sweep:
+def load(
+    path: str | os.PathLike, dist: str | os.PathLike = "dist", plant_dist: str | os.PathLike | None = None
+) -> Sweep:
     path = Path(path)
     return from_dict(read_toml(path, "sweep file"), dist=dist, source=str(path), plant_dist=plant_dist)
 
 
-def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>",
-              plant_dist: str | os.PathLike | None = None) -> Sweep:
+def from_dict(
+    doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>", plant_dist: str | os.PathLike | None = None
+) -> Sweep:
     """Checks a parsed sweep document against the modelDescriptions (ConfigError on anything bad)."""
     p = source
     unknown = set(doc) - {"sweep", "parameters", "fixed"}
     if unknown:
         k = sorted(unknown)[0]
-        raise ConfigError(f"{p}: " + unknown_name_message("table", k, "the sweep file", ["sweep", "parameters", "fixed"]))
+        raise ConfigError(
+            f"{p}: " + unknown_name_message("table", k, "the sweep file", ["sweep", "parameters", "fixed"])
+        )
     sw = doc.get("sweep")
     if not isinstance(sw, dict):
         raise ConfigError(f"{p}: missing [sweep] table")
@@ -253,7 +266,9 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
     controllers = sw.get("controller", "Foftsmc")
     controllers = controllers if isinstance(controllers, list) else [controllers]
     if not controllers or len(set(map(str, controllers))) != len(controllers):
-        raise ConfigError(f"{p}: [sweep] controller must be a name or a list of distinct names, got {sw['controller']!r}")
+        raise ConfigError(
+            f"{p}: [sweep] controller must be a name or a list of distinct names, got {sw['controller']!r}"
+        )
     for controller in controllers:
         if controller not in CONTROLLERS:
             raise ConfigError(f"{p}: " + unknown_name_message("controller", str(controller), "[sweep]", CONTROLLERS))
@@ -271,9 +286,8 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ConfigError(f"{p}: [sweep] seed must be a non-negative integer, got {seed!r}")
     samples = sw.get("samples")
-    if mode == "random":
-        if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-            raise ConfigError(f"{p}: [sweep] mode = \"random\" needs samples = N (N >= 1), got {samples!r}")
+    if mode == "random" and (isinstance(samples, bool) or not isinstance(samples, int) or samples < 1):
+        raise ConfigError(f'{p}: [sweep] mode = "random" needs samples = N (N >= 1), got {samples!r}')
     sensors = sw.get("sensors", False)
     if not isinstance(sensors, bool):
         raise ConfigError(f"{p}: [sweep] sensors must be true or false, got {sensors!r}")
@@ -290,16 +304,18 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
     for m, fmu in fmu_paths(dist, controllers, plant_dist, sensors).items():
         if not fmu.is_file():
             flag = "--plant-dist" if m == PLANT and plant_dist is not None else "--dist"
-            raise ConfigError(f"FMU not found: {fmu} ({flag} names the folder of the .fmu files: dist for "
-                              "FMI 2.0, dist/fmi3 for FMI 3.0; build them with: cargo run --release -p fmu-pack -- build)")
+            raise ConfigError(
+                f"FMU not found: {fmu} ({flag} names the folder of the .fmu files: dist for "
+                "FMI 2.0, dist/fmi3 for FMI 3.0; build them with: cargo run --release -p fmu-pack -- build)"
+            )
         files[m] = load_fmu(fmu)
-    variables_of: dict[str, dict[str, object]] = {c: {} for c in controllers}
+    variables_of: dict[str, dict[str, Any]] = {c: {} for c in controllers}
 
     def resolve(name: str, where: str):
         """The declaration of `name` (in every controller for controller.NAME; same type)."""
         role, var = split_name(name, where, sensors)
         for c in controllers:
-            f = files[{"plant": PLANT, "sensors": SENSORS}.get(role, c)]
+            f = files[PLANT if role == "plant" else SENSORS if role == "sensors" else c]
             variables_of[c][name] = check_settable(f, var, f"{role} ({f.model_identifier})")
         types = {variables_of[c][name].type for c in controllers}
         if len(types) > 1:
@@ -308,23 +324,29 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
 
     fixed_doc = doc.get("fixed", {})
     if not isinstance(fixed_doc, dict):
-        raise ConfigError(f"{p}: [fixed] must be a table of \"plant.NAME\" = value")
+        raise ConfigError(f'{p}: [fixed] must be a table of "plant.NAME" = value')
     fixed = {}
     for name, value in fixed_doc.items():
         if isinstance(value, dict):
-            raise ConfigError(f"{p}: [fixed] {name!r}: write the name quoted: \"{name}.{next(iter(value))}\" = ...")
+            raise ConfigError(f'{p}: [fixed] {name!r}: write the name quoted: "{name}.{next(iter(value))}" = ...')
         var = resolve(name, f"{p}: [fixed]")
         fixed[name] = _typed(var, coerce_value(var, value, split_name(name, p)[0]))  # ranges: per controller below
 
     params_doc = doc.get("parameters")
     if not isinstance(params_doc, dict) or not params_doc:
-        raise ConfigError(f"{p}: no [parameters.\"plant.NAME\"] table: nothing to sweep")
+        raise ConfigError(f'{p}: no [parameters."plant.NAME"] table: nothing to sweep')
     parameters: dict[str, dict] = {}
     for name, spec in params_doc.items():
-        if isinstance(spec, dict) and spec and all(isinstance(s, dict) for s in spec.values()) \
-                and not (set(spec) & _PARAM_KEYS):
-            raise ConfigError(f"{p}: [parameters.{name}...]: quote the full name, e.g. [parameters.\"{name}.{next(iter(spec))}\"]")
-        where = f"{p}: [parameters.\"{name}\"]"
+        if (
+            isinstance(spec, dict)
+            and spec
+            and all(isinstance(s, dict) for s in spec.values())
+            and not (set(spec) & _PARAM_KEYS)
+        ):
+            raise ConfigError(
+                f'{p}: [parameters.{name}...]: quote the full name, e.g. [parameters."{name}.{next(iter(spec))}"]'
+            )
+        where = f'{p}: [parameters."{name}"]'
         if not isinstance(spec, dict):
             raise ConfigError(f"{where} must be a table (values = [...], or min/max, or distribution)")
         var = resolve(name, where)
@@ -332,7 +354,9 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
             raise ConfigError(f"{where}: {name} is also in [fixed]")
         bad = set(spec) - _PARAM_KEYS
         if bad:
-            raise ConfigError(f"{where}: " + unknown_name_message("key", sorted(bad)[0], "a parameter table", sorted(_PARAM_KEYS)))
+            raise ConfigError(
+                f"{where}: " + unknown_name_message("key", sorted(bad)[0], "a parameter table", sorted(_PARAM_KEYS))
+            )
         spec = dict(spec)
         if "values" in spec:
             vals = spec["values"]
@@ -356,16 +380,16 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
             dist_kind = spec.get("distribution", "uniform")
             if dist_kind == "normal":
                 if set(spec) - {"distribution", "mean", "std"} or not {"mean", "std"} <= set(spec):
-                    raise ConfigError(f"{where}: distribution = \"normal\" takes mean and std (only)")
+                    raise ConfigError(f'{where}: distribution = "normal" takes mean and std (only)')
                 if mode != "random":
-                    raise ConfigError(f"{where}: distribution = \"normal\" needs mode = \"random\"")
+                    raise ConfigError(f'{where}: distribution = "normal" needs mode = "random"')
                 spec["mean"] = _num(p, where, "mean", spec["mean"])
                 spec["std"] = _num(p, where, "std", spec["std"])
                 if spec["std"] < 0:
                     raise ConfigError(f"{where}: std must be >= 0")
             elif dist_kind == "uniform":
                 if not {"min", "max"} <= set(spec):
-                    raise ConfigError(f"{where}: give values = [...], or min and max, or distribution = \"normal\"")
+                    raise ConfigError(f'{where}: give values = [...], or min and max, or distribution = "normal"')
                 spec["min"] = _num(p, where, "min", spec["min"])
                 spec["max"] = _num(p, where, "max", spec["max"])
                 if spec["max"] < spec["min"]:
@@ -373,23 +397,38 @@ def from_dict(doc: dict, dist: str | os.PathLike = "dist", source: str = "<dict>
                 if mode == "grid":
                     num = spec.get("num")
                     if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-                        raise ConfigError(f"{where}: mode = \"grid\" with min/max needs num = N (N >= 1)")
+                        raise ConfigError(f'{where}: mode = "grid" with min/max needs num = N (N >= 1)')
                 elif "num" in spec:
-                    raise ConfigError(f"{where}: num is for mode = \"grid\"")
+                    raise ConfigError(f'{where}: num is for mode = "grid"')
             else:
-                raise ConfigError(f"{where}: distribution must be \"uniform\" or \"normal\", got {dist_kind!r}")
+                raise ConfigError(f'{where}: distribution must be "uniform" or "normal", got {dist_kind!r}')
         parameters[name] = spec
-    sweep = Sweep(controllers, stop_time, step, mode, seed, samples if mode == "random" else None, warm,
-                  fixed, parameters, source=p, dist=dist, plant_dist=plant_dist, sensors=sensors,
-                  variables_of=variables_of)
+    sweep = Sweep(
+        controllers,
+        stop_time,
+        step,
+        mode,
+        seed,
+        samples if mode == "random" else None,
+        warm,
+        fixed,
+        parameters,
+        source=p,
+        dist=dist,
+        plant_dist=plant_dist,
+        sensors=sensors,
+        variables_of=variables_of,
+    )
     for c in controllers:
         check_case_values(sweep, c, {})
     for case in sweep.cases():
         try:
             check_case_values(sweep, case.controller, case.values)
         except ConfigError as e:
-            raise ConfigError(f"{p}: case {case.index} ({case.controller}, "
-                              f"{', '.join(f'{n} = {v!r}' for n, v in case.values.items())}): {e}") from None
+            raise ConfigError(
+                f"{p}: case {case.index} ({case.controller}, "
+                f"{', '.join(f'{n} = {v!r}' for n, v in case.values.items())}): {e}"
+            ) from None
     return sweep
 
 

@@ -15,12 +15,12 @@ import sys
 import time
 from pathlib import Path
 
+from aerialfmu.errors import ConfigError, CosimError, run_command
+
 from . import metrics as metrics_mod
 from . import report, scenario
-from aerialfmu.errors import ConfigError, CosimError, run_command
 from .plan import ALGORITHMS
 from .result import Result
-
 
 EPILOG_SET = """\
 start values:
@@ -73,32 +73,70 @@ def _controllers(text: str) -> list[str]:
 
 
 def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | None) -> None:
-    p.add_argument("--controllers", type=_controllers, default=list(scenario.CONTROLLERS),
-                   help="comma-separated controller FMUs to run (default: Foftsmc,Ftsmc,Pid)")
+    p.add_argument(
+        "--controllers",
+        type=_controllers,
+        default=list(scenario.CONTROLLERS),
+        help="comma-separated controller FMUs to run (default: Foftsmc,Ftsmc,Pid)",
+    )
     p.add_argument("--stop-time", type=positive_float, default=None, help="stop time in s (default: 40)")
     p.add_argument("--step", type=positive_float, default=None, help="communication step in s (default: 1e-3)")
-    p.add_argument("--dist", type=Path, default=Path("dist"),
-                   help="folder of the .fmu files: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)")
-    p.add_argument("--plant-dist", type=Path, default=None, metavar="DIR",
-                   help="folder of the plant FMU when not --dist, e.g. dist/fmi3 with --dist dist: an FMI 3.0 "
-                        "plant with FMI 2.0 controllers")
-    p.add_argument("--set", dest="sets", action="append", default=[], metavar="TARGET.NAME=VALUE",
-                   help="start value of a parameter or input (repeatable; see below)")
-    p.add_argument("--config", type=Path, default=None, metavar="FILE.toml", help="TOML file of start values and master options")
-    p.add_argument("--connect", action="append", default=[], metavar="SRC.VAR->DST.VAR",
-                   help="explicit connection (repeatable)")
+    p.add_argument(
+        "--dist",
+        type=Path,
+        default=Path("dist"),
+        help="folder of the .fmu files: dist (FMI 2.0, the default) or dist/fmi3 (FMI 3.0)",
+    )
+    p.add_argument(
+        "--plant-dist",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="folder of the plant FMU when not --dist, e.g. dist/fmi3 with --dist dist: an FMI 3.0 "
+        "plant with FMI 2.0 controllers",
+    )
+    p.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="TARGET.NAME=VALUE",
+        help="start value of a parameter or input (repeatable; see below)",
+    )
+    p.add_argument(
+        "--config", type=Path, default=None, metavar="FILE.toml", help="TOML file of start values and master options"
+    )
+    p.add_argument(
+        "--connect", action="append", default=[], metavar="SRC.VAR->DST.VAR", help="explicit connection (repeatable)"
+    )
     p.add_argument("--no-auto-connect", action="store_true", help="connect only what --connect/[master] lists")
-    p.add_argument("--sensors", action="store_true",
-                   help="the Sensors FMU (<dist>/Sensors.fmu) between plant and controller (see below)")
-    p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
-                   help="gauss-seidel (default: controller, then plant with the fresh command) or jacobi "
-                        "(both from the previous point: one step of delay)")
+    p.add_argument(
+        "--sensors",
+        action="store_true",
+        help="the Sensors FMU (<dist>/Sensors.fmu) between plant and controller (see below)",
+    )
+    p.add_argument(
+        "--algorithm",
+        choices=ALGORITHMS,
+        default=None,
+        help="gauss-seidel (default: controller, then plant with the fresh command) or jacobi "
+        "(both from the previous point: one step of delay)",
+    )
     if record_every_default is not None:
-        p.add_argument("--record-every", type=positive_int, default=None,
-                       help=f"record every N communication steps (default: {record_every_default})")
+        p.add_argument(
+            "--record-every",
+            type=positive_int,
+            default=None,
+            help=f"record every N communication steps (default: {record_every_default})",
+        )
     prog = p.add_mutually_exclusive_group()
-    prog.add_argument("--progress", dest="progress", action="store_true", default=None,
-                      help="show a progress bar on stderr (default: when stderr is a terminal)")
+    prog.add_argument(
+        "--progress",
+        dest="progress",
+        action="store_true",
+        default=None,
+        help="show a progress bar on stderr (default: when stderr is a terminal)",
+    )
     prog.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar")
 
 
@@ -106,41 +144,64 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="aerialfmu-scenario",
         description="Closed-loop co-simulation of the aerial-manipulator plant FMU with the Foftsmc, "
-                    "Ftsmc and Pid controller FMUs (the paper's section 4 scenario) through FMPy.",
+        "Ftsmc and Pid controller FMUs (the paper's section 4 scenario) through FMPy.",
         epilog="Run 'aerialfmu-scenario COMMAND --help' for the options of a command. Exit codes: 0 ok, "
-               "1 co-simulation failed, 2 bad request.",
+        "1 co-simulation failed, 2 bad request.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     fmt = argparse.RawDescriptionHelpFormatter
 
-    p = sub.add_parser("run", help="run the scenario per controller; write CSVs, Table 3, Figure 3, metrics",
-                       description="Runs the scenario for each controller and writes out/<controller>.csv, "
-                                   "out/table3.md, out/figure3.png, out/metrics.json; prints Table 3.",
-                       epilog=EPILOG_SET, formatter_class=fmt)
+    p = sub.add_parser(
+        "run",
+        help="run the scenario per controller; write CSVs, Table 3, Figure 3, metrics",
+        description="Runs the scenario for each controller and writes out/<controller>.csv, "
+        "out/table3.md, out/figure3.png, out/metrics.json; prints Table 3.",
+        epilog=EPILOG_SET,
+        formatter_class=fmt,
+    )
     _add_sim_options(p, 1)
     p.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: %(default)s)")
-    p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER,
-                   help="the paper's Markdown file (for Table 3's values; default: %(default)s)")
+    p.add_argument(
+        "--paper",
+        type=Path,
+        default=report.DEFAULT_PAPER,
+        help="the paper's Markdown file (for Table 3's values; default: %(default)s)",
+    )
     p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
-    p.add_argument("--record", dest="records", action="append", default=[], metavar="UNIT.NAME[,...]",
-                   help="more columns for the CSVs (repeatable, comma-separated): UNIT.NAME with UNIT plant, "
-                        "controller or sensors, e.g. --record sensors.x,sensors.theta; appended to the default "
-                        "columns (plant outputs, controller outputs, which keep their names) and named UNIT.NAME")
+    p.add_argument(
+        "--record",
+        dest="records",
+        action="append",
+        default=[],
+        metavar="UNIT.NAME[,...]",
+        help="more columns for the CSVs (repeatable, comma-separated): UNIT.NAME with UNIT plant, "
+        "controller or sensors, e.g. --record sensors.x,sensors.theta; appended to the default "
+        "columns (plant outputs, controller outputs, which keep their names) and named UNIT.NAME",
+    )
 
-    p = sub.add_parser("report", help="Table 3, Figure 3 and metrics from CSVs written by 'run'",
-                       description="Reads <dir>/<controller>.csv and writes table3.md, figure3.png, metrics.json there.")
+    p = sub.add_parser(
+        "report",
+        help="Table 3, Figure 3 and metrics from CSVs written by 'run'",
+        description="Reads <dir>/<controller>.csv and writes table3.md, figure3.png, metrics.json there.",
+    )
     p.add_argument("--controllers", type=_controllers, default=list(scenario.CONTROLLERS))
-    p.add_argument("--out", type=Path, default=Path("out"), help="folder of the CSVs and the outputs (default: %(default)s)")
+    p.add_argument(
+        "--out", type=Path, default=Path("out"), help="folder of the CSVs and the outputs (default: %(default)s)"
+    )
     p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER, help="the paper's Markdown file")
     p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
 
-    p = sub.add_parser("reference", help="write the decimated reference CSVs of the tests",
-                       description="Runs the default scenario for each controller and writes "
-                                   "<out>/<controller>.csv every 50 ms with the plant outputs, the command "
-                                   "and the tracked reference (the files tests/python/test_closed_loop.py "
-                                   "compares against).",
-                       epilog=EPILOG_SET, formatter_class=fmt)
+    p = sub.add_parser(
+        "reference",
+        help="write the decimated reference CSVs of the tests",
+        description="Runs the default scenario for each controller and writes "
+        "<out>/<controller>.csv every 50 ms with the plant outputs, the command "
+        "and the tracked reference (the files tests/python/test_closed_loop.py "
+        "compares against).",
+        epilog=EPILOG_SET,
+        formatter_class=fmt,
+    )
     _add_sim_options(p, None)
     p.add_argument("--out", type=Path, default=Path("tests/reference"), help="folder (default: %(default)s)")
     return parser
@@ -164,8 +225,10 @@ class ProgressBar:
         frac = min(1.0, t / stop if stop > 0 else 1.0)
         n = int(round(frac * self.width))
         wall = time.perf_counter() - self.t0
-        sys.stderr.write(f"\r{self.label:<8} [{'#' * n}{'.' * (self.width - n)}] {frac * 100:5.1f}%  "
-                         f"t = {t:6.2f} / {stop:g} s  {wall:6.1f} s wall")
+        sys.stderr.write(
+            f"\r{self.label:<8} [{'#' * n}{'.' * (self.width - n)}] {frac * 100:5.1f}%  "
+            f"t = {t:6.2f} / {stop:g} s  {wall:6.1f} s wall"
+        )
         sys.stderr.flush()
 
     def done(self) -> None:
@@ -208,14 +271,25 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
     step = _master_option(args, settings, "step", scenario.STEP, float)
     extra = [c.strip() for item in getattr(args, "records", []) for c in item.split(",") if c.strip()]
     paths = scenario.fmu_paths(args.dist, args.controllers, args.plant_dist, sensors=args.sensors)
-    for name, p in paths.items():
+    for p in paths.values():
         if not p.is_file():
             raise CosimError(f"FMU not found: {p} (build them with: cargo run --release -p fmu-pack -- build)")
     values = scenario.resolve_start_values(settings, paths)
     # Build (and so check) every co-simulation before running the first one.
-    sims = {c: scenario.build(c, paths, values[c], settings.connections, settings.auto_connect,
-                              settings.algorithm, record, sensors=args.sensors, extra_record=extra)
-            for c in args.controllers}
+    sims = {
+        c: scenario.build(
+            c,
+            paths,
+            values[c],
+            settings.connections,
+            settings.auto_connect,
+            settings.algorithm,
+            record,
+            sensors=args.sensors,
+            extra_record=extra,
+        )
+        for c in args.controllers
+    }
     show = sys.stderr.isatty() if args.progress is None else args.progress
     results = {}
     for c, sim in sims.items():
@@ -224,9 +298,12 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
         bar.done()
         r.info["controller"] = c
         results[c] = r
-        print(f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
-              f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
-              + (", with Sensors" if args.sensors else ""), file=sys.stderr)
+        print(
+            f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
+            f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
+            + (", with Sensors" if args.sensors else ""),
+            file=sys.stderr,
+        )
     return results
 
 
@@ -241,8 +318,14 @@ def _paper(path: Path):
 def _write_reports(results: dict[str, Result], out: Path, paper_path: Path, figure: bool) -> str:
     m = metrics_mod.compute_all(results)
     first = next(iter(results.values()))
-    info = (f"Co-simulation through FMPy: {first.info.get('algorithm', '?')}, step {first.info.get('step', '?')} s, "
-            f"t in [0, {first['time'][-1]:g}] s, {len(first.time)} recorded points.") if first.info else ""
+    info = (
+        (
+            f"Co-simulation through FMPy: {first.info.get('algorithm', '?')}, step {first.info.get('step', '?')} s, "
+            f"t in [0, {first['time'][-1]:g}] s, {len(first.time)} recorded points."
+        )
+        if first.info
+        else ""
+    )
     table = report.table3_markdown(m, _paper(paper_path), list(results), info=info)
     out.mkdir(parents=True, exist_ok=True)
     (out / "table3.md").write_text(table, encoding="utf-8")
@@ -250,8 +333,11 @@ def _write_reports(results: dict[str, Result], out: Path, paper_path: Path, figu
     doc = {
         "definitions": {
             "error": "x - x_r, y - y_r, z - z_r, phi - 0, theta - 0, wrap(psi - psi_r)",
-            "max": "signed error of largest magnitude", "rms": "sqrt(mean(e^2)) over the samples",
-            "l2": "sqrt(integral e^2 dt), trapezoid", "t_max": "time of max", "units": metrics_mod.UNITS,
+            "max": "signed error of largest magnitude",
+            "rms": "sqrt(mean(e^2)) over the samples",
+            "l2": "sqrt(integral e^2 dt), trapezoid",
+            "t_max": "time of max",
+            "units": metrics_mod.UNITS,
         },
         "metrics": m,
         "runs": runs,
@@ -271,7 +357,9 @@ def cmd_run(args) -> int:
         r.write_csv(args.out / f"{c}.csv")
     table = _write_reports(results, args.out, args.paper, not args.no_figure)
     print(table)
-    written = [f"{c}.csv" for c in results] + ["table3.md", "metrics.json"] + ([] if args.no_figure else ["figure3.png"])
+    written = (
+        [f"{c}.csv" for c in results] + ["table3.md", "metrics.json"] + ([] if args.no_figure else ["figure3.png"])
+    )
     print(f"cosim: wrote {', '.join(str(args.out / w) for w in written)}", file=sys.stderr)
     return 0
 
@@ -297,7 +385,8 @@ def cmd_reference(args) -> int:
     if every < 1 or abs(every * step - scenario.REFERENCE_EVERY) > 1e-12:
         raise ConfigError(f"the reference grid ({scenario.REFERENCE_EVERY} s) must be a multiple of the step ({step})")
     record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [
-        f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS + scenario.CONTROLLER_REFERENCE]
+        f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS + scenario.CONTROLLER_REFERENCE
+    ]
     results = _simulate(args, every, record)
     for c, r in results.items():
         r.write_csv(args.out / f"{c}.csv")

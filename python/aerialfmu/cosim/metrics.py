@@ -103,8 +103,12 @@ def compute_all(results: Mapping[str, object], windows=None) -> dict[str, dict]:
     return {name: compute(r, windows) for name, r in results.items()}
 
 
-def ordering(metrics: Mapping[str, dict], window: str, kind: str = "rms",
-             controllers: Sequence[str] = ("Foftsmc", "Ftsmc", "Pid")) -> dict[str, bool]:
+def ordering(
+    metrics: Mapping[str, dict],
+    window: str,
+    kind: str = "rms",
+    controllers: Sequence[str] = ("Foftsmc", "Ftsmc", "Pid"),
+) -> dict[str, bool]:
     """{axis: True when |metric| strictly increases along `controllers`} (the paper's claim
     FOFTSMC < FTSMC < PID)."""
     out = {}

@@ -136,8 +136,9 @@ class Setup:
         )
 
 
-def check_start_values(files: Mapping[str, FmuFile],
-                       start_values: Mapping[str, Mapping[str, object]]) -> dict[str, dict[str, object]]:
+def check_start_values(
+    files: Mapping[str, FmuFile], start_values: Mapping[str, Mapping[str, object]]
+) -> dict[str, dict[str, object]]:
     """`start_values` ({unit: {variable: value}}) checked and coerced to the variables' types."""
     checked: dict[str, dict[str, object]] = {}
     for unit, values in start_values.items():
@@ -161,7 +162,10 @@ def _var(files: Mapping[str, FmuFile], unit: str, name: str, causality: str):
         pool = [v.name for v in f.model_description.modelVariables if causality == "any" or v.causality == causality]
         raise ConfigError(
             unknown_name_message(
-                f"{causality} variable" if causality != "any" else "variable", name, f"{unit} ({f.model_identifier})", pool
+                f"{causality} variable" if causality != "any" else "variable",
+                name,
+                f"{unit} ({f.model_identifier})",
+                pool,
             )
         )
     return var
@@ -217,7 +221,9 @@ def _resolve_record(files: Mapping[str, FmuFile], record: Sequence[str] | None) 
     cols: list[tuple[str, str]] = []
     if record is None:
         for unit, f in files.items():
-            cols += [(unit, v.name) for v in f.model_description.modelVariables if v.causality == "output" and is_real(v)]
+            cols += [
+                (unit, v.name) for v in f.model_description.modelVariables if v.causality == "output" and is_real(v)
+            ]
         return cols
     for item in record:
         unit, dot, name = item.partition(".")
@@ -332,8 +338,21 @@ class Loop:
         for u in self.order:
             u.instantiate(f"{prefix}{u.name}")
         self.steps = [
-            UnitStep(u, u.component, u.set_real, u.in_vr, u.n_in, u.in_buf, u.do_step, u.get_real, u.out_vr,
-                     u.n_out, u.out_buf, [(src.out_np, si, di) for src, si, di in self.gathers[u.name]], u.in_np)
+            UnitStep(
+                u,
+                u.component,
+                u.set_real,
+                u.in_vr,
+                u.n_in,
+                u.in_buf,
+                u.do_step,
+                u.get_real,
+                u.out_vr,
+                u.n_out,
+                u.out_buf,
+                [(src.out_np, si, di) for src, si, di in self.gathers[u.name]],
+                u.in_np,
+            )
             for u in self.order
         ]
 
@@ -416,8 +435,9 @@ class Loop:
             r[di] = src_np[si]
         return row + 1
 
-    def gauss_seidel(self, data: np.ndarray, t0: float, h: float, k0: int, k1: int, row: int,
-                     record_every: int = 1) -> int:
+    def gauss_seidel(
+        self, data: np.ndarray, t0: float, h: float, k0: int, k1: int, row: int, record_every: int = 1
+    ) -> int:
         """Gauss-Seidel steps k0..k1-1 (module doc): each unit in order sets its inputs from the
         latest outputs, steps and reads its outputs; the row is taken just before the last unit
         steps. A failed call raises the unit's `call_error`."""
@@ -495,4 +515,3 @@ def check_grid(start_time: float, stop_time: float, step: float) -> int:
     if n_steps < 1 or abs(n_steps * step - (stop_time - start_time)) > 1e-9 * max(1.0, abs(stop_time)):
         raise ConfigError(f"(stop time - start time) / step = {(stop_time - start_time) / step} is not a whole number")
     return n_steps
-

@@ -15,10 +15,12 @@ import os
 import re
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from aerialfmu.errors import CosimError
+
 from .metrics import AXES, REFERENCE_OF, errors, ordering
 
 DEFAULT_PAPER = Path(__file__).resolve().parent / "paper_table3.md"  # the table as printed, committed
@@ -29,8 +31,17 @@ DISPLAY = {"Foftsmc": "FOFTSMC", "Ftsmc": "FTSMC", "Pid": "PID"}
 COLORS = {"Foftsmc": "#e377c2", "Ftsmc": "#1f77b4", "Pid": "#d62728"}  # paper: pink, blue, red
 AXIS_LABEL = {"x": "x", "y": "y", "z": "z", "phi": "φ", "theta": "θ", "psi": "ψ"}
 SI_UNIT = {"x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad"}
-_PAPER_AXES = {r"$x$": "x", r"$y$": "y", r"$z$": "z", r"$\Phi$": "phi", r"$\phi$": "phi",
-               r"$\theta$": "theta", r"$\Theta$": "theta", r"$\psi$": "psi", r"$\Psi$": "psi"}
+_PAPER_AXES = {
+    r"$x$": "x",
+    r"$y$": "y",
+    r"$z$": "z",
+    r"$\Phi$": "phi",
+    r"$\phi$": "phi",
+    r"$\theta$": "theta",
+    r"$\Theta$": "theta",
+    r"$\psi$": "psi",
+    r"$\Psi$": "psi",
+}
 
 
 def paper_table3(path: str | os.PathLike = DEFAULT_PAPER) -> dict:
@@ -45,7 +56,7 @@ def paper_table3(path: str | os.PathLike = DEFAULT_PAPER) -> dict:
         start = next(i for i, line in enumerate(lines) if "Table 3." in line)
     except StopIteration:
         raise CosimError(f"{path}: no 'Table 3.' caption") from None
-    rows = [line for line in lines[start + 1:start + 12] if line.strip().startswith("|")]
+    rows = [line for line in lines[start + 1 : start + 12] if line.strip().startswith("|")]
     header = [c.strip() for c in rows[0].strip().strip("|").split("|")]
     axes, scale = [], {}
     for cell in header[1:]:
@@ -78,8 +89,13 @@ def _g(x: float, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
-def table3_markdown(metrics: Mapping[str, dict], paper: dict | None, controllers: Sequence[str],
-                    windows: Sequence[str] | None = None, info: str = "") -> str:
+def table3_markdown(
+    metrics: Mapping[str, dict],
+    paper: dict | None,
+    controllers: Sequence[str],
+    windows: Sequence[str] | None = None,
+    info: str = "",
+) -> str:
     """Markdown: per axis and controller, the paper's max/root and our max, RMS, sqrt(int e^2)
     over each window, all in the paper's scale of that axis."""
     controllers = list(controllers)
@@ -121,9 +137,12 @@ def table3_markdown(metrics: Mapping[str, dict], paper: dict | None, controllers
     out.append("")
     # The ordering claim.
     if all(c in controllers for c in ("Foftsmc", "Ftsmc", "Pid")):
-        out += ["## Ordering FOFTSMC < FTSMC < PID (|RMS|)", "",
-                "| window | " + " | ".join(AXIS_LABEL[a] for a in AXES) + " |",
-                "|---|" + "|".join([":---:"] * len(AXES)) + "|"]
+        out += [
+            "## Ordering FOFTSMC < FTSMC < PID (|RMS|)",
+            "",
+            "| window | " + " | ".join(AXIS_LABEL[a] for a in AXES) + " |",
+            "|---|" + "|".join([":---:"] * len(AXES)) + "|",
+        ]
         for w in windows:
             o = ordering(metrics, w, "rms")
             out.append(f"| [{w.replace('-', ', ')}] s | " + " | ".join("yes" if o[a] else "no" for a in AXES) + " |")
@@ -131,10 +150,10 @@ def table3_markdown(metrics: Mapping[str, dict], paper: dict | None, controllers
     notes = [
         "## Notes",
         "",
-        "- The paper's z column is self-inconsistent: its \"root\" (1.030 to 1.040) exceeds its \"max\" "
+        '- The paper\'s z column is self-inconsistent: its "root" (1.030 to 1.040) exceeds its "max" '
         "(1.005 to 1.006), impossible for an RMS of one signal; both are about the 1 m altitude itself, not "
         "an error. It is shown as printed; compare our z errors on their own.",
-        "- The paper does not define its \"root\" (RMS over which window, or sqrt of an integral); hence both "
+        '- The paper does not define its "root" (RMS over which window, or sqrt of an integral); hence both '
         "RMS and sqrt(∫e² dt), over the whole run and over the disturbance window from 10 s.",
         "- φ and θ errors are measured against 0 (the hover attitude), not against the attitude the "
         "position loop commands.",
@@ -145,8 +164,12 @@ def table3_markdown(metrics: Mapping[str, dict], paper: dict | None, controllers
     return "\n".join(out)
 
 
-def figure3(results: Mapping[str, object], path: str | os.PathLike, t_zoom: float = 10.0,
-            title: str = "Figure 3: closed-loop co-simulation (FMUs through FMPy)") -> None:
+def figure3(
+    results: Mapping[str, Any],
+    path: str | os.PathLike,
+    t_zoom: float = 10.0,
+    title: str = "Figure 3: closed-loop co-simulation (FMUs through FMPy)",
+) -> None:
     """PNG: rows 1-2 x, y, z, φ, θ, ψ vs time (each controller + the reference, black dashed;
     φ and θ against 0); rows 3-4 the error magnitudes over t >= t_zoom (the arm-motion
     window) in mm and mrad on a log scale, so that the SMCs' micrometre-level errors and the
@@ -189,8 +212,14 @@ def figure3(results: Mapping[str, object], path: str | os.PathLike, t_zoom: floa
         ax.set_xlabel("t (s)")
         ax.set_ylabel(f"|e| ({u})")
         ax.grid(True, which="both", alpha=0.3)
-        lo = min(max(float(np.percentile(np.abs(errors(results[n])[axis][np.asarray(results[n]["time"]) >= t_zoom]), 5)) * 1e3, 1e-9)
-                 for n in names)
+        lo = min(
+            max(
+                float(np.percentile(np.abs(errors(results[n])[axis][np.asarray(results[n]["time"]) >= t_zoom]), 5))
+                * 1e3,
+                1e-9,
+            )
+            for n in names
+        )
         ax.set_ylim(bottom=max(lo, 1e-9))
         if i == 0:
             ax.legend(loc="best", fontsize=8)

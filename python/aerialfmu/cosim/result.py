@@ -72,8 +72,9 @@ class Result:
         import pyarrow.parquet as pq
 
         fields = [pa.field(n, pa.float64(), metadata={"unit": u or "1"}) for n, u in zip(self.names, self.units)]
-        table = pa.Table.from_arrays([pa.array(self.data[:, j]) for j in range(len(self.names))],
-                                     schema=pa.schema(fields))
+        table = pa.Table.from_arrays(
+            [pa.array(self.data[:, j]) for j in range(len(self.names))], schema=pa.schema(fields)
+        )
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         pq.write_table(table, path, compression="zstd")
 

@@ -29,8 +29,8 @@ from aerialfmu.fmu import is_real, load_fmu
 from .master import CoSimulation
 from .plan import ALGORITHMS, Setup
 from .result import Result
-from .values import Connection, check_settable, coerce_value
 from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
+from .values import Connection, check_settable, coerce_value
 
 PLANT = "AerialManipulator"
 CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
@@ -40,9 +40,31 @@ STEP = 1e-3
 DISTURBANCE_START = 10.0
 
 PLANT_OUTPUTS = [
-    "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r",
-    "q1", "q2", "q3", "q4", "F_cd_x", "F_cd_y", "F_cd_z", "tau_cd_x", "tau_cd_y", "tau_cd_z",
-    "r_oc_x", "r_oc_y", "r_oc_z",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "phi",
+    "theta",
+    "psi",
+    "p",
+    "q",
+    "r",
+    "q1",
+    "q2",
+    "q3",
+    "q4",
+    "F_cd_x",
+    "F_cd_y",
+    "F_cd_z",
+    "tau_cd_x",
+    "tau_cd_y",
+    "tau_cd_z",
+    "r_oc_x",
+    "r_oc_y",
+    "r_oc_z",
 ]
 CONTROLLER_COMMANDS = ["F", "tau_x", "tau_y", "tau_z"]
 CONTROLLER_REFERENCE = ["x_r", "y_r", "z_r", "psi_r"]
@@ -73,7 +95,9 @@ def parse_set(items: Iterable[str], settings: Settings | None = None) -> Setting
         lhs, eq, value = item.partition("=")
         target, dot, name = lhs.strip().partition(".")
         if not eq or not dot or not target or not name:
-            raise ConfigError(f"--set {item!r}: expected TARGET.NAME=VALUE, e.g. plant.arm_t0=12 or controller.h1_x=0.05")
+            raise ConfigError(
+                f"--set {item!r}: expected TARGET.NAME=VALUE, e.g. plant.arm_t0=12 or controller.h1_x=0.05"
+            )
         if value.strip() == "":
             raise ConfigError(f"--set {item!r}: empty value")
         settings.add(target, name.strip(), value.strip())
@@ -86,16 +110,16 @@ _MASTER_KEYS = {"stop_time", "step", "record_every", "algorithm", "connections",
 def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Settings:
     """Reads a TOML file::
 
-        [plant]                # start values of the plant
-        arm_t0 = 12.0
-        [controller]           # every selected controller that declares the name
-        takeoff_duration = 4.0
-        [Foftsmc]              # one controller only
-        h1_x = 0.05
-        [sensors]              # the Sensors FMU (only with --sensors / sensors=True)
-        sigma_position = 5e-4
-        [master]               # optional: stop_time, step, record_every, algorithm,
-        step = 1e-3            #   connections = ["src.var->dst.var", ...], auto_connect
+    [plant]                # start values of the plant
+    arm_t0 = 12.0
+    [controller]           # every selected controller that declares the name
+    takeoff_duration = 4.0
+    [Foftsmc]              # one controller only
+    h1_x = 0.05
+    [sensors]              # the Sensors FMU (only with --sensors / sensors=True)
+    sigma_position = 5e-4
+    [master]               # optional: stop_time, step, record_every, algorithm,
+    step = 1e-3            #   connections = ["src.var->dst.var", ...], auto_connect
     """
     settings = settings or Settings()
     path = Path(path)
@@ -110,7 +134,9 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
                 raise ConfigError(f"{path}: " + unknown_name_message("key", k, "[master]", sorted(_MASTER_KEYS)))
             settings.master.update(body)
             if "connections" in body:
-                if not isinstance(body["connections"], list) or not all(isinstance(c, str) for c in body["connections"]):
+                if not isinstance(body["connections"], list) or not all(
+                    isinstance(c, str) for c in body["connections"]
+                ):
                     raise ConfigError(f"{path}: [master] connections must be a list of 'src.var->dst.var' strings")
                 settings.connections += body["connections"]
             if "auto_connect" in body:
@@ -125,8 +151,12 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
     return settings
 
 
-def fmu_paths(dist: str | os.PathLike, controllers: Sequence[str],
-              plant_dist: str | os.PathLike | None = None, sensors: bool = False) -> dict[str, Path]:
+def fmu_paths(
+    dist: str | os.PathLike,
+    controllers: Sequence[str],
+    plant_dist: str | os.PathLike | None = None,
+    sensors: bool = False,
+) -> dict[str, Path]:
     """{modelIdentifier: path} of the plant and the controllers (and, with `sensors`, of the
     Sensors FMU, key SENSORS): the controllers and the Sensors FMU in `dist`, the plant in
     `plant_dist` (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI 3.0 ones;
@@ -157,8 +187,10 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
         if target in ("sensors", SENSORS):
             if SENSORS not in paths:
                 first = next(iter(values), "NAME")
-                raise ConfigError(f"sensors.{first} is set (--set sensors.NAME=VALUE or a [sensors] table) but the "
-                                  f"Sensors FMU is not in the loop: add --sensors (API: sensors=True)")
+                raise ConfigError(
+                    f"sensors.{first} is set (--set sensors.NAME=VALUE or a [sensors] table) but the "
+                    f"Sensors FMU is not in the loop: add --sensors (API: sensors=True)"
+                )
             for name, value in values.items():
                 var = check_settable(files[SENSORS], name, f"sensors ({SENSORS})")
                 v = coerce_value(var, value, "sensors")
@@ -174,21 +206,32 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
             for name, value in values.items():
                 having = [c for c in controllers if name in files[c].variables]
                 if not having:
-                    pool = sorted({v.name for c in controllers for v in files[c].model_description.modelVariables
-                                   if v.causality in ("parameter", "input")})
-                    raise ConfigError(unknown_name_message(
-                        "variable", name, f"controller ({', '.join(controllers)})", pool))
+                    pool = sorted(
+                        {
+                            v.name
+                            for c in controllers
+                            for v in files[c].model_description.modelVariables
+                            if v.causality in ("parameter", "input")
+                        }
+                    )
+                    raise ConfigError(
+                        unknown_name_message("variable", name, f"controller ({', '.join(controllers)})", pool)
+                    )
                 for c in having:
                     var = check_settable(files[c], name, f"controller ({c})")
                     runs[c]["controller"][name] = coerce_value(var, value, f"controller ({c})")
                 missing = [c for c in controllers if c not in having]
                 if missing:
-                    print(f"cosim: note: controller.{name} does not exist in {', '.join(missing)}: not set there",
-                          file=sys.stderr)
+                    print(
+                        f"cosim: note: controller.{name} does not exist in {', '.join(missing)}: not set there",
+                        file=sys.stderr,
+                    )
         elif target in CONTROLLERS:
             if target not in controllers:
-                print(f"cosim: note: settings for {target} ignored: it is not among the selected controllers",
-                      file=sys.stderr)
+                print(
+                    f"cosim: note: settings for {target} ignored: it is not among the selected controllers",
+                    file=sys.stderr,
+                )
                 for name, value in values.items():  # still check them if the file exists
                     p = Path(paths[PLANT]).with_name(f"{target}.fmu")
                     if p.is_file():
@@ -231,7 +274,8 @@ def setup(
         raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
     if record is None:
         record = [f"plant.{n}" for n in PLANT_OUTPUTS] + [
-            f"controller.{v.name}" for v in load_fmu(paths[controller]).model_description.modelVariables
+            f"controller.{v.name}"
+            for v in load_fmu(paths[controller]).model_description.modelVariables
             if v.causality == "output" and is_real(v)
         ]
     names = None
@@ -244,8 +288,10 @@ def setup(
         for item in extra_record:
             unit, dot, name = item.partition(".")
             if not dot or unit not in units or not name:
-                raise ConfigError(f"record {item!r}: expected UNIT.NAME with UNIT one of {', '.join(units)}"
-                                  + ("" if sensors else " (sensors needs --sensors)"))
+                raise ConfigError(
+                    f"record {item!r}: expected UNIT.NAME with UNIT one of {', '.join(units)}"
+                    + ("" if sensors else " (sensors needs --sensors)")
+                )
             if item in record:
                 continue
             record.append(item)
@@ -254,8 +300,9 @@ def setup(
     if sensors:
         if SENSORS not in paths:
             raise ConfigError("sensors=True needs the Sensors FMU in paths (fmu_paths(..., sensors=True))")
-        files = {role: load_fmu(paths[k]) for role, k in (("plant", PLANT), ("sensors", SENSORS),
-                                                           ("controller", controller))}
+        files = {
+            role: load_fmu(paths[k]) for role, k in (("plant", PLANT), ("sensors", SENSORS), ("controller", controller))
+        }
         scheme = sensors_connections(files["plant"], files["sensors"], files["controller"]) if auto_connect else []
         by_role = {"plant": paths[PLANT], "sensors": paths[SENSORS], "controller": paths[controller]}
         return Setup.build(
@@ -293,8 +340,19 @@ def build(
     extra_record: Sequence[str] = (),
 ) -> CoSimulation:
     """The FMPy master on `setup`'s plan (same arguments)."""
-    return CoSimulation.of(setup(controller, paths, start_values, connections, auto_connect, algorithm, record,
-                                 sensors=sensors, extra_record=extra_record))
+    return CoSimulation.of(
+        setup(
+            controller,
+            paths,
+            start_values,
+            connections,
+            auto_connect,
+            algorithm,
+            record,
+            sensors=sensors,
+            extra_record=extra_record,
+        )
+    )
 
 
 def run(
@@ -317,8 +375,17 @@ def run(
     settings = settings or Settings()
     paths = fmu_paths(dist, [controller], plant_dist, sensors=sensors)
     values = resolve_start_values(settings, paths)[controller]
-    sim = build(controller, paths, values, settings.connections, settings.auto_connect, settings.algorithm, record,
-                sensors=sensors, extra_record=extra_record)
+    sim = build(
+        controller,
+        paths,
+        values,
+        settings.connections,
+        settings.auto_connect,
+        settings.algorithm,
+        record,
+        sensors=sensors,
+        extra_record=extra_record,
+    )
     result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{controller}.")
     result.info["controller"] = controller
     return result

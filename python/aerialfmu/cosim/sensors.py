@@ -30,8 +30,11 @@ def _is_output(fmu, name: str) -> bool:
 
 def measured_names(sensors) -> list[str]:
     """The names the Sensors FMU measures (its inputs NAME_true), sorted."""
-    return sorted(v.name[: -len(TRUE_SUFFIX)] for v in sensors.model_description.modelVariables
-                  if v.causality == "input" and v.name.endswith(TRUE_SUFFIX))
+    return sorted(
+        v.name[: -len(TRUE_SUFFIX)]
+        for v in sensors.model_description.modelVariables
+        if v.causality == "input" and v.name.endswith(TRUE_SUFFIX)
+    )
 
 
 def sensors_connections(plant, sensors, controller) -> list[str]:
@@ -42,7 +45,9 @@ def sensors_connections(plant, sensors, controller) -> list[str]:
     out = []
     for n in measured:
         if not _is_output(plant, n):
-            raise ConfigError(f"the Sensors FMU measures {n!r} (input {n}{TRUE_SUFFIX}) but the plant has no output {n!r}")
+            raise ConfigError(
+                f"the Sensors FMU measures {n!r} (input {n}{TRUE_SUFFIX}) but the plant has no output {n!r}"
+            )
         if not _is_output(sensors, n):
             raise ConfigError(f"the Sensors FMU has the input {n}{TRUE_SUFFIX} but no output {n!r}")
         out.append(f"plant.{n}->sensors.{n}{TRUE_SUFFIX}")
@@ -65,6 +70,9 @@ def sensors_cosimulation(plant, sensors, controller, **options):
     connections); `options` are CoSimulation's (algorithm, start_values, record)."""
     paths = {"plant": plant, "sensors": sensors, "controller": controller}
     files = {role: load_fmu(p) for role, p in paths.items()}
-    return CoSimulation({role: paths[role] for role in SENSORS_ORDER},
-                        connections=sensors_connections(files["plant"], files["sensors"], files["controller"]),
-                        auto_connect=False, **options)
+    return CoSimulation(
+        {role: paths[role] for role in SENSORS_ORDER},
+        connections=sensors_connections(files["plant"], files["sensors"], files["controller"]),
+        auto_connect=False,
+        **options,
+    )

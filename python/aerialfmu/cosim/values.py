@@ -19,6 +19,7 @@ def coerce_value(var, value, where: str):
     3.0 but not 3.5) within the type's range; Boolean: true/false/1/0; String: text. Checks
     min/max of the declaration. Raises ConfigError naming the variable and the value."""
     vtype = var.type
+    x: float | int | bool | str
     kind = value_kind(var)
     label = f"{where}.{var.name}"
     if kind == "real":

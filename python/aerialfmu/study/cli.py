@@ -27,10 +27,9 @@ from dataclasses import asdict
 from pathlib import Path
 
 from aerialfmu.cosim.cli import positive_float, positive_int
-from aerialfmu.errors import ConfigError, CosimError, run_command
-from aerialfmu.fmu import load_fmu
-from aerialfmu.fmu import is_real
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
+from aerialfmu.errors import ConfigError, run_command
+from aerialfmu.fmu import is_real, load_fmu
 
 from . import families as families_mod
 
@@ -50,8 +49,11 @@ def _names(text: str, allowed, what: str) -> list[str]:
 def nominal_plant(dist: Path) -> dict[str, float]:
     """The plant's Real parameter start values (the model family scales them)."""
     f = load_fmu(dist / f"{PLANT}.fmu")
-    return {v.name: float(v.start) for v in f.model_description.modelVariables
-            if v.causality == "parameter" and is_real(v) and v.start is not None}
+    return {
+        v.name: float(v.start)
+        for v in f.model_description.modelVariables
+        if v.causality == "parameter" and is_real(v) and v.start is not None
+    }
 
 
 def plan(args) -> list[families_mod.Case]:
@@ -59,41 +61,67 @@ def plan(args) -> list[families_mod.Case]:
     controllers = _names(args.controllers, CONTROLLERS, "controller")
     dist = Path(args.dist)
     if not (dist / f"{PLANT}.fmu").is_file():
-        raise ConfigError(f"FMU not found: {dist / f'{PLANT}.fmu'} (build them with: cargo run --release -p fmu-pack -- build)")
+        raise ConfigError(
+            f"FMU not found: {dist / f'{PLANT}.fmu'} (build them with: cargo run --release -p fmu-pack -- build)"
+        )
     family_cases = {}
     for item in args.family_cases:
         family, eq, n = item.partition("=")
         if family not in families_mod.FAMILIES or not eq or not n.isdigit() or int(n) < 1:
-            raise ConfigError(f"--family-cases {item!r}: expected FAMILY=N (N >= 1), FAMILY one of "
-                              f"{', '.join(families_mod.FAMILIES)}")
+            raise ConfigError(
+                f"--family-cases {item!r}: expected FAMILY=N (N >= 1), FAMILY one of {', '.join(families_mod.FAMILIES)}"
+            )
         family_cases[family] = int(n)
     return families_mod.cases(args.cases, args.seed, fams, controllers, nominal_plant(dist), family_cases)
 
 
 def _add_plan_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--cases", type=positive_int, default=DEFAULT_CASES,
-                   help=f"cases per controller and family (default {DEFAULT_CASES})")
-    p.add_argument("--family-cases", action="append", default=[], metavar="FAMILY=N",
-                   help="another number of cases for one family, e.g. sensor=50 (repeatable)")
+    p.add_argument(
+        "--cases",
+        type=positive_int,
+        default=DEFAULT_CASES,
+        help=f"cases per controller and family (default {DEFAULT_CASES})",
+    )
+    p.add_argument(
+        "--family-cases",
+        action="append",
+        default=[],
+        metavar="FAMILY=N",
+        help="another number of cases for one family, e.g. sensor=50 (repeatable)",
+    )
     p.add_argument("--seed", type=int, default=DEFAULT_SEED, help=f"seed of every draw (default {DEFAULT_SEED})")
-    p.add_argument("--families", default=",".join(families_mod.FAMILIES),
-                   help=f"comma-separated (default {','.join(families_mod.FAMILIES)})")
+    p.add_argument(
+        "--families",
+        default=",".join(families_mod.FAMILIES),
+        help=f"comma-separated (default {','.join(families_mod.FAMILIES)})",
+    )
     p.add_argument("--controllers", default=",".join(CONTROLLERS), help=f"default {','.join(CONTROLLERS)}")
     p.add_argument("--dist", default="dist", help="directory of the FMUs (default: dist)")
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="aerialfmu-study", description=__doc__.splitlines()[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        prog="aerialfmu-study",
+        description=__doc__.splitlines()[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run the study and write its report")
     _add_plan_options(r)
     r.add_argument("--out", required=True, help="output directory: results.csv (and report/ by default)")
     r.add_argument("--stop-time", type=positive_float, default=STOP_TIME, help=f"s (default {STOP_TIME:g})")
-    r.add_argument("--window-start", type=float, default=WINDOW_START,
-                   help=f"start of the metric window [A, T] in s (default {WINDOW_START:g})")
-    r.add_argument("--engine", choices=("native", "fmpy"), default=None,
-                   help="native (the Rust master, aerialfmu_native; default when installed) or fmpy")
+    r.add_argument(
+        "--window-start",
+        type=float,
+        default=WINDOW_START,
+        help=f"start of the metric window [A, T] in s (default {WINDOW_START:g})",
+    )
+    r.add_argument(
+        "--engine",
+        choices=("native", "fmpy"),
+        default=None,
+        help="native (the Rust master, aerialfmu_native; default when installed) or fmpy",
+    )
     g = r.add_mutually_exclusive_group()
     g.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://127.0.0.1:8786")
     g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
@@ -123,9 +151,18 @@ def _cmd_run(args, argv) -> int:
 
     engine = args.engine or ("native" if native_available() else "fmpy")
     cases = plan(args)
-    path, rows, wall = run_study(cases, Path(args.out), Path(args.dist), engine, args.stop_time, args.window_start,
-                                 scheduler=args.scheduler, n_workers=args.workers, serial=args.serial,
-                                 connect_timeout=args.connect_timeout)
+    path, rows, wall = run_study(
+        cases,
+        Path(args.out),
+        Path(args.dist),
+        engine,
+        args.stop_time,
+        args.window_start,
+        scheduler=args.scheduler,
+        n_workers=args.workers,
+        serial=args.serial,
+        connect_timeout=args.connect_timeout,
+    )
     failed = sum(r["status"] == "error" for r in rows)
     print(f"study: {len(rows)} runs ({failed} errors) in {wall:.1f} s, engine {engine}: {path}")
     if not args.no_report:

@@ -49,10 +49,14 @@ COM_SPREAD = 0.2
 #: Motion capture (200 Hz) + IMU gyroscope (1 kHz): sensors::motion_capture_imu() of the
 #: Sensors FMU, written out (README, "The sensors": the sources of each figure).
 SENSOR_PRESET = {
-    "sigma_position": 5e-4, "sample_period_position": 5e-3,
-    "sigma_attitude": 1e-3, "sample_period_attitude": 5e-3,
-    "sigma_velocity": 1e-2, "sample_period_velocity": 5e-3,
-    "sigma_rate": 2.6e-3, "sample_period_rate": 1e-3,
+    "sigma_position": 5e-4,
+    "sample_period_position": 5e-3,
+    "sigma_attitude": 1e-3,
+    "sample_period_attitude": 5e-3,
+    "sigma_velocity": 1e-2,
+    "sample_period_velocity": 5e-3,
+    "sigma_rate": 2.6e-3,
+    "sample_period_rate": 1e-3,
 }
 #: (algorithm, communication step in s) of the cosim family, in case order.
 COSIM_CONFIGURATIONS = tuple((a, h) for a in ("gauss-seidel", "jacobi") for h in (0.5e-3, 1e-3, 2e-3))
@@ -61,13 +65,13 @@ NOMINAL_STEP = 1e-3
 
 @dataclass(frozen=True)
 class Case:
-    family: str                       # one of FAMILIES, or "nominal"
-    index: int                        # i: the same perturbation for every controller
+    family: str  # one of FAMILIES, or "nominal"
+    index: int  # i: the same perturbation for every controller
     controller: str
     algorithm: str = "gauss-seidel"
     step: float = NOMINAL_STEP
-    plant: dict = field(default_factory=dict)     # plant parameters {NAME: value}
-    sensors: dict | None = None                   # Sensors parameters, or None: no Sensors FMU
+    plant: dict = field(default_factory=dict)  # plant parameters {NAME: value}
+    sensors: dict | None = None  # Sensors parameters, or None: no Sensors FMU
 
     @property
     def configuration(self) -> str:
@@ -77,10 +81,15 @@ class Case:
     @property
     def id(self) -> str:
         """A stable hash of everything that defines the case (floats in repr: exact)."""
-        doc = {"family": self.family, "index": self.index, "controller": self.controller,
-               "algorithm": self.algorithm, "step": repr(self.step),
-               "plant": {k: repr(v) for k, v in sorted(self.plant.items())},
-               "sensors": None if self.sensors is None else {k: repr(v) for k, v in sorted(self.sensors.items())}}
+        doc = {
+            "family": self.family,
+            "index": self.index,
+            "controller": self.controller,
+            "algorithm": self.algorithm,
+            "step": repr(self.step),
+            "plant": {k: repr(v) for k, v in sorted(self.plant.items())},
+            "sensors": None if self.sensors is None else {k: repr(v) for k, v in sorted(self.sensors.items())},
+        }
         return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -94,6 +103,7 @@ def numerical_draw(rng: np.random.Generator) -> dict:
 
 def model_draw(rng: np.random.Generator, nominal: dict[str, float]) -> dict:
     """The plant's true parameters, scaled from `nominal` (the plant's start values)."""
+
     def scaled(name: str, factor: float) -> float:
         return nominal[name] * factor
 
@@ -114,8 +124,14 @@ def sensor_seed(rng: np.random.Generator) -> int:
     return int(rng.integers(0, 2**31 - 1))
 
 
-def cases(n_cases: int, seed: int, families=FAMILIES, controllers=CONTROLLERS,
-          nominal_plant: dict[str, float] | None = None, family_cases: dict[str, int] | None = None) -> list[Case]:
+def cases(
+    n_cases: int,
+    seed: int,
+    families=FAMILIES,
+    controllers=CONTROLLERS,
+    nominal_plant: dict[str, float] | None = None,
+    family_cases: dict[str, int] | None = None,
+) -> list[Case]:
     """Every case of the study: the nominal case of each controller, then per family case i
     for each controller (case-major order, so a partial run has paired cases). A family's
     number of cases is n_cases unless family_cases names it."""

@@ -27,8 +27,14 @@ from .families import COSIM_CONFIGURATIONS, FAMILIES
 CONTROLLER_LABELS = {"Foftsmc": "FOFTSMC", "Ftsmc": "FTSMC", "Pid": "PID"}
 #: Axis -> (label, scale, unit of the scaled values) as in docs/table3.md (z in 10^-3 m here:
 #: these are errors, not the altitude).
-AXIS_UNITS = {"x": ("x", 1e3, "10^-3 m"), "y": ("y", 1e3, "10^-3 m"), "z": ("z", 1e3, "10^-3 m"),
-              "phi": ("φ", 1e3, "10^-3 rad"), "theta": ("θ", 1e3, "10^-3 rad"), "psi": ("ψ", 1e5, "10^-5 rad")}
+AXIS_UNITS = {
+    "x": ("x", 1e3, "10^-3 m"),
+    "y": ("y", 1e3, "10^-3 m"),
+    "z": ("z", 1e3, "10^-3 m"),
+    "phi": ("φ", 1e3, "10^-3 rad"),
+    "theta": ("θ", 1e3, "10^-3 rad"),
+    "psi": ("ψ", 1e5, "10^-5 rad"),
+}
 FINISHED = ("stable", "unstable")
 BOOTSTRAP_RESAMPLES = 2000
 BOOTSTRAP_SEED = 12
@@ -54,8 +60,9 @@ def groups(rows: list[dict]) -> list[tuple[str, str, list[dict]]]:
         fam = [r for r in rows if r["family"] == family]
         if not fam:
             continue
-        configs = [f"{a} {h * 1e3:g} ms" for a, h in COSIM_CONFIGURATIONS] if family == "cosim" \
-            else [fam[0]["configuration"]]
+        configs = (
+            [f"{a} {h * 1e3:g} ms" for a, h in COSIM_CONFIGURATIONS] if family == "cosim" else [fam[0]["configuration"]]
+        )
         for config in configs:
             sel = [r for r in fam if r["configuration"] == config]
             if sel:
@@ -73,11 +80,22 @@ def describe(v: np.ndarray) -> dict[str, float]:
 
     if len(v) == 0:
         return {"n": 0}
-    out = {"n": len(v), "mean": float(np.mean(v)), "median": float(np.median(v)),
-           "q05": float(np.quantile(v, 0.05)), "q95": float(np.quantile(v, 0.95))}
+    out = {
+        "n": len(v),
+        "mean": float(np.mean(v)),
+        "median": float(np.median(v)),
+        "q05": float(np.quantile(v, 0.05)),
+        "q95": float(np.quantile(v, 0.95)),
+    }
     if len(v) >= 2 and np.ptp(v) > 0:
-        ci = stats.bootstrap((v,), np.mean, confidence_level=0.95, n_resamples=BOOTSTRAP_RESAMPLES,
-                             method="percentile", rng=np.random.default_rng(BOOTSTRAP_SEED)).confidence_interval
+        ci = stats.bootstrap(
+            (v,),
+            np.mean,
+            confidence_level=0.95,
+            n_resamples=BOOTSTRAP_RESAMPLES,
+            method="percentile",
+            rng=np.random.default_rng(BOOTSTRAP_SEED),
+        ).confidence_interval
         out["ci_low"], out["ci_high"] = float(ci.low), float(ci.high)
     else:  # identical values (or one): the mean is known exactly
         out["ci_low"] = out["ci_high"] = out["mean"]
@@ -89,8 +107,11 @@ def paired(rows: list[dict], a: str, b: str, metric: str) -> dict[str, float]:
     from scipy import stats
 
     def by_index(controller):
-        return {r["index"]: (abs(float(r[metric])) if r["status"] in FINISHED else math.inf)
-                for r in rows if r["controller"] == controller and r["status"] != "error"}
+        return {
+            r["index"]: (abs(float(r[metric])) if r["status"] in FINISHED else math.inf)
+            for r in rows
+            if r["controller"] == controller and r["status"] != "error"
+        }
 
     va, vb = by_index(a), by_index(b)
     common = sorted(set(va) & set(vb), key=int)
@@ -108,8 +129,11 @@ def _g(x: float) -> str:
 def _stat_cells(d: dict, scale: float) -> list[str]:
     if d["n"] == 0:
         return ["0"] + ["-"] * 5
-    return [str(d["n"])] + [_g(d[k] * scale) for k in ("mean", "median", "q05", "q95")] + \
-        [f"[{_g(d['ci_low'] * scale)}, {_g(d['ci_high'] * scale)}]"]
+    return (
+        [str(d["n"])]
+        + [_g(d[k] * scale) for k in ("mean", "median", "q05", "q95")]
+        + [f"[{_g(d['ci_low'] * scale)}, {_g(d['ci_high'] * scale)}]"]
+    )
 
 
 def _verdicts(rows: list[dict], controller: str) -> str:
@@ -119,7 +143,7 @@ def _verdicts(rows: list[dict], controller: str) -> str:
 
 
 def stats_table(rows: list[dict], window: str, kind: str, controllers: list[str]) -> list[str]:
-    head = f"| axis (unit) | controller | n | mean | median | 5 % | 95 % | 95 % CI of the mean |"
+    head = "| axis (unit) | controller | n | mean | median | 5 % | 95 % | 95 % CI of the mean |"
     lines = [head, "|---|---|---:|---:|---:|---:|---:|---:|"]
     for axis in AXES:
         label, scale, unit = AXIS_UNITS[axis]
@@ -139,7 +163,9 @@ def paired_table(rows: list[dict], window: str, kind: str) -> list[str]:
     lines = ["| axis | P(FOFTSMC < FTSMC) | P(FOFTSMC < PID) | P(FTSMC < PID) |", "|---|---:|---:|---:|"]
     for axis in AXES:
         m = f"{axis}.{kind}@{window}"
-        cells = [_p_cell(paired(rows, a, b, m)) for a, b in (("Foftsmc", "Ftsmc"), ("Foftsmc", "Pid"), ("Ftsmc", "Pid"))]
+        cells = [
+            _p_cell(paired(rows, a, b, m)) for a, b in (("Foftsmc", "Ftsmc"), ("Foftsmc", "Pid"), ("Ftsmc", "Pid"))
+        ]
         lines.append(f"| {AXIS_UNITS[axis][0]} | " + " | ".join(cells) + " |")
     return lines
 
@@ -148,8 +174,11 @@ def sensitivity_table(rows: list[dict], window: str, controllers: list[str]) -> 
     """The single run of Table 3 (nominal) against the numerical family's distribution."""
     nominal = {r["controller"]: r for r in rows if r["family"] == "nominal" and r["status"] in FINISHED}
     numerical = [r for r in rows if r["family"] == "numerical"]
-    lines = ["| axis (unit) | controller | nominal RMS | numerical 5-95 % | spread (95 % - 5 %) / median | "
-             "nominal's percentile |", "|---|---|---:|---:|---:|---:|"]
+    lines = [
+        "| axis (unit) | controller | nominal RMS | numerical 5-95 % | spread (95 % - 5 %) / median | "
+        "nominal's percentile |",
+        "|---|---|---:|---:|---:|---:|",
+    ]
     for axis in AXES:
         label, scale, unit = AXIS_UNITS[axis]
         m = f"{axis}.rms@{window}"
@@ -161,8 +190,10 @@ def sensitivity_table(rows: list[dict], window: str, controllers: list[str]) -> 
             q05, q50, q95 = np.quantile(v, [0.05, 0.5, 0.95])
             spread = (q95 - q05) / q50 if q50 > 0 else 0.0
             pct = 100.0 * float(np.mean(v < x) + 0.5 * np.mean(v == x))
-            lines.append(f"| {label} ({unit}) | {CONTROLLER_LABELS[c]} | {_g(x * scale)} | "
-                         f"{_g(q05 * scale)} - {_g(q95 * scale)} | {spread:.1%} | {pct:.0f} |")
+            lines.append(
+                f"| {label} ({unit}) | {CONTROLLER_LABELS[c]} | {_g(x * scale)} | "
+                f"{_g(q05 * scale)} - {_g(q95 * scale)} | {spread:.1%} | {pct:.0f} |"
+            )
     return lines
 
 
@@ -188,8 +219,15 @@ def box_plots(rows: list[dict], window: str, controllers: list[str], path: Path,
                     pos.append(k * (len(controllers) + 1) + j)
                     cols.append(colors[c])
         if data:
-            bp = ax.boxplot(data, positions=pos, widths=0.7, whis=(5, 95), showfliers=True, patch_artist=True,
-                            flierprops={"markersize": 2})
+            bp = ax.boxplot(
+                data,
+                positions=pos,
+                widths=0.7,
+                whis=(5, 95),
+                showfliers=True,
+                patch_artist=True,
+                flierprops={"markersize": 2},
+            )
             for patch, color in zip(bp["boxes"], cols):
                 patch.set_facecolor(color)
                 patch.set_alpha(0.6)
@@ -199,8 +237,7 @@ def box_plots(rows: list[dict], window: str, controllers: list[str], path: Path,
         ax.set_ylabel(unit)
         centre = (len(controllers) - 1) / 2
         ax.set_xticks([k * (len(controllers) + 1) + centre for k in range(len(configs))])
-        ax.set_xticklabels(configs if len(configs) > 1 else [""], rotation=30 if len(configs) > 1 else 0,
-                           fontsize=8)
+        ax.set_xticklabels(configs if len(configs) > 1 else [""], rotation=30 if len(configs) > 1 else 0, fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colors[c], alpha=0.6) for c in controllers]
     fig.legend(handles, [CONTROLLER_LABELS[c] for c in controllers], loc="outside right upper")
@@ -213,11 +250,10 @@ FAMILY_TEXT = {
     "nominal": "The unperturbed run of each controller (Table 3's single run).",
     "numerical": "Initial position and attitude shifted by U(-1e-9, 1e-9) m, rad: last-bit differences.",
     "model": "The plant's true parameters drawn (link masses, inertia tensors and COM offsets ±20 %, UAV "
-             "mass ±10 %, UAV inertia ±20 %, uniform); the controllers keep the nominal ones.",
+    "mass ±10 %, UAV inertia ±20 %, uniform); the controllers keep the nominal ones.",
     "sensor": "Plant -> Sensors -> controller with the motion capture + IMU noise preset (README, 'The "
-              "sensors'); a noise seed per case, the same for every controller.",
-    "cosim": "Master ordering and communication step, each case with the numerical family's perturbation "
-             "of its index.",
+    "sensors'); a noise seed per case, the same for every controller.",
+    "cosim": "Master ordering and communication step, each case with the numerical family's perturbation of its index.",
 }
 
 
@@ -238,8 +274,12 @@ def claim_table(all_groups, window: str) -> list[str]:
 
 
 def nominal_table(sel: list[dict], window: str, controllers: list[str]) -> list[str]:
-    lines = ["| axis (unit) | " + " | ".join(f"{CONTROLLER_LABELS[c]} RMS | {CONTROLLER_LABELS[c]} max"
-                                          for c in controllers) + " |", "|---|" + "---:|---:|" * len(controllers)]
+    lines = [
+        "| axis (unit) | "
+        + " | ".join(f"{CONTROLLER_LABELS[c]} RMS | {CONTROLLER_LABELS[c]} max" for c in controllers)
+        + " |",
+        "|---|" + "---:|---:|" * len(controllers),
+    ]
     for axis in AXES:
         label, scale, unit = AXIS_UNITS[axis]
         cells = []
@@ -252,13 +292,30 @@ def nominal_table(sel: list[dict], window: str, controllers: list[str]) -> list[
 
 def group_section(family: str, config: str, sel: list[dict], window: str, controllers: list[str]) -> list[str]:
     title = f"cosim: {config}" if family == "cosim" else family
-    lines = [f"## {title}", "", FAMILY_TEXT[family] + f" Master: {config}.", "",
-             "Verdicts: " + "; ".join(f"{CONTROLLER_LABELS[c]} {_verdicts(sel, c)}" for c in controllers), ""]
+    lines = [
+        f"## {title}",
+        "",
+        FAMILY_TEXT[family] + f" Master: {config}.",
+        "",
+        "Verdicts: " + "; ".join(f"{CONTROLLER_LABELS[c]} {_verdicts(sel, c)}" for c in controllers),
+        "",
+    ]
     if family == "nominal":
         return lines + nominal_table(sel, window, controllers) + [""]
-    return lines + ["Paired comparison of the RMS error:", "", *paired_table(sel, window, "rms"), "",
-                    "RMS error:", "", *stats_table(sel, window, "rms", controllers), "",
-                    "|max| error:", "", *stats_table(sel, window, "max", controllers), ""]
+    return lines + [
+        "Paired comparison of the RMS error:",
+        "",
+        *paired_table(sel, window, "rms"),
+        "",
+        "RMS error:",
+        "",
+        *stats_table(sel, window, "rms", controllers),
+        "",
+        "|max| error:",
+        "",
+        *stats_table(sel, window, "max", controllers),
+        "",
+    ]
 
 
 def write(results: Path, out: Path, command: str = "", wall_time_s: float | None = None) -> Path:
@@ -270,35 +327,54 @@ def write(results: Path, out: Path, command: str = "", wall_time_s: float | None
     window = window_of(rows)
     controllers = [c for c in CONTROLLER_LABELS if any(r["controller"] == c for r in rows)]
     engines = sorted({r["engine"] for r in rows if r["engine"]})
-    per_family = {}
+    per_family: dict[str, set[str]] = {}
     for r in rows:
         if r["family"] != "nominal":
             per_family.setdefault(r["family"], set()).add(r["index"])
     lines = ["# Table 3 as a distribution: the Monte Carlo study", ""]
     if command:
         lines += ["Regenerate with:", "", "```sh", command, "```", ""]
-    lines += [f"Metric window [{window.replace('-', ', ')}] s; {len(rows)} runs; engines: {', '.join(engines)}; "
-              + ", ".join(f"{f}: {len(ix)} cases per controller" for f, ix in per_family.items())
-              + (f"; wall time {wall_time_s:.0f} s" if wall_time_s is not None else "") + ".", "",
-              "Statistics over the runs that finished (stable or unstable); `|max|` is the largest absolute error. "
-              "CI of the mean: `scipy.stats.bootstrap`, percentile method, 2000 resamples. Paired probabilities: "
-              "share of case indices where the first controller's RMS is smaller, a diverged run counting as an "
-              "infinite error; 95 % Wilson score interval (`scipy.stats.binomtest(...).proportion_ci`), "
-              "wins/pairs in parentheses.", ""]
+    lines += [
+        f"Metric window [{window.replace('-', ', ')}] s; {len(rows)} runs; engines: {', '.join(engines)}; "
+        + ", ".join(f"{f}: {len(ix)} cases per controller" for f, ix in per_family.items())
+        + (f"; wall time {wall_time_s:.0f} s" if wall_time_s is not None else "")
+        + ".",
+        "",
+        "Statistics over the runs that finished (stable or unstable); `|max|` is the largest absolute error. "
+        "CI of the mean: `scipy.stats.bootstrap`, percentile method, 2000 resamples. Paired probabilities: "
+        "share of case indices where the first controller's RMS is smaller, a diverged run counting as an "
+        "infinite error; 95 % Wilson score interval (`scipy.stats.binomtest(...).proportion_ci`), "
+        "wins/pairs in parentheses.",
+        "",
+    ]
     if any(r["family"] == "nominal" for r in rows) and any(r["family"] == "numerical" for r in rows):
-        lines += ["## How sensitive is each single-run figure (nominal run vs the numerical family)", "",
-                  *sensitivity_table(rows, window, controllers), ""]
+        lines += [
+            "## How sensitive is each single-run figure (nominal run vs the numerical family)",
+            "",
+            *sensitivity_table(rows, window, controllers),
+            "",
+        ]
     all_groups = groups(rows)
     if len(controllers) == 3:
-        lines += ["## The paper's ordering FOFTSMC < FTSMC < PID, per family and axis", "",
-                  "P(FOFTSMC < FTSMC) / P(FTSMC < PID), paired, RMS error (intervals in the family sections):", "",
-                  *claim_table(all_groups, window), ""]
+        lines += [
+            "## The paper's ordering FOFTSMC < FTSMC < PID, per family and axis",
+            "",
+            "P(FOFTSMC < FTSMC) / P(FTSMC < PID), paired, RMS error (intervals in the family sections):",
+            "",
+            *claim_table(all_groups, window),
+            "",
+        ]
     for family in ["nominal", *FAMILIES]:
         for fam, config, sel in [g for g in all_groups if g[0] == family]:
             lines += group_section(fam, config, sel, window, controllers)
         if family in per_family:
-            box_plots([r for r in rows if r["family"] == family], window, controllers, out / f"{family}.png",
-                      f"{family} family")
+            box_plots(
+                [r for r in rows if r["family"] == family],
+                window,
+                controllers,
+                out / f"{family}.png",
+                f"{family} family",
+            )
             lines += [f"![{family}]({family}.png)", ""]
     path = out / "README.md"
     path.write_text("\n".join(lines))

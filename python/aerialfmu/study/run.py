@@ -43,15 +43,29 @@ from aerialfmu.errors import ConfigError, CosimError
 from .families import Case
 
 ENGINES = ("native", "fmpy")
-POSITION_BOUND = 0.5   # m, as scripts/stability_limit.py
-ATTITUDE_BOUND = 0.2   # rad
+POSITION_BOUND = 0.5  # m, as scripts/stability_limit.py
+ATTITUDE_BOUND = 0.2  # rad
 #: The metrics reported per axis (of metrics.KINDS).
 REPORTED_KINDS = ("rms", "max")
 #: The recorded columns the metrics need (plant outputs, the reference the controller tracked).
-RECORD = [f"plant.{a}" for a in metrics.AXES] + ["controller.x_r", "controller.y_r", "controller.z_r",
-                                                  "controller.psi_r"]
-BASE_COLUMNS = ["case_id", "family", "configuration", "index", "controller", "engine", "status", "error",
-                "wall_time_s", "worker"]
+RECORD = [f"plant.{a}" for a in metrics.AXES] + [
+    "controller.x_r",
+    "controller.y_r",
+    "controller.z_r",
+    "controller.psi_r",
+]
+BASE_COLUMNS = [
+    "case_id",
+    "family",
+    "configuration",
+    "index",
+    "controller",
+    "engine",
+    "status",
+    "error",
+    "wall_time_s",
+    "worker",
+]
 
 
 def native_available() -> bool:
@@ -81,9 +95,17 @@ class NativeEngine:
         if case.sensors is not None:
             parameters.update({f"sensors.{k}": v for k, v in case.sensors.items()})
             sensors = str(runner.fmu_path(shas[SENSORS]))
-        return self.engine.run_case(str(runner.fmu_path(shas[PLANT])), str(runner.fmu_path(shas[case.controller])),
-                                    parameters, stop_time=stop_time, step=case.step, algorithm=case.algorithm,
-                                    record_every=1, sensors_fmu=sensors, record=RECORD)
+        return self.engine.run_case(
+            str(runner.fmu_path(shas[PLANT])),
+            str(runner.fmu_path(shas[case.controller])),
+            parameters,
+            stop_time=stop_time,
+            step=case.step,
+            algorithm=case.algorithm,
+            record_every=1,
+            sensors_fmu=sensors,
+            record=RECORD,
+        )
 
 
 class FmpyEngine:
@@ -92,8 +114,13 @@ class FmpyEngine:
     name = "fmpy"
 
     def run(self, case: Case, shas: dict[str, str], stop_time: float):
-        key = (shas[PLANT], shas[case.controller], shas[SENSORS] if case.sensors is not None else None,
-               case.algorithm, RECORD)
+        key = (
+            shas[PLANT],
+            shas[case.controller],
+            shas[SENSORS] if case.sensors is not None else None,
+            case.algorithm,
+            RECORD,
+        )
         s = runner.session(*key)
         values = {"plant": dict(case.plant), **({"sensors": dict(case.sensors)} if case.sensors is not None else {})}
         try:
@@ -131,8 +158,17 @@ def run_case(task: dict) -> dict:
     t0 = time.perf_counter()
     case: Case = task["case"]
     window = metrics.window_label(task["window_start"], task["stop_time"])
-    row = {"case_id": case.id, "family": case.family, "configuration": case.configuration, "index": case.index,
-           "controller": case.controller, "engine": "", "status": "", "error": "", "worker": runner.worker_name()}
+    row = {
+        "case_id": case.id,
+        "family": case.family,
+        "configuration": case.configuration,
+        "index": case.index,
+        "controller": case.controller,
+        "engine": "",
+        "status": "",
+        "error": "",
+        "worker": runner.worker_name(),
+    }
     try:
         engine = engine_for(task["engine"])
         row["engine"] = engine.name
@@ -170,9 +206,19 @@ def fmu_assets(dist: Path, controllers) -> tuple[dict[str, str], dict[str, bytes
     return shas, assets
 
 
-def run_study(cases: list[Case], out: Path, dist: Path, engine: str, stop_time: float, window_start: float,
-              scheduler: str | None = None, n_workers: int | None = None, serial: bool = False,
-              connect_timeout: float = 10.0, progress: bool = True) -> tuple[Path, list[dict], float]:
+def run_study(
+    cases: list[Case],
+    out: Path,
+    dist: Path,
+    engine: str,
+    stop_time: float,
+    window_start: float,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    serial: bool = False,
+    connect_timeout: float = 10.0,
+    progress: bool = True,
+) -> tuple[Path, list[dict], float]:
     """Runs `cases` and writes `out`/results.csv (rows sorted by family, index, controller, so
     the file does not depend on the order of completion). Returns (path, rows, wall time)."""
     if engine not in ENGINES:
@@ -185,8 +231,9 @@ def run_study(cases: list[Case], out: Path, dist: Path, engine: str, stop_time: 
     controllers = sorted({c.controller for c in cases})
     shas, assets = fmu_assets(Path(dist), controllers)
     runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="study-client-")))
-    tasks = [{"case": c, "shas": shas, "engine": engine, "stop_time": stop_time, "window_start": window_start}
-             for c in cases]
+    tasks = [
+        {"case": c, "shas": shas, "engine": engine, "stop_time": stop_time, "window_start": window_start} for c in cases
+    ]
     rows: list[dict] = []
     report_every = max(1, len(tasks) // 10)
 
@@ -218,12 +265,33 @@ def write_rows(path: Path, rows: list[dict], window: str) -> None:
 def _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout) -> None:
     def failed(t: dict, error: str) -> None:
         c = t["case"]
-        emit({"case_id": c.id, "family": c.family, "configuration": c.configuration, "index": c.index,
-              "controller": c.controller, "engine": t["engine"], "status": "error", "error": error,
-              "wall_time_s": 0.0, "worker": ""})
+        emit(
+            {
+                "case_id": c.id,
+                "family": c.family,
+                "configuration": c.configuration,
+                "index": c.index,
+                "controller": c.controller,
+                "engine": t["engine"],
+                "status": "error",
+                "error": error,
+                "wall_time_s": 0.0,
+                "worker": "",
+            }
+        )
 
-    cluster.run_tasks(run_case, tasks, lambda t: f"study-{t['case'].id}", emit, failed,
-                      runner.BatchAssets(assets, {}), scheduler, n_workers, connect_timeout, retries=1)
+    cluster.run_tasks(
+        run_case,
+        tasks,
+        lambda t: f"study-{t['case'].id}",
+        emit,
+        failed,
+        runner.BatchAssets(assets, {}),
+        scheduler,
+        n_workers,
+        connect_timeout,
+        retries=1,
+    )
 
 
 def case_to_dict(case: Case) -> dict:

@@ -12,7 +12,6 @@ import pathlib
 import sys
 
 import numpy as np
-
 from fmi_harness import Instance, LoadedFmu
 
 

@@ -44,7 +44,7 @@ class LoadedFmu:
     real_outputs: list
 
     @classmethod
-    def open(cls, fmu_path: pathlib.Path, unzip_dir: str | None = None) -> "LoadedFmu":
+    def open(cls, fmu_path: pathlib.Path, unzip_dir: str | None = None) -> LoadedFmu:
         md = read_model_description(str(fmu_path))
         if unzip_dir is None:
             unzip_dir = extract(str(fmu_path))
@@ -234,10 +234,7 @@ def first_difference(a: np.ndarray, b: np.ndarray, fmu: LoadedFmu) -> str:
         return "identical"
     i, j = diff[0]
     name = fmu.real_outputs[j].name
-    return (
-        f"{len(diff)} elements differ; first at step {i}, output {name!r}: "
-        f"{a[i, j]!r} vs {b[i, j]!r}"
-    )
+    return f"{len(diff)} elements differ; first at step {i}, output {name!r}: {a[i, j]!r} vs {b[i, j]!r}"
 
 
 def is_finite_result(y: np.ndarray) -> bool:

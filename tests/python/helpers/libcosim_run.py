@@ -13,11 +13,11 @@ instance], "error": last libcosim error message} to OUT_JSON.
 import json
 import sys
 
+from libcosimpy._internal import get_last_error_message
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
-from libcosimpy._internal import get_last_error_message
 
 
 def main() -> int:
@@ -31,7 +31,8 @@ def main() -> int:
     result["added"] = indices
     if min(indices) < 0:
         result["error"] = get_last_error_message()
-        json.dump(result, open(out_json, "w"))
+        with open(out_json, "w") as f:
+            json.dump(result, f)
         return 2
     observer = CosimObserver.create_last_value()
     result["observer_added"] = execution.add_observer(observer=observer)
@@ -46,7 +47,8 @@ def main() -> int:
     result["last"] = [
         observer.last_real_values(slave_index=index, variable_references=vrs) if vrs else [] for index in indices
     ]
-    json.dump(result, open(out_json, "w"))
+    with open(out_json, "w") as f:
+        json.dump(result, f)
     return 0
 
 
