@@ -114,9 +114,9 @@ def test_explicit_mapping_equals_automatic():
     _require_fmus()
     paths = scenario.fmu_paths(DIST, ["Foftsmc"])
     auto = scenario.build("Foftsmc", paths)
-    mapping = [str(c) for c in auto.connections]
+    mapping = [str(c) for c in auto.setup.connections]
     explicit = scenario.build("Foftsmc", paths, connections=mapping, auto_connect=False)
-    assert sorted(map(str, explicit.connections)) == sorted(mapping)
+    assert sorted(map(str, explicit.setup.connections)) == sorted(mapping)
     a = auto.run(1.0, 1e-3)
     b = explicit.run(1.0, 1e-3)
     assert np.array_equal(a.data, b.data)

@@ -9,7 +9,7 @@ their defaults). A case that fails discards its session (the instances may be in
 next case instantiates afresh. Either FMU may be an FMI 2.0 or an FMI 3.0 one (mixed pairs
 included): aerialfmu.fmu picks the instance class, the loop is the same.
 
-A Session runs the scenario's plan (cosim.scenario.setup) in the loop of cosim.plan, as the
+A Session runs the scenario's plan (cosim.scenario.build(...).setup) in the loop of cosim.plan, as the
 FMPy master does: controller first (with a Sensors FMU: sensors, controller, plant, wired by
 the Sensors naming scheme); the row at t_k is recorded just before the plant steps, with
 t_k = k * h computed from the *global* step index k, also after a warm start: a restored case
@@ -159,7 +159,7 @@ class Unit:
 
 
 class Session:
-    """The scenario's plan (cosim.scenario.setup) on `paths` ({role: .fmu}; with a "sensors"
+    """The scenario's plan (cosim.scenario.build(...).setup) on `paths` ({role: .fmu}; with a "sensors"
     role plant -> Sensors -> controller), its instances kept between cases and reset.
     `algorithm` and `record` as the scenario's (default: Gauss-Seidel, the plant outputs and
     the controller's Real outputs)."""
@@ -169,9 +169,9 @@ class Session:
         by_model = {PLANT: paths["plant"], controller: paths["controller"]}
         if "sensors" in paths:
             by_model[SENSORS] = paths["sensors"]
-        self.setup = scenario.setup(
+        self.setup = scenario.build(
             controller, by_model, algorithm=algorithm, record=record, sensors="sensors" in paths
-        )
+        ).setup
         self.loop = Loop(self.setup, Unit, log_lines=20)
         self.names = list(self.setup.names)
         self.live = False

@@ -1,5 +1,6 @@
-"""The FMPy co-simulation master: `CoSimulation` runs the plan of its units (cosim.plan: the
-model of computation, recording and per-step cost) on fresh instances per run.
+"""The FMPy co-simulation master: `CoSimulation` checks its units, connections, start values and
+recorded columns into a plan (cosim.plan.Setup) and runs it in cosim.plan's loop (the model of
+computation, recording and per-step cost) on fresh instances per run.
 
 Each unit may be of either version (aerialfmu.fmu picks the instance class by the FMU's
 fmiVersion; mixed pairs included); the loop is the same for both.
@@ -15,9 +16,18 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from aerialfmu.errors import ConfigError, CosimError
-from aerialfmu.fmu import STATUS_NAMES, WARNING
+from aerialfmu.fmu import STATUS_NAMES, WARNING, load_fmu, unit_of
 
-from .plan import Loop, Setup, check_grid
+from .plan import (
+    ALGORITHMS,
+    Loop,
+    Setup,
+    check_grid,
+    check_start_values,
+    column_names,
+    resolve_connections,
+    resolve_record,
+)
 from .result import Result
 from .values import Connection
 
@@ -76,14 +86,33 @@ class CoSimulation:
         record: Sequence[str] | None = None,
         names: Sequence[str] | None = None,
     ):
-        self.setup = Setup.build(units, connections, auto_connect, algorithm, order, start_values, record, names)
-
-    @classmethod
-    def of(cls, setup: Setup) -> CoSimulation:
-        """The master of a plan built elsewhere (cosim.scenario.setup)."""
-        sim = cls.__new__(cls)
-        sim.setup = setup
-        return sim
+        if algorithm not in ALGORITHMS:
+            raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
+        if not units:
+            raise ConfigError("no units")
+        files = {name: load_fmu(path) for name, path in units.items()}
+        stepping = list(order) if order is not None else list(units)
+        if sorted(stepping) != sorted(files):
+            raise ConfigError(f"order {stepping} must list each unit once: {list(files)}")
+        columns = resolve_record(files, record)
+        if names is None:
+            labels = column_names(columns)
+        else:
+            labels = list(names)
+            if record is None or len(labels) != len(columns):
+                raise ConfigError(f"names: one per recorded column ({len(columns)}), got {len(labels)}")
+            if len(set(labels)) != len(labels) or "time" in labels:
+                raise ConfigError(f"names: column names must be unique and not 'time': {labels}")
+        self.setup = Setup(
+            files=files,
+            order=stepping,
+            connections=resolve_connections(files, connections, auto_connect),
+            start_values=check_start_values(files, start_values or {}),
+            columns=columns,
+            names=["time", *labels],
+            units=["s"] + [unit_of(files[u].variables[n]) or "1" for u, n in columns],
+            algorithm=algorithm,
+        )
 
     def run(
         self,

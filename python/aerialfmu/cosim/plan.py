@@ -47,7 +47,6 @@ step touches is bound once per instantiation (`UnitStep`).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -55,7 +54,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from aerialfmu.errors import ConfigError, unknown_name_message
-from aerialfmu.fmu import WARNING, FmuFile, is_real, load_fmu, new_instance, unit_of
+from aerialfmu.fmu import WARNING, FmuFile, is_real, new_instance
 
 from .values import Connection, check_settable, coerce_value
 
@@ -66,13 +65,16 @@ Index = slice | np.ndarray
 
 
 # ---------------------------------------------------------------------------------------
-# The plan: what runs, checked before anything is instantiated
+# The plan: what runs, checked before anything is instantiated (the checks: helpers of
+# cosim.master.CoSimulation)
 # ---------------------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
 class Setup:
-    """A checked co-simulation: its units, connections, start values and recorded columns.
+    """A checked co-simulation: its units, connections, start values and recorded columns
+    (cosim.master.CoSimulation checks its arguments against the modelDescriptions into one;
+    the batch runner takes the scenario's, cosim.scenario.build(...).setup).
 
     files:        {unit name: FmuFile}
     order:        the stepping order (each unit once)
@@ -92,48 +94,6 @@ class Setup:
     names: list[str]
     units: list[str]
     algorithm: str
-
-    @classmethod
-    def build(
-        cls,
-        units: Mapping[str, str | os.PathLike],
-        connections: Iterable[str | Connection] = (),
-        auto_connect: bool = True,
-        algorithm: str = "gauss-seidel",
-        order: Sequence[str] | None = None,
-        start_values: Mapping[str, Mapping[str, object]] | None = None,
-        record: Sequence[str] | None = None,
-        names: Sequence[str] | None = None,
-    ) -> Setup:
-        """The plan of cosim.master.CoSimulation's arguments (see there); ConfigError on
-        anything that does not fit the modelDescriptions."""
-        if algorithm not in ALGORITHMS:
-            raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
-        if not units:
-            raise ConfigError("no units")
-        files = {name: load_fmu(path) for name, path in units.items()}
-        stepping = list(order) if order is not None else list(units)
-        if sorted(stepping) != sorted(files):
-            raise ConfigError(f"order {stepping} must list each unit once: {list(files)}")
-        columns = _resolve_record(files, record)
-        if names is None:
-            column_names = _column_names(columns)
-        else:
-            column_names = list(names)
-            if record is None or len(column_names) != len(columns):
-                raise ConfigError(f"names: one per recorded column ({len(columns)}), got {len(column_names)}")
-            if len(set(column_names)) != len(column_names) or "time" in column_names:
-                raise ConfigError(f"names: column names must be unique and not 'time': {column_names}")
-        return cls(
-            files=files,
-            order=stepping,
-            connections=_resolve_connections(files, connections, auto_connect),
-            start_values=check_start_values(files, start_values or {}),
-            columns=columns,
-            names=["time", *column_names],
-            units=["s"] + [unit_of(files[u].variables[n]) or "1" for u, n in columns],
-            algorithm=algorithm,
-        )
 
 
 def check_start_values(
@@ -171,7 +131,7 @@ def _var(files: Mapping[str, FmuFile], unit: str, name: str, causality: str):
     return var
 
 
-def _resolve_connections(
+def resolve_connections(
     files: Mapping[str, FmuFile], explicit: Iterable[str | Connection], auto_connect: bool
 ) -> list[Connection]:
     """The automatic connections (every Real output to the same-named Real input of another
@@ -215,7 +175,7 @@ def _resolve_connections(
     return list(by_dst.values())
 
 
-def _resolve_record(files: Mapping[str, FmuFile], record: Sequence[str] | None) -> list[tuple[str, str]]:
+def resolve_record(files: Mapping[str, FmuFile], record: Sequence[str] | None) -> list[tuple[str, str]]:
     """(unit, variable) of each recorded column: "var" (an output of one unit) or "unit.var"
     (any Real variable); default every Real output of every unit."""
     cols: list[tuple[str, str]] = []
@@ -245,7 +205,7 @@ def _resolve_record(files: Mapping[str, FmuFile], record: Sequence[str] | None) 
     return cols
 
 
-def _column_names(columns: list[tuple[str, str]]) -> list[str]:
+def column_names(columns: list[tuple[str, str]]) -> list[str]:
     """The bare variable names, "unit.var" for a name recorded from several units."""
     count: dict[str, int] = {}
     for _, n in columns:

@@ -27,7 +27,7 @@ from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.fmu import is_real, load_fmu
 
 from .master import CoSimulation
-from .plan import ALGORITHMS, Setup
+from .plan import ALGORITHMS
 from .result import Result
 from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
 from .values import Connection, check_settable, coerce_value
@@ -246,7 +246,7 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
     return runs
 
 
-def setup(
+def build(
     controller: str,
     paths: Mapping[str, Path],
     start_values: Mapping[str, Mapping[str, object]] | None = None,
@@ -257,8 +257,8 @@ def setup(
     *,
     sensors: bool = False,
     extra_record: Sequence[str] = (),
-) -> Setup:
-    """The plan of `controller` with the plant, stepped controller first.
+) -> CoSimulation:
+    """The co-simulation of `controller` with the plant, stepped controller first.
 
     `record`: the columns (CoSimulation's `record`); default the plant outputs PLANT_OUTPUTS and
     the controller's Real outputs, under their bare names. `extra_record`: more columns, as
@@ -305,7 +305,7 @@ def setup(
         }
         scheme = sensors_connections(files["plant"], files["sensors"], files["controller"]) if auto_connect else []
         by_role = {"plant": paths[PLANT], "sensors": paths[SENSORS], "controller": paths[controller]}
-        return Setup.build(
+        return CoSimulation(
             {role: by_role[role] for role in SENSORS_ORDER},
             connections=list(scheme) + list(connections),
             auto_connect=False,
@@ -315,7 +315,7 @@ def setup(
             record=record,
             names=names,
         )
-    return Setup.build(
+    return CoSimulation(
         {"controller": paths[controller], "plant": paths[PLANT]},
         connections=connections,
         auto_connect=auto_connect,
@@ -324,34 +324,6 @@ def setup(
         start_values=start_values or {},
         record=record,
         names=names,
-    )
-
-
-def build(
-    controller: str,
-    paths: Mapping[str, Path],
-    start_values: Mapping[str, Mapping[str, object]] | None = None,
-    connections: Sequence[str | Connection] = (),
-    auto_connect: bool = True,
-    algorithm: str = "gauss-seidel",
-    record: Sequence[str] | None = None,
-    *,
-    sensors: bool = False,
-    extra_record: Sequence[str] = (),
-) -> CoSimulation:
-    """The FMPy master on `setup`'s plan (same arguments)."""
-    return CoSimulation.of(
-        setup(
-            controller,
-            paths,
-            start_values,
-            connections,
-            auto_connect,
-            algorithm,
-            record,
-            sensors=sensors,
-            extra_record=extra_record,
-        )
     )
 
 
