@@ -217,6 +217,7 @@ def run_sweep(
             for controller in dict.fromkeys(t["controller"] for t in tasks):
                 fmus = (shas[PLANT], shas[controller], sensors_sha)
                 key = prefix_key(sweep, *fmus)
+                s = None
                 try:
                     s = runner.session(*fmus)
                     t0 = time.perf_counter()
@@ -228,7 +229,8 @@ def run_sweep(
                         sweep.warm_start_until,
                     )
                 except CosimError as e:
-                    runner.drop_session(*fmus)
+                    if s is not None:
+                        runner.drop_session(s)
                     _note(notes, f"cold-starting the {controller} cases: the warm-start prefix failed: {e}")
                     continue
                 print(

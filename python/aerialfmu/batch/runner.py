@@ -190,7 +190,11 @@ class Session:
         self.loop.free()
         self.live = False
 
-    def _result(self, data: np.ndarray) -> Result:
+    def _finish(self, data: np.ndarray, k0: int, n: int, step: float, stop_time: float) -> Result:
+        """Steps k0..n-1 into rows k0.., the final row at the stop time: the case's Result."""
+        row = self.loop.run(data, 0.0, step, k0, n, k0)
+        self.loop.record_row(data, row, stop_time)
+        self.cases_run += 1
         return Result(list(self.names), list(self.setup.units), data)
 
     def cold(self, values: dict[str, dict], stop_time: float, step: float) -> Result:
@@ -198,10 +202,7 @@ class Session:
         self._ready()
         data = np.empty((n + 1, len(self.names)))
         self.loop.initialize(0.0, stop_time, values)
-        row = self.loop.run(data, 0.0, step, 0, n, 0)
-        self.loop.record_row(data, row, stop_time)
-        self.cases_run += 1
-        return self._result(data)
+        return self._finish(data, 0, n, step, stop_time)
 
     def prefix(self, key: str, values: dict[str, dict], stop_time: float, step: float, until: float) -> WarmStart:
         """Simulates [0, until] once and serializes every unit's state."""
@@ -240,20 +241,10 @@ class Session:
         self.loop.read_outputs(ws.k0 * step)
         data = np.empty((n + 1, len(self.names)))
         data[: ws.k0] = ws.prefix
-        row = self.loop.run(data, 0.0, step, ws.k0, n, ws.k0)
-        self.loop.record_row(data, row, stop_time)
-        self.cases_run += 1
-        return self._result(data)
+        return self._finish(data, ws.k0, n, step, stop_time)
 
 
-SessionKey = tuple[str, str, str | None, str, tuple[str, ...] | None]
-_SESSIONS: dict[SessionKey, Session] = {}
-
-
-def _session_key(
-    plant_sha: str, ctrl_sha: str, sensors_sha: str | None, algorithm: str, record: list[str] | None
-) -> SessionKey:
-    return (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
+_SESSIONS: dict[tuple, Session] = {}
 
 
 def session(
@@ -263,8 +254,9 @@ def session(
     algorithm: str = "gauss-seidel",
     record: list[str] | None = None,
 ) -> Session:
-    """This process's Session of the FMU files with these hashes (a Sensors FMU if given)."""
-    key = _session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record)
+    """This process's Session of the FMU files with these hashes (a Sensors FMU if given), the
+    algorithm and the recorded columns (default: the scenario's)."""
+    key = (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
     s = _SESSIONS.get(key)
     if s is None:
         shas = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {})}
@@ -273,17 +265,11 @@ def session(
     return s
 
 
-def drop_session(
-    plant_sha: str,
-    ctrl_sha: str,
-    sensors_sha: str | None = None,
-    algorithm: str = "gauss-seidel",
-    record: list[str] | None = None,
-) -> None:
-    """Closes and forgets the Session (after a failed case: its instances may be in Error)."""
-    s = _SESSIONS.pop(_session_key(plant_sha, ctrl_sha, sensors_sha, algorithm, record), None)
-    if s is not None:
-        s.close()
+def drop_session(s: Session) -> None:
+    """Closes `s` and forgets it (after a failed case: its instances may be in Error)."""
+    for key in [k for k, v in _SESSIONS.items() if v is s]:
+        del _SESSIONS[key]
+    s.close()
 
 
 # ---------------------------------------------------------------------------------------
@@ -340,7 +326,7 @@ def run_case(task: dict) -> dict:
             else:
                 result = s.cold(values, task["stop_time"], task["step"])
         except Exception:
-            drop_session(*shas)  # instances may be in Error: start afresh
+            drop_session(s)  # instances may be in Error: start afresh
             raise
         if not np.all(np.isfinite(result.data)):
             raise CosimError("diverged: non-finite values in the recorded outputs")

@@ -126,7 +126,7 @@ class FmpyEngine:
         try:
             return s.cold(check_start_values(s.setup.files, values), stop_time, case.step)
         except Exception:
-            runner.drop_session(*key)  # instances may be in Error: start afresh
+            runner.drop_session(s)  # instances may be in Error: start afresh
             raise
 
 
