@@ -30,11 +30,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from aerialfmu.batch import runner
 from aerialfmu.study import cli, families, run
 
 
 def _pool_init(assets: dict, warm: list[dict]) -> None:
-    run.runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-pool-")))
+    runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-pool-")))
     for t in warm:
         run.run_case(t)
 
@@ -72,7 +73,7 @@ def scaling_rounds(tasks: list[dict], assets: dict, rounds: int) -> dict[str, li
         multiprocessing.get_context("spawn").Pool(2, _pool_init, (assets, warm)) as pool,
     ):
         for client in (k1, k2):
-            plugin = run.runner.BatchAssets(assets, {})
+            plugin = runner.BatchAssets(assets, {})
             client.register_plugin(plugin, name=plugin.name)
             client.gather(
                 [
@@ -113,7 +114,7 @@ def main() -> int:
         if c.family == "numerical"
     ]
     shas, assets = run.fmu_assets(dist, sorted({c.controller for c in cases}))
-    run.runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-")))
+    runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-")))
     tasks = [{"case": c, "shas": shas, "stop_time": args.stop, "window_start": 10.0} for c in cases]
     load_before = os.getloadavg()[0]
 

@@ -17,6 +17,7 @@ import pathlib
 
 import pytest
 
+from aerialfmu.batch import runner
 from aerialfmu.study import cli, families, report, run
 
 STOP_TIME = "12"
@@ -104,7 +105,7 @@ def test_native_engine_equals_fmpy_engine(dist, family, index):
     if family == "sensor":
         assert case.sensors["sigma_position"] > 0
     shas, assets = run.fmu_assets(dist, ["Foftsmc"])
-    run.runner.install_assets(assets, {}, dist.parent / "study-assets")
+    runner.install_assets(assets, {}, dist.parent / "study-assets")
     task = {"case": case, "shas": shas, "stop_time": 12.0, "window_start": 10.0}
     native = run.run_case({**task, "engine": "native"})
     fmpy = run.run_case({**task, "engine": "fmpy"})
@@ -157,7 +158,7 @@ def test_fmi3_fmus_give_the_fmi2_metrics(dist):
     metrics = {}
     for version, d in (("2", dist), ("3", fmi3)):
         shas, assets = run.fmu_assets(d, ["Ftsmc"])
-        run.runner.install_assets(assets, {}, dist.parent / f"study-assets-{version}")
+        runner.install_assets(assets, {}, dist.parent / f"study-assets-{version}")
         for case in cases:
             for engine in run.ENGINES:
                 row = run.run_case(

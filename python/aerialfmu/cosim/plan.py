@@ -409,37 +409,27 @@ class Loop:
             for u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np in first:
                 for src_np, si, di in g:
                     in_np[di] = src_np[si]
-                if n_in:
-                    status = set_real(c, in_vr, n_in, in_buf)
-                    if status > warning:
-                        raise u.call_error("SetReal", status, t)
-                status = do_step(c, t, h, 1)
-                if status > warning:
+                if n_in and (status := set_real(c, in_vr, n_in, in_buf)) > warning:
+                    raise u.call_error("SetReal", status, t)
+                if (status := do_step(c, t, h, 1)) > warning:
                     raise u.call_error("DoStep", status, t)
-                if n_out:
-                    status = get_real(c, out_vr, n_out, out_buf)
-                    if status > warning:
-                        raise u.call_error("GetReal", status, t)
+                if n_out and (status := get_real(c, out_vr, n_out, out_buf)) > warning:
+                    raise u.call_error("GetReal", status, t)
             u, c, set_real, in_vr, n_in, in_buf, do_step, get_real, out_vr, n_out, out_buf, g, in_np = last
             for src_np, si, di in g:
                 in_np[di] = src_np[si]
-            if n_in:
-                status = set_real(c, in_vr, n_in, in_buf)
-                if status > warning:
-                    raise u.call_error("SetReal", status, t)
+            if n_in and (status := set_real(c, in_vr, n_in, in_buf)) > warning:
+                raise u.call_error("SetReal", status, t)
             if k % record_every == 0:
                 r = data[row]
                 r[0] = t
                 for src_np, si, di in rec:
                     r[di] = src_np[si]
                 row += 1
-            status = do_step(c, t, h, 1)
-            if status > warning:
+            if (status := do_step(c, t, h, 1)) > warning:
                 raise u.call_error("DoStep", status, t)
-            if n_out:
-                status = get_real(c, out_vr, n_out, out_buf)
-                if status > warning:
-                    raise u.call_error("GetReal", status, t)
+            if n_out and (status := get_real(c, out_vr, n_out, out_buf)) > warning:
+                raise u.call_error("GetReal", status, t)
         return row
 
     def jacobi(self, data: np.ndarray, t0: float, h: float, k0: int, k1: int, row: int, record_every: int = 1) -> int:
