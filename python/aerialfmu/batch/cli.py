@@ -1,7 +1,8 @@
 """aerialfmu-batch: parameter sweeps of the closed loop on dask.distributed (also ``python -m aerialfmu.batch``).
 
     aerialfmu-batch run SWEEP.toml --out DIR [--dist DIR] [--plant-dist DIR]
-                    [--scheduler tcp://HOST:PORT | --workers N | --serial]
+                    [--scheduler tls://HOST:PORT [--tls-ca-file CA --tls-cert CERT --tls-key KEY]
+                     | --workers N | --serial]
                     [--traces DIR [--trace-every K] [--trace-format parquet|csv]] [--cold]
                     [--retry-errors] [--metric NAME] [--progress | --no-progress] [--strict]
     aerialfmu-batch cases SWEEP.toml           # list the enumerated cases (id and values), run nothing
@@ -10,7 +11,8 @@
 Exit codes (EXIT_CODES): 0 the sweep ran (failed cases, if not all, are rows with status
 error); 1 every case run failed, or a co-simulation or cluster failure stopped the sweep; 2 a
 bad request (unknown name, value out of range, malformed file, missing FMU folder, bad or
-unreachable scheduler address); 3 --strict and at least one case failed; 130 interrupted (Ctrl-C).
+unreachable scheduler address, a TLS connection refused); 3 --strict and at least one case
+failed; 130 interrupted (Ctrl-C).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.scenario import PLANT
 from aerialfmu.errors import ConfigError, run_command
 
+from . import cluster
 from . import results as results_mod
 from . import sweep as sweep_mod
 
@@ -32,7 +35,7 @@ exit codes:
   0    the sweep ran; cases that failed (not all) are rows with status = error
   1    every case that ran failed, or a co-simulation or cluster failure stopped the sweep
   2    bad request: unknown name, value outside its declared range, malformed sweep file,
-       missing FMU, bad or unreachable --scheduler address
+       missing FMU, bad or unreachable --scheduler address, TLS refused (certificate, CA)
   3    --strict and at least one case failed
   130  interrupted (Ctrl-C): finished cases are in the results file; rerun to resume
 """
@@ -70,7 +73,11 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", required=True, help="output directory: results.csv, summary.png")
     _dist_options(r)
     g = r.add_mutually_exclusive_group()
-    g.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://127.0.0.1:8786")
+    g.add_argument(
+        "--scheduler",
+        help="address of an existing dask scheduler: tls://HOST:8786 (with --tls-*), or tcp://127.0.0.1:8786 "
+        "on loopback only (anyone reaching a plain port runs code on the workers)",
+    )
     g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
     r.add_argument(
         "--workers", type=positive_int, default=None, help="LocalCluster size (default: the number of cores)"
@@ -81,6 +88,7 @@ def _parser() -> argparse.ArgumentParser:
         default=10.0,
         help="seconds to wait for the scheduler and its first worker (default 10)",
     )
+    cluster.add_tls_arguments(r)
     r.add_argument("--traces", help="directory for the trace of every case (<case_id>.parquet or .csv)")
     r.add_argument(
         "--trace-every",
@@ -190,6 +198,7 @@ def _cmd_run(args) -> int:
         retries=args.retries,
         plot_metric=args.metric,
         connect_timeout=args.connect_timeout,
+        tls=cluster.tls_of(args),
     )
     print(
         f"batch: {o.total} cases: {o.ran} run now ({o.errors} failed), {o.skipped} already done; "

@@ -4,10 +4,17 @@ scheduler), one task per case, results handed back as they complete.
 * the embedded ``LocalCluster(n_workers=<cores>, threads_per_worker=1, processes=True)``: its
   worker processes are started with SIGINT ignored, so Ctrl-C reaches only this process (which
   closes the cluster) and not every worker with a KeyboardInterrupt traceback;
-* an existing scheduler (``tcp://HOST:PORT``): scheduler and workers unpickle the tasks, so
-  they need this package installed (the same environment everywhere); that is checked before
-  anything is submitted, with a one-line message when it is missing. A bad address or an
-  unreachable scheduler is a ConfigError after the connect timeout.
+* an existing scheduler (``tls://HOST:PORT``, or ``tcp://`` on loopback only: a scheduler runs
+  whatever pickled function a client sends, so anyone who reaches a plain port runs code on
+  every worker): scheduler and workers unpickle the tasks, so they need this package installed
+  (the same environment everywhere); that is checked before anything is submitted, with a
+  one-line message when it is missing. A bad address, an unreachable scheduler or a refused
+  TLS handshake is a ConfigError after the connect timeout.
+
+TLS: the client's CA, certificate and key (`Tls`: the options --tls-ca-file, --tls-cert,
+--tls-key, Dask's own names), each one not given taken from Dask's configuration
+(distributed.comm.tls.ca-file, .client.cert, .client.key); with any option given, encryption is
+required (distributed.comm.require-encryption) and the address must be tls://.
 
 The FMU files (and warm-start states) travel inside a WorkerPlugin (runner.BatchAssets), which
 the scheduler also hands to workers that join or restart later; it is unregistered at the end.
@@ -15,15 +22,70 @@ the scheduler also hands to workers that join or restart later; it is unregister
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import logging
 import os
 import signal
 import sys
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from aerialfmu.errors import ConfigError, CosimError
+
+
+@dataclass(frozen=True)
+class Tls:
+    """The client's TLS files for a tls:// scheduler, PEM (None: from Dask's configuration)."""
+
+    ca_file: str | None = None
+    cert: str | None = None
+    key: str | None = None
+
+    def given(self) -> bool:
+        return any((self.ca_file, self.cert, self.key))
+
+
+def add_tls_arguments(parser: argparse.ArgumentParser) -> None:
+    """--tls-ca-file, --tls-cert, --tls-key (the names of `dask scheduler` and `dask worker`)."""
+    g = parser.add_argument_group(
+        "TLS (a tls:// --scheduler; options not given come from Dask's configuration, distributed.comm.tls.*)"
+    )
+    g.add_argument("--tls-ca-file", help="the CA certificate(s) that signed the scheduler's and workers' (PEM)")
+    g.add_argument("--tls-cert", help="this client's certificate (PEM), signed by that CA")
+    g.add_argument("--tls-key", help="this client's private key (PEM; default: inside --tls-cert)")
+
+
+def tls_of(args: argparse.Namespace) -> Tls:
+    return Tls(args.tls_ca_file, args.tls_cert, args.tls_key)
+
+
+def security(scheduler: str, tls: Tls | None):
+    """The distributed.Security of a client of `scheduler`: None (Dask's configuration) without
+    TLS options; else their files, encryption required. ConfigError for TLS options with a
+    non-tls:// address or a missing file."""
+    if tls is None or not tls.given():
+        if scheduler.startswith("tls://"):
+            from distributed import Security
+
+            configured = Security()  # Dask's configuration
+            if not (getattr(configured, "tls_ca_file", None) and getattr(configured, "tls_client_cert", None)):
+                raise ConfigError(
+                    f"the scheduler {scheduler} is TLS: give this client's CA and certificate with --tls-ca-file, "
+                    "--tls-cert, --tls-key (or Dask's configuration distributed.comm.tls.ca-file, .client.cert, "
+                    ".client.key)"
+                )
+        return None
+    if not scheduler.startswith("tls://"):
+        raise ConfigError(f"--tls-ca-file/--tls-cert/--tls-key need a tls:// scheduler address, got {scheduler!r}")
+    for option, path in (("--tls-ca-file", tls.ca_file), ("--tls-cert", tls.cert), ("--tls-key", tls.key)):
+        if path is not None and not Path(path).is_file():
+            raise ConfigError(f"{option} {path}: no such file")
+    from distributed import Security
+
+    return Security(tls_ca_file=tls.ca_file, tls_client_cert=tls.cert, tls_client_key=tls.key, require_encryption=True)
 
 
 def cores() -> int:
@@ -52,18 +114,21 @@ def sigint_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def connect(scheduler: str, timeout: float):
+def connect(scheduler: str, timeout: float, tls: Tls | None = None):
     """A Client of the scheduler at `scheduler`, with the cluster checked: ConfigError when the
     address is bad or nothing answers within `timeout` s, CosimError when the cluster cannot run
-    this package's tasks (not installed on the scheduler or on workers) or has no worker."""
+    this package's tasks (not installed on the scheduler or on workers) or has no worker. `tls`:
+    see `security`."""
     from distributed import Client
+
+    sec = security(scheduler, tls)
 
     quiet = logging.getLogger("distributed")
     level = quiet.level
     quiet.setLevel(logging.CRITICAL)  # the failure is reported below, in one line
     try:
-        client = Client(scheduler, timeout=timeout)
-    except (OSError, TimeoutError, ValueError, TypeError) as e:
+        client = Client(scheduler, timeout=timeout, security=sec)
+    except (OSError, TimeoutError, ValueError, TypeError, RuntimeError) as e:  # RuntimeError: encryption required
         raise ConfigError(
             f"cannot connect to the scheduler {scheduler!r} within {timeout:g} s "
             f"(--connect-timeout): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
@@ -114,17 +179,19 @@ def run_tasks(
     connect_timeout: float,
     retries: int,
     on_lost_worker: Callable[[str, list[dict]], None] | None = None,
+    tls: Tls | None = None,
 ) -> None:
     """Runs `fn(task)` for every task on the cluster (`scheduler`, or an embedded LocalCluster
     of `n_workers` processes, default cores()), with `plugin` registered (runner.BatchAssets):
     `on_result(fn's value)` as each completes, `on_failure(task, message)` when a task failed
     on the cluster (a lost worker beyond `retries`, ...), `on_lost_worker(address, running
-    tasks)` when a worker leaves unexpectedly (its tasks are rescheduled by the scheduler)."""
+    tasks)` when a worker leaves unexpectedly (its tasks are rescheduled by the scheduler).
+    `tls`: the client's TLS files for `scheduler` (see `security`)."""
     from distributed import Client, LocalCluster, as_completed
 
     local = None
     if scheduler:
-        client = connect(scheduler, connect_timeout)
+        client = connect(scheduler, connect_timeout, tls)
     else:
         with sigint_ignored():  # the worker processes inherit SIG_IGN: Ctrl-C is ours to handle
             local = LocalCluster(

@@ -5,7 +5,8 @@ Execution
 ---------
 * serial (``--serial``): every case in this process, in enumeration order (the reference).
 * default: an embedded LocalCluster, one single-threaded worker process per core;
-* ``--scheduler tcp://HOST:PORT``: an existing cluster (batch.cluster: both, and the checks).
+* ``--scheduler tls://HOST:PORT`` (``tcp://`` on loopback): an existing cluster (batch.cluster:
+  both, TLS, and the checks).
 
 The FMU files and the warm-start states travel as bytes inside a WorkerPlugin (BatchAssets),
 which the scheduler also hands to workers that join or restart later; it is unregistered when
@@ -123,6 +124,7 @@ def run_sweep(
     plot_metric: str | None = None,
     connect_timeout: float = 10.0,
     plot: bool = True,
+    tls: cluster.Tls | None = None,
 ) -> Outcome:
     """Runs the pending cases of `sweep` into `out`/results.csv (see the module doc).
 
@@ -133,6 +135,8 @@ def run_sweep(
         raise ConfigError(f"trace format must be one of {', '.join(TRACE_FORMATS)}, got {trace_format!r}")
     if trace_every < 1:
         raise ConfigError(f"--trace-every must be >= 1, got {trace_every}")
+    if scheduler and not serial:
+        cluster.security(scheduler, tls)  # a bad TLS request fails here, before anything runs
     t_wall = time.perf_counter()
     cols = results_mod.columns(sweep.names, sweep.stop_time)
     metric = (plot_metric or results_mod.default_metric(sweep.stop_time)).replace("{T}", f"{sweep.stop_time:g}")
@@ -284,6 +288,7 @@ def run_sweep(
                 connect_timeout,
                 retries,
                 on_lost_worker=lost,
+                tls=tls,
             )
     finally:
         writer.close()

@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import os
 from pathlib import Path
+from typing import Any
 
 from aerialfmu.cosim import metrics
 from aerialfmu.errors import ConfigError
@@ -84,8 +85,10 @@ def write_table(path: str | os.PathLike, cols: list[str], rows: list[dict]) -> N
 
 
 class Writer:
-    """Appends rows to `path`, writing the header when the file is new; checks that an existing
-    file has the same columns (else ConfigError: a different sweep)."""
+    """Appends rows to `path`, writing the header with the first row when the file is new (a run
+    that writes no row, e.g. a refused cluster connection, leaves no file); checks that an
+    existing file has the same columns (else ConfigError: another sweep or an older layout,
+    which cannot be resumed)."""
 
     def __init__(self, path: str | os.PathLike, cols: list[str]):
         self.path = Path(path)
@@ -93,9 +96,23 @@ class Writer:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         header, _ = read(self.path)
         if header is not None and header != cols:
+            missing = [c for c in cols if c not in header]
+            extra = [c for c in header if c not in cols]
+            differ = (
+                "; ".join(
+                    part
+                    for part in (
+                        f"missing {', '.join(missing[:4])}{' ...' if len(missing) > 4 else ''}" if missing else "",
+                        f"not expected {', '.join(extra[:4])}{' ...' if len(extra) > 4 else ''}" if extra else "",
+                    )
+                    if part
+                )
+                or "the same columns in another order"
+            )
             raise ConfigError(
-                f"{self.path} holds results with other columns (another sweep?); "
-                "choose another --out or delete the file"
+                f"{self.path} holds results with other columns ({differ}): another sweep, or an older "
+                "aerialfmu-batch layout, which cannot be resumed; choose another --out, or delete the file "
+                "to run every case again"
             )
         if self.path.is_file() and self.path.stat().st_size:
             # A torn last line (the process died mid-write): cut it before appending.
@@ -103,20 +120,26 @@ class Writer:
                 data = f.read()
                 if not data.endswith(b"\n"):
                     f.truncate(data.rfind(b"\n") + 1)
+        self.f: Any = None
+        self.w: Any = None
+
+    def _open(self) -> None:
         new = not self.path.is_file() or self.path.stat().st_size == 0
         self.f = open(self.path, "a", newline="")  # noqa: SIM115 - open until close(), one row per write
         self.w = csv.writer(self.f, lineterminator="\n")
         if new:
-            self.w.writerow(cols)
-            self.f.flush()
+            self.w.writerow(self.cols)
 
     def write(self, row: dict) -> None:
+        if self.f is None:
+            self._open()
         self.w.writerow([_fmt(row.get(c)) for c in self.cols])
         self.f.flush()
         os.fsync(self.f.fileno())
 
     def close(self) -> None:
-        self.f.close()
+        if self.f is not None:
+            self.f.close()
 
 
 def distinct_errors(rows: list[dict], n: int = 3) -> list[tuple[str, int]]:

@@ -3,7 +3,8 @@
     aerialfmu-study run --out DIR [--cases N] [--family-cases FAMILY=N] [--seed S]
                         [--families numerical,model,sensor,cosim]
                         [--controllers Foftsmc,Ftsmc,Pid] [--stop-time T] [--window-start A]
-                        [--engine native|fmpy] [--scheduler tcp://HOST:PORT | --workers N | --serial]
+                        [--engine native|fmpy] [--workers N | --serial | --scheduler tls://HOST:PORT
+                        [--tls-ca-file CA --tls-cert CERT --tls-key KEY]]
                         [--report DIR | --no-report]
     aerialfmu-study cases [--cases N] [--seed S] ...   # list the cases (JSON lines), run nothing
     aerialfmu-study report DIR [--report OUT]          # the report again from DIR/results.csv
@@ -26,6 +27,7 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
+from aerialfmu.batch import cluster
 from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
 from aerialfmu.errors import ConfigError, run_command
@@ -123,10 +125,15 @@ def _parser() -> argparse.ArgumentParser:
         help="native (the Rust master, aerialfmu_native; default when installed) or fmpy",
     )
     g = r.add_mutually_exclusive_group()
-    g.add_argument("--scheduler", help="address of an existing dask scheduler, e.g. tcp://127.0.0.1:8786")
+    g.add_argument(
+        "--scheduler",
+        help="address of an existing dask scheduler: tls://HOST:8786 (with --tls-*), or tcp://127.0.0.1:8786 "
+        "on loopback only (anyone reaching a plain port runs code on the workers)",
+    )
     g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
     r.add_argument("--workers", type=positive_int, default=None, help="LocalCluster size (default: the cores)")
     r.add_argument("--connect-timeout", type=positive_float, default=10.0, help="s (default 10)")
+    cluster.add_tls_arguments(r)
     rp = r.add_mutually_exclusive_group()
     rp.add_argument("--report", help="report directory (default OUT/report)")
     rp.add_argument("--no-report", action="store_true", help="results.csv only")
@@ -162,6 +169,7 @@ def _cmd_run(args, argv) -> int:
         n_workers=args.workers,
         serial=args.serial,
         connect_timeout=args.connect_timeout,
+        tls=cluster.tls_of(args),
     )
     failed = sum(r["status"] == "error" for r in rows)
     print(f"study: {len(rows)} runs ({failed} errors) in {wall:.1f} s, engine {engine}: {path}")

@@ -218,9 +218,12 @@ def run_study(
     serial: bool = False,
     connect_timeout: float = 10.0,
     progress: bool = True,
+    tls: cluster.Tls | None = None,
 ) -> tuple[Path, list[dict], float]:
     """Runs `cases` and writes `out`/results.csv (rows sorted by family, index, controller, so
     the file does not depend on the order of completion). Returns (path, rows, wall time)."""
+    if scheduler and not serial:
+        cluster.security(scheduler, tls)  # a bad TLS request fails here, before anything runs
     if engine not in ENGINES:
         raise ConfigError(f"unknown engine {engine!r}; expected one of {', '.join(ENGINES)}")
     if engine == "native" and not native_available():
@@ -247,7 +250,7 @@ def run_study(
         for t in tasks:
             emit(run_case(t))
     else:
-        _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout)
+        _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout, tls)
     order = {c.id: k for k, c in enumerate(cases)}
     rows.sort(key=lambda r: order[r["case_id"]])
     window = metrics.window_label(window_start, stop_time)
@@ -262,7 +265,7 @@ def write_rows(path: Path, rows: list[dict], window: str) -> None:
     write_table(path, BASE_COLUMNS + metrics.columns([window], REPORTED_KINDS), rows)
 
 
-def _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout) -> None:
+def _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout, tls) -> None:
     def failed(t: dict, error: str) -> None:
         c = t["case"]
         emit(
@@ -291,6 +294,7 @@ def _run_dask(tasks, emit, assets, scheduler, n_workers, connect_timeout) -> Non
         n_workers,
         connect_timeout,
         retries=1,
+        tls=tls,
     )
 
 
