@@ -35,10 +35,13 @@ import time
 
 import numpy as np
 import pytest
+from helpers.tls_certs import make_cluster_certs, tls_args
+from helpers.tls_certs import security as tls_security
 
 from aerialfmu.batch import results as results_mod
 from aerialfmu.batch import runner
 from aerialfmu.batch import sweep as sweep_mod
+from aerialfmu.batch.cluster import Tls
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.errors import ConfigError
 
@@ -113,24 +116,41 @@ def serial_reference(tmp_path_factory):
     return rows_by_id(o.results_path)
 
 
-def readme_cluster_commands(port: int) -> list[list[str]]:
+def readme_cluster_block(port: int, certs: pathlib.Path) -> tuple[list[list[str]], dict[str, str]]:
     """The README's cluster block (after its marker comment), continuation lines joined, the
-    default port 8786 replaced by `port`, trailing '&' dropped: [argv, ...] in order."""
+    default port 8786 replaced by `port`, the folder `certs/` by `certs`, trailing '&' dropped:
+    ([argv, ...] in order, {variable: value} of its `export` lines; comments skipped)."""
     text = (REPO / "README.md").read_text()
     block = text.split("<!-- cluster commands:", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
-    lines = block.replace("\\\n", " ").splitlines()
-    return [shlex.split(line.replace("8786", str(port)).rstrip(" &")) for line in lines if line.strip()]
+    lines = block.replace("\\\n", " ").replace("certs/", f"{certs}/").splitlines()
+    commands, env = [], {}
+    for line in (x.strip() for x in lines):
+        if line.startswith("export "):
+            name, _, value = line[len("export ") :].partition("=")
+            env[name] = value
+        elif line and not line.startswith("#"):
+            commands.append(shlex.split(line.replace("8786", str(port)).rstrip(" &")))
+    return commands, env
 
 
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    """The README's `dask scheduler` and `dask worker` commands as written (free port)."""
+    """The README's `dask scheduler` and `dask worker` commands as written (free port); for a
+    tls:// block, with a CA and certificates made here in its `certs/` folder."""
     from distributed import Client
 
     tmp = tmp_path_factory.mktemp("cluster")
     port = free_port()
-    addr = f"tcp://127.0.0.1:{port}"
-    commands = readme_cluster_commands(port)
+    commands, exported = readme_cluster_block(port, tmp / "certs")
+    tls = any(a.startswith("tls://") for c in commands for a in c)
+    addr = f"{'tls' if tls else 'tcp'}://127.0.0.1:{port}"
+    env = {**ENV, **exported}
+    client_args: list[str] = []
+    security = None
+    if tls:
+        make_cluster_certs(tmp / "certs")
+        client_args = tls_args(tmp / "certs", "ca", "client")
+        security = tls_security(tmp / "certs", "ca", "client")
     assert [c[:2] for c in commands] == [
         [".venv/bin/dask", "scheduler"],
         [".venv/bin/dask", "worker"],
@@ -142,7 +162,7 @@ def cluster(tmp_path_factory):
     def spawn(args, name):
         log = open(tmp / f"{name}.log", "w")  # noqa: SIM115 - closed with the processes at the end
         logs.append(log)
-        p = subprocess.Popen(args, env=ENV, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        p = subprocess.Popen(args, env=env, cwd=REPO, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         procs.append(p)
         return p
 
@@ -153,14 +173,23 @@ def cluster(tmp_path_factory):
         client = None
         while client is None:
             try:
-                client = Client(addr, timeout=5)
+                client = Client(addr, timeout=5, security=security)
             except OSError:
                 if time.monotonic() > deadline:
                     raise
                 time.sleep(0.5)
         client.wait_for_workers(2, timeout=60)
         client.close()
-        yield {"address": addr, "worker": worker, "tmp": tmp, "batch_command": commands[2]}
+        yield {
+            "address": addr,
+            "worker": worker,
+            "tmp": tmp,
+            "batch_command": commands[2],
+            "client_args": client_args,
+            "security": security,
+            "tls": Tls(*client_args[1::2]) if tls else None,
+            "env": env,
+        }
     finally:
         for p in reversed(procs):
             stop_proc(p)
@@ -168,15 +197,17 @@ def cluster(tmp_path_factory):
             log.close()
 
 
-def run_cli(args, timeout=120):
-    return subprocess.run([str(BATCH), *args], env=ENV, cwd=REPO, capture_output=True, text=True, timeout=timeout)
+def run_cli(args, timeout=120, env=None):
+    return subprocess.run(
+        [str(BATCH), *args], env=env or ENV, cwd=REPO, capture_output=True, text=True, timeout=timeout
+    )
 
 
 def test_readme_cluster_command_runs_as_written(tmp_path, cluster):
     """The README's `aerialfmu-batch run ... --scheduler` line, only --out moved to tmp_path."""
     argv = list(cluster["batch_command"])
     argv[argv.index("--out") + 1] = str(tmp_path / "readme")
-    r = subprocess.run(argv, env=ENV, cwd=REPO, capture_output=True, text=True, timeout=300)
+    r = subprocess.run(argv, env=cluster["env"], cwd=REPO, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     rows = rows_by_id(tmp_path / "readme" / "results.csv")
     assert len(rows) == 12 and {x["status"] for x in rows.values()} == {"ok"}
@@ -184,11 +215,11 @@ def test_readme_cluster_command_runs_as_written(tmp_path, cluster):
     assert (tmp_path / "readme" / "summary.png").stat().st_size > 10_000
 
 
-def batch_plugins(address):
+def batch_plugins(cluster):
     """The names of the batch-assets plugins registered on every worker of the cluster."""
     from distributed import Client
 
-    with Client(address, timeout=10) as client:
+    with Client(cluster["address"], timeout=10, security=cluster["security"]) as client:
         return client.run(lambda dask_worker: sorted(n for n in dask_worker.plugins if n.startswith("batch-assets")))
 
 
@@ -204,6 +235,8 @@ def test_cluster_matches_local_and_serial(tmp_path, cluster, serial_reference):
     # Existing scheduler through the CLI.
     r = run_cli(
         ["run", str(sweep_file), "--out", str(tmp_path / "remote"), "--scheduler", cluster["address"], "--progress"]
+        + cluster["client_args"],
+        env=cluster["env"],
     )
     assert r.returncode == 0, r.stderr
     assert "warm start: yes" in r.stdout
@@ -214,7 +247,7 @@ def test_cluster_matches_local_and_serial(tmp_path, cluster, serial_reference):
     assert_same_metrics(remote, serial_reference)
     assert (tmp_path / "remote" / "summary.png").stat().st_size > 10_000
     # issue 11: the FMU-bytes plugin is unregistered when the sweep ends (it was left behind)
-    assert all(v == [] for v in batch_plugins(cluster["address"]).values())
+    assert all(v == [] for v in batch_plugins(cluster).values())
 
 
 def test_worker_killed_mid_sweep(tmp_path, cluster):
@@ -225,8 +258,9 @@ def test_worker_killed_mid_sweep(tmp_path, cluster):
     ref = run_sweep(sweep_mod.load(sweep_file, DIST), tmp_path / "serial", serial=True, progress=False)
     out = tmp_path / "killed"
     p = subprocess.Popen(
-        [str(BATCH), "run", str(sweep_file), "--out", str(out), "--scheduler", cluster["address"], "--no-progress"],
-        env=ENV,
+        [str(BATCH), "run", str(sweep_file), "--out", str(out), "--scheduler", cluster["address"], "--no-progress"]
+        + cluster["client_args"],
+        env=cluster["env"],
         cwd=REPO,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -318,7 +352,9 @@ def test_failing_case_is_data(tmp_path, cluster):
             "values = [1.0, 2.5]", "values = [1.0, 1e200, 2.5]"
         )
     )
-    o = run_sweep(sweep_mod.load(p, DIST), tmp_path / "out", scheduler=cluster["address"], progress=False)
+    o = run_sweep(
+        sweep_mod.load(p, DIST), tmp_path / "out", scheduler=cluster["address"], progress=False, tls=cluster["tls"]
+    )
     rows = rows_by_id(o.results_path)
     status = {float(r["plant.arm_q2_omega"]): r for r in rows.values()}
     assert status[1.0]["status"] == status[2.5]["status"] == "ok"
@@ -658,7 +694,7 @@ def test_issue11_plots_carry_units_and_legends_hide_no_data(tmp_path):
 def test_issue11_cluster_without_the_package_is_named(tmp_path):
     """A scheduler and a worker whose Python cannot import aerialfmu (python -S: site-packages on
     PYTHONPATH but no .pth files, so not the editable install): one line naming the missing
-    package and exit 1, nothing submitted (main crashed in its own detection code)."""
+    package and exit 1, nothing submitted or written (main crashed in its own detection code)."""
     import sysconfig
 
     port = free_port()
@@ -715,7 +751,7 @@ def test_issue11_cluster_without_the_package_is_named(tmp_path):
         and "cannot import aerialfmu" in r.stderr
         and "No module named 'aerialfmu'" in r.stderr
     )
-    assert not any(rows_by_id(tmp_path / "o" / "results.csv"))
+    assert not (tmp_path / "o" / "results.csv").exists()  # issue 22: no header-only file either
 
 
 SENSORS_SWEEP = """

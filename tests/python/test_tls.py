@@ -19,6 +19,7 @@ import subprocess
 import time
 
 import pytest
+from helpers.tls_certs import make_ca, make_cert, make_cluster_certs, security, tls_args
 from test_batch import BATCH, DIST, ENV, REPO, assert_same_metrics, free_port, rows_by_id, stop_proc, write_sweep
 
 from aerialfmu.batch import sweep as sweep_mod
@@ -32,88 +33,15 @@ TLS_ENV = {**ENV, "DASK_DISTRIBUTED__COMM__REQUIRE_ENCRYPTION": "True"}
 pytestmark = pytest.mark.skipif(shutil.which("openssl") is None, reason="needs the openssl command")
 
 
-def openssl(*args, cwd):
-    subprocess.run(["openssl", *args], cwd=cwd, check=True, capture_output=True)
-
-
-def make_ca(d, name):
-    """A self-signed CA `name`.pem / `name`.key in `d`."""
-    openssl(
-        "req",
-        "-x509",
-        "-newkey",
-        "rsa:2048",
-        "-nodes",
-        "-days",
-        "2",
-        "-subj",
-        f"/CN={name}",
-        "-keyout",
-        f"{name}.key",
-        "-out",
-        f"{name}.pem",
-        cwd=d,
-    )
-
-
-def make_cert(d, ca, name):
-    """`name`.pem / `name`.key signed by the CA `ca`, for 127.0.0.1 and localhost."""
-    openssl(
-        "req",
-        "-newkey",
-        "rsa:2048",
-        "-nodes",
-        "-subj",
-        f"/CN={name}",
-        "-keyout",
-        f"{name}.key",
-        "-out",
-        f"{name}.csr",
-        cwd=d,
-    )
-    (d / f"{name}.ext").write_text("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
-    openssl(
-        "x509",
-        "-req",
-        "-in",
-        f"{name}.csr",
-        "-CA",
-        f"{ca}.pem",
-        "-CAkey",
-        f"{ca}.key",
-        "-CAcreateserial",
-        "-days",
-        "2",
-        "-extfile",
-        f"{name}.ext",
-        "-out",
-        f"{name}.pem",
-        cwd=d,
-    )
-
-
-def tls_args(d, ca, name):
-    return [
-        "--tls-ca-file",
-        str(d / f"{ca}.pem"),
-        "--tls-cert",
-        str(d / f"{name}.pem"),
-        "--tls-key",
-        str(d / f"{name}.key"),
-    ]
-
-
 @pytest.fixture(scope="module")
 def tls_cluster(tmp_path_factory):
     """A TLS scheduler and one worker (2 processes) on loopback; the certificates of a client
-    of the cluster's CA (`ok`) and of another CA (`rogue`)."""
-    from distributed import Client, Security
+    of the cluster's CA (`client`) and of another CA (`rogue`)."""
+    from distributed import Client
 
     d = tmp_path_factory.mktemp("tls")
-    make_ca(d, "ca")
+    make_cluster_certs(d)
     make_ca(d, "other-ca")
-    for name in ("scheduler", "worker", "client"):
-        make_cert(d, "ca", name)
     make_cert(d, "other-ca", "rogue")
     port = free_port()
     address = f"tls://127.0.0.1:{port}"
@@ -127,12 +55,7 @@ def tls_cluster(tmp_path_factory):
         )
         return procs[-1]
 
-    security = Security(
-        tls_ca_file=str(d / "ca.pem"),
-        tls_client_cert=str(d / "client.pem"),
-        tls_client_key=str(d / "client.key"),
-        require_encryption=True,
-    )
+    client_security = security(d, "ca", "client")
     try:
         spawn(
             [
@@ -169,7 +92,7 @@ def tls_cluster(tmp_path_factory):
         client = None
         while client is None:
             try:
-                client = Client(address, security=security, timeout=5)
+                client = Client(address, security=client_security, timeout=5)
             except OSError:
                 if time.monotonic() > deadline:
                     raise
