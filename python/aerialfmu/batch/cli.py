@@ -72,13 +72,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("sweep", help="sweep definition (TOML)")
     r.add_argument("--out", required=True, help="output directory: results.csv, summary.png")
     _dist_options(r)
-    g = r.add_mutually_exclusive_group()
-    g.add_argument(
-        "--scheduler",
-        help="address of an existing dask scheduler: tls://HOST:8786 (with --tls-*), or tcp://127.0.0.1:8786 "
-        "on loopback only (anyone reaching a plain port runs code on the workers)",
-    )
-    g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
+    cluster.add_where_arguments(r)
     r.add_argument(
         "--workers", type=positive_int, default=None, help="LocalCluster size (default: the number of cores)"
     )

@@ -48,6 +48,17 @@ class Tls:
         return any((self.ca_file, self.cert, self.key))
 
 
+def add_where_arguments(parser: argparse.ArgumentParser) -> None:
+    """--scheduler ADDRESS or --serial (neither: an embedded LocalCluster)."""
+    g = parser.add_mutually_exclusive_group()
+    g.add_argument(
+        "--scheduler",
+        help="address of an existing dask scheduler: tls://HOST:8786 (with --tls-*), or tcp://127.0.0.1:8786 "
+        "on loopback only (anyone reaching a plain port runs code on the workers)",
+    )
+    g.add_argument("--serial", action="store_true", help="run every case in this process (no dask)")
+
+
 def add_tls_arguments(parser: argparse.ArgumentParser) -> None:
     """--tls-ca-file, --tls-cert, --tls-key (the names of `dask scheduler` and `dask worker`)."""
     g = parser.add_argument_group(
