@@ -21,8 +21,11 @@ import tempfile
 import time
 
 from aerialfmu.cosim import master, scenario
+from aerialfmu.fmu import typed_functions
 
-NOOP_C = "int noop_do_step(void *c, double t, double h, int flag) { (void)c; (void)t; (void)h; (void)flag; return 0; }\n"
+NOOP_C = (
+    "int noop_do_step(void *c, double t, double h, int flag) { (void)c; (void)t; (void)h; (void)flag; return 0; }\n"
+)
 
 
 def noop_do_step():
@@ -63,7 +66,8 @@ def round_trip(dist: pathlib.Path, noop) -> tuple[float, float]:
             fmu.doStep(k * 1e-3, 1e-3)
         samples.append((time.perf_counter() - start) / n * 1e9)
     high_level = statistics.median(samples)
-    get_real, set_real = fmu._functions["fmi2GetReal"], fmu._functions["fmi2SetReal"]
+    functions = typed_functions(fmu)
+    get_real, set_real = functions["fmi2GetReal"], functions["fmi2SetReal"]
     c = fmu.component
     out_vr = (ctypes.c_uint * len(outputs))(*outputs)
     out_buf = (ctypes.c_double * len(outputs))()
@@ -86,7 +90,7 @@ def round_trip(dist: pathlib.Path, noop) -> tuple[float, float]:
 def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: int = 5) -> tuple[float, float]:
     """Best wall time of the 40 s scenario's loop, as is and with every doStep replaced by
     `noop` (FMPy's floor); the two are interleaved so that both see the same machine load."""
-    original = master._Unit.instantiate
+    original = master.MasterUnit.instantiate
     replace = False
 
     def instantiate(self, *args, **kwargs):
@@ -94,7 +98,7 @@ def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: in
         if replace:
             self.do_step = noop
 
-    master._Unit.instantiate = instantiate
+    master.MasterUnit.instantiate = instantiate
     real, floor = [], []
     try:
         for _ in range(repeats):
@@ -103,32 +107,46 @@ def scenario_loop_seconds(dist: pathlib.Path, controller: str, noop, repeats: in
             replace = True
             floor.append(scenario.run(controller, dist=dist, record_every=10).info["wall_time_loop_s"])
     finally:
-        master._Unit.instantiate = original
+        master.MasterUnit.instantiate = original
     return min(real), min(floor)
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dist", default="dist", type=pathlib.Path)
-    parser.add_argument("--native-plant-ns", type=float, help="the plant's native fmi2DoStep cost [ns] (from the Rust bench)")
+    parser.add_argument(
+        "--native-plant-ns", type=float, help="the plant's native fmi2DoStep cost [ns] (from the Rust bench)"
+    )
     args = parser.parse_args()
     noop = noop_do_step()
 
     high_level, raw = round_trip(args.dist, noop)
-    print(f"FMPy round trip getReal(25) + setReal(4) + doStep, no-op doStep: {high_level:.0f} ns (FMU2Slave methods), "
-          f"{raw:.0f} ns (raw ctypes pointers)")
+    print(
+        f"FMPy round trip getReal(25) + setReal(4) + doStep, no-op doStep: {high_level:.0f} ns (FMU2Slave methods), "
+        f"{raw:.0f} ns (raw ctypes pointers)"
+    )
     if args.native_plant_ns:
-        print(f"plant native fmi2DoStep {args.native_plant_ns:.0f} ns / FMPy round trip: "
-              f"{args.native_plant_ns / high_level:.3f} (FMU2Slave methods), {args.native_plant_ns / raw:.3f} (raw ctypes)")
+        print(
+            f"plant native fmi2DoStep {args.native_plant_ns:.0f} ns / FMPy round trip: "
+            f"{args.native_plant_ns / high_level:.3f} (FMU2Slave methods), "
+            f"{args.native_plant_ns / raw:.3f} (raw ctypes)"
+        )
 
     stop = scenario.STOP_TIME
-    print(f"\n40 s scenario through the FMPy master (aerialfmu.cosim), h = 1 ms, loop wall time (best of 5, interleaved):")
-    print(f"{'controller':10} {'FMPy master':>12} {'FMPy floor':>11} {'FMU work':>9} {'share':>6} {'RTF':>6} {'RTF floor':>9}")
+    print(
+        "\n40 s scenario through the FMPy master (aerialfmu.cosim), h = 1 ms, loop wall time (best of 5, interleaved):"
+    )
+    print(
+        f"{'controller':10} {'FMPy master':>12} {'FMPy floor':>11} {'FMU work':>9} {'share':>6} {'RTF':>6} "
+        f"{'RTF floor':>9}"
+    )
     for controller in scenario.CONTROLLERS:
         total, floor = scenario_loop_seconds(args.dist, controller, noop)
         work = total - floor
-        print(f"{controller:10} {total:11.3f}s {floor:10.3f}s {work:8.3f}s {work / total:6.1%} "
-              f"{stop / total:5.0f}x {stop / floor:8.0f}x")
+        print(
+            f"{controller:10} {total:11.3f}s {floor:10.3f}s {work:8.3f}s {work / total:6.1%} "
+            f"{stop / total:5.0f}x {stop / floor:8.0f}x"
+        )
     return 0
 
 

@@ -38,7 +38,7 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 from aerialfmu.cosim import metrics, scenario
-from aerialfmu.cosim.master import Result
+from aerialfmu.cosim.result import Result
 
 DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 REFERENCE = REPO / "tests" / "reference"
@@ -51,7 +51,9 @@ WINDOW = "10-40"
 def _require_fmus():
     missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
     if missing:
-        pytest.fail(f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build")
+        pytest.fail(
+            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
+        )
 
 
 @pytest.fixture(scope="module")
@@ -112,9 +114,9 @@ def test_explicit_mapping_equals_automatic():
     _require_fmus()
     paths = scenario.fmu_paths(DIST, ["Foftsmc"])
     auto = scenario.build("Foftsmc", paths)
-    mapping = [str(c) for c in auto.connections]
+    mapping = [str(c) for c in auto.setup.connections]
     explicit = scenario.build("Foftsmc", paths, connections=mapping, auto_connect=False)
-    assert sorted(map(str, explicit.connections)) == sorted(mapping)
+    assert sorted(map(str, explicit.setup.connections)) == sorted(mapping)
     a = auto.run(1.0, 1e-3)
     b = explicit.run(1.0, 1e-3)
     assert np.array_equal(a.data, b.data)
@@ -144,8 +146,12 @@ def test_start_value_reaches_the_fmu():
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([str(pathlib.Path(sys.executable).parent / "aerialfmu-scenario"), *args], cwd=REPO,
-                          capture_output=True, text=True)
+    return subprocess.run(
+        [str(pathlib.Path(sys.executable).parent / "aerialfmu-scenario"), *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+    )
 
 
 @pytest.mark.parametrize(

@@ -4,13 +4,9 @@ write each result row as it arrives.
 Execution
 ---------
 * serial (``--serial``): every case in this process, in enumeration order (the reference).
-* default: an embedded ``LocalCluster(n_workers=<cores>, threads_per_worker=1, processes=True)``;
-  its worker processes are started with SIGINT ignored, so Ctrl-C reaches only this process
-  (which closes the cluster) and not every worker with a KeyboardInterrupt traceback.
-* ``--scheduler tcp://HOST:PORT``: an existing cluster. Scheduler and workers unpickle the
-  tasks, so they need this package installed (the same environment everywhere, README); that
-  is checked before anything is submitted, with a one-line message when it is missing. A bad
-  address or an unreachable scheduler is a ConfigError after ``connect_timeout`` seconds.
+* default: an embedded LocalCluster, one single-threaded worker process per core;
+* ``--scheduler tls://HOST:PORT`` (``tcp://`` on loopback): an existing cluster (batch.cluster:
+  both, TLS, and the checks).
 
 The FMU files and the warm-start states travel as bytes inside a WorkerPlugin (BatchAssets),
 which the scheduler also hands to workers that join or restart later; it is unregistered when
@@ -23,34 +19,25 @@ lost; a rerun skips the case ids already in the results file.
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import json
-import logging
 import os
-import signal
 import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from aerialfmu.cosim.errors import ConfigError, CosimError
 from aerialfmu.cosim.scenario import PLANT
 from aerialfmu.cosim.sensors import SENSORS
+from aerialfmu.errors import ConfigError, CosimError
 
+from . import cluster, runner
 from . import results as results_mod
-from . import runner
 from .sweep import Sweep, check_case_values
 
 TRACE_FORMATS = ("parquet", "csv")
-
-
-def _cores() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # pragma: no cover
-        return os.cpu_count() or 1
 
 
 @dataclass
@@ -63,9 +50,9 @@ class Outcome:
     warm: bool
     wall_time_s: float
     notes: list[str] = field(default_factory=list)
-    rows: list[dict] = field(default_factory=list)   # the rows written by this run
+    rows: list[dict] = field(default_factory=list)  # the rows written by this run
     all_rows: list[dict] = field(default_factory=list)  # every row of this sweep in the results file
-    metric: str | None = None                         # the plotted metric
+    metric: str = ""  # the plotted metric
 
 
 class Progress:
@@ -89,8 +76,7 @@ class Progress:
         dt = time.perf_counter() - self.t0
         rate = self.done / dt if dt > 0 else 0.0
         eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-        line = (f"batch: {self.done}/{self.total} cases, {self.errors} failed, "
-                f"{rate:.2f} cases/s, eta {eta:.0f} s")
+        line = f"batch: {self.done}/{self.total} cases, {self.errors} failed, {rate:.2f} cases/s, eta {eta:.0f} s"
         if self.tty:
             sys.stderr.write("\r" + line.ljust(70))
             if self.done == self.total:
@@ -103,7 +89,6 @@ class Progress:
         sys.stderr.flush()
 
 
-
 def _note(notes: list[str], text: str) -> None:
     notes.append(text)
     print(f"batch: note: {text}", file=sys.stderr)
@@ -111,10 +96,15 @@ def _note(notes: list[str], text: str) -> None:
 
 def prefix_key(sweep: Sweep, plant_sha: str, ctrl_sha: str, sensors_sha: str | None = None) -> str:
     """The warm-start prefix's identity: the FMU builds, the time grid and the fixed values."""
-    doc = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {}),
-           "stop": repr(sweep.stop_time),
-           "step": repr(sweep.step), "until": repr(sweep.warm_start_until),
-           "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())}}
+    doc = {
+        "plant": plant_sha,
+        "controller": ctrl_sha,
+        **({"sensors": sensors_sha} if sensors_sha else {}),
+        "stop": repr(sweep.stop_time),
+        "step": repr(sweep.step),
+        "until": repr(sweep.warm_start_until),
+        "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())},
+    }
     return "warm-" + hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -134,6 +124,7 @@ def run_sweep(
     plot_metric: str | None = None,
     connect_timeout: float = 10.0,
     plot: bool = True,
+    tls: cluster.Tls | None = None,
 ) -> Outcome:
     """Runs the pending cases of `sweep` into `out`/results.csv (see the module doc).
 
@@ -144,12 +135,16 @@ def run_sweep(
         raise ConfigError(f"trace format must be one of {', '.join(TRACE_FORMATS)}, got {trace_format!r}")
     if trace_every < 1:
         raise ConfigError(f"--trace-every must be >= 1, got {trace_every}")
+    if scheduler and not serial:
+        cluster.security(scheduler, tls)  # a bad TLS request fails here, before anything runs
     t_wall = time.perf_counter()
     cols = results_mod.columns(sweep.names, sweep.stop_time)
     metric = (plot_metric or results_mod.default_metric(sweep.stop_time)).replace("{T}", f"{sweep.stop_time:g}")
     if metric not in cols:
-        raise ConfigError(f"unknown metric {metric!r}; the metrics are '<axis>.<kind>@<window>', e.g. "
-                          f"{results_mod.default_metric(sweep.stop_time)!r}")
+        raise ConfigError(
+            f"unknown metric {metric!r}; the metrics are '<axis>.<kind>@<window>', e.g. "
+            f"{results_mod.default_metric(sweep.stop_time)!r}"
+        )
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     notes: list[str] = []
@@ -157,8 +152,11 @@ def run_sweep(
     case_by_id = {c.id: c for c in cases}
     results_path = out / "results.csv"
     if retry_errors:  # the failed cases run again: their rows go first (one row per case)
-        failed = {r["case_id"] for r in results_mod.read(results_path)[1]
-                  if r["status"] != "ok" and r["case_id"] in case_by_id}
+        failed = {
+            r["case_id"]
+            for r in results_mod.read(results_path)[1]
+            if r["status"] != "ok" and r["case_id"] in case_by_id
+        }
         if failed:
             print(f"batch: retrying {len(failed)} failed cases (their rows are replaced)", file=sys.stderr)
             results_mod.drop_rows(results_path, failed)
@@ -196,10 +194,22 @@ def run_sweep(
         prog.update(row["status"])
 
     sensors_sha = shas.get(SENSORS) if sweep.sensors else None
-    tasks = [{"id": c.id, "index": c.index, "values": check_case_values(sweep, c.controller, c.values),
-              "stop_time": sweep.stop_time, "step": sweep.step, "plant_sha": shas[PLANT],
-              "ctrl_sha": shas[c.controller], "sensors_sha": sensors_sha, "warm": None,
-              "trace_every": trace_every if trace_dir else None, "controller": c.controller} for c in pending]
+    tasks: list[dict[str, Any]] = [
+        {
+            "id": c.id,
+            "index": c.index,
+            "values": check_case_values(sweep, c.controller, c.values),
+            "stop_time": sweep.stop_time,
+            "step": sweep.step,
+            "plant_sha": shas[PLANT],
+            "ctrl_sha": shas[c.controller],
+            "sensors_sha": sensors_sha,
+            "warm": None,
+            "trace_every": trace_every if trace_dir else None,
+            "controller": c.controller,
+        }
+        for c in pending
+    ]
 
     # Warm start: the common prefix of each controller once, here.
     warm: dict[str, runner.WarmStart] = {}
@@ -211,22 +221,32 @@ def run_sweep(
             for controller in dict.fromkeys(t["controller"] for t in tasks):
                 fmus = (shas[PLANT], shas[controller], sensors_sha)
                 key = prefix_key(sweep, *fmus)
+                s = None
                 try:
                     s = runner.session(*fmus)
                     t0 = time.perf_counter()
-                    warm[key] = s.prefix(key, check_case_values(sweep, controller, {}), sweep.stop_time,
-                                         sweep.step, sweep.warm_start_until)
+                    warm[key] = s.prefix(
+                        key,
+                        check_case_values(sweep, controller, {}),
+                        sweep.stop_time,
+                        sweep.step,
+                        sweep.warm_start_until,
+                    )
                 except CosimError as e:
-                    runner.drop_session(*fmus)
+                    if s is not None:
+                        runner.drop_session(s)
                     _note(notes, f"cold-starting the {controller} cases: the warm-start prefix failed: {e}")
                     continue
-                print(f"batch: warm start ({controller}): prefix [0, {sweep.warm_start_until:g}] s simulated "
-                      f"once in {time.perf_counter() - t0:.2f} s; states "
-                      f"{', '.join(f'{r} {len(b)} B' for r, b in warm[key].states.items())}", file=sys.stderr)
+                print(
+                    f"batch: warm start ({controller}): prefix [0, {sweep.warm_start_until:g}] s simulated "
+                    f"once in {time.perf_counter() - t0:.2f} s; states "
+                    f"{', '.join(f'{r} {len(b)} B' for r, b in warm[key].states.items())}",
+                    file=sys.stderr,
+                )
                 for t in tasks:
                     if t["controller"] == controller:
                         t["warm"] = key
-            runner._WARM.update(warm)
+            runner.add_warm_starts(warm)
 
     try:
         if serial or not tasks:
@@ -234,7 +254,42 @@ def run_sweep(
                 r = runner.run_case(t)
                 emit(r["row"], r["trace"])
         else:
-            _run_dask(tasks, emit, assets, warm, scheduler, n_workers, retries, connect_timeout, notes)
+
+            def lost(worker: str, running: list[dict]) -> None:
+                _note(
+                    notes,
+                    f"lost worker {worker}: {len(running)} running case(s) rescheduled "
+                    "on the other workers; the sweep goes on",
+                )
+
+            def cluster_failure(t: dict, error: str) -> None:
+                emit(
+                    {
+                        "case_id": t["id"],
+                        "index": t["index"],
+                        "status": "error",
+                        "error": error,
+                        "warm_start": bool(t["warm"]),
+                        "wall_time_s": 0.0,
+                        "worker": "",
+                        "pid": "",
+                    }
+                )
+
+            cluster.run_tasks(
+                runner.run_case,
+                tasks,
+                lambda t: f"batch-case-{t['id']}",
+                lambda r: emit(r["row"], r["trace"]),
+                cluster_failure,
+                runner.BatchAssets(assets, warm),
+                scheduler,
+                n_workers,
+                connect_timeout,
+                retries,
+                on_lost_worker=lost,
+                tls=tls,
+            )
     finally:
         writer.close()
 
@@ -243,120 +298,24 @@ def run_sweep(
     if plot and all_rows:
         from . import plot as plot_mod
 
-        plot_mod.summary(all_rows, sweep.names, metric, out / "summary.png",
-                         title=f"{', '.join(sweep.controllers)}: {Path(sweep.source).name}",
-                         units=plot_mod.units_of(sweep.variables, sweep.names))
-    return Outcome(results_path, len(cases), skipped, len(written), sum(r["status"] != "ok" for r in written),
-                   bool(warm), time.perf_counter() - t_wall, notes, written, all_rows, metric)
-
-
-@contextlib.contextmanager
-def _sigint_ignored():
-    """SIGINT ignored in this block (main thread only): processes started here inherit it,
-    and cleanup is not broken off by a second Ctrl-C."""
-    if sys.platform == "win32" or signal.getsignal(signal.SIGINT) is None:  # pragma: no cover
-        yield
-        return
-    try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread: leave signals alone
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-
-
-def _connect(scheduler: str, timeout: float):
-    """A Client of the scheduler at `scheduler`, with the cluster checked: ConfigError when the
-    address is bad or nothing answers within `timeout` s, CosimError when the cluster cannot run
-    this package's tasks (not installed on the scheduler or on workers) or has no worker."""
-    from distributed import Client
-
-    quiet = logging.getLogger("distributed")
-    level = quiet.level
-    quiet.setLevel(logging.CRITICAL)  # the failure is reported below, in one line
-    try:
-        client = Client(scheduler, timeout=timeout)
-    except (OSError, TimeoutError, ValueError, TypeError) as e:
-        raise ConfigError(f"cannot connect to the scheduler {scheduler!r} within {timeout:g} s "
-                          f"(--connect-timeout): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}") from None
-    finally:
-        quiet.setLevel(level)
-    try:
-        try:
-            client.wait_for_workers(1, timeout=timeout)
-        except TimeoutError:
-            raise CosimError(f"the scheduler {scheduler} has no worker (waited {timeout:g} s, --connect-timeout)") from None
-        def import_error() -> str:  # nested, so cloudpickle sends it by value: no aerialfmu needed there
-            import importlib
-
-            try:
-                importlib.import_module("aerialfmu.batch.runner")
-                return ""
-            except Exception as e:  # noqa: BLE001 - reported below
-                return f"{type(e).__name__}: {e}"
-
-        where = {"scheduler": client.run_on_scheduler(import_error), **client.run(import_error)}
-        missing = {w: e for w, e in where.items() if e}
-        if missing:
-            w, e = next(iter(missing.items()))
-            raise CosimError(f"{len(missing)} of {len(where)} cluster processes (scheduler and workers) cannot import "
-                             f"aerialfmu ({w}: {e}): install this package in the environment that runs "
-                             "`dask scheduler` and `dask worker` (README, 'Batch sweeps on Dask')")
-    except BaseException:
-        client.close()
-        raise
-    return client
-
-
-def _run_dask(tasks, emit, assets, warm, scheduler, n_workers, retries, connect_timeout, notes) -> None:
-    from distributed import Client, LocalCluster, as_completed
-
-    cluster = None
-    if scheduler:
-        client = _connect(scheduler, connect_timeout)
-    else:
-        with _sigint_ignored():  # the worker processes inherit SIG_IGN: Ctrl-C is ours to handle
-            cluster = LocalCluster(n_workers=n_workers or _cores(), threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
-        client = Client(cluster, timeout=connect_timeout)
-    plugin = runner.BatchAssets(assets, warm)
-    by_key = {}
-    try:
-        def worker_removed(event) -> None:
-            _, msg = event
-            if msg.get("action") == "remove-worker" and not msg.get("expected"):
-                lost = [by_key[k]["id"] for k in msg.get("processing-tasks", ()) if k in by_key]
-                _note(notes, f"lost worker {msg.get('worker')}: {len(lost)} running case(s) rescheduled "
-                             "on the other workers; the sweep goes on")
-
-        client.subscribe_topic("all", worker_removed)
-        client.register_plugin(plugin, name=plugin.name)
-        futures = []
-        for t in tasks:
-            f = client.submit(runner.run_case, t, key=f"batch-case-{t['id']}-{plugin.nonce}", retries=retries,
-                              pure=False)
-            by_key[f.key] = t
-            futures.append(f)
-        for f in as_completed(futures):
-            t = by_key[f.key]
-            try:
-                r = f.result()
-                emit(r["row"], r["trace"])
-            except Exception as e:  # noqa: BLE001 - KilledWorker, lost data, ...: failures are data
-                emit({"case_id": t["id"], "index": t["index"], "status": "error",
-                      "error": f"task failed on the cluster: {type(e).__name__}: {e}",
-                      "warm_start": bool(t["warm"]), "wall_time_s": 0.0, "worker": "", "pid": ""})
-            f.release()
-    finally:
-        with _sigint_ignored():
-            with contextlib.suppress(Exception):
-                client.unsubscribe_topic("all")
-                client.unregister_worker_plugin(plugin.name)
-            with contextlib.suppress(Exception):
-                client.close()
-            if cluster is not None:
-                with contextlib.suppress(Exception):
-                    cluster.close()
+        plot_mod.summary(
+            all_rows,
+            sweep.names,
+            metric,
+            out / "summary.png",
+            title=f"{', '.join(sweep.controllers)}: {Path(sweep.source).name}",
+            units=plot_mod.units_of(sweep.variables, sweep.names),
+        )
+    return Outcome(
+        results_path,
+        len(cases),
+        skipped,
+        len(written),
+        sum(r["status"] != "ok" for r in written),
+        bool(warm),
+        time.perf_counter() - t_wall,
+        notes,
+        written,
+        all_rows,
+        metric,
+    )
