@@ -35,6 +35,7 @@ import time
 
 import numpy as np
 import pytest
+from helpers.docs import marked_block
 from helpers.tls_certs import make_cluster_certs, tls_args
 from helpers.tls_certs import security as tls_security
 
@@ -44,7 +45,6 @@ from aerialfmu.batch import sweep as sweep_mod
 from aerialfmu.batch.cluster import Tls
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.errors import ConfigError
-from helpers.docs import marked_block
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"

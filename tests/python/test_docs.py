@@ -6,8 +6,9 @@
 - Every block marked `<!-- tested: NAME -->` is read by some test under tests/ through
   `marked_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
   are not checked.
-- The README's FMPy and Python API blocks, and the generic master's of docs/masters.md, run as written (in a folder whose dist/ is a fresh
-  `fmu-pack build` and whose examples/ is the repository's).
+- The README's FMPy and Python API blocks, and the generic master's of docs/masters.md, run as
+  written (in a folder whose dist/ is a fresh `fmu-pack build` and whose examples/ is the
+  repository's).
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ import subprocess
 import sys
 
 import pytest
-
 from helpers.docs import REPO, anchors, blocks, links, marked_block, pages, slug
 
 TESTS = REPO / "tests"

@@ -20,9 +20,23 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 INDEX = "documentation/index.html"
-LICENSES = {"documentation/licenses/LICENSE-MIT": "LICENSE-MIT", "documentation/licenses/LICENSE-APACHE": "LICENSE-APACHE"}
-COLUMNS = ["name", "valueReference", "causality", "variability", "initial", "type", "unit", "min", "max", "start",
-           "description"]
+LICENSES = {
+    "documentation/licenses/LICENSE-MIT": "LICENSE-MIT",
+    "documentation/licenses/LICENSE-APACHE": "LICENSE-APACHE",
+}
+COLUMNS = [
+    "name",
+    "valueReference",
+    "causality",
+    "variability",
+    "initial",
+    "type",
+    "unit",
+    "min",
+    "max",
+    "start",
+    "description",
+]
 STANDARDS = pytest.mark.parametrize("folder", [".", "fmi3"], ids=["fmi2", "fmi3"])
 
 
@@ -81,15 +95,39 @@ def description_rows(xml: bytes, version: str) -> list[list[str]]:
     if version == "2.0":
         for sv in root.find("ModelVariables"):
             (typed,) = list(sv)
-            rows.append([sv.get("name"), sv.get("valueReference"), sv.get("causality"), sv.get("variability"),
-                         sv.get("initial", ""), typed.tag, typed.get("unit", ""), typed.get("min", ""),
-                         typed.get("max", ""), typed.get("start", ""), sv.get("description", "")])
+            rows.append(
+                [
+                    sv.get("name"),
+                    sv.get("valueReference"),
+                    sv.get("causality"),
+                    sv.get("variability"),
+                    sv.get("initial", ""),
+                    typed.tag,
+                    typed.get("unit", ""),
+                    typed.get("min", ""),
+                    typed.get("max", ""),
+                    typed.get("start", ""),
+                    sv.get("description", ""),
+                ]
+            )
     else:
         units = {t.get("name"): t.get("unit") for t in root.find("TypeDefinitions")}
         for v in root.find("ModelVariables"):
-            rows.append([v.get("name"), v.get("valueReference"), v.get("causality"), v.get("variability"),
-                         v.get("initial", ""), v.tag, units.get(v.get("declaredType"), ""), v.get("min", ""),
-                         v.get("max", ""), v.get("start", ""), v.get("description", "")])
+            rows.append(
+                [
+                    v.get("name"),
+                    v.get("valueReference"),
+                    v.get("causality"),
+                    v.get("variability"),
+                    v.get("initial", ""),
+                    v.tag,
+                    units.get(v.get("declaredType"), ""),
+                    v.get("min", ""),
+                    v.get("max", ""),
+                    v.get("start", ""),
+                    v.get("description", ""),
+                ]
+            )
     return rows
 
 

@@ -25,7 +25,11 @@ FMUTOOL = pathlib.Path(sys.executable).with_name("fmutool")
 
 
 # The documentation entries after the binaries (tests/python/test_fmu_documentation.py checks them).
-DOCUMENTATION = ["documentation/index.html", "documentation/licenses/LICENSE-MIT", "documentation/licenses/LICENSE-APACHE"]
+DOCUMENTATION = [
+    "documentation/index.html",
+    "documentation/licenses/LICENSE-MIT",
+    "documentation/licenses/LICENSE-APACHE",
+]
 
 # (folder under dist/ and modelDescription/, binaries platform folder, FMI version)
 STANDARDS = pytest.mark.parametrize(

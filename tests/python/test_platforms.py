@@ -62,13 +62,14 @@ def drivers(tmp_path_factory) -> dict[str, pathlib.Path]:
         exe = out / (compiler + (".exe" if "mingw" in compiler else ""))
         if not exe.exists():
             libs = [] if "mingw" in compiler else ["-ldl"]
-            subprocess.run([compiler, "-std=c11", "-O2", "-Wall", "-Werror", "-o", str(exe), str(DRIVER_SOURCE), *libs],
-                           check=True)
+            subprocess.run(
+                [compiler, "-std=c11", "-O2", "-Wall", "-Werror", "-o", str(exe), str(DRIVER_SOURCE), *libs], check=True
+            )
         built[platform] = exe
     return built
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def unpacked(fmu: pathlib.Path, root: pathlib.Path) -> pathlib.Path:
     target = root / f"{fmu.parent.name}-{fmu.stem}"
     if not target.exists():
@@ -117,8 +118,9 @@ def run_loop(platform: str, dist, tmp, drivers, controller: str, stop=40.0, save
     config = tmp / f"{platform}-{controller}-{os.getpid()}-{len(list(tmp.iterdir()))}.cfg"
     config.write_text("\n".join(lines) + "\n")
     runner = PLATFORMS[platform][3]
-    proc = subprocess.run([*runner, str(drivers[platform]), platform_path(platform, config)],
-                          capture_output=True, text=True, timeout=600)
+    proc = subprocess.run(
+        [*runner, str(drivers[platform]), platform_path(platform, config)], capture_output=True, text=True, timeout=600
+    )
     assert proc.returncode == 0, f"{platform}: driver failed ({proc.returncode}):\n{proc.stderr[-3000:]}"
     out = proc.stdout
     assert out.count("\nrow ") + out.startswith("row ") >= 1 and "hash " in out, out[-2000:]
@@ -246,8 +248,19 @@ def elf_exports(so: pathlib.Path) -> set[str]:
 
 # Windows system DLLs a Windows 10 machine has; nothing else may be imported (no mingw runtime
 # DLL that a user would have to install).
-SYSTEM_DLLS = {"kernel32.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll", "bcryptprimitives.dll", "advapi32.dll",
-               "msvcrt.dll", "api-ms-win-core-synch-l1-2-0.dll", "bcrypt.dll", "shell32.dll", "ole32.dll"}
+SYSTEM_DLLS = {
+    "kernel32.dll",
+    "ntdll.dll",
+    "userenv.dll",
+    "ws2_32.dll",
+    "bcryptprimitives.dll",
+    "advapi32.dll",
+    "msvcrt.dll",
+    "api-ms-win-core-synch-l1-2-0.dll",
+    "bcrypt.dll",
+    "shell32.dll",
+    "ole32.dll",
+}
 
 
 @pytest.mark.parametrize("fmi", [2, 3])

@@ -52,7 +52,7 @@ def blocks(page: pathlib.Path) -> list[Block]:
         j = i + 1
         while j < len(lines) and not lines[j].startswith(fence):
             j += 1
-        out.append(Block(language, "\n".join(lines[i + 1:j]) + "\n", i + 1, marker.group(1) if marker else None))
+        out.append(Block(language, "\n".join(lines[i + 1 : j]) + "\n", i + 1, marker.group(1) if marker else None))
         i = j + 1
     return out
 
@@ -106,8 +106,10 @@ def slug(heading: str) -> str:
 
 def headings(page: pathlib.Path) -> list[str]:
     """The ATX headings (`#` to `######`) of a page, outside code blocks."""
-    return [m.group(2).strip().rstrip("#").strip()
-            for m in re.finditer(r"^(#{1,6})\s+(.+)$", prose(page.read_text()), flags=re.M)]
+    return [
+        m.group(2).strip().rstrip("#").strip()
+        for m in re.finditer(r"^(#{1,6})\s+(.+)$", prose(page.read_text()), flags=re.M)
+    ]
 
 
 def anchors(page: pathlib.Path) -> set[str]:
