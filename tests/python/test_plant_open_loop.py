@@ -1,12 +1,12 @@
 """The packaged plant FMU through FMPy, open loop, against the plant model driven directly in
 Rust (`cargo run --example open_loop -p aerial-manipulator`): the same inputs (functions of
-time, held over each step), 12 s at 1 ms so that the eq. (26) arm motion starts at 10 s. The
+time, held over each step; the example prints the ones it applied and the FMU gets exactly
+those), 12 s at 1 ms so that the eq. (26) arm motion starts at 10 s. The
 FMU steps from its own time and computes exactly what the model computes: bit for bit.
 """
 
 from __future__ import annotations
 
-import math
 import os
 import pathlib
 import subprocess
@@ -39,16 +39,6 @@ COLUMNS = [
 STOP, H = 12.0, 1e-3
 
 
-def inputs_at(t: float) -> list[float]:
-    """The same functions as `inputs_at` in fmu-plant/model/examples/open_loop.rs."""
-    return [
-        32.9 + 0.3 * math.sin(1.3 * t),
-        0.002 * math.sin(0.7 * t),
-        -0.93 * max(math.sin(0.2 * t), 0.0) * 0.01,
-        0.001 * math.cos(0.5 * t),
-    ]
-
-
 def rust_model() -> np.ndarray:
     proc = subprocess.run(
         [
@@ -73,7 +63,7 @@ def rust_model() -> np.ndarray:
     return np.array([[float(v) for v in line.split()] for line in proc.stdout.splitlines()])
 
 
-def fmpy_run(fmu_path: pathlib.Path) -> np.ndarray:
+def fmpy_run(fmu_path: pathlib.Path, applied_inputs: np.ndarray) -> np.ndarray:
     md = read_model_description(str(fmu_path))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     unzip = extract(str(fmu_path))
@@ -88,8 +78,8 @@ def fmpy_run(fmu_path: pathlib.Path) -> np.ndarray:
     outputs = [vr[n] for n in COLUMNS]
     rows = []
     t = 0.0
-    for _ in range(round(STOP / H)):
-        fmu.setReal(inputs, inputs_at(t))
+    for k in range(round(STOP / H)):
+        fmu.setReal(inputs, list(applied_inputs[k]))
         fmu.doStep(t, H)
         t += H
         rows.append([t] + fmu.getReal(outputs))
@@ -99,8 +89,10 @@ def fmpy_run(fmu_path: pathlib.Path) -> np.ndarray:
 
 
 def test_fmpy_open_loop_equals_the_rust_model(dist):
-    direct = rust_model()
-    through_fmpy = fmpy_run(pathlib.Path(dist) / "AerialManipulator.fmu")
+    direct_with_inputs = rust_model()
+    direct, applied_inputs = direct_with_inputs[:, : 1 + len(COLUMNS)], direct_with_inputs[:, 1 + len(COLUMNS) :]
+    assert applied_inputs.shape == (round(STOP / H), 4)
+    through_fmpy = fmpy_run(pathlib.Path(dist) / "AerialManipulator.fmu", applied_inputs)
     assert direct.shape == through_fmpy.shape == (round(STOP / H), 1 + len(COLUMNS))
     # The arm moved and the UAV reacted: the comparison is not of constants.
     assert np.ptp(direct[:, COLUMNS.index("tau_cd_y") + 1]) > 0.1

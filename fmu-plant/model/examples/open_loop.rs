@@ -4,13 +4,14 @@
 //! Usage: `open_loop STOP_TIME STEP`; thrust and torques are the deterministic functions of
 //! time in [`inputs_at`] (held over each step, taken at its start); the default parameters
 //! (eq. (26) arm motion from 10 s). Output: one line per step after the step,
-//! `t x y z vx vy vz phi theta psi p q r F_cd_x F_cd_y F_cd_z tau_cd_x tau_cd_y tau_cd_z`,
-//! floats in shortest round-trip form.
+//! `t x y z vx vy vz phi theta psi p q r F_cd_x F_cd_y F_cd_z tau_cd_x tau_cd_y tau_cd_z
+//! F tau_x tau_y tau_z` (the last four: the inputs held over that step, which the pytest feeds
+//! the FMU), floats in shortest round-trip form.
 
 use aerial_manipulator::{InitialState, Inputs, Params, Plant};
 use nalgebra::Vector3;
 
-/// Inputs at time `t`: hover thrust plus small oscillations (also written in the pytest).
+/// Inputs at time `t`: hover thrust plus small oscillations.
 fn inputs_at(t: f64) -> Inputs {
     Inputs {
         thrust: 32.9 + 0.3 * libm::sin(1.3 * t),
@@ -34,7 +35,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     use std::io::Write;
     let mut t = 0.0;
     for _ in 0..n {
-        plant.step(t, h, &inputs_at(t), None)?;
+        let inputs = inputs_at(t);
+        plant.step(t, h, &inputs, None)?;
         t += h;
         let v: Vec<f64> = [
             plant.position_world().as_slice(),
@@ -43,6 +45,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             plant.omega_body().as_slice(),
             plant.f_cd_world().as_slice(),
             plant.tau_cd_body().as_slice(),
+            &[inputs.thrust],
+            inputs.torque_body.as_slice(),
         ]
         .concat();
         write!(out, "{t:?}")?;
