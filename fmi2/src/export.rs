@@ -12,7 +12,7 @@
 #[macro_export]
 macro_rules! export_fmus {
     ($($model:ty),+ $(,)?) => {
-        static FMI2_MODELS: &[$crate::ModelEntry] = &[$($crate::ModelEntry::of::<$model>()),+];
+        static FMI2_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
 
         $crate::__export_functions!();
 
@@ -58,8 +58,8 @@ macro_rules! export_fmus {
         }
 
         /// The model descriptions this library serves, for tests.
-        pub fn fmi2_descriptions() -> Vec<Result<$crate::ModelDescription, String>> {
-            vec![$($crate::describe::<$model>()),+]
+        pub fn fmi2_descriptions() -> Vec<Result<$crate::__core::ModelDescription, String>> {
+            vec![$($crate::__core::describe::<$model>()),+]
         }
     };
 }

@@ -1,53 +1,38 @@
-//! The C boundary: the only module with `unsafe`. Every entry point has the same three parts:
-//! the panic/NULL boundary, checked arguments, one safe call. Status is converted to
-//! `fmi2Status` in [`boundary`] only. The `export_fmus!` macro forwards the 34 exported
+//! The FMI 2.0 C boundary. Every entry point has the same three parts: the panic/NULL
+//! boundary, checked arguments, one safe call into the core. Status is converted to
+//! `fmi2Status` in [`status`] only. The `export_fmus!` macro forwards the 34 exported
 //! `fmi2*` symbols to these functions.
 #![allow(unsafe_code)]
 
-use std::ffi::{CStr, c_char, c_int};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::path::PathBuf;
+use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
+use fmi_core::{AnyInstance, Fault, FmiResult, ModelEntry, StateHandle, Status, resource_directory};
+use std::ffi::{c_char, c_int};
 
-use crate::instance::{AnyInstance, Instance, StateHandle};
+use crate::logging::logger;
 use crate::types::*;
-use crate::{Fault, FmiResult, FmiState, Function, Logger, Model, ModelDescription, Status, describe};
+use crate::{Function, State};
 
-/// One model a library can instantiate, found by its GUID (FMI 3.0: its instantiationToken,
-/// the same string).
-#[derive(Debug, Clone, Copy)]
-pub struct ModelEntry {
-    describe: fn() -> Result<ModelDescription, String>,
-    create: fn(String, Logger, Option<PathBuf>) -> Box<dyn AnyInstance>,
-}
-
-impl ModelEntry {
-    pub const fn of<M: Model>() -> Self {
-        fn create<M: Model>(guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
-            Box::new(Instance::<M>::new(guid, logger, resources))
-        }
-        Self { describe: describe::<M>, create: create::<M> }
-    }
-
-    /// The model's description (its GUID, variables, ...).
-    pub fn describe(&self) -> Result<ModelDescription, String> {
-        (self.describe)()
-    }
-
-    /// A new instance of the model, in state Instantiated.
-    pub fn create(&self, guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
-        (self.create)(guid, logger, resources)
-    }
-
-    fn guid(&self) -> Result<String, String> {
-        self.describe().map(|d| d.guid)
+/// `fmi2Status` of a core status: the one conversion.
+pub const fn status(status: Status) -> fmi2Status {
+    match status {
+        Status::Ok => 0,
+        Status::Warning => 1,
+        Status::Discard => 2,
+        Status::Error => 3,
+        Status::Fatal => 4,
+        Status::Pending => 5,
     }
 }
 
-/// What `fmi2Component` points to. The tag catches a pointer that is not one of ours
-/// (an FMU state, a freed or foreign object) in the common cases.
+/// What `fmi2Component` points to, behind the tag of [`Handle`].
 struct Component {
-    tag: u64,
     instance: Box<dyn AnyInstance>,
+}
+
+impl fmi_abi::Instance for Component {
+    fn core(&mut self) -> &mut dyn AnyInstance {
+        &mut *self.instance
+    }
 }
 
 const COMPONENT_TAG: u64 = 0x464d_4932_4953_4e54; // "FMI2ISNT"
@@ -60,56 +45,8 @@ pub fn get_version() -> fmi2String {
     c"2.0".as_ptr()
 }
 
-/// The text of a caught panic's payload.
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic payload".to_string())
-}
-
-/// Reads a C string argument; `None` for NULL.
-///
-/// # Safety
-/// `s` is NULL or a NUL-terminated string valid for the duration of the call.
-pub unsafe fn c_str<'a>(s: fmi2String) -> Option<std::borrow::Cow<'a, str>> {
-    // SAFETY: the caller guarantees a NUL-terminated string when non-NULL.
-    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy())
-}
-
-/// A slice from a C array argument; `n == 0` accepts NULL.
-///
-/// # Safety
-/// `ptr` is NULL or points to `n` valid elements for the duration of the call.
-pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, name: &str) -> FmiResult<&'a [T]> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if ptr.is_null() {
-        return Err(Fault::error(format!("argument {name} is NULL but its length is {n}")));
-    }
-    // SAFETY: non-NULL, and the caller guarantees n elements.
-    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
-}
-
-/// A mutable slice from a C output array argument; `n == 0` accepts NULL.
-///
-/// # Safety
-/// `ptr` is NULL or points to `n` writable elements, not aliased, for the duration of the call.
-pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, name: &str) -> FmiResult<&'a mut [T]> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if ptr.is_null() {
-        return Err(Fault::error(format!("argument {name} is NULL but its length is {n}")));
-    }
-    // SAFETY: non-NULL, and the caller guarantees n writable elements.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
-}
-
-/// The boundary around every instance function: NULL and tag check, calling-sequence check,
-/// unwinding caught, faults logged and converted to `fmi2Status`.
+/// The boundary around every instance function: NULL and tag check, then the shared
+/// [`fmi_abi::call`] with this standard's calling-sequence table; the status becomes `fmi2Status`.
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by [`instantiate`] and not yet freed.
@@ -118,52 +55,20 @@ unsafe fn boundary(
     function: Function,
     body: impl FnOnce(&mut dyn AnyInstance) -> FmiResult,
 ) -> fmi2Status {
-    if c.is_null() {
-        return Status::Error.to_c();
-    }
-    // SAFETY: non-NULL and, by the caller's contract, a live Component created by instantiate;
-    // the tag is read through the raw pointer before any reference to the Component exists.
-    if unsafe { (*(c as *const Component)).tag } != COMPONENT_TAG {
-        return Status::Error.to_c();
-    }
-    // SAFETY: as above; FMI forbids concurrent calls on one instance, so this is the only
-    // reference for the duration of the call.
-    let component = unsafe { &mut *(c as *mut Component) };
-    let instance = &mut *component.instance;
-    let state = instance.fmi_state();
-    if !function.allowed_states().contains(state) {
-        let fault =
-            Fault::error(format!("Illegal call sequence: {} is not allowed in state {state:?}", function.c_name()));
-        if state == FmiState::Fatal {
-            instance.logger().log(
-                Status::Error,
-                "logStatusError",
-                &format!("{}: {}", function.c_name(), fault.message),
-            );
-        } else {
-            instance.record_fault(function, &fault);
-        }
-        return fault.status.to_c();
-    }
-    instance.logger().log(Status::Ok, "logCalls", function.c_name());
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
-        Ok(Ok(())) => Status::Ok.to_c(),
-        Ok(Err(fault)) => {
-            instance.record_fault(function, &fault);
-            fault.status.to_c()
-        }
-        Err(payload) => {
-            // The instance goes to Error: its model data may be inconsistent, and only
-            // fmi2Reset or fmi2SetFMUstate (which replace all of it) make it usable again.
-            let message = format!(
-                "panic in model code: {}; the instance needs fmi2Reset or fmi2SetFMUstate",
-                panic_message(&*payload)
-            );
-            // Logging goes through the importer's C callback; guard it too.
-            let _ = catch_unwind(AssertUnwindSafe(|| instance.record_fault(function, &Fault::error(message))));
-            Status::Error.to_c()
-        }
-    }
+    // SAFETY: the caller's contract.
+    let Some(component) = (unsafe { Handle::<Component>::from_raw(c, COMPONENT_TAG) }) else {
+        return status(Status::Error);
+    };
+    let state = State::of(component.instance.state());
+    let call = Call {
+        c_name: function.c_name(),
+        is_do_step: function == Function::DoStep,
+        allowed: function.allowed_states().contains(state),
+        fatal: state == State::Fatal,
+        recovery: "fmi2Reset or fmi2SetFMUstate",
+    };
+    let illegal = || format!("Illegal call sequence: {} is not allowed in state {state:?}", function.c_name());
+    status(fmi_abi::call(component, call, illegal, |c| body(&mut *c.instance)))
 }
 
 /// `fmi2Instantiate`: validates the arguments, picks the model by GUID.
@@ -183,13 +88,13 @@ pub unsafe fn instantiate(
 ) -> fmi2Component {
     // SAFETY: NULL or a valid fmi2CallbackFunctions per the standard; copied, not kept.
     let callbacks = unsafe { functions.as_ref() }.copied();
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    guard(std::ptr::null_mut(), || {
         // SAFETY: NULL or NUL-terminated strings per the standard.
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
-        let logger = Logger::new(callbacks.as_ref(), if name.is_empty() { "?" } else { &name }, logging_on != 0);
+        let logger = logger(callbacks.as_ref(), if name.is_empty() { "?" } else { &name }, logging_on != 0);
         let fail = |message: String| {
             logger.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
-            None
+            std::ptr::null_mut()
         };
         if name.is_empty() {
             return fail("instanceName must be a non-empty string".into());
@@ -207,45 +112,14 @@ pub unsafe fn instantiate(
                     let location = unsafe { c_str(fmu_resource_location) };
                     let resources = location.as_deref().and_then(resource_directory);
                     let instance = entry.create(g, logger, resources);
-                    return Some(Box::new(Component { tag: COMPONENT_TAG, instance }));
+                    return Handle::into_raw(COMPONENT_TAG, Component { instance });
                 }
                 Ok(g) => known.push(g),
                 Err(e) => return fail(format!("model description is inconsistent: {e}")),
             }
         }
         fail(format!("fmuGUID {guid} does not match this FMU (expected {})", known.join(" or ")))
-    }));
-    match result {
-        Ok(Some(component)) => Box::into_raw(component) as fmi2Component,
-        _ => std::ptr::null_mut(),
-    }
-}
-
-/// The directory of an `fmuResourceLocation` URI: `file:///p`, `file://localhost/p`,
-/// `file:/p`, percent-decoded. Anything else: no resource directory.
-pub fn resource_directory(uri: &str) -> Option<PathBuf> {
-    let path = uri
-        .strip_prefix("file://localhost/")
-        .or_else(|| uri.strip_prefix("file:///"))
-        .or_else(|| uri.strip_prefix("file:/"))
-        .map(|rest| format!("/{rest}"))?;
-    let bytes = path.as_bytes();
-    let mut decoded = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        let hex = |b: u8| (b as char).to_digit(16);
-        match (bytes[i], bytes.get(i + 1).and_then(|&b| hex(b)), bytes.get(i + 2).and_then(|&b| hex(b))) {
-            (b'%', Some(hi), Some(lo)) => {
-                decoded.push((hi * 16 + lo) as u8);
-                i += 3;
-            }
-            (b, _, _) => {
-                decoded.push(b);
-                i += 1;
-            }
-        }
-    }
-    String::from_utf8(decoded).ok().map(PathBuf::from)
+    })
 }
 
 /// `fmi2FreeInstance`: NULL-safe, always allowed; frees the instance and its FMU states.
@@ -253,19 +127,8 @@ pub fn resource_directory(uri: &str) -> Option<PathBuf> {
 /// # Safety
 /// `c` is NULL or a live pointer returned by [`instantiate`]; it is invalid afterwards.
 pub unsafe fn free_instance(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    // SAFETY: a live Component from Box::into_raw in instantiate (caller's contract).
-    if unsafe { (*(c as *const Component)).tag } != COMPONENT_TAG {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: as above; ownership returns to Rust exactly once.
-        let mut component = unsafe { Box::from_raw(c as *mut Component) };
-        component.tag = 0;
-        drop(component);
-    }));
+    // SAFETY: the caller's contract.
+    unsafe { Handle::<Component>::free(c, COMPONENT_TAG) }
 }
 
 /// # Safety
@@ -301,7 +164,7 @@ pub unsafe fn setup_experiment(
 ) -> fmi2Status {
     unsafe {
         boundary(c, Function::SetupExperiment, |i| {
-            i.setup_experiment(
+            i.set_experiment(
                 (tolerance_defined != 0).then_some(tolerance),
                 start_time,
                 (stop_time_defined != 0).then_some(stop_time),
@@ -334,7 +197,7 @@ pub unsafe fn get_real(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe { boundary(c, Function::GetReal, |i| i.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)) }
+    unsafe { boundary(c, Function::GetReal, |i| i.get_float64(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?)) }
 }
 
 /// # Safety
@@ -346,7 +209,7 @@ pub unsafe fn get_integer(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        boundary(c, Function::GetInteger, |i| i.get_integer(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+        boundary(c, Function::GetInteger, |i| i.get_int32(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
     }
 }
 
@@ -404,7 +267,7 @@ pub unsafe fn set_real(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { boundary(c, Function::SetReal, |i| i.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)) }
+    unsafe { boundary(c, Function::SetReal, |i| i.set_float64(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)) }
 }
 
 /// # Safety
@@ -415,7 +278,7 @@ pub unsafe fn set_integer(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    unsafe { boundary(c, Function::SetInteger, |i| i.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)) }
+    unsafe { boundary(c, Function::SetInteger, |i| i.set_int32(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?)) }
 }
 
 /// # Safety

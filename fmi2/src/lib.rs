@@ -1,34 +1,25 @@
-//! A generic, safe FMI 2.0 Co-Simulation export layer.
+//! The FMI 2.0 Co-Simulation boundary over the version-neutral [`fmi_core`].
 //!
-//! A model implements [`Model`] (a variable table plus step functions, no FMI types) and a
-//! library exports it with one line, `fmi2::export_fmus!(MyModel);`. The layer provides the
-//! 34 `fmi2*` functions, the calling-sequence state machine, the panic/NULL boundary,
-//! logging, FMU state (get/set/serialize) and the data behind modelDescription.xml.
+//! This crate holds only what is FMI 2.0's: its C types ([`types`]), its states and
+//! calling-sequence table ([`State`], [`Function`]), its logger callback, the C boundary
+//! ([`ffi`]), the export macro and the table of typed function pointers ([`Api`]) for
+//! in-process tests. A library exports a model with one line:
 //!
-//! This is the only crate of the workspace with `unsafe` code, all of it in `ffi.rs` and
-//! `logging.rs`.
+//! ```ignore
+//! fmi2::export_fmus!(my_models::Oscillator);
+//! ```
+//!
+//! Its `unsafe` code is in `ffi.rs`, `logging.rs` and the exported functions of `export.rs`.
 
 pub mod api;
-pub mod description;
-pub mod example;
 mod export;
 pub mod ffi;
-mod instance;
 mod logging;
-mod model;
-pub mod serialization;
 mod state_machine;
-mod status;
-pub mod substeps;
 pub mod types;
-mod variables;
 
 pub use api::Api;
-pub use description::{ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
-pub use ffi::ModelEntry;
-pub use instance::AnyInstance;
-pub use logging::{LOG_CATEGORIES, LogSink, Logger};
-pub use model::{DefaultExperiment, Model, ModelInfo};
-pub use state_machine::{FmiState, Function, StateSet};
-pub use status::{Fault, FmiResult, ModelError, Status};
-pub use variables::{Accessor, BaseType, Causality, Initial, Variability, Variable};
+pub use state_machine::{Function, State, StateSet};
+
+#[doc(hidden)]
+pub use fmi_core as __core;

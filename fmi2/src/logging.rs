@@ -1,28 +1,11 @@
-//! Logging through the importer's callback, with declared categories.
+//! The importer's `fmi2CallbackLogger` as the core's [`LogSink`].
 
-use std::ffi::{CStr, CString};
+use std::ffi::CStr;
 
-use crate::{
-    Status,
-    types::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String},
-};
+use fmi_core::{LogSink, Logger, Status};
 
-/// The log categories declared in modelDescription.xml and accepted by `fmi2SetDebugLogging`.
-pub const LOG_CATEGORIES: [(&str, &str); 6] = [
-    ("logStatusWarning", "Warnings"),
-    ("logStatusDiscard", "Discarded calls"),
-    ("logStatusError", "Errors: illegal calls, bad arguments, model failures"),
-    ("logStatusFatal", "Fatal errors: the instance is unusable"),
-    ("logCalls", "Every FMI function call with its arguments"),
-    ("logModel", "Messages from the model"),
-];
-
-/// The importer's log callback behind one standard's ABI (FMI 2.0 here; the `fmi3` crate has
-/// its own), so model code logs through [`Logger`] whichever standard it is exported to.
-pub trait LogSink: Send + std::fmt::Debug {
-    /// Hands one message to the importer. `status` is the standard-neutral [`Status`].
-    fn send(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
-}
+use crate::ffi::status;
+use crate::types::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 
 /// The FMI 2.0 `fmi2CallbackLogger` with its componentEnvironment.
 #[derive(Debug)]
@@ -38,7 +21,7 @@ struct Fmi2Sink {
 unsafe impl Send for Fmi2Sink {}
 
 impl LogSink for Fmi2Sink {
-    fn send(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr) {
+    fn send(&self, instance_name: &CStr, s: Status, category: &CStr, message: &CStr) {
         // SAFETY: the callback is the importer's fmi2CallbackLogger; every string is a valid
         // NUL-terminated C string that outlives the call; the format "%s" consumes exactly
         // one `char*` argument, so a '%' inside the message is printed, not interpreted.
@@ -47,7 +30,7 @@ impl LogSink for Fmi2Sink {
             (self.callback)(
                 self.environment,
                 instance_name.as_ptr(),
-                status.to_c(),
+                status(s),
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 message.as_ptr(),
@@ -56,102 +39,11 @@ impl LogSink for Fmi2Sink {
     }
 }
 
-const WARNING_CATEGORY: &str = "logStatusWarning";
-
-/// Sends messages to the importer's logger. Errors and fatal errors are always sent; warnings
-/// unless the importer switched `logStatusWarning` off with fmi2SetDebugLogging (a warning
-/// says a result may be wrong, so it does not wait for debug logging); other messages only
-/// when their category is enabled.
-#[derive(Debug)]
-pub struct Logger {
-    sink: Option<Box<dyn LogSink>>,
-    instance_name: CString,
-    enabled: [bool; LOG_CATEGORIES.len()],
-    warnings: bool,
-}
-
-impl Logger {
-    pub(crate) fn new(callbacks: Option<&fmi2CallbackFunctions>, instance_name: &str, logging_on: bool) -> Self {
-        let sink = callbacks.and_then(|c| {
-            let callback = c.logger?;
-            Some(Box::new(Fmi2Sink { callback, environment: c.componentEnvironment }) as Box<dyn LogSink>)
-        });
-        Self::with_sink(sink, instance_name, logging_on)
-    }
-
-    /// A logger sending to `sink` (none: messages are dropped), all categories on or off.
-    pub fn with_sink(sink: Option<Box<dyn LogSink>>, instance_name: &str, logging_on: bool) -> Self {
-        Self {
-            sink,
-            instance_name: to_c_string(instance_name),
-            enabled: [logging_on; LOG_CATEGORIES.len()],
-            warnings: true,
-        }
-    }
-
-    /// A logger that discards everything (for running models outside an importer).
-    pub fn silent() -> Self {
-        Self::new(None, "silent", false)
-    }
-
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("")
-    }
-
-    /// `fmi2SetDebugLogging`: with no categories, switch all; unknown categories are an error.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
-            self.warnings = on;
-            return Ok(());
-        }
-        let mut indices = Vec::with_capacity(categories.len());
-        for name in categories {
-            match LOG_CATEGORIES.iter().position(|(c, _)| c == name) {
-                Some(i) => indices.push(i),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-                    return Err(format!("unknown log category '{name}' (known: {})", known.join(", ")));
-                }
-            }
-        }
-        for i in indices {
-            self.enabled[i] = on;
-            if LOG_CATEGORIES[i].0 == WARNING_CATEGORY {
-                self.warnings = on;
-            }
-        }
-        Ok(())
-    }
-
-    fn is_enabled(&self, category: &str) -> bool {
-        // Nothing enabled (the usual case: every call logs under logCalls): no string compares.
-        self.enabled != [false; LOG_CATEGORIES.len()]
-            && LOG_CATEGORIES.iter().zip(self.enabled).any(|((c, _), on)| on && *c == category)
-    }
-
-    /// Logs `message` with `status` under `category`.
-    pub fn log(&self, status: Status, category: &str, message: &str) {
-        let always = matches!(status, Status::Error | Status::Fatal) || (status == Status::Warning && self.warnings);
-        if !(always || self.is_enabled(category)) {
-            return;
-        }
-        let Some(sink) = &self.sink else { return };
-        sink.send(&self.instance_name, status, &to_c_string(category), &to_c_string(message));
-    }
-
-    /// Logs an informational model message (category `logModel`).
-    pub fn info(&self, message: &str) {
-        self.log(Status::Ok, "logModel", message);
-    }
-
-    /// Logs a warning (category `logStatusWarning`).
-    pub fn warning(&self, message: &str) {
-        self.log(Status::Warning, WARNING_CATEGORY, message);
-    }
-}
-
-/// A C string from any Rust string: interior NULs are replaced, never a reason to fail.
-fn to_c_string(text: &str) -> CString {
-    CString::new(text.replace('\0', "\u{FFFD}")).unwrap_or_default()
+/// A logger sending to the importer's callback, if it gave one.
+pub(crate) fn logger(callbacks: Option<&fmi2CallbackFunctions>, instance_name: &str, logging_on: bool) -> Logger {
+    let sink = callbacks.and_then(|c| {
+        let callback = c.logger?;
+        Some(Box::new(Fmi2Sink { callback, environment: c.componentEnvironment }) as Box<dyn LogSink>)
+    });
+    Logger::with_sink(sink, instance_name, logging_on)
 }

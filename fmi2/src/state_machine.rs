@@ -3,11 +3,11 @@
 //!
 //! `StepInProgress` never occurs: `fmi2DoStep` always completes synchronously.
 
-use serde::{Deserialize, Serialize};
+use fmi_core::InstanceState;
 
-/// States of an FMU instance.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum FmiState {
+/// States of an FMI 2.0 Co-Simulation instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum State {
     Instantiated,
     InitializationMode,
     StepComplete,
@@ -18,7 +18,24 @@ pub enum FmiState {
     Fatal,
 }
 
-impl FmiState {
+impl State {
+    pub const ALL: [State; 8] =
+        [Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error, Fatal];
+
+    /// The FMI 2.0 name of the core's state.
+    pub const fn of(state: InstanceState) -> Self {
+        match state {
+            InstanceState::Instantiated => Instantiated,
+            InstanceState::InitializationMode => InitializationMode,
+            InstanceState::StepMode => StepComplete,
+            InstanceState::StepDiscarded => StepFailed,
+            InstanceState::StepCanceled => StepCanceled,
+            InstanceState::Terminated => Terminated,
+            InstanceState::Error => Error,
+            InstanceState::Fatal => Fatal,
+        }
+    }
+
     const fn bit(self) -> u16 {
         1 << (self as u16)
     }
@@ -29,7 +46,7 @@ impl FmiState {
 pub struct StateSet(u16);
 
 impl StateSet {
-    const fn of(states: &[FmiState]) -> Self {
+    const fn of(states: &[State]) -> Self {
         let mut mask = 0;
         let mut i = 0;
         while i < states.len() {
@@ -38,7 +55,7 @@ impl StateSet {
         }
         StateSet(mask)
     }
-    pub const fn contains(self, state: FmiState) -> bool {
+    pub const fn contains(self, state: State) -> bool {
         self.0 & state.bit() != 0
     }
 }
@@ -80,7 +97,7 @@ pub enum Function {
     GetStringStatus,
 }
 
-use FmiState::*;
+use State::*;
 
 const ANY_BUT_FATAL: StateSet =
     StateSet::of(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
@@ -95,14 +112,14 @@ impl Function {
         use Function::*;
         match self {
             FreeInstance => StateSet::of(&[
-                FmiState::Instantiated,
-                FmiState::InitializationMode,
-                FmiState::StepComplete,
-                FmiState::StepFailed,
-                FmiState::StepCanceled,
-                FmiState::Terminated,
-                FmiState::Error,
-                FmiState::Fatal,
+                State::Instantiated,
+                State::InitializationMode,
+                State::StepComplete,
+                State::StepFailed,
+                State::StepCanceled,
+                State::Terminated,
+                State::Error,
+                State::Fatal,
             ]),
             SetDebugLogging | Reset => ANY_BUT_FATAL,
             GetFMUstate
@@ -111,19 +128,19 @@ impl Function {
             | SerializedFMUstateSize
             | SerializeFMUstate
             | DeSerializeFMUstate => ANY_BUT_FATAL,
-            SetupExperiment | EnterInitializationMode => StateSet::of(&[FmiState::Instantiated]),
-            ExitInitializationMode => StateSet::of(&[FmiState::InitializationMode]),
-            Terminate => StateSet::of(&[FmiState::StepComplete, FmiState::StepFailed]),
+            SetupExperiment | EnterInitializationMode => StateSet::of(&[State::Instantiated]),
+            ExitInitializationMode => StateSet::of(&[State::InitializationMode]),
+            Terminate => StateSet::of(&[State::StepComplete, State::StepFailed]),
             GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => AFTER_INITIALIZATION_STARTED,
             SetReal | SetInteger | SetBoolean | SetString | SetRealInputDerivatives => SETTABLE,
             GetRealOutputDerivatives => StateSet::of(&[
-                FmiState::StepComplete,
-                FmiState::StepFailed,
-                FmiState::StepCanceled,
-                FmiState::Terminated,
-                FmiState::Error,
+                State::StepComplete,
+                State::StepFailed,
+                State::StepCanceled,
+                State::Terminated,
+                State::Error,
             ]),
-            DoStep => StateSet::of(&[FmiState::StepComplete]),
+            DoStep => StateSet::of(&[State::StepComplete]),
             // Only legal in StepInProgress, which a synchronous doStep never enters.
             CancelStep => StateSet::of(&[]),
             GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => STATUS_QUERY,

@@ -4,7 +4,7 @@
 //! functions of other interface types come from two small generators below.
 
 /// Exports the FMI 3.0 Co-Simulation functions for one or more models; the model is chosen by
-/// the instantiationToken (the FMI 2.0 GUID). Next to `fmi2::export_fmus!` in the same crate:
+/// the instantiationToken (the GUID). Next to `fmi2::export_fmus!` in the same crate:
 ///
 /// ```ignore
 /// fmi2::export_fmus!(my_models::Oscillator);
@@ -16,11 +16,11 @@
 #[macro_export]
 macro_rules! export_fmus {
     ($($model:ty),+ $(,)?) => {
-        static FMI3_MODELS: &[$crate::__fmi2::ModelEntry] = &[$($crate::__fmi2::ModelEntry::of::<$model>()),+];
+        static FMI3_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
 
         /// The model descriptions this library serves, for tests.
-        pub fn fmi3_descriptions() -> Vec<Result<$crate::__fmi2::ModelDescription, String>> {
-            vec![$($crate::__fmi2::describe::<$model>()),+]
+        pub fn fmi3_descriptions() -> Vec<Result<$crate::__core::ModelDescription, String>> {
+            vec![$($crate::__core::describe::<$model>()),+]
         }
 
         /// The FMI 3.0 entry points (exported symbols `fmi3*`).

@@ -1,15 +1,14 @@
 //! The FMI 3.0 C boundary: with `export.rs`, the only `unsafe` of this crate. Every entry
 //! point has the three parts of the FMI 2.0 boundary (panic/NULL boundary, checked
 //! arguments, one safe call into the shared core); status becomes `fmi3Status` in
-//! [`status`] only. The core's argument helpers (`fmi2::ffi::slice`, ...) are reused.
+//! [`status`] only. The argument helpers are `fmi_abi`'s, shared with FMI 2.0.
 #![allow(unsafe_code)]
 
 use std::ffi::CStr;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
-use fmi2::ffi::{c_str, panic_message, slice, slice_mut};
-use fmi2::{AnyInstance, Fault, FmiResult, FmiState, LogSink, Logger, ModelEntry, Status};
+use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
+use fmi_core::{AnyInstance, Fault, FmiResult, InstanceState, LogSink, Logger, ModelEntry, Status};
 
 use crate::types::*;
 use crate::{Function, State, time_value_reference};
@@ -49,10 +48,8 @@ fn logger(callback: fmi3LogMessageCallback, environment: fmi3InstanceEnvironment
     Logger::with_sink(sink, name, on)
 }
 
-/// What `fmi3Instance` points to. The tag tells it from an FMI 2.0 component, an FMU state
-/// or a freed object in the common cases.
+/// What `fmi3Instance` points to, behind the tag of [`Handle`].
 struct Component {
-    tag: u64,
     instance: Box<dyn AnyInstance>,
     /// In Configuration Mode (over Instantiated) or Reconfiguration Mode (over Step Mode).
     configuring: bool,
@@ -61,24 +58,35 @@ struct Component {
 
 const COMPONENT_TAG: u64 = 0x464d_4933_494e_5354; // "FMI3INST"
 
+impl fmi_abi::Instance for Component {
+    fn core(&mut self) -> &mut dyn AnyInstance {
+        &mut *self.instance
+    }
+
+    /// A failed call ends (Re)configuration Mode: the instance is in Error (or Fatal) now.
+    fn on_fault(&mut self, fault: &Fault) {
+        self.configuring &= fault.status < Status::Error;
+    }
+}
+
 impl Component {
     /// The FMI 3.0 state: the core's state, with the configuration flag over it.
     fn state(&self) -> State {
-        match (self.instance.fmi_state(), self.configuring) {
-            (FmiState::Instantiated, false) => State::Instantiated,
-            (FmiState::Instantiated, true) => State::ConfigurationMode,
-            (FmiState::InitializationMode, _) => State::InitializationMode,
-            (FmiState::StepComplete, false) => State::StepMode,
-            (FmiState::StepComplete, true) => State::ReconfigurationMode,
-            (FmiState::StepFailed, _) => State::StepDiscarded,
-            (FmiState::Terminated, _) => State::Terminated,
-            (FmiState::StepCanceled | FmiState::Error, _) => State::Error,
-            (FmiState::Fatal, _) => State::Fatal,
+        match (self.instance.state(), self.configuring) {
+            (InstanceState::Instantiated, false) => State::Instantiated,
+            (InstanceState::Instantiated, true) => State::ConfigurationMode,
+            (InstanceState::InitializationMode, _) => State::InitializationMode,
+            (InstanceState::StepMode, false) => State::StepMode,
+            (InstanceState::StepMode, true) => State::ReconfigurationMode,
+            (InstanceState::StepDiscarded, _) => State::StepDiscarded,
+            (InstanceState::Terminated, _) => State::Terminated,
+            (InstanceState::StepCanceled | InstanceState::Error, _) => State::Error,
+            (InstanceState::Fatal, _) => State::Fatal,
         }
     }
 
     fn enter_initialization_mode(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> FmiResult {
-        self.instance.setup_experiment(tolerance, start, stop)?;
+        self.instance.set_experiment(tolerance, start, stop)?;
         self.instance.enter_initialization_mode()
     }
 
@@ -115,13 +123,13 @@ impl Component {
 
     fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
         if !vr.contains(&self.time_value_reference) {
-            return self.instance.get_real(vr, values);
+            return self.instance.get_float64(vr, values);
         }
         for (r, out) in vr.iter().zip(values.iter_mut()) {
             if *r == self.time_value_reference {
                 *out = self.instance.last_successful_time();
             } else {
-                self.instance.get_real(std::slice::from_ref(r), std::slice::from_mut(out))?;
+                self.instance.get_float64(std::slice::from_ref(r), std::slice::from_mut(out))?;
             }
         }
         Ok(())
@@ -135,7 +143,7 @@ impl Component {
                 self.time_value_reference
             )));
         }
-        self.instance.set_real(vr, values)
+        self.instance.set_float64(vr, values)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> FmiResult<f64> {
@@ -144,46 +152,26 @@ impl Component {
     }
 }
 
-/// The boundary around every instance function: NULL and tag check, calling-sequence check,
-/// unwinding caught, faults logged (through the core) and converted to `fmi3Status`.
+/// The boundary around every instance function: NULL and tag check, then the shared
+/// [`fmi_abi::call`] with this standard's calling-sequence table; the status becomes `fmi3Status`.
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by [`instantiate_co_simulation`] and not yet freed.
 unsafe fn boundary(c: fmi3Instance, function: Function, body: impl FnOnce(&mut Component) -> FmiResult) -> fmi3Status {
-    // SAFETY: NULL, or a live Component by the caller's contract; the tag is read through the
-    // raw pointer before a reference exists.
-    if c.is_null() || unsafe { (*(c as *const Component)).tag } != COMPONENT_TAG {
+    // SAFETY: the caller's contract.
+    let Some(component) = (unsafe { Handle::<Component>::from_raw(c, COMPONENT_TAG) }) else {
         return fmi3Error;
-    }
-    // SAFETY: as above; FMI forbids concurrent calls on one instance.
-    let component = unsafe { &mut *(c as *mut Component) };
-    let state = component.state();
-    let outcome = if function.allowed_states().contains(state) {
-        component.instance.logger().log(Status::Ok, "logCalls", function.c_name());
-        catch_unwind(AssertUnwindSafe(|| body(&mut *component))).unwrap_or_else(|payload| {
-            Err(Fault::error(format!(
-                "panic in model code: {}; the instance needs fmi3Reset or fmi3SetFMUState",
-                panic_message(&*payload)
-            )))
-        })
-    } else {
-        Err(Fault::error(format!("Illegal call sequence: {} is not allowed in {state:?}", function.c_name())))
     };
-    let Err(fault) = outcome else { return fmi3OK };
-    // A failed call ends (Re)configuration Mode: the instance is in Error (or Fatal) now.
-    component.configuring &= fault.status < Status::Error;
-    let record = AssertUnwindSafe(|| {
-        if state == State::Fatal {
-            // Stays Fatal: only log.
-            let message = format!("{}: {}", function.c_name(), fault.message);
-            component.instance.logger().log(Status::Error, "logStatusError", &message);
-        } else {
-            component.instance.record_named_fault(function.c_name(), function == Function::DoStep, &fault);
-        }
-    });
-    // Logging goes through the importer's C callback; guard it too.
-    let _ = catch_unwind(record);
-    status(fault.status)
+    let state = component.state();
+    let call = Call {
+        c_name: function.c_name(),
+        is_do_step: function == Function::DoStep,
+        allowed: function.allowed_states().contains(state),
+        fatal: state == State::Fatal,
+        recovery: "fmi3Reset or fmi3SetFMUState",
+    };
+    let illegal = || format!("Illegal call sequence: {} is not allowed in {state:?}", function.c_name());
+    status(fmi_abi::call(component, call, illegal, body))
 }
 
 /// `fmi3InstantiateCoSimulation`: validates the arguments, picks the model by token (the
@@ -204,13 +192,13 @@ pub unsafe fn instantiate_co_simulation(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    guard(std::ptr::null_mut(), || {
         // SAFETY: NULL or NUL-terminated strings per the standard.
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
         let log = logger(log_message, instance_environment, if name.is_empty() { "?" } else { &name }, logging_on);
         let fail = |message: String| {
             log.log(Status::Error, "logStatusError", &format!("fmi3InstantiateCoSimulation: {message}"));
-            None
+            std::ptr::null_mut()
         };
         if name.is_empty() {
             return fail("instanceName must be a non-empty string".into());
@@ -237,23 +225,15 @@ pub unsafe fn instantiate_co_simulation(
                     let resources = unsafe { c_str(resource_path) }.map(|p| PathBuf::from(p.into_owned()));
                     let time_value_reference = time_value_reference(&description);
                     let instance = entry.create(description.guid, log, resources);
-                    return Some(Box::new(Component {
-                        tag: COMPONENT_TAG,
-                        instance,
-                        configuring: false,
-                        time_value_reference,
-                    }));
+                    let component = Component { instance, configuring: false, time_value_reference };
+                    return Handle::into_raw(COMPONENT_TAG, component);
                 }
                 Ok(description) => known.push(description.guid),
                 Err(e) => return fail(format!("model description is inconsistent: {e}")),
             }
         }
         fail(format!("instantiationToken {token} does not match this FMU (expected {})", known.join(" or ")))
-    }));
-    match result {
-        Ok(Some(component)) => Box::into_raw(component) as fmi3Instance,
-        _ => std::ptr::null_mut(),
-    }
+    })
 }
 
 /// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: interface types
@@ -267,12 +247,12 @@ pub unsafe fn instantiate_unsupported(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    guard((), || {
         // SAFETY: NULL or a NUL-terminated string.
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
         let message = format!("{function}: not supported: this FMU implements only Co-Simulation");
         logger(log_message, instance_environment, &name, false).log(Status::Error, "logStatusError", &message);
-    }));
+    });
     std::ptr::null_mut()
 }
 
@@ -281,15 +261,8 @@ pub unsafe fn instantiate_unsupported(
 /// # Safety
 /// `c` is NULL or a live pointer returned by [`instantiate_co_simulation`].
 pub unsafe fn free_instance(c: fmi3Instance) {
-    // SAFETY: NULL, or a live Component from Box::into_raw (caller's contract).
-    if c.is_null() || unsafe { (*(c as *const Component)).tag } != COMPONENT_TAG {
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: as above; ownership returns to Rust exactly once.
-        let mut component = unsafe { Box::from_raw(c as *mut Component) };
-        component.tag = 0;
-    }));
+    // SAFETY: the caller's contract.
+    unsafe { Handle::<Component>::free(c, COMPONENT_TAG) }
 }
 
 /// # Safety
@@ -398,7 +371,7 @@ pub unsafe fn get_int32(
     unsafe {
         boundary(c, Function::GetInt32, |i| {
             Component::check_n_values(nvr, n_values)?;
-            i.instance.get_integer(slice(vr, nvr, "valueReferences")?, slice_mut(values, n_values, "values")?)
+            i.instance.get_int32(slice(vr, nvr, "valueReferences")?, slice_mut(values, n_values, "values")?)
         })
     }
 }
@@ -417,7 +390,7 @@ pub unsafe fn set_int32(
             Component::check_n_values(nvr, n_values)?;
             let vr = slice(vr, nvr, "valueReferences")?;
             i.check_not_configuring(vr)?;
-            i.instance.set_integer(vr, slice(values, n_values, "values")?)
+            i.instance.set_int32(vr, slice(values, n_values, "values")?)
         })
     }
 }

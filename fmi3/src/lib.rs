@@ -1,8 +1,8 @@
-//! FMI 3.0 Co-Simulation for the models of the `fmi2` crate.
+//! The FMI 3.0 Co-Simulation boundary over the version-neutral [`fmi_core`].
 //!
-//! The model-facing core (the [`fmi2::Model`] trait, variable tables, set/get checks, doStep
-//! time checks, the FMU-state store and its serialized format) is `fmi2`'s; this crate adds
-//! only what differs in FMI 3.0: its C types, its states and calling-sequence table, its
+//! The model-facing core (the [`fmi_core::Model`] trait, variable tables, set/get checks,
+//! doStep time checks, the FMU-state store and its serialized format) is `fmi_core`'s; this
+//! crate adds only what is FMI 3.0's: its C types, its states and calling-sequence table, its
 //! logger callback, the C boundary and the export macro. A library exports both standards
 //! with two lines, one binary serving two archives:
 //!
@@ -11,7 +11,7 @@
 //! fmi3::export_fmus!(my_models::Oscillator);
 //! ```
 //!
-//! Interface facts (see the README): the instantiationToken is the FMI 2.0 GUID; the value
+//! Interface facts (see the README): the instantiationToken is the GUID; the value
 //! references are the FMI 2.0 ones, and the independent variable `time` (which FMI 3.0
 //! requires) gets the next free one, [`time_value_reference`].
 
@@ -23,10 +23,10 @@ pub mod types;
 pub use state_machine::{Function, State, StateSet};
 
 #[doc(hidden)]
-pub use fmi2 as __fmi2;
+pub use fmi_core as __core;
 
 /// The value reference of the independent variable `time`: one past the model's variables,
 /// so every FMI 2.0 value reference keeps its meaning in FMI 3.0.
-pub fn time_value_reference(description: &fmi2::ModelDescription) -> u32 {
+pub fn time_value_reference(description: &fmi_core::ModelDescription) -> u32 {
     description.variables.len() as u32
 }

@@ -3,7 +3,7 @@
 
 use controllers::reference::{ReferenceMode, ReferenceSource, TakeoffParams};
 use controllers::{Disturbance, Foftsmc, FoftsmcParams, Measurement, Pid, PidParams, Reference};
-use fmi2::BaseType;
+use fmi_core::BaseType;
 use fmi2_conformance::{ERROR, Fmu, Instance, OK};
 
 fn fmu(identifier: &str) -> Fmu {
@@ -156,5 +156,5 @@ fn invalid_parameters_are_rejected_with_a_message() {
     assert!(names("Foftsmc").contains(&"gamma_p1"));
     assert!(!names("Ftsmc").contains(&"gamma_p1"), "Ftsmc has the integer orders built in");
     assert!(!names("Pid").contains(&"c1_x") && names("Pid").contains(&"kp_vx"));
-    assert!(fmu.value_references(BaseType::Real, Some(fmi2::Causality::Output)).len() >= 4);
+    assert!(fmu.value_references(BaseType::Float64, Some(fmi_core::Causality::Output)).len() >= 4);
 }

@@ -1,7 +1,7 @@
 //! The controller FMUs' step path (fmi2SetReal, fmi2DoStep, fmi2GetReal) makes no heap
 //! allocation. Its own test binary, so that the counting allocator sees only this test.
 
-use fmi2::{BaseType, Causality};
+use fmi_core::{BaseType, Causality};
 use fmi2_conformance::{Fmu, alloc_counter::CountingAllocator, allocations_in_steps};
 
 #[global_allocator]
@@ -12,7 +12,7 @@ fn the_step_path_does_not_allocate() {
     for description in fmu_controller::fmi2_descriptions() {
         let fmu = Fmu::new(fmu_controller::fmi2_api(), description.unwrap());
         let inputs = fmu.vrs(&["x", "y", "z", "phi", "theta", "psi", "F_cd_x", "tau_cd_y"]);
-        let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
+        let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
         let i = fmu.instantiate("no-allocation");
         i.initialize();
         let drive = |t: f64, u: &mut [f64]| {

@@ -3,7 +3,7 @@
 //! (outputs only), `<Model>_in.csv` (models with inputs), `<Model>_ref.opt` and `ReadMe.md`.
 //!
 //! The references are computed here, in-process, from the model crates through the
-//! [`fmi2::Model`] trait (their variable tables), not by an importer, so that an importer's
+//! [`fmi_core::Model`] trait (their variable tables), not by an importer, so that an importer's
 //! cross-check is an independent check:
 //!
 //! - the inputs come from the paper's closed loop (plant + controller, Gauss-Seidel with the
@@ -36,8 +36,8 @@ use std::path::{Path, PathBuf};
 
 use aerial_manipulator::fmu::AerialManipulatorFmu;
 use controllers::fmu::{FoftsmcFmu, FtsmcFmu, PidFmu};
-use fmi2::example::Oscillator;
-use fmi2::{Accessor, Causality, Logger, Model, Variable};
+use fmi_core::{Accessor, Causality, Logger, Model, Variable};
+use oscillator::Oscillator;
 use sensors::Sensors;
 
 use crate::registry::{self, Entry};
@@ -114,8 +114,8 @@ impl<M: Model> Unit<M> {
             .iter()
             .map(|name| {
                 Ok(match self.variable(name)?.accessor {
-                    Accessor::Real { get, .. } => get(&self.model),
-                    Accessor::Integer { get, .. } => f64::from(get(&self.model)),
+                    Accessor::Float64 { get, .. } => get(&self.model),
+                    Accessor::Int32 { get, .. } => f64::from(get(&self.model)),
                     Accessor::Boolean { get, .. } => f64::from(u8::from(get(&self.model))),
                 })
             })
@@ -126,9 +126,9 @@ impl<M: Model> Unit<M> {
     fn set(&mut self, names: &[&str], values: &[f64]) -> Result<(), String> {
         for (name, &value) in names.iter().zip(values) {
             match self.variable(name)?.accessor {
-                Accessor::Real { set: Some(set), .. } => set(&mut self.model, value),
+                Accessor::Float64 { set: Some(set), .. } => set(&mut self.model, value),
                 Accessor::Boolean { set: Some(set), .. } => set(&mut self.model, value != 0.0),
-                Accessor::Integer { set: Some(set), .. } => set(&mut self.model, value as i32),
+                Accessor::Int32 { set: Some(set), .. } => set(&mut self.model, value as i32),
                 _ => return Err(format!("{}: '{name}' cannot be set", M::info().model_identifier)),
             }
         }
@@ -157,12 +157,9 @@ fn sensor_inputs(n: usize) -> Result<Table, String> {
         .iter()
         .map(|name| {
             let plant_output = name.strip_suffix("_true").unwrap_or(name);
-            measured
-                .names
-                .iter()
-                .position(|m| *m == plant_output)
-                .map(|i| i + 1)
-                .ok_or_else(|| format!("Sensors input '{name}': the controller receives no plant output '{plant_output}'"))
+            measured.names.iter().position(|m| *m == plant_output).map(|i| i + 1).ok_or_else(|| {
+                format!("Sensors input '{name}': the controller receives no plant output '{plant_output}'")
+            })
         })
         .collect::<Result<Vec<usize>, String>>()?;
     let rows = measured.rows.iter().map(|row| with_time(row[0], columns.iter().map(|&i| row[i]).collect())).collect();

@@ -21,7 +21,7 @@ pub fn expected_fmi3(entries: &[Entry]) -> Result<Vec<(String, String)>, String>
 
 fn expected_with(
     entries: &[Entry],
-    writer: fn(&fmi2::ModelDescription) -> Result<String, String>,
+    writer: fn(&fmi_core::ModelDescription) -> Result<String, String>,
 ) -> Result<Vec<(String, String)>, String> {
     entries
         .iter()

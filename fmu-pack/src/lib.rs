@@ -1,7 +1,7 @@
 //! `fmu-pack`: writes the modelDescription.xml of every FMU of the workspace and zips the FMUs.
 //!
 //! - [`registry`]: which FMUs the workspace produces (library crate + model types);
-//! - [`xml`]: modelDescription.xml from `fmi2::describe`;
+//! - [`xml`]: modelDescription.xml from `fmi_core::describe`;
 //! - [`xml3`]: the FMI 3.0 modelDescription.xml from the same description;
 //! - [`fmu`]: the reproducible FMU zip archive;
 //! - [`descriptions`]: the committed `modelDescription/` folder (write, drift check);

@@ -5,10 +5,10 @@
 //! next to that FMU's own modelDescription.xml (the library tells its models apart by the
 //! GUID that `fmi2Instantiate` receives).
 //!
-//! The packager links the *model* crates (rlibs) to call [`fmi2::describe`], never the cdylib
+//! The packager links the *model* crates (rlibs) to call [`fmi_core::describe`], never the cdylib
 //! crates: two libraries that export `fmi2*` symbols cannot be linked into one binary.
 
-use fmi2::{Accessor, Causality, Model, ModelDescription};
+use fmi_core::{Accessor, Causality, Model, ModelDescription};
 
 /// One FMU: a model type, seen through plain function pointers.
 #[derive(Debug, Clone, Copy)]
@@ -16,7 +16,7 @@ pub struct FmuModel {
     /// `modelIdentifier` of the model (infallible, so names can be listed and selected even
     /// when a description fails).
     pub model_identifier: fn() -> &'static str,
-    /// `fmi2::describe::<M>`.
+    /// `fmi_core::describe::<M>`.
     pub describe: fn() -> Result<ModelDescription, String>,
     /// `direct_feedthrough::<M>`.
     pub direct_feedthrough: fn() -> Vec<(&'static str, &'static str)>,
@@ -26,7 +26,7 @@ pub struct FmuModel {
 pub const fn fmu<M: Model>() -> FmuModel {
     FmuModel {
         model_identifier: model_identifier::<M>,
-        describe: fmi2::describe::<M>,
+        describe: fmi_core::describe::<M>,
         direct_feedthrough: direct_feedthrough::<M>,
     }
 }
@@ -44,8 +44,8 @@ pub fn direct_feedthrough<M: Model>() -> Vec<(&'static str, &'static str)> {
         Boolean(bool),
     }
     let read = |model: &M, accessor: &Accessor<M>| match accessor {
-        Accessor::Real { get, .. } => Value::Real(get(model).to_bits()),
-        Accessor::Integer { get, .. } => Value::Integer(get(model)),
+        Accessor::Float64 { get, .. } => Value::Real(get(model).to_bits()),
+        Accessor::Int32 { get, .. } => Value::Integer(get(model)),
         Accessor::Boolean { get, .. } => Value::Boolean(get(model)),
     };
     let variables = M::variables();
@@ -54,11 +54,11 @@ pub fn direct_feedthrough<M: Model>() -> Vec<(&'static str, &'static str)> {
     for input in variables.iter().filter(|v| v.causality == Causality::Input) {
         let mut model = base.clone();
         match &input.accessor {
-            Accessor::Real { get, set: Some(set), .. } => {
+            Accessor::Float64 { get, set: Some(set), .. } => {
                 let v = get(&model);
                 set(&mut model, if v == 0.0 { 1.0 } else { 2.0 * v });
             }
-            Accessor::Integer { get, set: Some(set), .. } => {
+            Accessor::Int32 { get, set: Some(set), .. } => {
                 let v = get(&model);
                 set(&mut model, v.wrapping_add(1));
             }
@@ -100,7 +100,7 @@ pub struct Library {
 /// - another model of an existing library: one more `fmu::<Type>()` in its `models`;
 /// - a new library: one more `Library { .. }` line.
 pub const LIBRARIES: &[Library] = &[
-    Library { package: "fmu-example", file_name: "libfmu_example.so", models: &[fmu::<fmi2::example::Oscillator>()] },
+    Library { package: "fmu-example", file_name: "libfmu_example.so", models: &[fmu::<oscillator::Oscillator>()] },
     // The plant.
     Library {
         package: "fmu-plant",
@@ -242,12 +242,12 @@ mod tests {
     }
 
     impl Model for Feedthrough {
-        fn info() -> fmi2::ModelInfo {
-            fmi2::example::Oscillator::info()
+        fn info() -> fmi_core::ModelInfo {
+            oscillator::Oscillator::info()
         }
 
-        fn variables() -> Vec<fmi2::Variable<Self>> {
-            type V = fmi2::Variable<Feedthrough>;
+        fn variables() -> Vec<fmi_core::Variable<Self>> {
+            type V = fmi_core::Variable<Feedthrough>;
             vec![
                 V::input("u", "", "", |m| m.u, |m, v| m.u = v),
                 V::boolean_input("on", "", |m| m.on, |m, v| m.on = v),
@@ -256,11 +256,11 @@ mod tests {
             ]
         }
 
-        fn exit_initialization_mode(&mut self, _: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn exit_initialization_mode(&mut self, _: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             Ok(())
         }
 
-        fn do_step(&mut self, _: f64, h: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn do_step(&mut self, _: f64, h: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             self.state += h * self.u;
             Ok(())
         }
@@ -280,20 +280,20 @@ mod tests {
     struct Broken(Feedthrough);
 
     impl Model for Broken {
-        fn info() -> fmi2::ModelInfo {
-            fmi2::ModelInfo { model_identifier: "Broken", ..Feedthrough::info() }
+        fn info() -> fmi_core::ModelInfo {
+            fmi_core::ModelInfo { model_identifier: "Broken", ..Feedthrough::info() }
         }
 
-        fn variables() -> Vec<fmi2::Variable<Self>> {
-            type V = fmi2::Variable<Broken>;
+        fn variables() -> Vec<fmi_core::Variable<Self>> {
+            type V = fmi_core::Variable<Broken>;
             vec![V::output("y", "", "", |m| m.0.state), V::output("y", "", "", |m| m.0.state)]
         }
 
-        fn exit_initialization_mode(&mut self, _: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn exit_initialization_mode(&mut self, _: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             Ok(())
         }
 
-        fn do_step(&mut self, _: f64, _: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn do_step(&mut self, _: f64, _: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             Ok(())
         }
     }
@@ -306,7 +306,7 @@ mod tests {
         // The model's own identifier must match what it says about itself.
         let mismatch = Entry {
             library: &LIBRARIES[0],
-            model: FmuModel { model_identifier: || "Other", ..fmu::<fmi2::example::Oscillator>() },
+            model: FmuModel { model_identifier: || "Other", ..fmu::<oscillator::Oscillator>() },
         };
         assert!(mismatch.describe().unwrap_err().contains("describes itself as 'Oscillator'"));
     }

@@ -6,7 +6,7 @@
 
 use std::io;
 
-use fmi2::{ModelDescription, StartValue, UnitDefinition, VariableDescription};
+use fmi_core::{ModelDescription, StartValue, UnitDefinition, VariableDescription};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
@@ -173,7 +173,7 @@ pub(crate) fn write_base_unit(w: &mut Writer<Vec<u8>>, unit: &UnitDefinition) ->
 }
 
 pub(crate) fn real(v: f64) -> String {
-    StartValue::Real(v).xml()
+    StartValue::Float64(v).xml()
 }
 
 pub(crate) fn push_nonempty(element: &mut BytesStart<'_>, key: &str, value: &str) {
@@ -233,7 +233,7 @@ pub(crate) fn check(d: &ModelDescription) -> Result<(), String> {
     }
     for v in &d.variables {
         for (what, value) in [("min", v.min), ("max", v.max), ("start", v.start)] {
-            if let Some(StartValue::Real(x)) = value
+            if let Some(StartValue::Float64(x)) = value
                 && !x.is_finite()
             {
                 return Err(format!("{what} of variable '{}' is {x}, not a finite number", v.name));

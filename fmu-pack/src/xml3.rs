@@ -9,7 +9,7 @@
 
 use std::io;
 
-use fmi2::{BaseType, ModelDescription, VariableDescription};
+use fmi_core::{BaseType, ModelDescription, VariableDescription};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
@@ -43,8 +43,8 @@ const DISPLAY_UNITS: [(&str, &str, &str); 2] =
 /// The FMI 3.0 element name of a base type.
 fn element(base_type: BaseType) -> &'static str {
     match base_type {
-        BaseType::Real => "Float64",
-        BaseType::Integer => "Int32",
+        BaseType::Float64 => "Float64",
+        BaseType::Int32 => "Int32",
         BaseType::Boolean => "Boolean",
     }
 }
@@ -75,7 +75,7 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
 
     start(w, "UnitDefinitions")?;
     // `time` has unit s even when no model variable does.
-    let time_unit = fmi2::description::KNOWN_UNITS.iter().find(|u| u.name == "s").copied();
+    let time_unit = fmi_core::description::KNOWN_UNITS.iter().find(|u| u.name == "s").copied();
     let units = d.units.iter().copied().chain(time_unit.filter(|_| !d.units.iter().any(|u| u.name == "s")));
     for unit in units {
         start_with(w, "Unit", &[("name", unit.name)])?;
@@ -158,7 +158,7 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
 /// `<Float64Type>` each, named after its unit.
 fn float64_units(d: &ModelDescription) -> Vec<&'static str> {
     let mut units = vec!["s"];
-    for v in d.variables.iter().filter(|v| v.base_type == BaseType::Real && !v.unit.is_empty()) {
+    for v in d.variables.iter().filter(|v| v.base_type == BaseType::Float64 && !v.unit.is_empty()) {
         if !units.contains(&v.unit) {
             units.push(v.unit);
         }

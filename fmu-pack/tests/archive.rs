@@ -13,7 +13,7 @@ fn fake_library() -> Vec<u8> {
 }
 
 fn example_xml() -> String {
-    model_description_xml(&fmi2::describe::<fmi2::example::Oscillator>().unwrap()).unwrap()
+    model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap()
 }
 
 #[test]

@@ -73,7 +73,7 @@ fn list_shows_the_example() {
     let o = fmu_pack(&["list"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = stdout(&o);
-    let guid = fmi2::describe::<fmi2::example::Oscillator>().unwrap().guid;
+    let guid = fmi_core::describe::<oscillator::Oscillator>().unwrap().guid;
     let line = text.lines().find(|l| l.starts_with("Oscillator ")).expect("a line for Oscillator");
     assert!(line.contains("fmu-example") && line.contains("libfmu_example.so"), "{line}");
     assert!(line.contains(&guid), "{line}");
@@ -97,11 +97,11 @@ fn descriptions_check_passes_on_fresh_write_and_reports_drift() {
     let file = md.join("Oscillator.xml");
     let written = fs::read_to_string(&file).unwrap();
     let expected =
-        fmu_pack::xml::model_description_xml(&fmi2::describe::<fmi2::example::Oscillator>().unwrap()).unwrap();
+        fmu_pack::xml::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
     assert_eq!(written, expected);
     let written3 = fs::read_to_string(md.join("fmi3/Oscillator.xml")).unwrap();
     let expected3 =
-        fmu_pack::xml3::model_description_xml(&fmi2::describe::<fmi2::example::Oscillator>().unwrap()).unwrap();
+        fmu_pack::xml3::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
     assert_eq!(written3, expected3);
 
     let o = fmu_pack(&["descriptions", &format!("--dir={}", arg(&md))]);
@@ -173,7 +173,7 @@ fn build_without_cargo_packages_the_built_library() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let fmu = out.join("Oscillator.fmu");
     let size = fs::metadata(&fmu).unwrap().len();
-    let guid = fmi2::describe::<fmi2::example::Oscillator>().unwrap().guid;
+    let guid = fmi_core::describe::<oscillator::Oscillator>().unwrap().guid;
     let fmu3 = out.join("fmi3/Oscillator.fmu");
     let size3 = fs::metadata(&fmu3).unwrap().len();
     assert_eq!(

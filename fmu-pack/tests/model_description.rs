@@ -1,9 +1,9 @@
 //! modelDescription.xml of the example FMU, parsed back and checked structurally against
-//! `fmi2::describe`, and loaded with the parser of the Rust `fmi` crate.
+//! `fmi_core::describe`, and loaded with the parser of the Rust `fmi` crate.
 
 use std::collections::BTreeMap;
 
-use fmi2::{ModelDescription, StartValue};
+use fmi_core::{ModelDescription, StartValue};
 use fmu_pack::xml::{GENERATION_TOOL, model_description_xml};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::{Reader, XmlVersion};
@@ -85,7 +85,7 @@ fn parse(xml: &str) -> Element {
 }
 
 fn example() -> (ModelDescription, String) {
-    let description = fmi2::describe::<fmi2::example::Oscillator>().unwrap();
+    let description = fmi_core::describe::<oscillator::Oscillator>().unwrap();
     let xml = model_description_xml(&description).unwrap();
     (description, xml)
 }
@@ -133,9 +133,9 @@ fn root_and_co_simulation_attributes() {
 
     let experiment = root.child("DefaultExperiment");
     let e = d.info.default_experiment;
-    assert_eq!(experiment.attr("startTime"), Some(StartValue::Real(e.start_time).xml().as_str()));
-    assert_eq!(experiment.attr("stopTime"), Some(StartValue::Real(e.stop_time).xml().as_str()));
-    assert_eq!(experiment.attr("stepSize"), Some(StartValue::Real(e.step_size).xml().as_str()));
+    assert_eq!(experiment.attr("startTime"), Some(StartValue::Float64(e.start_time).xml().as_str()));
+    assert_eq!(experiment.attr("stopTime"), Some(StartValue::Float64(e.stop_time).xml().as_str()));
+    assert_eq!(experiment.attr("stepSize"), Some(StartValue::Float64(e.step_size).xml().as_str()));
     assert_eq!(experiment.keys(), ["startTime", "stepSize", "stopTime"]);
 }
 
@@ -299,7 +299,7 @@ fn content_xml_cannot_carry_is_rejected() {
     assert!(err.contains("stiffness") && err.contains("XML 1.0"), "{err}");
 
     let (mut d, _) = example();
-    d.variables[0].max = Some(StartValue::Real(f64::INFINITY));
+    d.variables[0].max = Some(StartValue::Float64(f64::INFINITY));
     let err = model_description_xml(&d).unwrap_err();
     assert!(err.contains("max of variable 'mass'"), "{err}");
 
@@ -335,7 +335,7 @@ fn fmi3_description_loads_with_the_fmi_crate_parser() {
     assert_eq!(parsed.fmi_version, "3.0");
     assert_eq!(parsed.instantiation_token, d.guid);
     assert_eq!(parsed.co_simulation.as_ref().unwrap().model_identifier, "Oscillator");
-    let reals = d.variables.iter().filter(|v| v.base_type == fmi2::BaseType::Real).count();
+    let reals = d.variables.iter().filter(|v| v.base_type == fmi_core::BaseType::Float64).count();
     assert_eq!(parsed.model_variables.float64().len(), reals + 1, "the Float64 variables and time");
     assert_eq!(parsed.model_structure.unknowns.len(), d.outputs.len() + d.initial_unknowns.len());
 }
@@ -344,7 +344,7 @@ fn fmi3_description_loads_with_the_fmi_crate_parser() {
 /// lists the index of its input `NAME_true`, nothing else.
 #[test]
 fn declared_output_dependencies_are_written() {
-    let description = fmi2::describe::<sensors::Sensors>().unwrap();
+    let description = fmi_core::describe::<sensors::Sensors>().unwrap();
     let root = parse(&model_description_xml(&description).unwrap());
     let scalars = root.child("ModelVariables").children("ScalarVariable");
     let index_of = |name: &str| scalars.iter().position(|s| s.attr("name") == Some(name)).unwrap() + 1;
@@ -362,27 +362,27 @@ fn declared_output_dependencies_are_written() {
 fn dependencies_on_unknown_or_non_input_variables_are_rejected() {
     #[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
     struct Bad<const TARGET: u8>(f64);
-    impl<const TARGET: u8> fmi2::Model for Bad<TARGET> {
-        fn info() -> fmi2::ModelInfo {
-            fmi2::example::Oscillator::info()
+    impl<const TARGET: u8> fmi_core::Model for Bad<TARGET> {
+        fn info() -> fmi_core::ModelInfo {
+            oscillator::Oscillator::info()
         }
-        fn variables() -> Vec<fmi2::Variable<Self>> {
-            type V<const T: u8> = fmi2::Variable<Bad<T>>;
+        fn variables() -> Vec<fmi_core::Variable<Self>> {
+            type V<const T: u8> = fmi_core::Variable<Bad<T>>;
             let target: &'static [&'static str] = if TARGET == 0 { &["nope"] } else { &["k"] };
             vec![
                 V::<TARGET>::parameter("k", "", "", |m| m.0, |m, v| m.0 = v),
                 V::<TARGET>::output("y", "", "", |m| m.0).depends_on(target),
             ]
         }
-        fn exit_initialization_mode(&mut self, _: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn exit_initialization_mode(&mut self, _: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             Ok(())
         }
-        fn do_step(&mut self, _: f64, _: f64, _: &fmi2::Logger) -> Result<(), fmi2::ModelError> {
+        fn do_step(&mut self, _: f64, _: f64, _: &fmi_core::Logger) -> Result<(), fmi_core::ModelError> {
             Ok(())
         }
     }
-    let unknown = fmi2::describe::<Bad<0>>().unwrap_err();
+    let unknown = fmi_core::describe::<Bad<0>>().unwrap_err();
     assert!(unknown.contains("'y' depends on 'nope', which is not a variable"), "{unknown}");
-    let parameter = fmi2::describe::<Bad<1>>().unwrap_err();
+    let parameter = fmi_core::describe::<Bad<1>>().unwrap_err();
     assert!(parameter.contains("'y' depends on 'k', which is not an input"), "{parameter}");
 }

@@ -2,7 +2,7 @@
 //! before and after the arm starts moving (eq. (26) from 10 s). Its own test binary, so that
 //! the counting allocator sees only this test.
 
-use fmi2::{BaseType, Causality};
+use fmi_core::{BaseType, Causality};
 use fmi2_conformance::{Fmu, alloc_counter::CountingAllocator, allocations_in_steps};
 
 #[global_allocator]
@@ -12,7 +12,7 @@ static ALLOCATOR: CountingAllocator = CountingAllocator;
 fn the_step_path_does_not_allocate() {
     let fmu = Fmu::new(fmu_plant::fmi2_api(), fmu_plant::fmi2_descriptions().remove(0).unwrap());
     let inputs = fmu.vrs(&["F", "tau_x", "tau_y", "tau_z"]);
-    let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     let i = fmu.instantiate("no-allocation");
     i.initialize();
     let h = 1e-3;

@@ -4,7 +4,7 @@
 
 use aerial_manipulator::fmu::AerialManipulatorFmu;
 use aerial_manipulator::{ArmSource, ArmTrajectory, InitialState, Inputs, Params, Plant, StartMode};
-use fmi2::{BaseType, Causality, describe};
+use fmi_core::{BaseType, Causality, describe};
 use fmi2_conformance::{ERROR, Fmu, Instance, OK};
 use nalgebra::Vector3;
 
@@ -64,7 +64,7 @@ fn instance_in_init<'a>(fmu: &'a Fmu, name: &str, integers: &[(&str, i32)]) -> I
 fn open_loop_matches_plant(start_mode: i32, start: StartMode) {
     let fmu = fmu();
     let outputs = fmu.vrs(&OUTPUTS);
-    assert_eq!(outputs, fmu.value_references(BaseType::Real, Some(Causality::Output)));
+    assert_eq!(outputs, fmu.value_references(BaseType::Float64, Some(Causality::Output)));
     let i = instance_in_init(&fmu, "open-loop", &[("arm_start_mode", start_mode)]);
     set_inputs(&i, &fmu, &open_loop_inputs(0.0));
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.log_entries());

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use fmi2::{BaseType, Causality};
+use fmi_core::{BaseType, Causality};
 
 use crate::{Fmu, OK};
 
@@ -30,7 +30,7 @@ fn median(mut samples: Vec<f64>) -> f64 {
 pub fn measure_do_step(fmu: &Fmu) -> DoStepCost {
     let h = fmu.step_size();
     let stop = fmu.description.info.default_experiment.stop_time;
-    let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     let instance = fmu.instantiate("bench");
     instance.initialize();
     let batch = 1000;

@@ -1,7 +1,8 @@
 //! The standard checks. Each takes an [`Fmu`] and panics with a message on failure.
 
+use fmi_core::{BaseType, Causality, StartValue, Variability};
 use fmi2::types::*;
-use fmi2::{BaseType, Causality, FmiState, Function, StartValue, Variability};
+use fmi2::{Function, State};
 
 use crate::{DISCARD, ERROR, Fmu, Instance, OK, bits, call};
 
@@ -59,13 +60,13 @@ pub fn lifecycle(fmu: &Fmu) {
     // Set every parameter and input to its start value (exercises the setters).
     for v in &fmu.description.variables {
         let status = match v.start {
-            Some(StartValue::Real(x)) => i.set_real(&[v.value_reference], &[x]),
-            Some(StartValue::Integer(x)) => i.set_integer(&[v.value_reference], &[x]),
+            Some(StartValue::Float64(x)) => i.set_real(&[v.value_reference], &[x]),
+            Some(StartValue::Int32(x)) => i.set_integer(&[v.value_reference], &[x]),
             Some(StartValue::Boolean(_)) | None => OK,
         };
         assert_eq!(status, OK, "setting '{}' to its start value: {:?}", v.name, i.log_entries());
     }
-    let reals = fmu.value_references(BaseType::Real, None);
+    let reals = fmu.value_references(BaseType::Float64, None);
     assert!(i.get_real(&reals).is_ok(), "getReal in InitializationMode: {:?}", i.log_entries());
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.log_entries());
     let h = fmu.step_size();
@@ -74,13 +75,13 @@ pub fn lifecycle(fmu: &Fmu) {
         .description
         .variables
         .iter()
-        .filter(|v| v.base_type == BaseType::Real)
+        .filter(|v| v.base_type == BaseType::Float64)
         .map(|v| v.name)
         .zip(i.get_real(&reals).unwrap())
     {
         assert!(value.is_finite(), "{name} = {value} after {STEPS} steps");
     }
-    assert!(i.get_integer(&fmu.value_references(BaseType::Integer, None)).is_ok());
+    assert!(i.get_integer(&fmu.value_references(BaseType::Int32, None)).is_ok());
     assert!(i.get_boolean(&fmu.value_references(BaseType::Boolean, None)).is_ok());
     assert_eq!(i.terminate(), OK);
     assert!(i.get_real(&reals).is_ok(), "getReal after fmi2Terminate");
@@ -105,7 +106,7 @@ pub fn null_arguments(fmu: &Fmu) {
     unsafe { (fmu.api.free_instance)(std::ptr::null_mut()) };
 
     let api = &fmu.api;
-    let reals = fmu.value_references(BaseType::Real, None);
+    let reals = fmu.value_references(BaseType::Float64, None);
     let vr = reals[0];
     type Case = (&'static str, fn(&Api, fmi2Component, u32) -> fmi2Status);
     use fmi2::Api;
@@ -178,20 +179,20 @@ fn empty_callbacks() -> fmi2CallbackFunctions {
 }
 
 /// Drives a fresh instance into `state`.
-fn instance_in(fmu: &Fmu, state: FmiState) -> Instance<'_> {
+fn instance_in(fmu: &Fmu, state: State) -> Instance<'_> {
     let i = fmu.instantiate("sequence");
     match state {
-        FmiState::Instantiated => {}
-        FmiState::InitializationMode => {
+        State::Instantiated => {}
+        State::InitializationMode => {
             assert_eq!(i.setup(0.0, None), OK);
             assert_eq!(i.enter_initialization(), OK);
         }
-        FmiState::StepComplete => i.initialize(),
-        FmiState::Terminated => {
+        State::StepComplete => i.initialize(),
+        State::Terminated => {
             i.initialize();
             assert_eq!(i.terminate(), OK);
         }
-        FmiState::Error => {
+        State::Error => {
             assert_eq!(i.do_step(0.0, fmu.step_size()), ERROR);
         }
         other => panic!("state {other:?} is not reachable in this check"),
@@ -243,13 +244,7 @@ const STANDARD_TABLE: [(Function, [bool; 5]); 30] = {
 /// Every function in every reachable state, against the standard's table: an illegal call
 /// returns fmi2Error and logs "Illegal call sequence"; a legal one does not.
 pub fn calling_sequence(fmu: &Fmu) {
-    let states = [
-        FmiState::Instantiated,
-        FmiState::InitializationMode,
-        FmiState::StepComplete,
-        FmiState::Terminated,
-        FmiState::Error,
-    ];
+    let states = [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
     assert_eq!(STANDARD_TABLE.len(), ALL_FUNCTIONS.len() - 1, "every function but fmi2FreeInstance is listed");
     for (f, allowed) in STANDARD_TABLE {
         for (state, legal) in states.into_iter().zip(allowed) {
@@ -287,21 +282,21 @@ pub fn wrong_instantiation(fmu: &Fmu) {
 /// Unknown value references and references of another type: fmi2Error, nothing written.
 pub fn unknown_value_references(fmu: &Fmu) {
     let n = fmu.description.variables.len() as u32;
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     let mut value = [12.5];
     // SAFETY: arrays of one element.
     let status = unsafe { (fmu.api.get_real)(i.c, &n, 1, value.as_mut_ptr()) };
     assert_eq!(status, ERROR);
     assert_eq!(value[0], 12.5, "output written on failure");
     assert!(i.logged("unknown value reference"), "{:?}", i.log_entries());
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     assert_eq!(i.set_real(&[u32::MAX], &[1.0]), ERROR);
-    if let Some(&int_vr) = fmu.value_references(BaseType::Integer, None).first() {
-        let i = instance_in(fmu, FmiState::StepComplete);
+    if let Some(&int_vr) = fmu.value_references(BaseType::Int32, None).first() {
+        let i = instance_in(fmu, State::StepComplete);
         assert_eq!(i.get_real(&[int_vr]), Err(ERROR));
         assert!(i.logged("not Real"), "{:?}", i.log_entries());
     }
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     let mut s: fmi2String = std::ptr::null();
     // SAFETY: arrays of one element.
     assert_eq!(unsafe { (fmu.api.get_string)(i.c, &0, 1, &mut s) }, ERROR);
@@ -309,22 +304,22 @@ pub fn unknown_value_references(fmu: &Fmu) {
 
 /// Outputs cannot be set; fixed parameters only before initialization ends; inputs must be finite.
 pub fn bad_set_values(fmu: &Fmu) {
-    let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
+    let i = instance_in(fmu, State::StepComplete);
     assert_eq!(i.set_real(&outputs[..1], &[0.0]), ERROR);
     assert!(i.logged("cannot be set"), "{:?}", i.log_entries());
     let fixed = fmu.description.variables.iter().find(|v| {
-        v.causality == Causality::Parameter && v.variability == Variability::Fixed && v.base_type == BaseType::Real
+        v.causality == Causality::Parameter && v.variability == Variability::Fixed && v.base_type == BaseType::Float64
     });
     if let Some(p) = fixed {
-        let i = instance_in(fmu, FmiState::StepComplete);
-        let Some(StartValue::Real(start)) = p.start else { panic!("parameter without start") };
+        let i = instance_in(fmu, State::StepComplete);
+        let Some(StartValue::Float64(start)) = p.start else { panic!("parameter without start") };
         assert_eq!(i.set_real(&[p.value_reference], &[start]), ERROR, "fixed parameter set during simulation");
         assert!(i.logged("before fmi2ExitInitializationMode"), "{:?}", i.log_entries());
     }
-    if let Some(&input) = fmu.value_references(BaseType::Real, Some(Causality::Input)).first() {
+    if let Some(&input) = fmu.value_references(BaseType::Float64, Some(Causality::Input)).first() {
         for bad in [f64::NAN, f64::INFINITY] {
-            let i = instance_in(fmu, FmiState::StepComplete);
+            let i = instance_in(fmu, State::StepComplete);
             assert_eq!(i.set_real(&[input], &[bad]), ERROR, "non-finite input {bad} accepted");
             assert!(i.logged("must be finite"), "{:?}", i.log_entries());
         }
@@ -334,15 +329,15 @@ pub fn bad_set_values(fmu: &Fmu) {
 /// currentCommunicationPoint must match; steps may vary; stopTime is enforced.
 pub fn communication_points(fmu: &Fmu) {
     let h = fmu.step_size();
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     assert_eq!(i.do_step(0.0, h), OK);
     assert_eq!(i.do_step(0.5 * h, h), ERROR);
     assert!(i.logged("expected currentCommunicationPoint"), "{:?}", i.log_entries());
     for bad_h in [0.0, -h, f64::NAN] {
-        let i = instance_in(fmu, FmiState::StepComplete);
+        let i = instance_in(fmu, State::StepComplete);
         assert_eq!(i.do_step(0.0, bad_h), ERROR, "communicationStepSize {bad_h} accepted");
     }
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     let mut t = 0.0;
     for step in [0.5 * h, 2.0 * h, 0.25 * h, 3.0 * h, h] {
         assert_eq!(i.do_step(t, step), OK, "variable step {step} at t = {t}: {:?}", i.log_entries());
@@ -357,7 +352,7 @@ pub fn communication_points(fmu: &Fmu) {
     assert_eq!(i.do_step(2.0 * h, h), ERROR);
     assert!(i.logged("stopTime"), "{:?}", i.log_entries());
     let mut last = 0.0;
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     assert_eq!(i.do_step(0.0, h), OK);
     // SAFETY: a writable f64.
     assert_eq!(unsafe { (fmu.api.get_real_status)(i.c, fmi2LastSuccessfulTime, &mut last) }, OK);
@@ -369,7 +364,7 @@ pub fn communication_points(fmu: &Fmu) {
 
 /// fmi2SetDebugLogging accepts the declared categories and rejects others.
 pub fn debug_logging(fmu: &Fmu) {
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     let categories = [c"logCalls".as_ptr()];
     // SAFETY: one valid C string.
     assert_eq!(unsafe { (fmu.api.set_debug_logging)(i.c, 1, 1, categories.as_ptr()) }, OK);
@@ -389,7 +384,7 @@ pub fn debug_logging(fmu: &Fmu) {
 /// freed or foreign state pointer is rejected.
 pub fn state_rollback(fmu: &Fmu) {
     let h = fmu.step_size();
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     i.run(0.0, h, STEPS / 4);
     let t = step_times(h, STEPS / 4);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
@@ -407,14 +402,14 @@ pub fn state_rollback(fmu: &Fmu) {
     let other = fmu.instantiate("other");
     let mut foreign: fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(other.get_state(&mut foreign), OK);
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     assert_eq!(i.set_state(foreign), ERROR, "a state of another instance was accepted");
 }
 
 /// A serialized state restored in a fresh instance continues bit-identically.
 pub fn serialized_state(fmu: &Fmu) {
     let h = fmu.step_size();
-    let a = instance_in(fmu, FmiState::StepComplete);
+    let a = instance_in(fmu, State::StepComplete);
     a.run(0.0, h, STEPS / 4);
     let t = step_times(h, STEPS / 4);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
@@ -431,7 +426,7 @@ pub fn serialized_state(fmu: &Fmu) {
 
 /// Truncated, bit-flipped and foreign blobs are rejected with fmi2Error.
 pub fn corrupted_states(fmu: &Fmu) {
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     i.run(0.0, fmu.step_size(), 10);
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(i.get_state(&mut state), OK);
@@ -457,7 +452,7 @@ pub fn corrupted_states(fmu: &Fmu) {
 pub fn threads(fmu: &Fmu) {
     let h = fmu.step_size();
     let run = || {
-        let i = instance_in(fmu, FmiState::StepComplete);
+        let i = instance_in(fmu, State::StepComplete);
         bits(&i.run(0.0, h, STEPS * 2))
     };
     let sequential = (run(), run());
@@ -476,7 +471,7 @@ pub fn threads(fmu: &Fmu) {
 /// succeeds: never a panic inside the model, never a hang (the test would not finish).
 pub fn tampered_states(fmu: &Fmu) {
     let h = fmu.step_size();
-    let i = instance_in(fmu, FmiState::StepComplete);
+    let i = instance_in(fmu, State::StepComplete);
     i.run(0.0, h, 10);
     let t = step_times(h, 10);
     let mut state: fmi2FMUstate = std::ptr::null_mut();

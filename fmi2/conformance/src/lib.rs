@@ -14,8 +14,9 @@
 use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::sync::Mutex;
 
+use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi2::types::*;
-use fmi2::{Api, BaseType, Causality, Function, ModelDescription};
+use fmi2::{Api, Function};
 
 pub const OK: fmi2Status = 0;
 pub const DISCARD: fmi2Status = 2;
@@ -320,7 +321,7 @@ impl Instance<'_> {
 
     /// Steps from `t0` `n` times by `h`, returning all Real outputs after each step.
     pub fn run(&self, t0: f64, h: f64, n: usize) -> Vec<Vec<f64>> {
-        let outputs = self.fmu.value_references(BaseType::Real, Some(Causality::Output));
+        let outputs = self.fmu.value_references(BaseType::Float64, Some(Causality::Output));
         let mut t = t0;
         let mut trace = Vec::with_capacity(n);
         for _ in 0..n {

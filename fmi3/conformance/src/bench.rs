@@ -11,7 +11,7 @@
 
 use std::time::Instant;
 
-use fmi2::{BaseType, Causality};
+use fmi_core::{BaseType, Causality};
 
 use crate::{Fmu, OK, f};
 
@@ -71,7 +71,7 @@ pub fn measure_fmi3_vs_fmi2(fmu: &Fmu) -> Fmi3VsFmi2 {
     let h = fmu.step_size();
     let stop = fmu.description.info.default_experiment.stop_time;
     let n_blocks = ((stop / h).round() as usize / STEP_BLOCK).max(1);
-    let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     let mut y2 = vec![0.0; outputs.len()];
     let mut y3 = vec![0.0; outputs.len()];
 

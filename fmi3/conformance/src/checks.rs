@@ -2,7 +2,7 @@
 
 use std::ffi::c_void;
 
-use fmi2::{BaseType, Causality, Variability};
+use fmi_core::{BaseType, Causality, Variability};
 use fmi3::types::*;
 use fmi3::{Function, State};
 
@@ -233,8 +233,8 @@ pub fn lifecycle(fmu: &Fmu) {
     let version = unsafe { std::ffi::CStr::from_ptr(f!(api.get_version)()) };
     assert_eq!(version.to_str(), Ok("3.0"));
     assert_eq!(i.enter_initialization(0.0, Some(1e6)), OK, "{:?}", i.log_entries());
-    for v in fmu.description.variables.iter().filter(|v| v.base_type == BaseType::Real) {
-        if let Some(fmi2::StartValue::Real(x)) = v.start {
+    for v in fmu.description.variables.iter().filter(|v| v.base_type == BaseType::Float64) {
+        if let Some(fmi_core::StartValue::Float64(x)) = v.start {
             assert_eq!(i.set_float64(&[v.value_reference], &[x]), OK, "setting '{}': {:?}", v.name, i.log_entries());
         }
     }
@@ -254,7 +254,7 @@ pub fn lifecycle(fmu: &Fmu) {
     assert_eq!(bits(&i.run(0.0, h, STEPS)), bits(&first), "run after fmi3Reset differs");
     // SAFETY: live instance.
     assert_eq!(unsafe { f!(api.terminate)(i.c) }, OK);
-    assert!(i.get_float64(&fmu.value_references(BaseType::Real, None)).is_ok(), "get after terminate");
+    assert!(i.get_float64(&fmu.value_references(BaseType::Float64, None)).is_ok(), "get after terminate");
     assert!(!i.log_entries().iter().any(|e| e.status >= ERROR), "errors logged: {:?}", i.log_entries());
 }
 
@@ -334,7 +334,7 @@ pub fn null_arguments(fmu: &Fmu) {
         f!(api.free_instance)(null);
     }
     let i = instance_in(fmu, State::StepMode);
-    let vr = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let vr = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     // SAFETY: NULL arrays with non-zero lengths must be refused.
     unsafe {
         assert_eq!(f!(api.get_float64)(i.c, std::ptr::null(), 1, null.cast(), 1), ERROR);
@@ -408,7 +408,7 @@ pub fn do_step_out_arguments(fmu: &Fmu) {
 
 /// nValues must equal nValueReferences (all variables are scalars) in get and set.
 pub fn n_values(fmu: &Fmu) {
-    let vr = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let vr = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     let api = &fmu.api;
     let mut values = vec![0.0; vr.len() + 1];
     for n_values in [vr.len() - 1, vr.len() + 1] {
@@ -421,13 +421,13 @@ pub fn n_values(fmu: &Fmu) {
             "{:?}",
             i.log_entries()
         );
-        let inputs = fmu.value_references(BaseType::Real, Some(Causality::Input));
+        let inputs = fmu.value_references(BaseType::Float64, Some(Causality::Input));
         let parameters: Vec<u32> = fmu
             .description
             .variables
             .iter()
             .filter(|v| {
-                v.base_type == BaseType::Real
+                v.base_type == BaseType::Float64
                     && v.causality == Causality::Parameter
                     && v.variability == Variability::Tunable
             })
@@ -472,7 +472,7 @@ pub fn configuration_mode(fmu: &Fmu) {
     }
     trace.extend(i.run((0..STEPS / 2).fold(0.0, |t, _| t + h), h, STEPS / 2));
     assert_eq!(bits(&trace), bits(&reference), "run through Reconfiguration Mode differs");
-    let vr = fmu.value_references(BaseType::Real, None)[0];
+    let vr = fmu.value_references(BaseType::Float64, None)[0];
     let i = instance_in(fmu, State::ConfigurationMode);
     assert_eq!(i.set_float64(&[vr], &[0.0]), ERROR, "set in Configuration Mode");
     assert!(i.logged("structural parameters"), "{:?}", i.log_entries());
@@ -553,7 +553,7 @@ pub fn same_numbers_as_fmi2(fmu: &Fmu) {
     let h = fmu.step_size();
     let fmi3_trace = instance_in(fmu, State::StepMode).run(0.0, h, STEPS);
     let api = &fmu.fmi2;
-    let outputs = fmu.value_references(BaseType::Real, Some(Causality::Output));
+    let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     let mut fmi2_trace = Vec::with_capacity(STEPS);
     let c = fmu.fmi2_initialized(c"fmi2");
     // SAFETY: a live instance; arrays of the stated lengths; freed once.

@@ -15,8 +15,8 @@
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
 
+use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi_sys::fmi3 as h;
-use fmi2::{BaseType, Causality, ModelDescription};
 use fmi3::types::*;
 
 pub mod bench;
@@ -395,7 +395,7 @@ impl Instance<'_> {
 
     /// Steps from `t0` `n` times by `h`, returning every Float64 output after each step.
     pub fn run(&self, t0: f64, h: f64, n: usize) -> Vec<Vec<f64>> {
-        let outputs = self.fmu.value_references(BaseType::Real, Some(Causality::Output));
+        let outputs = self.fmu.value_references(BaseType::Float64, Some(Causality::Output));
         let mut t = t0;
         (0..n)
             .map(|_| {

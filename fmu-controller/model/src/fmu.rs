@@ -18,7 +18,7 @@
 
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
-use fmi2::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
 use crate::laws::{RhoSource, SurfaceReading, T2Reading};
 use crate::reference::{ReferenceMode, ReferenceSource, TakeoffParams};
@@ -592,7 +592,7 @@ pub type PidFmu = ControllerFmu<PidKind>;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::{Accessor, Causality, Model};
+    use fmi_core::{Accessor, Causality, Model};
 
     /// Every Real output reads a field of `command` or `reference`, and a NaN in any of those
     /// fields makes `outputs_finite` false.
@@ -600,7 +600,7 @@ mod tests {
         let getters: Vec<_> = ControllerFmu::<K>::variables()
             .into_iter()
             .filter_map(|v| match v.accessor {
-                Accessor::Real { get, .. } if v.causality == Causality::Output => Some(get),
+                Accessor::Float64 { get, .. } if v.causality == Causality::Output => Some(get),
                 _ => None,
             })
             .collect();

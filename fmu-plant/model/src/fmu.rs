@@ -1,5 +1,5 @@
 //! FMI 2.0 Co-Simulation adapter of the plant: [`AerialManipulatorFmu`] implements
-//! [`fmi2::Model`] (modelIdentifier `AerialManipulator`).
+//! [`fmi_core::Model`] (modelIdentifier `AerialManipulator`).
 //!
 //! - Parameters (fixed, set before fmi2ExitInitializationMode) default to the paper's values
 //!   ([`Params::default`], Tables 1-2, eq. 26). The plant is built from them in
@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use fmi2::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Status, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Status, Variable};
 
 use crate::{
     ArmSource, ArmTrajectory, InitialState, Inputs, JointMotion, JointSine, N_LINKS, Params, Plant, StartMode,
@@ -681,7 +681,7 @@ impl Model for AerialManipulatorFmu {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2::{Accessor, Causality};
+    use fmi_core::{Accessor, Causality};
 
     /// `outputs_finite` sees every output: a NaN in any field of [`Outputs`] is reported, and
     /// exactly one output variable reads that field.
@@ -701,7 +701,7 @@ mod tests {
         let getters: Vec<_> = AerialManipulatorFmu::variables()
             .into_iter()
             .filter_map(|v| match v.accessor {
-                Accessor::Real { get, .. } if v.causality == Causality::Output => Some(get),
+                Accessor::Float64 { get, .. } if v.causality == Causality::Output => Some(get),
                 _ => None,
             })
             .collect();

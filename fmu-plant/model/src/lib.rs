@@ -26,7 +26,7 @@
 //!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
 //!   [`quaternion_from_euler_zyx`].
 //!
-//! The FMI 2.0 Co-Simulation adapter is [`fmu::AerialManipulatorFmu`] (an [`fmi2::Model`]).
+//! The FMI 2.0 Co-Simulation adapter is [`fmu::AerialManipulatorFmu`] (an [`fmi_core::Model`]).
 //!
 //! All types are `Clone + PartialEq + serde`: the FMU state is a clone of [`Plant`]. The
 //! step path does not allocate (fixed-size nalgebra types only).

@@ -1,9 +1,9 @@
-//! FMI 2.0 Co-Simulation adapter: [`Sensors`] implements [`fmi2::Model`] (modelIdentifier
+//! FMI 2.0 Co-Simulation adapter: [`Sensors`] implements [`fmi_core::Model`] (modelIdentifier
 //! `Sensors`). See the crate documentation for the measurement model.
 
 use serde::{Deserialize, Serialize};
 
-use fmi2::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
 use crate::noise::NormalStream;
 

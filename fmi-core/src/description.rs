@@ -9,8 +9,8 @@ use crate::{Accessor, BaseType, Causality, Initial, LOG_CATEGORIES, Model, Model
 /// A start value as it appears in modelDescription.xml.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StartValue {
-    Real(f64),
-    Integer(i32),
+    Float64(f64),
+    Int32(i32),
     Boolean(bool),
 }
 
@@ -18,8 +18,8 @@ impl StartValue {
     /// The XML text: shortest representation that round-trips exactly.
     pub fn xml(&self) -> String {
         match self {
-            StartValue::Real(v) => format!("{v:?}"),
-            StartValue::Integer(v) => v.to_string(),
+            StartValue::Float64(v) => format!("{v:?}"),
+            StartValue::Int32(v) => v.to_string(),
             StartValue::Boolean(v) => v.to_string(),
         }
     }
@@ -158,12 +158,12 @@ fn describe_variable<M>(
     defaults: &M,
 ) -> Result<VariableDescription, String> {
     let (unit, min, max, current) = match &variable.accessor {
-        Accessor::Real { unit, min, max, get, .. } => {
+        Accessor::Float64 { unit, min, max, get, .. } => {
             let v = get(defaults);
-            (*unit, min.map(StartValue::Real), max.map(StartValue::Real), StartValue::Real(v))
+            (*unit, min.map(StartValue::Float64), max.map(StartValue::Float64), StartValue::Float64(v))
         }
-        Accessor::Integer { min, max, get, .. } => {
-            ("", min.map(StartValue::Integer), max.map(StartValue::Integer), StartValue::Integer(get(defaults)))
+        Accessor::Int32 { min, max, get, .. } => {
+            ("", min.map(StartValue::Int32), max.map(StartValue::Int32), StartValue::Int32(get(defaults)))
         }
         Accessor::Boolean { get, .. } => ("", None, None, StartValue::Boolean(get(defaults))),
     };
@@ -191,14 +191,13 @@ fn describe_variable<M>(
 
 fn check_start(name: &str, start: StartValue, min: Option<StartValue>, max: Option<StartValue>) -> Result<(), String> {
     let out_of_range = match (start, min, max) {
-        (StartValue::Real(v), lo, hi) => {
+        (StartValue::Float64(v), lo, hi) => {
             !v.is_finite()
-                || matches!(lo, Some(StartValue::Real(lo)) if v < lo)
-                || matches!(hi, Some(StartValue::Real(hi)) if v > hi)
+                || matches!(lo, Some(StartValue::Float64(lo)) if v < lo)
+                || matches!(hi, Some(StartValue::Float64(hi)) if v > hi)
         }
-        (StartValue::Integer(v), lo, hi) => {
-            matches!(lo, Some(StartValue::Integer(lo)) if v < lo)
-                || matches!(hi, Some(StartValue::Integer(hi)) if v > hi)
+        (StartValue::Int32(v), lo, hi) => {
+            matches!(lo, Some(StartValue::Int32(lo)) if v < lo) || matches!(hi, Some(StartValue::Int32(hi)) if v > hi)
         }
         (StartValue::Boolean(_), _, _) => false,
     };
@@ -212,6 +211,10 @@ fn check_start(name: &str, start: StartValue, min: Option<StartValue>, max: Opti
 const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6f2c_41d3_9a8e_4c57_b1e0_3d7a_5c92_e814);
 
 /// `{uuid-v5}` of the canonical text of everything in the description except the GUID.
+///
+/// The text's first field is the tag `fmi2` and its type names are FMI 2.0's (`Real`): they
+/// name the text's format, not a standard, and are kept so that no GUID (which FMI 3.0 uses as
+/// its instantiationToken) and no committed description changes.
 fn interface_guid(description: &ModelDescription) -> String {
     let mut canonical = String::new();
     let info = &description.info;

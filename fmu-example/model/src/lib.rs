@@ -5,7 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable, substeps};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+
+pub mod substeps;
 
 /// What the oscillator does wrong on purpose, from `fault_time` on (a test hook).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -181,7 +183,7 @@ impl Model for Oscillator {
             self.rk4_step(dt);
         }
         self.a = self.acceleration(self.x, self.v);
-        log.log(crate::Status::Ok, "logModel", &format!("t = {}: x = {}", t + h, self.x));
+        log.log(fmi_core::Status::Ok, "logModel", &format!("t = {}: x = {}", t + h, self.x));
         Ok(())
     }
 }

@@ -1,8 +1,9 @@
 //! Example-specific checks through the C ABI: model faults are contained, and the model is
 //! accurate against its closed form.
 
-use fmi2::{BaseType, describe, example::Oscillator};
+use fmi_core::{BaseType, describe};
 use fmi2_conformance::{ERROR, Fmu, OK};
+use oscillator::Oscillator;
 
 fn fmu() -> Fmu {
     Fmu::new(fmu_example::fmi2_api(), describe::<Oscillator>().unwrap())
@@ -79,13 +80,13 @@ fn undamped_oscillation_matches_the_closed_form() {
         assert!((state[0] - (2.0 * t).cos()).abs() < 1e-11, "x({t}) = {}", state[0]);
         assert!((state[1] + 2.0 * (2.0 * t).sin()).abs() < 1e-11, "v({t}) = {}", state[1]);
     }
-    let steps = i.get_integer(&fmu.value_references(BaseType::Integer, Some(fmi2::Causality::Output))).unwrap();
+    let steps = i.get_integer(&fmu.value_references(BaseType::Int32, Some(fmi_core::Causality::Output))).unwrap();
     assert_eq!(steps, vec![5000], "10 internal RK4 steps of 1 ms per 10 ms communication step");
 }
 
 #[test]
 fn resource_locations_are_decoded() {
-    use fmi2::ffi::resource_directory;
+    use fmi_core::resource_directory;
     use std::path::PathBuf;
     assert_eq!(resource_directory("file:///tmp/a%20b/res"), Some(PathBuf::from("/tmp/a b/res")));
     assert_eq!(resource_directory("file:/tmp/x"), Some(PathBuf::from("/tmp/x")));

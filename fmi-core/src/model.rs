@@ -42,7 +42,7 @@ pub trait Model: Clone + Default + Send + Serialize + DeserializeOwned + 'static
     /// The layer also calls it on a copy of the model (with a silent logger) when a master
     /// reads a variable in InitializationMode, and the getters read that copy: so the outputs
     /// read in InitializationMode are the ones this function computes from what has been set
-    /// so far, and equal the ones read right after fmi2ExitInitializationMode. It must
+    /// so far, and equal the ones read right after ExitInitializationMode. It must
     /// therefore depend on the model's fields only.
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError>;
 

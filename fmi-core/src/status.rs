@@ -1,8 +1,7 @@
 //! Status values and the error type that model and layer code return instead of raw statuses.
 
-use crate::types::fmi2Status;
-
-/// `fmi2Status` as a Rust enum. Converted to the C value in exactly one place ([`Status::to_c`]).
+/// The status of a call, as a Rust enum. Each boundary converts it to its C value in one place
+/// (`fmi2::ffi::status`, `fmi3::ffi::status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok,
@@ -14,17 +13,6 @@ pub enum Status {
 }
 
 impl Status {
-    pub const fn to_c(self) -> fmi2Status {
-        match self {
-            Status::Ok => 0,
-            Status::Warning => 1,
-            Status::Discard => 2,
-            Status::Error => 3,
-            Status::Fatal => 4,
-            Status::Pending => 5,
-        }
-    }
-
     /// The log category under which messages of this status are reported.
     pub const fn log_category(self) -> &'static str {
         match self {
@@ -38,7 +26,7 @@ impl Status {
 }
 
 /// An error raised by model code: the simulation of this instance cannot continue
-/// (reported as `fmi2Error`, the instance goes to the Error state).
+/// (reported as Error, the instance goes to the Error state).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelError(pub String);
 

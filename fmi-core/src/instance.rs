@@ -1,5 +1,5 @@
-//! One FMU instance: the safe implementation of every FMI function for a model `M`.
-//! No `unsafe` here: the C boundary (`ffi.rs`) hands in checked slices and strings.
+//! One FMU instance: the safe implementation of every FMI function for a model `M`, for both
+//! standards. The C boundaries hand in checked slices and strings.
 
 use std::cell::OnceCell;
 use std::collections::HashMap;
@@ -7,9 +7,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use crate::{
-    Accessor, Causality, Fault, FmiResult, FmiState, Function, Logger, Model, Status, Variable, serialization,
-};
+use crate::{Accessor, Causality, Fault, FmiResult, InstanceState, Logger, Model, Status, Variable, serialization};
 
 /// Tolerance for matching `currentCommunicationPoint` with the instance's time: importers
 /// accumulate `t += h`, which drifts by a few ulps per step.
@@ -23,7 +21,7 @@ fn time_tolerance(t: f64) -> f64 {
 #[serde(bound = "M: Model")]
 pub(crate) struct Core<M: Model> {
     model: M,
-    state: FmiState,
+    state: InstanceState,
     time: f64,
     start_time: f64,
     stop_time: Option<f64>,
@@ -31,7 +29,7 @@ pub(crate) struct Core<M: Model> {
 
 impl<M: Model> Core<M> {
     fn new(model: M) -> Self {
-        Self { model, state: FmiState::Instantiated, time: 0.0, start_time: 0.0, stop_time: None }
+        Self { model, state: InstanceState::Instantiated, time: 0.0, start_time: 0.0, stop_time: None }
     }
 }
 
@@ -85,25 +83,21 @@ pub type StateHandle = usize;
 /// export several models.
 pub trait AnyInstance: Send {
     fn logger(&self) -> &Logger;
-    fn fmi_state(&self) -> FmiState;
-    /// Records the outcome of a failed call: logs it and moves to the state the standard
-    /// prescribes (Error, StepFailed after a discarded step, Fatal).
-    fn record_fault(&mut self, function: Function, fault: &Fault) {
-        self.record_named_fault(function.c_name(), function == Function::DoStep, fault);
-    }
-    /// [`Self::record_fault`] for a function of any standard, named by its C name.
-    fn record_named_fault(&mut self, c_name: &str, is_do_step: bool, fault: &Fault);
+    fn state(&self) -> InstanceState;
+    /// Records the outcome of a failed call to the function named `c_name`: logs it and moves
+    /// to the state the standard prescribes (Error, StepDiscarded after a discarded step, Fatal).
+    fn record_fault(&mut self, c_name: &str, is_do_step: bool, fault: &Fault);
     fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult;
-    fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult;
+    fn set_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult;
     fn enter_initialization_mode(&mut self) -> FmiResult;
     fn exit_initialization_mode(&mut self) -> FmiResult;
     fn terminate(&mut self) -> FmiResult;
     fn reset(&mut self) -> FmiResult;
-    fn get_real(&self, vr: &[u32], values: &mut [f64]) -> FmiResult;
-    fn get_integer(&self, vr: &[u32], values: &mut [i32]) -> FmiResult;
+    fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult;
+    fn get_int32(&self, vr: &[u32], values: &mut [i32]) -> FmiResult;
     fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> FmiResult;
-    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> FmiResult;
-    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> FmiResult;
+    fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> FmiResult;
+    fn set_int32(&mut self, vr: &[u32], values: &[i32]) -> FmiResult;
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> FmiResult;
     /// Copies the current state into `reuse` (a handle previously returned) or a new state.
     fn get_fmu_state(&mut self, reuse: Option<StateHandle>) -> FmiResult<StateHandle>;
@@ -122,21 +116,21 @@ impl<M: Model> Instance<M> {
             .iter()
             .enumerate()
             .filter_map(|(index, v)| match v.accessor {
-                Accessor::Real { get, .. } if v.causality == Causality::Output => Some((index, get)),
+                Accessor::Float64 { get, .. } if v.causality == Causality::Output => Some((index, get)),
                 _ => None,
             })
             .collect();
         let real_getters = variables
             .iter()
             .map(|v| match v.accessor {
-                Accessor::Real { get, .. } => Some(get),
+                Accessor::Float64 { get, .. } => Some(get),
                 _ => None,
             })
             .collect();
         let real_inputs = variables
             .iter()
             .map(|v| match v.accessor {
-                Accessor::Real { min, max, set: Some(set), .. }
+                Accessor::Float64 { min, max, set: Some(set), .. }
                     if v.causality == Causality::Input && v.tunable_guard.is_none() =>
                 {
                     Some(RealInput { set, min: min.unwrap_or(f64::NEG_INFINITY), max: max.unwrap_or(f64::INFINITY) })
@@ -161,7 +155,7 @@ impl<M: Model> Instance<M> {
     /// The model the getters read: in InitializationMode its initialization preview, else
     /// the model itself.
     fn readable_model(&self) -> FmiResult<&M> {
-        if self.core.state != FmiState::InitializationMode {
+        if self.core.state != InstanceState::InitializationMode {
             return Ok(&self.core.model);
         }
         let preview = self.initialization_preview.get_or_init(|| {
@@ -205,12 +199,12 @@ impl<M: Model> Instance<M> {
                     v.causality.xml()
                 )));
             }
-            if self.core.state == FmiState::StepComplete
+            if self.core.state == InstanceState::StepMode
                 && let Some(reason) = v.tunable_guard.and_then(|guard| guard(&self.core.model))
             {
                 return Err(Fault::error(format!("variable '{}' (vr {r}) cannot be set now: {reason}", v.name)));
             }
-            if self.core.state == FmiState::StepComplete && !v.settable_during_simulation() {
+            if self.core.state == InstanceState::StepMode && !v.settable_during_simulation() {
                 return Err(Fault::error(format!(
                     "variable '{}' (vr {r}) is a {} {} and can only be set before fmi2ExitInitializationMode",
                     v.name,
@@ -246,12 +240,12 @@ impl<M: Model> Instance<M> {
     fn check_declared_ranges(&self, model: &M) -> FmiResult {
         for v in self.variables.iter().filter(|v| v.is_settable()) {
             let bad = match v.accessor {
-                Accessor::Real { min, max, get, .. } => {
+                Accessor::Float64 { min, max, get, .. } => {
                     let x = get(model);
                     (!x.is_finite() || min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi))
                         .then(|| x.to_string())
                 }
-                Accessor::Integer { min, max, get, .. } => {
+                Accessor::Int32 { min, max, get, .. } => {
                     let x = get(model);
                     (min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi)).then(|| x.to_string())
                 }
@@ -298,16 +292,16 @@ impl<M: Model> AnyInstance for Instance<M> {
         &self.logger
     }
 
-    fn fmi_state(&self) -> FmiState {
+    fn state(&self) -> InstanceState {
         self.core.state
     }
 
-    fn record_named_fault(&mut self, c_name: &str, is_do_step: bool, fault: &Fault) {
+    fn record_fault(&mut self, c_name: &str, is_do_step: bool, fault: &Fault) {
         self.logger.log(fault.status, fault.status.log_category(), &format!("{c_name}: {}", fault.message));
         match fault.status {
-            Status::Error => self.core.state = FmiState::Error,
-            Status::Fatal => self.core.state = FmiState::Fatal,
-            Status::Discard if is_do_step => self.core.state = FmiState::StepFailed,
+            Status::Error => self.core.state = InstanceState::Error,
+            Status::Fatal => self.core.state = InstanceState::Fatal,
+            Status::Discard if is_do_step => self.core.state = InstanceState::StepDiscarded,
             _ => {}
         }
     }
@@ -316,7 +310,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         self.logger.set_debug_logging(on, categories).map_err(Fault::error)
     }
 
-    fn setup_experiment(&mut self, _tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult {
+    fn set_experiment(&mut self, _tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> FmiResult {
         if !start_time.is_finite() {
             return Err(Fault::error(format!("startTime must be finite, got {start_time}")));
         }
@@ -333,7 +327,7 @@ impl<M: Model> AnyInstance for Instance<M> {
     }
 
     fn enter_initialization_mode(&mut self) -> FmiResult {
-        self.core.state = FmiState::InitializationMode;
+        self.core.state = InstanceState::InitializationMode;
         self.invalidate_preview();
         Ok(())
     }
@@ -342,13 +336,13 @@ impl<M: Model> AnyInstance for Instance<M> {
         let start_time = self.core.start_time;
         self.core.model.exit_initialization_mode(start_time, &self.logger)?;
         self.core.time = start_time;
-        self.core.state = FmiState::StepComplete;
+        self.core.state = InstanceState::StepMode;
         self.invalidate_preview();
         self.check_finite()
     }
 
     fn terminate(&mut self) -> FmiResult {
-        self.core.state = FmiState::Terminated;
+        self.core.state = InstanceState::Terminated;
         Ok(())
     }
 
@@ -358,7 +352,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         Ok(())
     }
 
-    fn get_real(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+    fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
         let model = self.readable_model()?;
         // Fast path: every reference is a Real variable.
         if vr.iter().all(|&r| matches!(self.real_getters.get(r as usize), Some(Some(_)))) {
@@ -372,28 +366,28 @@ impl<M: Model> AnyInstance for Instance<M> {
         // Otherwise find and report the first offending reference.
         for &r in vr {
             let v = self.variable(r)?;
-            if !matches!(v.accessor, Accessor::Real { .. }) {
+            if !matches!(v.accessor, Accessor::Float64 { .. }) {
                 return Err(Self::type_mismatch(v, r, "Real"));
             }
         }
         for (&r, out) in vr.iter().zip(values.iter_mut()) {
-            if let Accessor::Real { get, .. } = self.variables[r as usize].accessor {
+            if let Accessor::Float64 { get, .. } = self.variables[r as usize].accessor {
                 *out = get(model);
             }
         }
         Ok(())
     }
 
-    fn get_integer(&self, vr: &[u32], values: &mut [i32]) -> FmiResult {
+    fn get_int32(&self, vr: &[u32], values: &mut [i32]) -> FmiResult {
         let model = self.readable_model()?;
         for &r in vr {
             let v = self.variable(r)?;
-            if !matches!(v.accessor, Accessor::Integer { .. }) {
+            if !matches!(v.accessor, Accessor::Int32 { .. }) {
                 return Err(Self::type_mismatch(v, r, "Integer"));
             }
         }
         for (&r, out) in vr.iter().zip(values.iter_mut()) {
-            if let Accessor::Integer { get, .. } = self.variables[r as usize].accessor {
+            if let Accessor::Int32 { get, .. } = self.variables[r as usize].accessor {
                 *out = get(model);
             }
         }
@@ -416,7 +410,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         Ok(())
     }
 
-    fn set_real(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
+    fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
         // Fast path: only Real inputs without guard, finite values within their ranges (what
         // a master sets every step). Anything else takes the checks below with their messages.
         let fast = vr.len() == values.len()
@@ -435,7 +429,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         self.check_settable(vr, values.len())?;
         for (&r, &value) in vr.iter().zip(values) {
             let v = &self.variables[r as usize];
-            let Accessor::Real { min, max, .. } = v.accessor else { return Err(Self::type_mismatch(v, r, "Real")) };
+            let Accessor::Float64 { min, max, .. } = v.accessor else { return Err(Self::type_mismatch(v, r, "Real")) };
             if !value.is_finite() {
                 return Err(Fault::error(format!("value of '{}' must be finite, got {value}", v.name)));
             }
@@ -450,18 +444,18 @@ impl<M: Model> AnyInstance for Instance<M> {
         }
         self.invalidate_preview();
         for (&r, &value) in vr.iter().zip(values) {
-            if let Accessor::Real { set: Some(set), .. } = self.variables[r as usize].accessor {
+            if let Accessor::Float64 { set: Some(set), .. } = self.variables[r as usize].accessor {
                 set(&mut self.core.model, value);
             }
         }
         Ok(())
     }
 
-    fn set_integer(&mut self, vr: &[u32], values: &[i32]) -> FmiResult {
+    fn set_int32(&mut self, vr: &[u32], values: &[i32]) -> FmiResult {
         self.check_settable(vr, values.len())?;
         for (&r, &value) in vr.iter().zip(values) {
             let v = &self.variables[r as usize];
-            let Accessor::Integer { min, max, .. } = v.accessor else {
+            let Accessor::Int32 { min, max, .. } = v.accessor else {
                 return Err(Self::type_mismatch(v, r, "Integer"));
             };
             if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
@@ -475,7 +469,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         }
         self.invalidate_preview();
         for (&r, &value) in vr.iter().zip(values) {
-            if let Accessor::Integer { set: Some(set), .. } = self.variables[r as usize].accessor {
+            if let Accessor::Int32 { set: Some(set), .. } = self.variables[r as usize].accessor {
                 set(&mut self.core.model, value);
             }
         }
@@ -532,7 +526,7 @@ impl<M: Model> AnyInstance for Instance<M> {
         if !core.time.is_finite()
             || !core.start_time.is_finite()
             || !stop_time_ok
-            || matches!(core.state, FmiState::Fatal | FmiState::StepCanceled)
+            || matches!(core.state, InstanceState::Fatal | InstanceState::StepCanceled)
         {
             return Err(Fault::error("serialized FMU state rejected: invalid time, stop time or state"));
         }

@@ -68,34 +68,36 @@ impl Initial {
 /// The typed accessors of a variable.
 #[derive(Debug)]
 pub enum Accessor<M> {
-    Real { unit: &'static str, min: Option<f64>, max: Option<f64>, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)> },
-    Integer { min: Option<i32>, max: Option<i32>, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)> },
+    Float64 { unit: &'static str, min: Option<f64>, max: Option<f64>, get: fn(&M) -> f64, set: Option<fn(&mut M, f64)> },
+    Int32 { min: Option<i32>, max: Option<i32>, get: fn(&M) -> i32, set: Option<fn(&mut M, i32)> },
     Boolean { get: fn(&M) -> bool, set: Option<fn(&mut M, bool)> },
 }
 
 impl<M> Clone for Accessor<M> {
     fn clone(&self) -> Self {
         match *self {
-            Accessor::Real { unit, min, max, get, set } => Accessor::Real { unit, min, max, get, set },
-            Accessor::Integer { min, max, get, set } => Accessor::Integer { min, max, get, set },
+            Accessor::Float64 { unit, min, max, get, set } => Accessor::Float64 { unit, min, max, get, set },
+            Accessor::Int32 { min, max, get, set } => Accessor::Int32 { min, max, get, set },
             Accessor::Boolean { get, set } => Accessor::Boolean { get, set },
         }
     }
 }
 
-/// The FMI base type of a variable.
+/// The base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BaseType {
-    Real,
-    Integer,
+    Float64,
+    Int32,
     Boolean,
 }
 
 impl BaseType {
+    /// The FMI 2.0 spelling (`Real`, `Integer`, `Boolean`): the name in messages, in the GUID's
+    /// canonical text and in FMI 2.0's modelDescription.xml (FMI 3.0's writer spells its own).
     pub const fn xml(self) -> &'static str {
         match self {
-            BaseType::Real => "Real",
-            BaseType::Integer => "Integer",
+            BaseType::Float64 => "Real",
+            BaseType::Int32 => "Integer",
             BaseType::Boolean => "Boolean",
         }
     }
@@ -187,7 +189,7 @@ impl<M> Variable<M> {
             description,
             Causality::Parameter,
             Variability::Fixed,
-            Accessor::Integer { min: None, max: None, get, set: Some(set) },
+            Accessor::Int32 { min: None, max: None, get, set: Some(set) },
         )
     }
 
@@ -198,7 +200,7 @@ impl<M> Variable<M> {
             description,
             Causality::Output,
             Variability::Discrete,
-            Accessor::Integer { min: None, max: None, get, set: None },
+            Accessor::Int32 { min: None, max: None, get, set: None },
         )
     }
 
@@ -237,7 +239,7 @@ impl<M> Variable<M> {
         get: fn(&M) -> f64,
         set: Option<fn(&mut M, f64)>,
     ) -> Self {
-        Self::new(name, description, causality, variability, Accessor::Real { unit, min: None, max: None, get, set })
+        Self::new(name, description, causality, variability, Accessor::Float64 { unit, min: None, max: None, get, set })
     }
 
     /// Makes a parameter tunable: settable between communication steps.
@@ -265,7 +267,7 @@ impl<M> Variable<M> {
 
     /// Declares the allowed range `[min, max]` of a Real variable (checked on every set).
     pub fn range(mut self, lower: f64, upper: f64) -> Self {
-        if let Accessor::Real { min, max, .. } = &mut self.accessor {
+        if let Accessor::Float64 { min, max, .. } = &mut self.accessor {
             *min = Some(lower);
             *max = Some(upper);
         }
@@ -274,7 +276,7 @@ impl<M> Variable<M> {
 
     /// Declares a lower bound of a Real variable.
     pub fn min(mut self, lower: f64) -> Self {
-        if let Accessor::Real { min, .. } = &mut self.accessor {
+        if let Accessor::Float64 { min, .. } = &mut self.accessor {
             *min = Some(lower);
         }
         self
@@ -282,7 +284,7 @@ impl<M> Variable<M> {
 
     /// Declares the allowed range of an Integer variable.
     pub fn int_range(mut self, lower: i32, upper: i32) -> Self {
-        if let Accessor::Integer { min, max, .. } = &mut self.accessor {
+        if let Accessor::Int32 { min, max, .. } = &mut self.accessor {
             *min = Some(lower);
             *max = Some(upper);
         }
@@ -291,8 +293,8 @@ impl<M> Variable<M> {
 
     pub fn base_type(&self) -> BaseType {
         match self.accessor {
-            Accessor::Real { .. } => BaseType::Real,
-            Accessor::Integer { .. } => BaseType::Integer,
+            Accessor::Float64 { .. } => BaseType::Float64,
+            Accessor::Int32 { .. } => BaseType::Int32,
             Accessor::Boolean { .. } => BaseType::Boolean,
         }
     }
@@ -314,8 +316,8 @@ impl<M> Variable<M> {
 
     pub fn is_settable(&self) -> bool {
         match self.accessor {
-            Accessor::Real { set, .. } => set.is_some(),
-            Accessor::Integer { set, .. } => set.is_some(),
+            Accessor::Float64 { set, .. } => set.is_some(),
+            Accessor::Int32 { set, .. } => set.is_some(),
             Accessor::Boolean { set, .. } => set.is_some(),
         }
     }

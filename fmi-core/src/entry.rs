@@ -1,0 +1,74 @@
+//! What a boundary needs to instantiate a model without knowing its type, and the safe parts of
+//! reading its arguments.
+
+use std::path::PathBuf;
+
+use crate::instance::{AnyInstance, Instance};
+use crate::{Logger, Model, ModelDescription, describe};
+
+/// One model a library can instantiate, found by its GUID (FMI 3.0: its instantiationToken,
+/// the same string).
+#[derive(Debug, Clone, Copy)]
+pub struct ModelEntry {
+    describe: fn() -> Result<ModelDescription, String>,
+    create: fn(String, Logger, Option<PathBuf>) -> Box<dyn AnyInstance>,
+}
+
+impl ModelEntry {
+    pub const fn of<M: Model>() -> Self {
+        fn create<M: Model>(guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
+            Box::new(Instance::<M>::new(guid, logger, resources))
+        }
+        Self { describe: describe::<M>, create: create::<M> }
+    }
+
+    /// The model's description (its GUID, variables, ...).
+    pub fn describe(&self) -> Result<ModelDescription, String> {
+        (self.describe)()
+    }
+
+    /// A new instance of the model, in state Instantiated.
+    pub fn create(&self, guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
+        (self.create)(guid, logger, resources)
+    }
+
+    pub fn guid(&self) -> Result<String, String> {
+        self.describe().map(|d| d.guid)
+    }
+}
+
+/// The text of a caught panic's payload.
+pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic payload".to_string())
+}
+
+/// The directory of an `fmuResourceLocation` URI: `file:///p`, `file://localhost/p`,
+/// `file:/p`, percent-decoded. Anything else: no resource directory.
+pub fn resource_directory(uri: &str) -> Option<PathBuf> {
+    let path = uri
+        .strip_prefix("file://localhost/")
+        .or_else(|| uri.strip_prefix("file:///"))
+        .or_else(|| uri.strip_prefix("file:/"))
+        .map(|rest| format!("/{rest}"))?;
+    let bytes = path.as_bytes();
+    let mut decoded = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        match (bytes[i], bytes.get(i + 1).and_then(|&b| hex(b)), bytes.get(i + 2).and_then(|&b| hex(b))) {
+            (b'%', Some(hi), Some(lo)) => {
+                decoded.push((hi * 16 + lo) as u8);
+                i += 3;
+            }
+            (b, _, _) => {
+                decoded.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8(decoded).ok().map(PathBuf::from)
+}

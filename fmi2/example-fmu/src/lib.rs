@@ -1,4 +1,0 @@
-//! The example FMU `Oscillator`: the layer's own model, exported to both standards.
-
-fmi2::export_fmus!(fmi2::example::Oscillator);
-fmi3::export_fmus!(fmi2::example::Oscillator);
