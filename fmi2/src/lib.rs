@@ -14,6 +14,7 @@
 pub mod api;
 mod export;
 pub mod ffi;
+mod functions;
 mod logging;
 mod state_machine;
 pub mod types;

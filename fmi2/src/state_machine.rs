@@ -1,5 +1,6 @@
-//! The FMI 2.0 Co-Simulation calling sequence (standard section 4.2.4) as one table:
-//! function -> the states in which it may be called.
+//! The FMI 2.0 Co-Simulation calling sequence (standard section 4.2.4): the states, and the
+//! table function -> the states in which it may be called, generated from the one function
+//! list (`functions.rs`).
 //!
 //! `StepInProgress` never occurs: `fmi2DoStep` always completes synchronously.
 
@@ -60,131 +61,21 @@ impl StateSet {
     }
 }
 
-/// Every instance function of the FMI 2.0 common + Co-Simulation API (`fmi2GetTypesPlatform`,
-/// `fmi2GetVersion` and `fmi2Instantiate` have no instance and are not listed).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Function {
-    SetDebugLogging,
-    FreeInstance,
-    SetupExperiment,
-    EnterInitializationMode,
-    ExitInitializationMode,
-    Terminate,
-    Reset,
-    GetReal,
-    GetInteger,
-    GetBoolean,
-    GetString,
-    SetReal,
-    SetInteger,
-    SetBoolean,
-    SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
-    DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-}
-
 use State::*;
 
+const EVERY_STATE: StateSet =
+    StateSet::of(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error, Fatal]);
 const ANY_BUT_FATAL: StateSet =
     StateSet::of(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 const AFTER_INITIALIZATION_STARTED: StateSet =
     StateSet::of(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 const SETTABLE: StateSet = StateSet::of(&[Instantiated, InitializationMode, StepComplete]);
 const STATUS_QUERY: StateSet = StateSet::of(&[StepComplete, StepFailed, Terminated]);
+const AFTER_STEPPING_STARTED: StateSet = StateSet::of(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+/// fmi2CancelStep: only legal in StepInProgress, which a synchronous doStep never enters.
+const NO_STATE: StateSet = StateSet::of(&[]);
 
-impl Function {
-    /// The calling-sequence table of the standard (FMI 2.0.4, section 4.2.4).
-    pub const fn allowed_states(self) -> StateSet {
-        use Function::*;
-        match self {
-            FreeInstance => StateSet::of(&[
-                State::Instantiated,
-                State::InitializationMode,
-                State::StepComplete,
-                State::StepFailed,
-                State::StepCanceled,
-                State::Terminated,
-                State::Error,
-                State::Fatal,
-            ]),
-            SetDebugLogging | Reset => ANY_BUT_FATAL,
-            GetFMUstate
-            | SetFMUstate
-            | FreeFMUstate
-            | SerializedFMUstateSize
-            | SerializeFMUstate
-            | DeSerializeFMUstate => ANY_BUT_FATAL,
-            SetupExperiment | EnterInitializationMode => StateSet::of(&[State::Instantiated]),
-            ExitInitializationMode => StateSet::of(&[State::InitializationMode]),
-            Terminate => StateSet::of(&[State::StepComplete, State::StepFailed]),
-            GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => AFTER_INITIALIZATION_STARTED,
-            SetReal | SetInteger | SetBoolean | SetString | SetRealInputDerivatives => SETTABLE,
-            GetRealOutputDerivatives => StateSet::of(&[
-                State::StepComplete,
-                State::StepFailed,
-                State::StepCanceled,
-                State::Terminated,
-                State::Error,
-            ]),
-            DoStep => StateSet::of(&[State::StepComplete]),
-            // Only legal in StepInProgress, which a synchronous doStep never enters.
-            CancelStep => StateSet::of(&[]),
-            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => STATUS_QUERY,
-        }
-    }
-
-    /// The C name, for messages.
-    pub const fn c_name(self) -> &'static str {
-        use Function::*;
-        match self {
-            SetDebugLogging => "fmi2SetDebugLogging",
-            FreeInstance => "fmi2FreeInstance",
-            SetupExperiment => "fmi2SetupExperiment",
-            EnterInitializationMode => "fmi2EnterInitializationMode",
-            ExitInitializationMode => "fmi2ExitInitializationMode",
-            Terminate => "fmi2Terminate",
-            Reset => "fmi2Reset",
-            GetReal => "fmi2GetReal",
-            GetInteger => "fmi2GetInteger",
-            GetBoolean => "fmi2GetBoolean",
-            GetString => "fmi2GetString",
-            SetReal => "fmi2SetReal",
-            SetInteger => "fmi2SetInteger",
-            SetBoolean => "fmi2SetBoolean",
-            SetString => "fmi2SetString",
-            GetFMUstate => "fmi2GetFMUstate",
-            SetFMUstate => "fmi2SetFMUstate",
-            FreeFMUstate => "fmi2FreeFMUstate",
-            SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            SerializeFMUstate => "fmi2SerializeFMUstate",
-            DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            DoStep => "fmi2DoStep",
-            CancelStep => "fmi2CancelStep",
-            GetStatus => "fmi2GetStatus",
-            GetRealStatus => "fmi2GetRealStatus",
-            GetIntegerStatus => "fmi2GetIntegerStatus",
-            GetBooleanStatus => "fmi2GetBooleanStatus",
-            GetStringStatus => "fmi2GetStringStatus",
-        }
-    }
-}
+crate::__fmi2_functions!(enum);
 
 #[cfg(test)]
 mod tests {

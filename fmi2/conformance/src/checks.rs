@@ -6,40 +6,6 @@ use fmi2::{Function, State};
 
 use crate::{DISCARD, ERROR, Fmu, Instance, OK, bits, call};
 
-const ALL_FUNCTIONS: [Function; 31] = [
-    Function::SetDebugLogging,
-    Function::FreeInstance,
-    Function::SetupExperiment,
-    Function::EnterInitializationMode,
-    Function::ExitInitializationMode,
-    Function::Terminate,
-    Function::Reset,
-    Function::GetReal,
-    Function::GetInteger,
-    Function::GetBoolean,
-    Function::GetString,
-    Function::SetReal,
-    Function::SetInteger,
-    Function::SetBoolean,
-    Function::SetString,
-    Function::GetFMUstate,
-    Function::SetFMUstate,
-    Function::FreeFMUstate,
-    Function::SerializedFMUstateSize,
-    Function::SerializeFMUstate,
-    Function::DeSerializeFMUstate,
-    Function::GetDirectionalDerivative,
-    Function::SetRealInputDerivatives,
-    Function::GetRealOutputDerivatives,
-    Function::DoStep,
-    Function::CancelStep,
-    Function::GetStatus,
-    Function::GetRealStatus,
-    Function::GetIntegerStatus,
-    Function::GetBooleanStatus,
-    Function::GetStringStatus,
-];
-
 /// Steps used by the run-based checks.
 const STEPS: usize = 200;
 
@@ -96,7 +62,7 @@ pub fn lifecycle(fmu: &Fmu) {
 /// fmi2Error with a message. NULL arrays with length zero: fine.
 pub fn null_arguments(fmu: &Fmu) {
     let null = Instance { fmu, c: std::ptr::null_mut(), log: Box::default(), _callbacks: Box::new(empty_callbacks()) };
-    for f in ALL_FUNCTIONS {
+    for &f in Function::ALL {
         if f != Function::FreeInstance {
             assert_eq!(call(&null, f), ERROR, "{} with a NULL component", f.c_name());
         }
@@ -245,7 +211,7 @@ const STANDARD_TABLE: [(Function, [bool; 5]); 30] = {
 /// returns fmi2Error and logs "Illegal call sequence"; a legal one does not.
 pub fn calling_sequence(fmu: &Fmu) {
     let states = [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
-    assert_eq!(STANDARD_TABLE.len(), ALL_FUNCTIONS.len() - 1, "every function but fmi2FreeInstance is listed");
+    assert_eq!(STANDARD_TABLE.len(), Function::ALL.len() - 1, "every function but fmi2FreeInstance is listed");
     for (f, allowed) in STANDARD_TABLE {
         for (state, legal) in states.into_iter().zip(allowed) {
             let i = instance_in(fmu, state);

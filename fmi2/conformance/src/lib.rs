@@ -69,43 +69,20 @@ extern "C" fn fmi2_conformance_record(
     sink.0.lock().unwrap().push(LogEntry { status, category: category.into_owned(), message: message.into_owned() });
 }
 
+/// `let _: h::fmi2XTYPE = Some(api.x);` for every instance function of the list.
+macro_rules! check_against_header {
+    (($api:ident) $($c_name:ident $field:ident;)*) => {
+        paste::paste! { $(let _: h::[<$c_name TYPE>] = Some($api.$field);)* }
+    };
+}
+
 /// Compile-time check that every exported signature equals the official FMI 2.0 header's
 /// typedef (`fmi2DoStepTYPE`, ...): this function does not compile otherwise.
 pub fn check_signatures_against_official_headers(api: &Api) {
     use fmi_sys::fmi2 as h;
     let _: h::fmi2GetTypesPlatformTYPE = Some(api.get_types_platform);
     let _: h::fmi2GetVersionTYPE = Some(api.get_version);
-    let _: h::fmi2SetDebugLoggingTYPE = Some(api.set_debug_logging);
-    let _: h::fmi2FreeInstanceTYPE = Some(api.free_instance);
-    let _: h::fmi2SetupExperimentTYPE = Some(api.setup_experiment);
-    let _: h::fmi2EnterInitializationModeTYPE = Some(api.enter_initialization_mode);
-    let _: h::fmi2ExitInitializationModeTYPE = Some(api.exit_initialization_mode);
-    let _: h::fmi2TerminateTYPE = Some(api.terminate);
-    let _: h::fmi2ResetTYPE = Some(api.reset);
-    let _: h::fmi2GetRealTYPE = Some(api.get_real);
-    let _: h::fmi2GetIntegerTYPE = Some(api.get_integer);
-    let _: h::fmi2GetBooleanTYPE = Some(api.get_boolean);
-    let _: h::fmi2GetStringTYPE = Some(api.get_string);
-    let _: h::fmi2SetRealTYPE = Some(api.set_real);
-    let _: h::fmi2SetIntegerTYPE = Some(api.set_integer);
-    let _: h::fmi2SetBooleanTYPE = Some(api.set_boolean);
-    let _: h::fmi2SetStringTYPE = Some(api.set_string);
-    let _: h::fmi2GetFMUstateTYPE = Some(api.get_fmu_state);
-    let _: h::fmi2SetFMUstateTYPE = Some(api.set_fmu_state);
-    let _: h::fmi2FreeFMUstateTYPE = Some(api.free_fmu_state);
-    let _: h::fmi2SerializedFMUstateSizeTYPE = Some(api.serialized_fmu_state_size);
-    let _: h::fmi2SerializeFMUstateTYPE = Some(api.serialize_fmu_state);
-    let _: h::fmi2DeSerializeFMUstateTYPE = Some(api.deserialize_fmu_state);
-    let _: h::fmi2GetDirectionalDerivativeTYPE = Some(api.get_directional_derivative);
-    let _: h::fmi2SetRealInputDerivativesTYPE = Some(api.set_real_input_derivatives);
-    let _: h::fmi2GetRealOutputDerivativesTYPE = Some(api.get_real_output_derivatives);
-    let _: h::fmi2DoStepTYPE = Some(api.do_step);
-    let _: h::fmi2CancelStepTYPE = Some(api.cancel_step);
-    let _: h::fmi2GetStatusTYPE = Some(api.get_status);
-    let _: h::fmi2GetRealStatusTYPE = Some(api.get_real_status);
-    let _: h::fmi2GetIntegerStatusTYPE = Some(api.get_integer_status);
-    let _: h::fmi2GetBooleanStatusTYPE = Some(api.get_boolean_status);
-    let _: h::fmi2GetStringStatusTYPE = Some(api.get_string_status);
+    fmi2::__fmi2_functions!(callback check_against_header (api));
     // fmi2Instantiate: the header passes the callbacks as `const fmi2CallbackFunctions*`.
     let _: unsafe extern "C" fn(
         h::fmi2String,

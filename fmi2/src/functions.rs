@@ -1,0 +1,242 @@
+//! The one list of the FMI 2.0 functions. From it come the [`Function`](crate::Function) enum
+//! with its C names and calling-sequence table, the [`Api`](crate::Api) table of typed
+//! pointers, the exported symbols of `export_fmus!` and the conformance suite's signature
+//! checks against the official header.
+//!
+//! Each entry: the C name, (instance functions:) the `Function` variant and the states in which
+//! it may be called, the `Api` field, the C parameters and return type, and the call into
+//! [`ffi`](crate::ffi).
+
+/// Expands the function list in one of its forms: `enum`, `api`, `export` or
+/// `callback name (args)` (calls `name! { (args) cname field; ... }` for every instance function).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_functions {
+    ($($form:tt)*) => {
+        $crate::__fmi2_expand! { [$($form)*]
+        without_instance {
+            fmi2GetTypesPlatform get_types_platform() -> fmi2String {
+                $crate::ffi::get_types_platform()
+            }
+            fmi2GetVersion get_version() -> fmi2String {
+                $crate::ffi::get_version()
+            }
+            fmi2Instantiate instantiate(instanceName: fmi2String, fmuType: fmi2Type, fmuGUID: fmi2String, fmuResourceLocation: fmi2String, functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, loggingOn: fmi2Boolean) -> fmi2Component {
+                unsafe {
+                    $crate::ffi::instantiate(
+                        FMI2_MODELS,
+                        instanceName,
+                        fmuType,
+                        fmuGUID,
+                        fmuResourceLocation,
+                        functions,
+                        visible,
+                        loggingOn,
+                    )
+                }
+            }
+        }
+        with_instance {
+            fmi2SetDebugLogging SetDebugLogging set_debug_logging [ANY_BUT_FATAL] (c: fmi2Component, loggingOn: fmi2Boolean, nCategories: usize, categories: *const fmi2String) -> fmi2Status {
+                unsafe { $crate::ffi::set_debug_logging(c, loggingOn, nCategories, categories) }
+            }
+            fmi2FreeInstance FreeInstance free_instance [EVERY_STATE] (c: fmi2Component) -> () {
+                unsafe { $crate::ffi::free_instance(c) }
+            }
+            fmi2SetupExperiment SetupExperiment setup_experiment [StateSet::of(&[Instantiated])] (c: fmi2Component, toleranceDefined: fmi2Boolean, tolerance: fmi2Real, startTime: fmi2Real, stopTimeDefined: fmi2Boolean, stopTime: fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::setup_experiment(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime) }
+            }
+            fmi2EnterInitializationMode EnterInitializationMode enter_initialization_mode [StateSet::of(&[Instantiated])] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::EnterInitializationMode) }
+            }
+            fmi2ExitInitializationMode ExitInitializationMode exit_initialization_mode [StateSet::of(&[InitializationMode])] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::ExitInitializationMode) }
+            }
+            fmi2Terminate Terminate terminate [StateSet::of(&[StepComplete, StepFailed])] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::Terminate) }
+            }
+            fmi2Reset Reset reset [ANY_BUT_FATAL] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::Reset) }
+            }
+            fmi2GetReal GetReal get_real [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::get_real(c, vr, nvr, value) }
+            }
+            fmi2GetInteger GetInteger get_integer [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+                unsafe { $crate::ffi::get_integer(c, vr, nvr, value) }
+            }
+            fmi2GetBoolean GetBoolean get_boolean [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+                unsafe { $crate::ffi::get_boolean(c, vr, nvr, value) }
+            }
+            fmi2GetString GetString get_string [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+                unsafe { $crate::ffi::get_string(c, vr, nvr, value) }
+            }
+            fmi2SetReal SetReal set_real [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::set_real(c, vr, nvr, value) }
+            }
+            fmi2SetInteger SetInteger set_integer [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+                unsafe { $crate::ffi::set_integer(c, vr, nvr, value) }
+            }
+            fmi2SetBoolean SetBoolean set_boolean [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
+                unsafe { $crate::ffi::set_boolean(c, vr, nvr, value) }
+            }
+            fmi2SetString SetString set_string [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+                unsafe { $crate::ffi::set_string(c, vr, nvr, value) }
+            }
+            fmi2GetFMUstate GetFMUstate get_fmu_state [ANY_BUT_FATAL] (c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+                unsafe { $crate::ffi::get_fmu_state(c, FMUstate) }
+            }
+            fmi2SetFMUstate SetFMUstate set_fmu_state [ANY_BUT_FATAL] (c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+                unsafe { $crate::ffi::set_fmu_state(c, FMUstate) }
+            }
+            fmi2FreeFMUstate FreeFMUstate free_fmu_state [ANY_BUT_FATAL] (c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+                unsafe { $crate::ffi::free_fmu_state(c, FMUstate) }
+            }
+            fmi2SerializedFMUstateSize SerializedFMUstateSize serialized_fmu_state_size [ANY_BUT_FATAL] (c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+                unsafe { $crate::ffi::serialized_fmu_state_size(c, FMUstate, size) }
+            }
+            fmi2SerializeFMUstate SerializeFMUstate serialize_fmu_state [ANY_BUT_FATAL] (c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
+                unsafe { $crate::ffi::serialize_fmu_state(c, FMUstate, serializedState, size) }
+            }
+            fmi2DeSerializeFMUstate DeSerializeFMUstate deserialize_fmu_state [ANY_BUT_FATAL] (c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+                unsafe { $crate::ffi::deserialize_fmu_state(c, serializedState, size, FMUstate) }
+            }
+            fmi2GetDirectionalDerivative GetDirectionalDerivative get_directional_derivative [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vUnknown_ref: *const fmi2ValueReference, nUnknown: usize, vKnown_ref: *const fmi2ValueReference, nKnown: usize, dvKnown: *const fmi2Real, dvUnknown: *mut fmi2Real) -> fmi2Status {
+                let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
+                unsafe {
+                    $crate::ffi::unsupported(
+                        c,
+                        $crate::Function::GetDirectionalDerivative,
+                        "directional derivatives (providesDirectionalDerivative=false)",
+                    )
+                }
+            }
+            fmi2SetRealInputDerivatives SetRealInputDerivatives set_real_input_derivatives [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+                let _ = (vr, nvr, order, value);
+                unsafe {
+                    $crate::ffi::unsupported(c, $crate::Function::SetRealInputDerivatives, "input derivatives (canInterpolateInputs=false)")
+                }
+            }
+            fmi2GetRealOutputDerivatives GetRealOutputDerivatives get_real_output_derivatives [AFTER_STEPPING_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *mut fmi2Real) -> fmi2Status {
+                let _ = (vr, nvr, order, value);
+                unsafe {
+                    $crate::ffi::unsupported(
+                        c,
+                        $crate::Function::GetRealOutputDerivatives,
+                        "output derivatives (maxOutputDerivativeOrder=0)",
+                    )
+                }
+            }
+            fmi2DoStep DoStep do_step [StateSet::of(&[StepComplete])] (c: fmi2Component, currentCommunicationPoint: fmi2Real, communicationStepSize: fmi2Real, noSetFMUStatePriorToCurrentPoint: fmi2Boolean) -> fmi2Status {
+                let _ = noSetFMUStatePriorToCurrentPoint;
+                unsafe { $crate::ffi::do_step(c, currentCommunicationPoint, communicationStepSize) }
+            }
+            fmi2CancelStep CancelStep cancel_step [NO_STATE] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::unsupported(c, $crate::Function::CancelStep, "asynchronous steps") }
+            }
+            fmi2GetStatus GetStatus get_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+                unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStatus, s, value) }
+            }
+            fmi2GetRealStatus GetRealStatus get_real_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::get_real_status(c, s, value) }
+            }
+            fmi2GetIntegerStatus GetIntegerStatus get_integer_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+                unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetIntegerStatus, s, value) }
+            }
+            fmi2GetBooleanStatus GetBooleanStatus get_boolean_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+                unsafe { $crate::ffi::get_boolean_status(c, s, value) }
+            }
+            fmi2GetStringStatus GetStringStatus get_string_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+                unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStringStatus, s, value) }
+            }
+        }
+        }
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_expand {
+    (
+        [$($form:tt)*]
+        without_instance {
+            $($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*
+        }
+        with_instance {
+            $($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*
+        }
+    ) => {
+        $crate::__fmi2_expand! { @$($form)*;
+            [$($free_c $free_field ($($free_arg: $free_ty),*) -> $free_ret $free_body)*]
+            [$($c $function $field [$states] ($($arg: $ty),*) -> $ret $body)*]
+        }
+    };
+    (@enum;
+        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
+        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
+    ) => {
+        /// Every instance function of the FMI 2.0 common + Co-Simulation API
+        /// (`fmi2GetTypesPlatform`, `fmi2GetVersion` and `fmi2Instantiate` have no instance).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Function { $($function),* }
+
+        impl Function {
+            pub const ALL: &[Function] = &[$(Function::$function),*];
+
+            /// The calling-sequence table of the standard (FMI 2.0.4, section 4.2.4).
+            pub const fn allowed_states(self) -> StateSet {
+                match self { $(Function::$function => $states),* }
+            }
+
+            /// The C name, for messages.
+            pub const fn c_name(self) -> &'static str {
+                match self { $(Function::$function => stringify!($c)),* }
+            }
+        }
+    };
+    (@api;
+        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
+        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
+    ) => {
+        /// Function pointers to the `fmi2*` functions of one library (see `export_fmus!`).
+        #[derive(Debug, Clone, Copy)]
+        #[allow(clippy::unused_unit)]
+        pub struct Api {
+            $(pub $free_field: unsafe extern "C" fn($($free_ty),*) -> $free_ret,)*
+            $(pub $field: unsafe extern "C" fn($($ty),*) -> $ret,)*
+        }
+    };
+    (@export;
+        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
+        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
+    ) => {
+        #[allow(unused_imports)]
+        use $crate::types::*;
+
+        $(
+            /// # Safety
+            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
+            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $free_c($($free_arg: $free_ty),*) -> $free_ret $free_body
+        )*
+        $(
+            /// # Safety
+            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
+            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn $c($($arg: $ty),*) -> $ret $body
+        )*
+
+        /// The exported functions as typed pointers, for in-process tests of this library
+        /// (a Rust item: not in the shared library's dynamic symbol table).
+        pub fn fmi2_api() -> $crate::Api {
+            $crate::Api { $($free_field: $free_c,)* $($field: $c,)* }
+        }
+    };
+    (@callback $callback:ident ($($args:tt)*);
+        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
+        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
+    ) => {
+        $callback! { ($($args)*) $($c $field;)* }
+    };
+}
