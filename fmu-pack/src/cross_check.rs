@@ -40,8 +40,8 @@ use fmi_core::{Accessor, Causality, Logger, Model, Variable};
 use oscillator::Oscillator;
 use sensors::Sensors;
 
+use crate::fmi2_xml;
 use crate::registry::{self, Entry};
-use crate::xml;
 
 /// The exporting tool's name and version in the cross-check layout.
 pub const TOOL: &str = "fmu-pack";
@@ -397,7 +397,7 @@ fn model_description_of(fmu: &[u8]) -> Result<String, String> {
 
 /// The folder of one model's package under `out`.
 pub fn model_dir(out: &Path, model_identifier: &str) -> PathBuf {
-    out.join(format!("fmus/2.0/cs/{}/{TOOL}/{TOOL_VERSION}/{model_identifier}", crate::fmu::PLATFORM))
+    out.join(format!("fmus/2.0/cs/{}/{TOOL}/{TOOL_VERSION}/{model_identifier}", crate::archive::PLATFORM))
 }
 
 fn write_file(path: &Path, bytes: &[u8], limit: u64) -> Result<(PathBuf, u64), String> {
@@ -415,7 +415,7 @@ pub fn write(entry: &Entry, fmus: &Path, out: &Path) -> Result<Vec<(PathBuf, u64
     let fmu_path = fmus.join(format!("{id}.fmu"));
     let fmu = fs::read(&fmu_path)
         .map_err(|e| format!("reading {}: {e} (write it first: fmu-pack build)", fmu_path.display()))?;
-    let expected = xml::model_description_xml(&entry.describe()?)?;
+    let expected = fmi2_xml::model_description_xml(&entry.describe()?)?;
     if model_description_of(&fmu).map_err(|e| format!("{}: {e}", fmu_path.display()))? != expected {
         return Err(format!(
             "{} is stale: its modelDescription.xml is not the current one (run fmu-pack build)",
@@ -515,7 +515,8 @@ mod tests {
         let entry = registry::select(&["Oscillator".to_string()]).unwrap()[0];
         let err = write(&entry, dir.path(), dir.path()).unwrap_err();
         assert!(err.contains("Oscillator.fmu") && err.contains("fmu-pack build"), "{err}");
-        let stale = crate::fmu::archive(&crate::fmu::entries("Oscillator", "<fmiModelDescription/>", vec![])).unwrap();
+        let stale =
+            crate::archive::archive(&crate::archive::entries("Oscillator", "<fmiModelDescription/>", vec![])).unwrap();
         fs::write(dir.path().join("Oscillator.fmu"), stale).unwrap();
         let err = write(&entry, dir.path(), dir.path()).unwrap_err();
         assert!(err.contains("stale"), "{err}");

@@ -6,8 +6,8 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
+use crate::fmi2_xml::model_description_xml;
 use crate::registry::Entry;
-use crate::xml::model_description_xml;
 
 /// The expected FMI 2.0 files: `(file name, XML)` of every entry.
 pub fn expected(entries: &[Entry]) -> Result<Vec<(String, String)>, String> {
@@ -16,7 +16,7 @@ pub fn expected(entries: &[Entry]) -> Result<Vec<(String, String)>, String> {
 
 /// The expected FMI 3.0 files (committed in `modelDescription/fmi3/`).
 pub fn expected_fmi3(entries: &[Entry]) -> Result<Vec<(String, String)>, String> {
-    expected_with(entries, crate::xml3::model_description_xml)
+    expected_with(entries, crate::fmi3_xml::model_description_xml)
 }
 
 fn expected_with(

@@ -1,19 +1,19 @@
 //! `fmu-pack`: writes the modelDescription.xml of every FMU of the workspace and zips the FMUs.
 //!
 //! - [`registry`]: which FMUs the workspace produces (library crate + model types);
-//! - [`xml`]: modelDescription.xml from `fmi_core::describe`;
-//! - [`xml3`]: the FMI 3.0 modelDescription.xml from the same description;
-//! - [`fmu`]: the reproducible FMU zip archive;
+//! - [`fmi2_xml`]: the FMI 2.0 modelDescription.xml from `fmi_core::describe`;
+//! - [`fmi3_xml`]: the FMI 3.0 modelDescription.xml from the same description;
+//! - [`archive`]: the reproducible FMU zip archive;
 //! - [`descriptions`]: the committed `modelDescription/` folder (write, drift check);
 //! - [`workspace`]: workspace root, cargo build, target directory;
 //! - [`cross_check`]: the FMI Cross-Check packages (references computed from the models).
 //!
 //! The command line is in `main.rs`.
 
+pub mod archive;
 pub mod cross_check;
 pub mod descriptions;
-pub mod fmu;
+pub mod fmi2_xml;
+pub mod fmi3_xml;
 pub mod registry;
 pub mod workspace;
-pub mod xml;
-pub mod xml3;

@@ -9,10 +9,10 @@ use std::fs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use fmu_pack::archive::FmiVersion;
 use fmu_pack::descriptions::{self, Written};
-use fmu_pack::fmu::FmiVersion;
 use fmu_pack::registry::{self, Entry};
-use fmu_pack::{fmu, workspace, xml, xml3};
+use fmu_pack::{archive, fmi2_xml, fmi3_xml, workspace};
 
 const USAGE: &str = "\
 fmu-pack: builds the FMUs of this workspace and their modelDescription.xml files
@@ -266,8 +266,8 @@ fn build(mut args: Args) -> CommandResult {
     for entry in &selected {
         let description = entry.describe()?;
         let writing = |e: String| format!("writing modelDescription.xml of FMU '{}': {e}", entry.model_identifier());
-        let text = xml::model_description_xml(&description).map_err(writing)?;
-        let text3 = xml3::model_description_xml(&description).map_err(writing)?;
+        let text = fmi2_xml::model_description_xml(&description).map_err(writing)?;
+        let text3 = fmi3_xml::model_description_xml(&description).map_err(writing)?;
         fmus.push((entry, description, text, text3));
         warn(entry);
     }
@@ -294,10 +294,11 @@ fn build(mut args: Args) -> CommandResult {
                 library_path.display()
             )
         })?;
-        let (path, size) = fmu::write_fmu(&out, entry.model_identifier(), &text, library.clone())?;
+        let (path, size) = archive::write_fmu(&out, entry.model_identifier(), &text, library.clone())?;
         println!("{}  {size} bytes  {}", path.display(), description.guid);
         let fmi3_out = out.join("fmi3");
-        let (path, size) = fmu::write_fmu_for(FmiVersion::Fmi3, &fmi3_out, entry.model_identifier(), &text3, library)?;
+        let (path, size) =
+            archive::write_fmu_for(FmiVersion::Fmi3, &fmi3_out, entry.model_identifier(), &text3, library)?;
         println!("{}  {size} bytes  {}", path.display(), description.guid);
     }
     Ok(())

@@ -2,8 +2,8 @@
 
 use std::io::{Cursor, Read};
 
-use fmu_pack::fmu::{archive, entries, verify, write_fmu};
-use fmu_pack::xml::model_description_xml;
+use fmu_pack::archive::{archive, entries, verify, write_fmu};
+use fmu_pack::fmi2_xml::model_description_xml;
 use zip::ZipArchive;
 
 fn fake_library() -> Vec<u8> {
@@ -86,7 +86,7 @@ fn verify_detects_differences() {
 #[test]
 fn archive_paths_are_checked() {
     for name in ["/abs.xml", "./modelDescription.xml", "binaries\\linux64\\x.so", "a//b", "../x", ""] {
-        let entry = fmu_pack::fmu::Entry { name: name.into(), contents: vec![], mode: 0o644 };
+        let entry = fmu_pack::archive::Entry { name: name.into(), contents: vec![], mode: 0o644 };
         assert!(archive(&[entry]).is_err(), "{name:?} must be rejected");
     }
 }

@@ -97,11 +97,11 @@ fn descriptions_check_passes_on_fresh_write_and_reports_drift() {
     let file = md.join("Oscillator.xml");
     let written = fs::read_to_string(&file).unwrap();
     let expected =
-        fmu_pack::xml::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
+        fmu_pack::fmi2_xml::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
     assert_eq!(written, expected);
     let written3 = fs::read_to_string(md.join("fmi3/Oscillator.xml")).unwrap();
     let expected3 =
-        fmu_pack::xml3::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
+        fmu_pack::fmi3_xml::model_description_xml(&fmi_core::describe::<oscillator::Oscillator>().unwrap()).unwrap();
     assert_eq!(written3, expected3);
 
     let o = fmu_pack(&["descriptions", &format!("--dir={}", arg(&md))]);

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 
 use fmi_core::{ModelDescription, StartValue};
-use fmu_pack::xml::{GENERATION_TOOL, model_description_xml};
+use fmu_pack::fmi2_xml::{GENERATION_TOOL, model_description_xml};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::{Reader, XmlVersion};
 
@@ -329,7 +329,7 @@ fn loads_with_the_fmi_crate_parser() {
 #[test]
 fn fmi3_description_loads_with_the_fmi_crate_parser() {
     let (d, _) = example();
-    let xml = fmu_pack::xml3::model_description_xml(&d).unwrap();
+    let xml = fmu_pack::fmi3_xml::model_description_xml(&d).unwrap();
     let parsed: fmi_schema::fmi3::Fmi3ModelDescription =
         fmi_schema::deserialize(&xml).expect("fmi-schema parses our FMI 3.0 XML");
     assert_eq!(parsed.fmi_version, "3.0");

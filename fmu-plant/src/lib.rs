@@ -1,6 +1,6 @@
-//! The plant FMU `AerialManipulator`: the FMI 2.0 Co-Simulation adapter
+//! The plant FMU `AerialManipulator`: the adapter
 //! [`aerial_manipulator::fmu::AerialManipulatorFmu`] of the quadrotor + 4-DOF arm plant,
-//! exported with one line.
+//! exported with one line per standard.
 
 fmi2::export_fmus!(aerial_manipulator::fmu::AerialManipulatorFmu);
 fmi3::export_fmus!(aerial_manipulator::fmu::AerialManipulatorFmu);

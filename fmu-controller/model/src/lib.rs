@@ -1,5 +1,6 @@
 //! Control laws (FOFTSMC, FTSMC, PID) for the aerial manipulator and the fractional-order
-//! operators they use. Plain Rust: no FMI types, so everything here is unit-testable.
+//! operators they use. Plain Rust, unit-testable; only [`fmu`], the variable tables, uses the
+//! version-neutral `fmi_core` (no FMI-version-specific crate).
 //!
 //! Frames and conventions (DESIGN.md section 4): world frame NED (gravity `+g e3`), body frame
 //! FRD at the UAV centre of mass O, Euler angles ZYX `(phi, theta, psi)`, thrust `-F e3` in the

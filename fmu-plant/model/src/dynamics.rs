@@ -30,7 +30,8 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::inertia::{MutableInertia, mutable_inertia, mutable_inertia_of};
-use crate::kinematics::{JointMotion, ReducedArm, arm_kinematics, chain_kinematics};
+use crate::joints::JointMotion;
+use crate::kinematics::{ReducedArm, arm_kinematics, chain_kinematics};
 use crate::params::Params;
 
 /// Rigid-body state of the UAV (the arm's state is prescribed by [`JointMotion`]).

@@ -1,4 +1,4 @@
-//! FMI 2.0 Co-Simulation adapter of the plant: [`AerialManipulatorFmu`] implements
+//! The FMU adapter of the plant (for both standards): [`AerialManipulatorFmu`] implements
 //! [`fmi_core::Model`] (modelIdentifier `AerialManipulator`).
 //!
 //! - Parameters (fixed, set before fmi2ExitInitializationMode) default to the paper's values

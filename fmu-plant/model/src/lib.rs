@@ -1,6 +1,7 @@
 //! Aerial-manipulator plant: quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion,
 //! coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26, with
-//! the corrections of DESIGN.md section 4). Plain Rust, no FMI types.
+//! the corrections of DESIGN.md section 4). The physics is plain Rust; only [`fmu`], the
+//! variable table, uses the version-neutral `fmi_core` (no FMI-version-specific crate).
 //!
 //! # API
 //!
@@ -26,7 +27,8 @@
 //!   [`arm_kinematics`], [`mutable_inertia`], [`euler_zyx_from_quaternion`],
 //!   [`quaternion_from_euler_zyx`].
 //!
-//! The FMI 2.0 Co-Simulation adapter is [`fmu::AerialManipulatorFmu`] (an [`fmi_core::Model`]).
+//! The FMU adapter is [`fmu::AerialManipulatorFmu`] (an [`fmi_core::Model`], exported to FMI 2.0
+//! and FMI 3.0 by the `fmu-plant` library).
 //!
 //! All types are `Clone + PartialEq + serde`: the FMU state is a clone of [`Plant`]. The
 //! step path does not allocate (fixed-size nalgebra types only).
@@ -44,9 +46,11 @@
 
 pub mod attitude;
 pub mod dynamics;
+mod error;
 pub mod fmu;
 pub mod inertia;
 pub mod integrator;
+pub mod joints;
 pub mod kinematics;
 pub mod params;
 pub mod trajectory;
@@ -56,25 +60,15 @@ pub use dynamics::{
     ArmTerms, BaseState, Derivatives, Inputs, Momentum, arm_terms, arm_terms_reduced, dynamics,
     dynamics_with_arm_terms, momentum, momentum_conserving_jump, stage_accelerations,
 };
+pub use error::PlantError;
 pub use inertia::{MutableInertia, mutable_inertia};
-pub use kinematics::{ArmKinematics, JointMotion, LinkKinematics, ReducedArm, arm_kinematics};
+pub use joints::JointMotion;
+pub use kinematics::{ArmKinematics, LinkKinematics, ReducedArm, arm_kinematics};
 pub use params::{DhRow, Link, N_LINKS, Params};
 pub use trajectory::{ArmSource, ArmTrajectory, JointSine, Piece, StartMode};
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-
-/// Error of the plant; the message names the offending quantity and its value.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct PlantError(pub String);
-
-impl std::fmt::Display for PlantError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for PlantError {}
 
 /// Initial condition of the plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

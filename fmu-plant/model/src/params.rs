@@ -8,6 +8,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+pub use crate::joints::N_LINKS;
 use crate::trajectory::ArmSource;
 
 /// One rigid link of the arm (paper Table 1).
@@ -35,9 +36,6 @@ pub struct DhRow {
     /// Constant offset added to the joint coordinate: `theta_i = q_i + theta_offset` [rad].
     pub theta_offset: f64,
 }
-
-/// Number of arm joints / links.
-pub const N_LINKS: usize = 4;
 
 /// All parameters of the plant. `Default` gives the paper's values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -10,9 +10,8 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::PlantError;
-use crate::kinematics::JointMotion;
-use crate::params::N_LINKS;
+use crate::error::PlantError;
+use crate::joints::{JointMotion, N_LINKS};
 
 /// What happens at the start `t0` of the eq. (26) motion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

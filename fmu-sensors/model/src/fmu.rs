@@ -1,4 +1,4 @@
-//! FMI 2.0 Co-Simulation adapter: [`Sensors`] implements [`fmi_core::Model`] (modelIdentifier
+//! The FMU adapter (for both standards): [`Sensors`] implements [`fmi_core::Model`] (modelIdentifier
 //! `Sensors`). See the crate documentation for the measurement model.
 
 use serde::{Deserialize, Serialize};

@@ -13,7 +13,7 @@ use fmi_core::{BaseType, ModelDescription, VariableDescription};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 
-use crate::xml::{GENERATION_TOOL, end, push_nonempty, real, render, start, start_with, write_base_unit};
+use crate::fmi2_xml::{GENERATION_TOOL, end, push_nonempty, real, render, start, start_with, write_base_unit};
 
 /// The `<CoSimulation>` capability flags, true to the fmi3 layer: FMU state get/set and
 /// serialization, any communication step; no Event Mode, no intermediate update, no early
