@@ -7,7 +7,7 @@
 use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use fmi_core::{AnyInstance, Fault, FmiResult, Status, panic_message};
+use fmi_core::{AnyInstance, Fault, FmiResult, LogCategory, Status, panic_message};
 
 /// What an instance handle (`fmi2Component`, `fmi3Instance`) points to: a standard's instance
 /// behind a tag, which catches a pointer that is not one of this standard's instances (an FMU
@@ -99,7 +99,7 @@ pub fn call<I: Instance>(
     body: impl FnOnce(&mut I) -> FmiResult,
 ) -> Status {
     let outcome = if call.allowed {
-        instance.core().logger().log(Status::Ok, "logCalls", call.c_name);
+        instance.core().logger().log(Status::Ok, LogCategory::Calls, call.c_name);
         catch_unwind(AssertUnwindSafe(|| body(&mut *instance))).unwrap_or_else(|payload| {
             // The instance goes to Error: its model data may be inconsistent, and only a reset
             // or a restored FMU state (which replace all of it) make it usable again.
@@ -118,7 +118,7 @@ pub fn call<I: Instance>(
     guard((), || {
         let core = instance.core();
         if call.fatal {
-            core.logger().log(Status::Error, "logStatusError", &format!("{}: {}", call.c_name, fault.message));
+            core.logger().log(Status::Error, LogCategory::StatusError, &format!("{}: {}", call.c_name, fault.message));
         } else {
             core.record_fault(call.c_name, call.is_do_step, &fault);
         }

@@ -26,7 +26,7 @@ mod variables;
 pub use description::{ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
 pub use entry::{ModelEntry, panic_message, resource_directory};
 pub use instance::{AnyInstance, StateHandle};
-pub use logging::{LOG_CATEGORIES, LogSink, Logger};
+pub use logging::{LOG_CATEGORIES, LogCategory, LogSink, Logger};
 pub use model::{DefaultExperiment, Model, ModelInfo};
 pub use state::InstanceState;
 pub use status::{Fault, FmiResult, ModelError, Status};

@@ -5,14 +5,73 @@ use std::ffi::{CStr, CString};
 use crate::Status;
 
 /// The log categories declared in modelDescription.xml and accepted by SetDebugLogging.
-pub const LOG_CATEGORIES: [(&str, &str); 6] = [
-    ("logStatusWarning", "Warnings"),
-    ("logStatusDiscard", "Discarded calls"),
-    ("logStatusError", "Errors: illegal calls, bad arguments, model failures"),
-    ("logStatusFatal", "Fatal errors: the instance is unusable"),
-    ("logCalls", "Every FMI function call with its arguments"),
-    ("logModel", "Messages from the model"),
-];
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogCategory {
+    StatusWarning,
+    StatusDiscard,
+    StatusError,
+    StatusFatal,
+    Calls,
+    Model,
+}
+
+impl LogCategory {
+    /// Every category, in the order of modelDescription.xml.
+    pub const ALL: [LogCategory; 6] = [
+        LogCategory::StatusWarning,
+        LogCategory::StatusDiscard,
+        LogCategory::StatusError,
+        LogCategory::StatusFatal,
+        LogCategory::Calls,
+        LogCategory::Model,
+    ];
+
+    /// The name in modelDescription.xml and in log messages.
+    pub const fn name(self) -> &'static CStr {
+        match self {
+            LogCategory::StatusWarning => c"logStatusWarning",
+            LogCategory::StatusDiscard => c"logStatusDiscard",
+            LogCategory::StatusError => c"logStatusError",
+            LogCategory::StatusFatal => c"logStatusFatal",
+            LogCategory::Calls => c"logCalls",
+            LogCategory::Model => c"logModel",
+        }
+    }
+
+    pub const fn description(self) -> &'static str {
+        match self {
+            LogCategory::StatusWarning => "Warnings",
+            LogCategory::StatusDiscard => "Discarded calls",
+            LogCategory::StatusError => "Errors: illegal calls, bad arguments, model failures",
+            LogCategory::StatusFatal => "Fatal errors: the instance is unusable",
+            LogCategory::Calls => "Every FMI function call with its arguments",
+            LogCategory::Model => "Messages from the model",
+        }
+    }
+
+    /// The category named `name` (as SetDebugLogging passes it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|c| c.name().to_bytes() == name.as_bytes())
+    }
+}
+
+/// `(name, description)` of every category, for the description writers.
+pub const LOG_CATEGORIES: [(&str, &str); 6] = {
+    let mut out = [("", ""); 6];
+    let mut i = 0;
+    while i < out.len() {
+        let category = LogCategory::ALL[i];
+        out[i] = (
+            match category.name().to_str() {
+                Ok(name) => name,
+                Err(_) => "",
+            },
+            category.description(),
+        );
+        i += 1;
+    }
+    out
+};
 
 /// The importer's log callback behind one standard's ABI (each boundary crate has its own), so
 /// model code logs through [`Logger`] whichever standard it is exported to.
@@ -20,8 +79,6 @@ pub trait LogSink: Send + std::fmt::Debug {
     /// Hands one message to the importer. `status` is the standard-neutral [`Status`].
     fn send(&self, instance_name: &CStr, status: Status, category: &CStr, message: &CStr);
 }
-
-const WARNING_CATEGORY: &str = "logStatusWarning";
 
 /// Sends messages to the importer's logger. Errors and fatal errors are always sent; warnings
 /// unless the importer switched `logStatusWarning` off with SetDebugLogging (a warning
@@ -62,49 +119,43 @@ impl Logger {
             self.warnings = on;
             return Ok(());
         }
-        let mut indices = Vec::with_capacity(categories.len());
+        let mut chosen = Vec::with_capacity(categories.len());
         for name in categories {
-            match LOG_CATEGORIES.iter().position(|(c, _)| c == name) {
-                Some(i) => indices.push(i),
+            match LogCategory::from_name(name) {
+                Some(category) => chosen.push(category),
                 None => {
                     let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
                     return Err(format!("unknown log category '{name}' (known: {})", known.join(", ")));
                 }
             }
         }
-        for i in indices {
-            self.enabled[i] = on;
-            if LOG_CATEGORIES[i].0 == WARNING_CATEGORY {
+        for category in chosen {
+            self.enabled[category as usize] = on;
+            if category == LogCategory::StatusWarning {
                 self.warnings = on;
             }
         }
         Ok(())
     }
 
-    fn is_enabled(&self, category: &str) -> bool {
-        // Nothing enabled (the usual case: every call logs under logCalls): no string compares.
-        self.enabled != [false; LOG_CATEGORIES.len()]
-            && LOG_CATEGORIES.iter().zip(self.enabled).any(|((c, _), on)| on && *c == category)
-    }
-
     /// Logs `message` with `status` under `category`.
-    pub fn log(&self, status: Status, category: &str, message: &str) {
+    pub fn log(&self, status: Status, category: LogCategory, message: &str) {
         let always = matches!(status, Status::Error | Status::Fatal) || (status == Status::Warning && self.warnings);
-        if !(always || self.is_enabled(category)) {
+        if !(always || self.enabled[category as usize]) {
             return;
         }
         let Some(sink) = &self.sink else { return };
-        sink.send(&self.instance_name, status, &to_c_string(category), &to_c_string(message));
+        sink.send(&self.instance_name, status, category.name(), &to_c_string(message));
     }
 
     /// Logs an informational model message (category `logModel`).
     pub fn info(&self, message: &str) {
-        self.log(Status::Ok, "logModel", message);
+        self.log(Status::Ok, LogCategory::Model, message);
     }
 
     /// Logs a warning (category `logStatusWarning`).
     pub fn warning(&self, message: &str) {
-        self.log(Status::Warning, WARNING_CATEGORY, message);
+        self.log(Status::Warning, LogCategory::StatusWarning, message);
     }
 }
 

@@ -1,5 +1,7 @@
 //! Status values and the error type that model and layer code return instead of raw statuses.
 
+use crate::LogCategory;
+
 /// The status of a call, as a Rust enum. Each boundary converts it to its C value in one place
 /// (`fmi2::ffi::status`, `fmi3::ffi::status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -14,13 +16,13 @@ pub enum Status {
 
 impl Status {
     /// The log category under which messages of this status are reported.
-    pub const fn log_category(self) -> &'static str {
+    pub const fn log_category(self) -> LogCategory {
         match self {
-            Status::Ok | Status::Pending => "logModel",
-            Status::Warning => "logStatusWarning",
-            Status::Discard => "logStatusDiscard",
-            Status::Error => "logStatusError",
-            Status::Fatal => "logStatusFatal",
+            Status::Ok | Status::Pending => LogCategory::Model,
+            Status::Warning => LogCategory::StatusWarning,
+            Status::Discard => LogCategory::StatusDiscard,
+            Status::Error => LogCategory::StatusError,
+            Status::Fatal => LogCategory::StatusFatal,
         }
     }
 }

@@ -5,7 +5,7 @@
 #![allow(unsafe_code)]
 
 use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
-use fmi_core::{AnyInstance, Fault, FmiResult, ModelEntry, StateHandle, Status, resource_directory};
+use fmi_core::{AnyInstance, Fault, FmiResult, LogCategory, ModelEntry, StateHandle, Status, resource_directory};
 use std::ffi::{c_char, c_int};
 
 use crate::logging::logger;
@@ -93,7 +93,7 @@ pub unsafe fn instantiate(
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
         let logger = logger(callbacks.as_ref(), if name.is_empty() { "?" } else { &name }, logging_on != 0);
         let fail = |message: String| {
-            logger.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+            logger.log(Status::Error, LogCategory::StatusError, &format!("fmi2Instantiate: {message}"));
             std::ptr::null_mut()
         };
         if name.is_empty() {

@@ -8,7 +8,7 @@ use std::ffi::CStr;
 use std::path::PathBuf;
 
 use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
-use fmi_core::{AnyInstance, Fault, FmiResult, InstanceState, LogSink, Logger, ModelEntry, Status};
+use fmi_core::{AnyInstance, Fault, FmiResult, InstanceState, LogCategory, LogSink, Logger, ModelEntry, Status};
 
 use crate::types::*;
 use crate::{Function, State, time_value_reference};
@@ -197,7 +197,7 @@ pub unsafe fn instantiate_co_simulation(
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
         let log = logger(log_message, instance_environment, if name.is_empty() { "?" } else { &name }, logging_on);
         let fail = |message: String| {
-            log.log(Status::Error, "logStatusError", &format!("fmi3InstantiateCoSimulation: {message}"));
+            log.log(Status::Error, LogCategory::StatusError, &format!("fmi3InstantiateCoSimulation: {message}"));
             std::ptr::null_mut()
         };
         if name.is_empty() {
@@ -251,7 +251,7 @@ pub unsafe fn instantiate_unsupported(
         // SAFETY: NULL or a NUL-terminated string.
         let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
         let message = format!("{function}: not supported: this FMU implements only Co-Simulation");
-        logger(log_message, instance_environment, &name, false).log(Status::Error, "logStatusError", &message);
+        logger(log_message, instance_environment, &name, false).log(Status::Error, LogCategory::StatusError, &message);
     });
     std::ptr::null_mut()
 }

@@ -183,7 +183,7 @@ impl Model for Oscillator {
             self.rk4_step(dt);
         }
         self.a = self.acceleration(self.x, self.v);
-        log.log(fmi_core::Status::Ok, "logModel", &format!("t = {}: x = {}", t + h, self.x));
+        log.log(fmi_core::Status::Ok, fmi_core::LogCategory::Model, &format!("t = {}: x = {}", t + h, self.x));
         Ok(())
     }
 }

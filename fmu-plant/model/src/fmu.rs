@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Status, Variable};
+use fmi_core::{DefaultExperiment, LogCategory, Logger, Model, ModelError, ModelInfo, Status, Variable};
 
 use crate::{
     ArmSource, ArmTrajectory, InitialState, Inputs, JointMotion, JointSine, N_LINKS, Params, Plant, StartMode,
@@ -633,7 +633,7 @@ impl Model for AerialManipulatorFmu {
         self.outputs = Outputs::of(&plant, &plant.evaluate(&self.inputs));
         log.log(
             Status::Ok,
-            "logModel",
+            LogCategory::Model,
             &format!(
                 "initialized at t = {start_time}: m_UAM = {} kg, arm {:?}, dt_internal = {} s",
                 plant.params().total_mass(),
