@@ -8,10 +8,10 @@
 
 use std::fmt::Write;
 
-use fmi2::{BaseType, ModelDescription, StartValue, VariableDescription};
+use fmi_core::{BaseType, ModelDescription, StartValue, VariableDescription};
 
-use crate::fmu::{Entry, FmiVersion};
-use crate::xml::GENERATION_TOOL;
+use crate::archive::{Entry, FmiVersion};
+use crate::fmi2_xml::GENERATION_TOOL;
 
 /// Path of the page inside the archive.
 pub const INDEX: &str = "documentation/index.html";
@@ -259,8 +259,8 @@ pub fn rows(description: &ModelDescription, version: FmiVersion) -> Vec<Row> {
 fn type_name(base_type: BaseType, version: FmiVersion) -> &'static str {
     match (version, base_type) {
         (FmiVersion::Fmi2, _) => base_type.xml(),
-        (FmiVersion::Fmi3, BaseType::Real) => "Float64",
-        (FmiVersion::Fmi3, BaseType::Integer) => "Int32",
+        (FmiVersion::Fmi3, BaseType::Float64) => "Float64",
+        (FmiVersion::Fmi3, BaseType::Int32) => "Int32",
         (FmiVersion::Fmi3, BaseType::Boolean) => "Boolean",
     }
 }
@@ -319,9 +319,9 @@ pub fn index_html(description: &ModelDescription, version: FmiVersion) -> String
     let _ = writeln!(
         h,
         "<p>DefaultExperiment: startTime {} s, stopTime {} s, stepSize {} s (the default communication step).</p>",
-        StartValue::Real(e.start_time).xml(),
-        StartValue::Real(e.stop_time).xml(),
-        StartValue::Real(e.step_size).xml()
+        StartValue::Float64(e.start_time).xml(),
+        StartValue::Float64(e.stop_time).xml(),
+        StartValue::Float64(e.step_size).xml()
     );
     list(&mut h, notes.map_or(&[][..], |n| n.step_size));
 
@@ -442,7 +442,7 @@ mod tests {
 
     #[test]
     fn entries_carry_the_page_and_both_licenses() {
-        let description = fmi2::describe::<fmi2::example::Oscillator>().unwrap();
+        let description = fmi_core::describe::<oscillator::Oscillator>().unwrap();
         let entries = entries(&description, FmiVersion::Fmi3);
         let names: Vec<&str> = entries.iter().map(|e| e.name.as_str()).collect();
         assert_eq!(

@@ -9,11 +9,11 @@ use std::fs;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use fmu_pack::archive::FmiVersion;
 use fmu_pack::descriptions::{self, Written};
-use fmu_pack::fmu::FmiVersion;
 use fmu_pack::platforms::{self, Platform};
 use fmu_pack::registry::{self, Entry};
-use fmu_pack::{documentation, fmu, workspace, xml, xml3};
+use fmu_pack::{archive, documentation, fmi2_xml, fmi3_xml, workspace};
 
 const USAGE: &str = "\
 fmu-pack: builds the FMUs of this workspace and their modelDescription.xml files
@@ -291,8 +291,8 @@ fn build(mut args: Args) -> CommandResult {
     for entry in &selected {
         let description = entry.describe()?;
         let writing = |e: String| format!("writing modelDescription.xml of FMU '{}': {e}", entry.model_identifier());
-        let text = xml::model_description_xml(&description).map_err(writing)?;
-        let text3 = xml3::model_description_xml(&description).map_err(writing)?;
+        let text = fmi2_xml::model_description_xml(&description).map_err(writing)?;
+        let text3 = fmi3_xml::model_description_xml(&description).map_err(writing)?;
         fmus.push((entry, description, text, text3));
         warn(entry);
     }
@@ -338,18 +338,18 @@ fn build(mut args: Args) -> CommandResult {
             })?;
             let file_name = platform.binary_name(entry.model_identifier());
             if let Some(folder) = platform.fmi2_folder {
-                fmi2_binaries.push(fmu::Binary { folder, file_name: file_name.clone(), contents: library.clone() });
+                fmi2_binaries.push(archive::Binary { folder, file_name: file_name.clone(), contents: library.clone() });
             }
-            fmi3_binaries.push(fmu::Binary { folder: platform.fmi3_folder, file_name, contents: library });
+            fmi3_binaries.push(archive::Binary { folder: platform.fmi3_folder, file_name, contents: library });
         }
         let id = entry.model_identifier();
         for (version, dir, text, binaries) in [
             (FmiVersion::Fmi2, out.clone(), &text, fmi2_binaries),
             (FmiVersion::Fmi3, out.join("fmi3"), &text3, fmi3_binaries),
         ] {
-            let mut entries = fmu::entries_with_binaries(text, binaries);
+            let mut entries = archive::entries_with_binaries(text, binaries);
             entries.extend(documentation::entries(&description, version));
-            let (path, size) = fmu::write_entries(&dir, id, &entries)?;
+            let (path, size) = archive::write_entries(&dir, id, &entries)?;
             println!("{}  {size} bytes  {}", path.display(), description.guid);
         }
     }

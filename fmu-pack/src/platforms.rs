@@ -154,14 +154,14 @@ fn on_path(program: &str) -> bool {
 
 /// The toolchain that builds `platform`'s binaries here, or what to install.
 pub fn toolchain(platform: &Platform) -> Result<Toolchain, String> {
-    if let (Some(linker), Some(package)) = (platform.linker, platform.linker_package) {
-        if !on_path(linker) {
-            return Err(format!(
-                "building {} needs the linker {linker} (Debian package {package}; scripts/setup installs it), \
-                 or restrict the build: --platforms host or {PLATFORMS_VARIABLE}=host",
-                platform.name
-            ));
-        }
+    if let (Some(linker), Some(package)) = (platform.linker, platform.linker_package)
+        && !on_path(linker)
+    {
+        return Err(format!(
+            "building {} needs the linker {linker} (Debian package {package}; scripts/setup installs it), \
+             or restrict the build: --platforms host or {PLATFORMS_VARIABLE}=host",
+            platform.name
+        ));
     }
     let rustc = std::env::var_os("RUSTC").map(PathBuf::from).unwrap_or_else(|| PathBuf::from("rustc"));
     if has_std(&rustc, platform.rust_target) {
@@ -224,10 +224,10 @@ pub fn test_environment(platform: &Platform, root: &Path) -> Vec<(String, String
         }
     }
     let bindgen_variable = format!("BINDGEN_EXTRA_CLANG_ARGS_{}", platform.rust_target.replace('-', "_"));
-    if std::env::var_os(&bindgen_variable).is_none() {
-        if let Some(include) = clang_include_dir() {
-            env.push((bindgen_variable, format!("-I{}", include.display())));
-        }
+    if std::env::var_os(&bindgen_variable).is_none()
+        && let Some(include) = clang_include_dir()
+    {
+        env.push((bindgen_variable, format!("-I{}", include.display())));
     }
     env
 }

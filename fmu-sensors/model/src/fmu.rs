@@ -1,9 +1,9 @@
-//! FMI 2.0 Co-Simulation adapter: [`Sensors`] implements [`fmi2::Model`] (modelIdentifier
+//! The FMU adapter (for both standards): [`Sensors`] implements [`fmi_core::Model`] (modelIdentifier
 //! `Sensors`). See the crate documentation for the measurement model.
 
 use serde::{Deserialize, Serialize};
 
-use fmi2::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
 use crate::noise::NormalStream;
 
@@ -224,6 +224,9 @@ impl Model for Sensors {
         }
     }
 
+    // `axis!` pushes an input and an output per axis: the table is a sequence of macro calls,
+    // which a `vec![..]` literal cannot hold.
+    #[allow(clippy::vec_init_then_push)]
     fn variables() -> Vec<Variable<Self>> {
         let mut vars = Vec::new();
         axis!(vars, Group::Position, 0, "x", "m", "position of O, world north (NED)");

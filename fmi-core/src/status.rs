@@ -1,8 +1,9 @@
 //! Status values and the error type that model and layer code return instead of raw statuses.
 
-use crate::types::fmi2Status;
+use crate::LogCategory;
 
-/// `fmi2Status` as a Rust enum. Converted to the C value in exactly one place ([`Status::to_c`]).
+/// The status of a call, as a Rust enum. Each boundary converts it to its C value in one place
+/// (`fmi2::ffi::status`, `fmi3::ffi::status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok,
@@ -14,31 +15,20 @@ pub enum Status {
 }
 
 impl Status {
-    pub const fn to_c(self) -> fmi2Status {
-        match self {
-            Status::Ok => 0,
-            Status::Warning => 1,
-            Status::Discard => 2,
-            Status::Error => 3,
-            Status::Fatal => 4,
-            Status::Pending => 5,
-        }
-    }
-
     /// The log category under which messages of this status are reported.
-    pub const fn log_category(self) -> &'static str {
+    pub const fn log_category(self) -> LogCategory {
         match self {
-            Status::Ok | Status::Pending => "logModel",
-            Status::Warning => "logStatusWarning",
-            Status::Discard => "logStatusDiscard",
-            Status::Error => "logStatusError",
-            Status::Fatal => "logStatusFatal",
+            Status::Ok | Status::Pending => LogCategory::Model,
+            Status::Warning => LogCategory::StatusWarning,
+            Status::Discard => LogCategory::StatusDiscard,
+            Status::Error => LogCategory::StatusError,
+            Status::Fatal => LogCategory::StatusFatal,
         }
     }
 }
 
 /// An error raised by model code: the simulation of this instance cannot continue
-/// (reported as `fmi2Error`, the instance goes to the Error state).
+/// (reported as Error, the instance goes to the Error state).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelError(pub String);
 
