@@ -40,7 +40,11 @@ BENCH OPTIONS:
     --plant FILE.fmu         [default: dist/AerialManipulator.fmu]
     --controllers LIST       comma-separated controller FMUs [default: dist/Foftsmc.fmu,dist/Ftsmc.fmu,dist/Pid.fmu]
     --repeat N               runs per controller, the fastest is reported [default: 3]
-    --stop-time, --step, --record-every as for run
+    --do-step-ns LIST        the FMU-compute floor: fmi2DoStep ns per step of each FMU measured
+                             in-process, as MODEL=NS (plant=945,Foftsmc=348,...; the plant's
+                             key is `plant` or its model name); adds the floor (plant + controller
+                             ns times the steps) and the share floor / loop, against 85 %
+    --stop-time, --step, --record-every, --record as for run
 
 Gauss-Seidel step k = 0..N-1 at t = k h: controller inputs <- plant outputs; controller.doStep(t, h);
 plant inputs <- controller outputs; a row at t (plant outputs at t, the command computed at t);
@@ -82,6 +86,8 @@ struct Options {
     controller: Option<PathBuf>,
     sensors: Option<PathBuf>,
     controllers: Option<Vec<PathBuf>>,
+    /// `--do-step-ns`: (model name or `plant`, ns per fmi2DoStep).
+    do_step_ns: Vec<(String, f64)>,
     out: Option<PathBuf>,
     repeat: usize,
     help: bool,
@@ -107,7 +113,7 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
             ("--plant", _) => o.plant = Some(value()?.into()),
             ("--controller", false) => o.controller = Some(value()?.into()),
             ("--sensors", false) => o.sensors = Some(value()?.into()),
-            ("--record", false) => {
+            ("--record", _) => {
                 o.config.record =
                     Some(value()?.split(',').map(str::trim).filter(|s| !s.is_empty()).map(str::to_owned).collect())
             }
@@ -122,6 +128,7 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
             ("--algorithm", _) => o.config.algorithm = Algorithm::parse(&value()?)?,
             ("--initialization", _) => o.config.initialization = Initialization::parse(&value()?)?,
             ("--repeat", true) => o.repeat = count(key, &value()?)?,
+            ("--do-step-ns", true) => o.do_step_ns = do_step_ns(key, &value()?)?,
             _ => {
                 let cmd = if bench { "bench" } else { "run" };
                 return Err(Error::config(format!("unknown option '{arg}' for {cmd} (see --help)")));
@@ -134,6 +141,22 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
 fn number(key: &str, s: &str) -> Result<f64, Error> {
     s.trim().parse().map_err(|_| Error::config(format!("{key} expects a number but got '{s}'")))
 }
+
+/// `MODEL=NS,MODEL=NS,...`
+fn do_step_ns(key: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
+    s.split(',')
+        .filter(|item| !item.trim().is_empty())
+        .map(|item| {
+            let (name, ns) = item
+                .split_once('=')
+                .ok_or_else(|| Error::config(format!("{key} expects MODEL=NS,... but got '{item}'")))?;
+            Ok((name.trim().to_owned(), number(key, ns)?))
+        })
+        .collect()
+}
+
+/// The share of the FMU-compute floor a loop reaches, the target of issue 23.
+pub const FLOOR_SHARE_TARGET: f64 = 0.85;
 
 fn count(key: &str, s: &str) -> Result<usize, Error> {
     match s.trim().parse::<usize>() {
@@ -206,9 +229,13 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         o.config.record_every,
         o.repeat
     );
+    let ns_of = |name: &str| o.do_step_ns.iter().find(|(n, _)| n == name).map(|&(_, ns)| ns);
+    let plant_ns = ns_of("plant").or_else(|| ns_of(plant.model_name()));
+    let record = o.config.record.as_ref().map_or_else(|| "every Real output".to_owned(), |r| r.join(","));
+    println!("recorded: {record}");
     println!(
-        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12}",
-        "controller", "load [s]", "init [s]", "loop [s]", "wall [s]", "RTF [x]"
+        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12} {:>10} {:>8}",
+        "controller", "load [s]", "init [s]", "loop [s]", "wall [s]", "RTF [x]", "floor [s]", "share"
     );
     for path in &controllers {
         let t_load = Instant::now();
@@ -224,13 +251,26 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         }
         let (init, lp) = best.expect("repeat >= 1");
         let wall = init + lp;
+        // The FMU-compute floor: what the two fmi2DoStep calls of every step cost in-process.
+        let floor = plant_ns.zip(ns_of(controller.model_name())).map(|(p, c)| (p + c) * 1e-9 * n_steps as f64);
+        let (floor_col, share_col) = match floor {
+            Some(f) => (format!("{f:.4}"), format!("{:.0} %", 100.0 * f / lp)),
+            None => ("-".to_owned(), "-".to_owned()),
+        };
         println!(
-            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0}",
+            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0} {floor_col:>10} {share_col:>8}",
             controller.model_name(),
             o.config.stop_time / wall
         );
     }
     println!("wall = init + loop (instantiate .. last doStep, in memory); RTF = stop time / wall");
+    if !o.do_step_ns.is_empty() {
+        println!(
+            "floor = (plant + controller fmi2DoStep ns, --do-step-ns) x {n_steps} steps; share = floor / loop \
+             (target: {:.0} % or more)",
+            100.0 * FLOOR_SHARE_TARGET
+        );
+    }
     Ok(())
 }
 
@@ -258,6 +298,15 @@ mod tests {
         assert_eq!(o.config.record_every, 10);
         assert_eq!(o.config.settings[0].name, "m");
         assert_eq!(o.out.unwrap(), PathBuf::from("r.csv"));
+    }
+
+    #[test]
+    fn parses_bench_floor_and_record() {
+        let o = parse_options(&args("--do-step-ns plant=945,Foftsmc=348.5 --record plant.x,x_r"), true).unwrap();
+        assert_eq!(o.do_step_ns, vec![("plant".to_owned(), 945.0), ("Foftsmc".to_owned(), 348.5)]);
+        assert_eq!(o.config.record, Some(vec!["plant.x".to_owned(), "x_r".to_owned()]));
+        assert_eq!(parse_options(&args("--do-step-ns plant:945"), true).unwrap_err().exit_code(), 2);
+        assert_eq!(parse_options(&args("--do-step-ns plant=fast"), true).unwrap_err().exit_code(), 2);
     }
 
     #[test]

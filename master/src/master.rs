@@ -27,10 +27,12 @@
 //! recorded, then every FMU steps and reads its outputs (the command reaches the plant one step
 //! later). A last row at the stop time holds the last outputs of every FMU.
 //!
-//! The wiring is computed once as (source FMU, source buffer index, destination value
-//! reference) triples; each FMU's outputs are read with one fmi2GetReal, and outputs that are
-//! not wired only when a row will record them. Inside the loop nothing is allocated: rows go
-//! into a buffer reserved for all of them up front.
+//! The wiring is computed once. Every FMU's outputs are read with one fmi2GetReal into one
+//! shared buffer, and outputs that are not wired only when a row will record them; an FMU's
+//! inputs are set with one fmi2SetReal straight from that buffer when they lie in it as one
+//! run (the usual case), else gathered first. Only the columns asked for (`Config::record`)
+//! are read and recorded. Inside the loop nothing is allocated (`tests/no_allocation.rs`):
+//! rows go into a buffer reserved for all of them up front.
 
 use std::time::{Duration, Instant};
 
@@ -223,7 +225,8 @@ impl Recording {
     }
 }
 
-/// One FMU instance in the loop with its preallocated buffers.
+/// One FMU instance in the loop. Its outputs live in the loop's shared output buffer (one
+/// `Vec<f64>` for every FMU) at `out_offset..out_offset + out_vrs.len()`.
 struct Unit<'a> {
     role: Target,
     fmu: &'a Fmu,
@@ -232,12 +235,31 @@ struct Unit<'a> {
     /// (`n_wired_out` of them), then the recorded ones.
     out_vrs: Vec<u32>,
     n_wired_out: usize,
-    out_buf: Vec<f64>,
-    /// Wired inputs: value references, values, and where each comes from (unit, index in
-    /// that unit's out_buf).
+    out_offset: usize,
+    /// Wired inputs: value references, and where each value comes from.
     in_vrs: Vec<u32>,
-    in_buf: Vec<f64>,
-    in_src: Vec<(usize, usize)>,
+    inputs: Inputs,
+}
+
+/// Where a unit's wired input values are in the shared output buffer, in `in_vrs` order.
+enum Inputs {
+    /// One contiguous run (the usual case: the source reads its wired outputs in the order of
+    /// the destination's inputs): fmi2SetReal takes that slice, nothing is copied.
+    Slice(std::ops::Range<usize>),
+    /// Scattered: gathered into `buf` before each fmi2SetReal.
+    Gather { src: Vec<usize>, buf: Vec<f64> },
+}
+
+impl Inputs {
+    /// The cheapest form for inputs taken from `src` (indices into the shared output buffer).
+    fn new(src: Vec<usize>) -> Self {
+        match src.first() {
+            Some(&first) if src.iter().enumerate().all(|(k, &s)| s == first + k) => {
+                Self::Slice(first..first + src.len())
+            }
+            _ => Self::Gather { buf: vec![0.0; src.len()], src },
+        }
+    }
 }
 
 impl Unit<'_> {
@@ -250,35 +272,40 @@ impl Unit<'_> {
         result.map_err(|(call, e)| self.fail(call, t, e))
     }
 
-    /// Reads the wired outputs, and the recorded ones too when `all`.
-    fn get_outputs(&mut self, all: bool, t: f64) -> Result<(), Error> {
+    /// Reads the wired outputs into `outputs` (the shared buffer), and the recorded ones too
+    /// when `all`.
+    fn get_outputs(&mut self, outputs: &mut [f64], all: bool, t: f64) -> Result<(), Error> {
         let n = if all { self.out_vrs.len() } else { self.n_wired_out };
         if n > 0 {
-            let result = self.instance.get_real(&self.out_vrs[..n], &mut self.out_buf[..n]);
+            let out = &mut outputs[self.out_offset..self.out_offset + n];
+            let result = self.instance.get_real(&self.out_vrs[..n], out);
             self.check(result, t)?;
         }
         Ok(())
+    }
+
+    /// Sets the wired inputs from `outputs` (the shared buffer).
+    fn set_inputs(&mut self, outputs: &[f64], t: f64) -> Result<(), Error> {
+        if self.in_vrs.is_empty() {
+            return Ok(());
+        }
+        let values = match &mut self.inputs {
+            Inputs::Slice(range) => &outputs[range.clone()],
+            Inputs::Gather { src, buf } => {
+                for (dst, &s) in buf.iter_mut().zip(src.iter()) {
+                    *dst = outputs[s];
+                }
+                &buf[..]
+            }
+        };
+        let result = self.instance.set_real(&self.in_vrs, values);
+        self.check(result, t)
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), Error> {
         let result = self.instance.do_step(t, h);
         self.check(result, t)
     }
-}
-
-/// Copies unit `i`'s wired inputs from the other units' out_buf and sets them.
-fn set_inputs(units: &mut [Unit<'_>], i: usize, t: f64) -> Result<(), Error> {
-    if units[i].in_vrs.is_empty() {
-        return Ok(());
-    }
-    let mut buf = std::mem::take(&mut units[i].in_buf);
-    for (dst, &(u, j)) in buf.iter_mut().zip(&units[i].in_src) {
-        *dst = units[u].out_buf[j];
-    }
-    let unit = &mut units[i];
-    unit.in_buf = buf;
-    let result = unit.instance.set_real(&unit.in_vrs, &unit.in_buf);
-    unit.check(result, t)
 }
 
 /// A connection `src.name -> dst.name` between two FMUs of the system, by role.
@@ -461,26 +488,35 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     }
     let mut units = loop_units;
     let mut labels = Vec::with_capacity(connections.len());
+    // Each wired input as (source unit, index in its out_vrs), per destination unit.
+    let mut in_src: Vec<Vec<(usize, usize)>> = vec![Vec::new(); units.len()];
     for c in connections {
         let (src, dst) = (index(c.src).expect("wired FMU"), index(c.dst).expect("wired FMU"));
         let out = real_output(units[src].fmu, &c.src_var).expect("wired output");
         let input = units[dst].fmu.variable(&c.dst_var).expect("wired input");
         let pos = read_position(&mut units[src], out.value_reference);
-        let dst = &mut units[dst];
-        dst.in_vrs.push(input.value_reference);
-        dst.in_src.push((src, pos));
+        units[dst].in_vrs.push(input.value_reference);
+        in_src[dst].push((src, pos));
         labels.push(c.to_string());
     }
     for u in &mut units {
         u.n_wired_out = u.out_vrs.len();
-        u.in_buf = vec![0.0; u.in_vrs.len()];
     }
     // Columns: time, then the recorded variables; a name two columns share is prefixed by the role.
-    let plan: Vec<(usize, usize)> =
+    let columns_at: Vec<(usize, usize)> =
         columns.iter().map(|&(i, v)| (i, read_position(&mut units[i], v.value_reference))).collect();
+    // The shared output buffer: every unit's out_vrs values, unit after unit.
+    let mut n_outputs = 0;
     for u in &mut units {
-        u.out_buf = vec![0.0; u.out_vrs.len()];
+        u.out_offset = n_outputs;
+        n_outputs += u.out_vrs.len();
     }
+    let mut outputs = vec![0.0; n_outputs];
+    for (u, src) in in_src.into_iter().enumerate() {
+        let src = src.into_iter().map(|(s, pos)| units[s].out_offset + pos).collect();
+        units[u].inputs = Inputs::new(src);
+    }
+    let plan: Vec<usize> = columns_at.iter().map(|&(i, pos)| units[i].out_offset + pos).collect();
     let mut names = vec!["time".to_owned()];
     let mut units_of_columns = vec!["s".to_owned()];
     for &(i, v) in &columns {
@@ -501,16 +537,16 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     }
     if units.len() > 1 && config.initialization == Initialization::Exchange {
         for u in &mut units {
-            u.get_outputs(true, 0.0)?;
+            u.get_outputs(&mut outputs, true, 0.0)?;
         }
-        for i in 0..units.len() {
-            set_inputs(&mut units, i, 0.0)?;
+        for u in &mut units {
+            u.set_inputs(&outputs, 0.0)?;
         }
     }
     for u in &mut units {
         let result = u.instance.exit_initialization_mode();
         u.check(result, 0.0)?;
-        u.get_outputs(true, 0.0)?;
+        u.get_outputs(&mut outputs, true, 0.0)?;
     }
 
     let n_cols = names.len();
@@ -528,32 +564,32 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     for k in 0..n_steps {
         let t = k as f64 * h;
         if jacobi {
-            for i in 0..units.len() {
-                set_inputs(&mut units, i, t)?;
+            for u in &mut units {
+                u.set_inputs(&outputs, t)?;
             }
             if recorded(k) {
-                record(&mut data, t, &plan, &units);
+                record(&mut data, t, &plan, &outputs);
             }
             for u in &mut units {
                 u.do_step(t, h)?;
             }
             for u in &mut units {
-                u.get_outputs(recorded(k + 1), t)?;
+                u.get_outputs(&mut outputs, recorded(k + 1), t)?;
             }
             continue;
         }
-        for i in 0..units.len() {
-            set_inputs(&mut units, i, t)?;
+        for (i, u) in units.iter_mut().enumerate() {
+            u.set_inputs(&outputs, t)?;
             if i == last && recorded(k) {
-                record(&mut data, t, &plan, &units);
+                record(&mut data, t, &plan, &outputs);
             }
-            units[i].do_step(t, h)?;
+            u.do_step(t, h)?;
             let read_all = if i == last { recorded(k + 1) } else { recorded(k) || k + 1 == n_steps };
-            units[i].get_outputs(read_all, t)?;
+            u.get_outputs(&mut outputs, read_all, t)?;
         }
     }
     let t = n_steps as f64 * h;
-    record(&mut data, config.stop_time, &plan, &units);
+    record(&mut data, config.stop_time, &plan, &outputs);
     let loop_time = t_loop.elapsed();
     debug_assert_eq!(data.len(), n_rows * n_cols);
 
@@ -572,10 +608,9 @@ fn new_unit(role: Target, fmu: &Fmu) -> Result<Unit<'_>, Error> {
         instance,
         out_vrs: Vec::new(),
         n_wired_out: 0,
-        out_buf: Vec::new(),
+        out_offset: 0,
         in_vrs: Vec::new(),
-        in_buf: Vec::new(),
-        in_src: Vec::new(),
+        inputs: Inputs::Slice(0..0),
     })
 }
 
@@ -587,10 +622,12 @@ fn read_position(u: &mut Unit<'_>, vr: u32) -> usize {
     })
 }
 
+/// Appends one row: `t`, then the recorded values (`plan`: their indices in `outputs`). The
+/// row fits in `data`'s reserved capacity.
 #[inline]
-fn record(data: &mut Vec<f64>, t: f64, plan: &[(usize, usize)], units: &[Unit<'_>]) {
+fn record(data: &mut Vec<f64>, t: f64, plan: &[usize], outputs: &[f64]) {
     data.push(t);
-    data.extend(plan.iter().map(|&(u, i)| units[u].out_buf[i]));
+    data.extend(plan.iter().map(|&p| outputs[p]));
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
