@@ -25,6 +25,7 @@ impl std::fmt::Debug for Instance {
 /// A failed call: the C function and the importer's error.
 pub type CallResult = Result<(), (&'static str, String)>;
 
+#[inline]
 fn named<T, E: std::fmt::Display>(name: &'static str, r: Result<T, E>) -> CallResult {
     r.map(|_| ()).map_err(|e| (name, e.to_string()))
 }
@@ -56,6 +57,7 @@ impl Instance {
         }
     }
 
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> CallResult {
         match self {
             Instance::Fmi2(i) => named("fmi2GetReal", i.get_real(vrs, values)),
@@ -63,6 +65,7 @@ impl Instance {
         }
     }
 
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         match self {
             Instance::Fmi2(i) => named("fmi2SetReal", i.set_real(vrs, values)),
@@ -88,6 +91,7 @@ impl Instance {
     }
 
     /// One communication step. FMI 3.0: the out-arguments must report a plain completed step.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         match self {
             Instance::Fmi2(i) => named("fmi2DoStep", i.do_step(t, h, true)),
