@@ -555,39 +555,7 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     let init_time = t_init.elapsed();
 
     let t_loop = Instant::now();
-    // Outputs that are not wired are read only when a row will record them: the row at step k
-    // takes the outputs of step k of the FMUs before the last and those of step k - 1 of the
-    // last; the row at the stop time (step n_steps) those of step n_steps - 1 of every FMU.
-    let recorded = |k: usize| k.is_multiple_of(config.record_every) || k == n_steps;
-    let last = units.len() - 1;
-    let jacobi = config.algorithm == Algorithm::Jacobi;
-    for k in 0..n_steps {
-        let t = k as f64 * h;
-        if jacobi {
-            for u in &mut units {
-                u.set_inputs(&outputs, t)?;
-            }
-            if recorded(k) {
-                record(&mut data, t, &plan, &outputs);
-            }
-            for u in &mut units {
-                u.do_step(t, h)?;
-            }
-            for u in &mut units {
-                u.get_outputs(&mut outputs, recorded(k + 1), t)?;
-            }
-            continue;
-        }
-        for (i, u) in units.iter_mut().enumerate() {
-            u.set_inputs(&outputs, t)?;
-            if i == last && recorded(k) {
-                record(&mut data, t, &plan, &outputs);
-            }
-            u.do_step(t, h)?;
-            let read_all = if i == last { recorded(k + 1) } else { recorded(k) || k + 1 == n_steps };
-            u.get_outputs(&mut outputs, read_all, t)?;
-        }
-    }
+    step_loop(&mut units, &mut outputs, &mut data, &plan, config, n_steps)?;
     let t = n_steps as f64 * h;
     record(&mut data, config.stop_time, &plan, &outputs);
     let loop_time = t_loop.elapsed();
@@ -598,6 +566,55 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
         u.check(result, t)?;
     }
     Ok(Recording { names, units: units_of_columns, data, connections: labels, n_steps, init_time, loop_time })
+}
+
+/// The communication steps 0..n_steps (module documentation), appending the recorded rows
+/// but the last to `data`. Its own function, never inlined, so that a profile can isolate the
+/// loop (`scripts/callgrind_master_share` counts its instructions).
+#[inline(never)]
+fn step_loop(
+    units: &mut [Unit<'_>],
+    outputs: &mut [f64],
+    data: &mut Vec<f64>,
+    plan: &[usize],
+    config: &Config,
+    n_steps: usize,
+) -> Result<(), Error> {
+    let h = config.step;
+    // Outputs that are not wired are read only when a row will record them: the row at step k
+    // takes the outputs of step k of the FMUs before the last and those of step k - 1 of the
+    // last; the row at the stop time (step n_steps) those of step n_steps - 1 of every FMU.
+    let recorded = |k: usize| k.is_multiple_of(config.record_every) || k == n_steps;
+    let last = units.len() - 1;
+    let jacobi = config.algorithm == Algorithm::Jacobi;
+    for k in 0..n_steps {
+        let t = k as f64 * h;
+        if jacobi {
+            for u in units.iter_mut() {
+                u.set_inputs(outputs, t)?;
+            }
+            if recorded(k) {
+                record(data, t, plan, outputs);
+            }
+            for u in units.iter_mut() {
+                u.do_step(t, h)?;
+            }
+            for u in units.iter_mut() {
+                u.get_outputs(outputs, recorded(k + 1), t)?;
+            }
+            continue;
+        }
+        for (i, u) in units.iter_mut().enumerate() {
+            u.set_inputs(outputs, t)?;
+            if i == last && recorded(k) {
+                record(data, t, plan, outputs);
+            }
+            u.do_step(t, h)?;
+            let read_all = if i == last { recorded(k + 1) } else { recorded(k) || k + 1 == n_steps };
+            u.get_outputs(outputs, read_all, t)?;
+        }
+    }
+    Ok(())
 }
 
 fn new_unit(role: Target, fmu: &Fmu) -> Result<Unit<'_>, Error> {

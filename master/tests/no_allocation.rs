@@ -14,7 +14,7 @@ use fmu_master::{Algorithm, Config, Fmu, run, run_with_sensors};
 static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 fn load(name: &str) -> Fmu {
-    Fmu::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist").join(name)).expect("packaged FMU")
+    Fmu::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist").join(name)).expect("packaged FMU")
 }
 
 /// The study's recorded columns (python/aerialfmu/study/run.py, RECORD).
