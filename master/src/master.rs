@@ -516,7 +516,7 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
         let src = src.into_iter().map(|(s, pos)| units[s].out_offset + pos).collect();
         units[u].inputs = Inputs::new(src);
     }
-    let plan: Vec<usize> = columns_at.iter().map(|&(i, pos)| units[i].out_offset + pos).collect();
+    let plan = row_runs(columns_at.iter().map(|&(i, pos)| units[i].out_offset + pos));
     let mut names = vec!["time".to_owned()];
     let mut units_of_columns = vec!["s".to_owned()];
     for &(i, v) in &columns {
@@ -576,7 +576,7 @@ fn step_loop(
     units: &mut [Unit<'_>],
     outputs: &mut [f64],
     data: &mut Vec<f64>,
-    plan: &[usize],
+    plan: &[std::ops::Range<usize>],
     config: &Config,
     n_steps: usize,
 ) -> Result<(), Error> {
@@ -584,33 +584,39 @@ fn step_loop(
     // Outputs that are not wired are read only when a row will record them: the row at step k
     // takes the outputs of step k of the FMUs before the last and those of step k - 1 of the
     // last; the row at the stop time (step n_steps) those of step n_steps - 1 of every FMU.
-    let recorded = |k: usize| k.is_multiple_of(config.record_every) || k == n_steps;
+    // Step k records a row when k is a multiple of record_every (or k = n_steps, after the
+    // loop): `phase` = k mod record_every, counted rather than divided every step.
+    let every = config.record_every;
+    let mut phase = 0;
     let last = units.len() - 1;
     let jacobi = config.algorithm == Algorithm::Jacobi;
     for k in 0..n_steps {
         let t = k as f64 * h;
+        let row_now = phase == 0;
+        phase = if phase + 1 == every { 0 } else { phase + 1 };
+        let row_next = phase == 0 || k + 1 == n_steps;
         if jacobi {
             for u in units.iter_mut() {
                 u.set_inputs(outputs, t)?;
             }
-            if recorded(k) {
+            if row_now {
                 record(data, t, plan, outputs);
             }
             for u in units.iter_mut() {
                 u.do_step(t, h)?;
             }
             for u in units.iter_mut() {
-                u.get_outputs(outputs, recorded(k + 1), t)?;
+                u.get_outputs(outputs, row_next, t)?;
             }
             continue;
         }
         for (i, u) in units.iter_mut().enumerate() {
             u.set_inputs(outputs, t)?;
-            if i == last && recorded(k) {
+            if i == last && row_now {
                 record(data, t, plan, outputs);
             }
             u.do_step(t, h)?;
-            let read_all = if i == last { recorded(k + 1) } else { recorded(k) || k + 1 == n_steps };
+            let read_all = if i == last { row_next } else { row_now || k + 1 == n_steps };
             u.get_outputs(outputs, read_all, t)?;
         }
     }
@@ -639,12 +645,27 @@ fn read_position(u: &mut Unit<'_>, vr: u32) -> usize {
     })
 }
 
-/// Appends one row: `t`, then the recorded values (`plan`: their indices in `outputs`). The
-/// row fits in `data`'s reserved capacity.
+/// The recorded values' indices in the shared output buffer, in column order, as runs of
+/// consecutive indices (one copy per run).
+fn row_runs(indices: impl Iterator<Item = usize>) -> Vec<std::ops::Range<usize>> {
+    let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+    for p in indices {
+        match runs.last_mut() {
+            Some(run) if run.end == p => run.end += 1,
+            _ => runs.push(p..p + 1),
+        }
+    }
+    runs
+}
+
+/// Appends one row: `t`, then the recorded values (`plan`: runs of their indices in
+/// `outputs`, see [`row_runs`]). The row fits in `data`'s reserved capacity.
 #[inline]
-fn record(data: &mut Vec<f64>, t: f64, plan: &[usize], outputs: &[f64]) {
+fn record(data: &mut Vec<f64>, t: f64, plan: &[std::ops::Range<usize>], outputs: &[f64]) {
     data.push(t);
-    data.extend(plan.iter().map(|&p| outputs[p]));
+    for run in plan {
+        data.extend_from_slice(&outputs[run.clone()]);
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
