@@ -711,3 +711,26 @@ fn set_start_value(u: &mut Unit<'_>, var: &Variable, value: Value) -> Result<(),
     };
     result.map_err(|(call, e)| u.fail(&format!("{call} of '{}'", var.name), 0.0, e))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inputs_in_one_run_are_a_slice_else_gathered() {
+        assert!(matches!(Inputs::new(vec![3, 4, 5]), Inputs::Slice(r) if r == (3..6)));
+        for scattered in [vec![3, 5], vec![4, 3], vec![2, 2]] {
+            match Inputs::new(scattered.clone()) {
+                Inputs::Gather { src, buf } => assert_eq!((src, buf.len()), (scattered.clone(), scattered.len())),
+                Inputs::Slice(r) => panic!("{scattered:?} taken as the run {r:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn row_runs_merge_consecutive_indices_in_column_order() {
+        assert_eq!(row_runs([0, 1, 2, 7, 8, 4].into_iter()), vec![0..3, 7..9, 4..5]);
+        assert_eq!(row_runs([5, 5].into_iter()), vec![5..6, 5..6]);
+        assert!(row_runs(std::iter::empty()).is_empty());
+    }
+}
