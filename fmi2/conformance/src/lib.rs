@@ -461,6 +461,7 @@ macro_rules! standard_tests {
         $crate::__standard_test!(truncated_and_bit_flipped_states_rejected, corrupted_states);
         $crate::__standard_test!(two_threads_match_sequential_runs, threads);
         $crate::__standard_test!(tampered_states_never_panic_or_hang, tampered_states);
+        $crate::__standard_test!(huge_and_non_finite_steps_return_promptly, huge_and_non_finite_steps);
     };
 }
 

@@ -536,6 +536,7 @@ macro_rules! standard_tests {
         $crate::__standard_test!(fmi3_truncated_and_bit_flipped_states_rejected, corrupted_states);
         $crate::__standard_test!(fmi3_two_threads_match_sequential_runs, threads);
         $crate::__standard_test!(fmi3_same_numbers_as_fmi2, same_numbers_as_fmi2);
+        $crate::__standard_test!(fmi3_huge_and_non_finite_steps_return_promptly, huge_and_non_finite_steps);
     };
 }
 

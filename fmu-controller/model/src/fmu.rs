@@ -312,7 +312,7 @@ impl<K: ControllerKind> ControllerFmu<K> {
         let end = t + h;
         if h / self.sample_period > MAX_SAMPLES_PER_STEP {
             return Err(ModelError::new(format!(
-                "communicationStepSize {h} s is more than {MAX_SAMPLES_PER_STEP} sample periods of {} s",
+                "communicationStepSize {h:e} s is more than {MAX_SAMPLES_PER_STEP:e} sample periods of {} s",
                 self.sample_period
             )));
         }

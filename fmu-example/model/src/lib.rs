@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
+/// The most internal RK4 steps one doStep may take (about 0.5 s of work): a longer step is
+/// refused, so that every call does bounded work.
+pub const MAX_INTERNAL_STEPS: f64 = 1e7;
+
 pub mod substeps;
 
 /// What the oscillator does wrong on purpose, from `fault_time` on (a test hook).
@@ -177,6 +181,14 @@ impl Model for Oscillator {
                 FaultInjection::NotFinite => self.v = f64::NAN,
                 FaultInjection::Error => return Err(ModelError::new(format!("injected model error at t = {t}"))),
             }
+        }
+        // NaN steps are refused by the layer before they get here.
+        if h / self.max_internal_step > MAX_INTERNAL_STEPS {
+            return Err(ModelError::new(format!(
+                "communicationStepSize {h:e} s needs more than {MAX_INTERNAL_STEPS:e} internal steps of \
+                 max_internal_step {:e} s",
+                self.max_internal_step
+            )));
         }
         let (n, dt) = substeps::split(h, self.max_internal_step);
         for _ in 0..n {

@@ -224,7 +224,7 @@ impl Plant {
         }
         if h / self.params.dt_internal > MAX_SUBSTEPS {
             return Err(PlantError(format!(
-                "communicationStepSize {h} needs more than {MAX_SUBSTEPS} sub-steps of \
+                "communicationStepSize {h:e} needs more than {MAX_SUBSTEPS:e} sub-steps of \
                  dt_internal {}",
                 self.params.dt_internal
             )));
