@@ -3,8 +3,8 @@ speed-up of warm starts.
 
     .venv/bin/python scripts/bench_batch.py [--cases 16] [--stop 12] [--prefix 9.999]
 
-* Throughput: cold 12 s Foftsmc cases (arm_q1_amplitude over a grid), LocalCluster(n_workers=n,
-  threads_per_worker=1, processes=True); cluster start-up and one warm-up case per worker
+* Throughput: cold 12 s Foftsmc cases (arm_q1_amplitude over a grid), the batch runner's LocalCluster of n
+  workers (aerialfmu.batch.cluster.local_cluster); cluster start-up and one warm-up case per worker
   (FMU extraction, instantiation) are excluded; the time runs from the first submit to the
   last result.
 * Warm start: the same cases in-process (serial), cold vs from the prefix state at --prefix s
@@ -48,19 +48,11 @@ def tasks(n, stop, shas, warm=None):
 
 
 def throughput(n_workers, ts, assets):
-    from distributed import Client, LocalCluster, wait
+    from distributed import Client, wait
 
-    with (
-        LocalCluster(
-            n_workers=n_workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address="127.0.0.1:0",
-            silence_logs=40,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    from aerialfmu.batch import cluster as cluster_mod
+
+    with cluster_mod.local_cluster(n_workers) as cluster, Client(cluster) as client:
         client.register_plugin(runner.BatchAssets(assets, {}), name="bench-assets")
         workers = list(client.scheduler_info()["workers"])
         warm_up = [

@@ -17,6 +17,10 @@
   (test_issue11_*).
 * test_resume_skips_finished_cases: a results file cut after two rows (plus a torn line)
   resumes with only the missing cases.
+* test_embedded_workers_allocate_as_in_process: the embedded LocalCluster's workers have no
+  MALLOC_TRIM_THRESHOLD_ and no profiler (cluster.WORKER_CONFIG), so a loop over 320 kB numpy
+  arrays reuses the heap there (few page faults) as it does in-process; a worker of Dask's
+  defaults faults on every array (the control: the measurement tells the two apart).
 * small ones: unknown names exit 2; deterministic enumeration (grid order, PCG64 random);
   warm start refused (cold, with a note) for a non-tunable swept parameter.
 Every wait is bounded; subprocesses are killed in finalizers; loopback addresses only.
@@ -39,6 +43,7 @@ from helpers.docs import marked_block
 from helpers.tls_certs import make_cluster_certs, tls_args
 from helpers.tls_certs import security as tls_security
 
+from aerialfmu.batch import cluster as cluster_mod
 from aerialfmu.batch import results as results_mod
 from aerialfmu.batch import runner
 from aerialfmu.batch import sweep as sweep_mod
@@ -823,3 +828,43 @@ def test_sensors_names_need_sensors_true(tmp_path):
     doc["sweep"]["sensors"] = "yes"
     with pytest.raises(ConfigError, match="sensors must be true or false"):
         sweep_mod.from_dict(doc, DIST)
+
+
+def _faults_of_column_arrays() -> dict:
+    """Minor page faults of 50 rounds of metric-like numpy work on a 40 001-sample column
+    (320 kB, as one column of a 40 s study case), in the calling process; its allocator setting
+    and profiler state."""
+    import resource
+
+    import dask
+    import numpy
+
+    column = numpy.linspace(0.0, 1.0, 40_001)
+    (column * column).sum()  # the first big array: glibc raises its mmap threshold on the free
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(50):
+        (column * column).sum()
+    return {
+        "faults": resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before,
+        "trim": os.environ.get("MALLOC_TRIM_THRESHOLD_"),
+        "profile": dask.config.get("distributed.worker.profile.enabled"),
+    }
+
+
+def test_embedded_workers_allocate_as_in_process(monkeypatch):
+    from distributed import Client, LocalCluster
+
+    # The nanny writes its pre-spawn environment into this process's os.environ: undone at the end.
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    with cluster_mod.local_cluster(1) as local, Client(local) as client:
+        (ours,) = client.run(_faults_of_column_arrays).values()
+    with (
+        LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None) as local,
+        Client(local) as client,
+    ):
+        (defaults,) = client.run(_faults_of_column_arrays).values()
+    assert ours["trim"] is None and ours["profile"] is False, ours
+    assert defaults["trim"] == "65536" and defaults["profile"] is True, defaults
+    # 50 arrays of 79 pages each: every one faulted in afresh under Dask's defaults.
+    assert defaults["faults"] >= 50 * 70, defaults
+    assert ours["faults"] < 500, ours

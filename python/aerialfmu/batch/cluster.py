@@ -16,6 +16,11 @@ TLS: the client's CA, certificate and key (`Tls`: the options --tls-ca-file, --t
 (distributed.comm.tls.ca-file, .client.cert, .client.key); with any option given, encryption is
 required (distributed.comm.require-encryption) and the address must be tls://.
 
+The embedded cluster's workers run with WORKER_CONFIG (Dask's documented configuration keys),
+so that a case costs in a worker what it costs in-process: no MALLOC_TRIM_THRESHOLD_ in their
+environment, no statistical profiler. Workers of an existing scheduler take these from their
+own Dask configuration (a YAML file in DASK_CONFIG or ~/.config/dask).
+
 The FMU files (and warm-start states) travel inside a WorkerPlugin (runner.BatchAssets), which
 the scheduler also hands to workers that join or restart later; it is unregistered at the end.
 """
@@ -34,6 +39,37 @@ from pathlib import Path
 from typing import Any
 
 from aerialfmu.errors import ConfigError, CosimError
+
+#: The Dask configuration of the embedded LocalCluster's workers (the nanny hands the client's
+#: configuration, with these set, to the worker processes it starts).
+WORKER_CONFIG: dict[str, Any] = {
+    # Dask's nanny puts MALLOC_TRIM_THRESHOLD_=65536 into each worker's environment (memory
+    # given back to the OS sooner). Setting it turns glibc's dynamic mmap threshold off, so
+    # every allocation above 128 KiB (one 40 s column at 1 ms is 320 kB) is mmapped and
+    # unmapped again: about 5 500 page faults per study case, +14 % CPU (scripts/bench_study.py).
+    # Unset (None), a worker allocates as the client process does.
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    # The statistical profiler (a stack sample every 10 ms, for the dashboard's Profile page):
+    # about 2 % of a core per busy worker, taken from the cases when every core runs one.
+    "distributed.worker.profile.enabled": False,
+}
+
+
+def local_cluster(n_workers: int):
+    """An embedded LocalCluster of `n_workers` single-threaded worker processes on loopback,
+    with WORKER_CONFIG, started with SIGINT ignored (see the module doc)."""
+    import dask
+    from distributed import LocalCluster
+
+    with sigint_ignored(), dask.config.set(WORKER_CONFIG):
+        return LocalCluster(
+            n_workers=n_workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address="127.0.0.1:0",
+            silence_logs=logging.ERROR,
+        )
 
 
 @dataclass(frozen=True)
@@ -198,21 +234,13 @@ def run_tasks(
     on the cluster (a lost worker beyond `retries`, ...), `on_lost_worker(address, running
     tasks)` when a worker leaves unexpectedly (its tasks are rescheduled by the scheduler).
     `tls`: the client's TLS files for `scheduler` (see `security`)."""
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
 
     local = None
     if scheduler:
         client = connect(scheduler, connect_timeout, tls)
     else:
-        with sigint_ignored():  # the worker processes inherit SIG_IGN: Ctrl-C is ours to handle
-            local = LocalCluster(
-                n_workers=n_workers or cores(),
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address="127.0.0.1:0",
-                silence_logs=logging.ERROR,
-            )
+        local = local_cluster(n_workers or cores())  # workers inherit SIG_IGN: Ctrl-C is ours to handle
         client = Client(local, timeout=connect_timeout)
     by_key: dict[str, dict] = {}
     try:
