@@ -589,12 +589,12 @@ def test_issue11_retry_errors_replaces_the_error_rows(tmp_path):
     assert {x["status"] for x in rows.values()} == {"ok"} and len(o.all_rows) == 2
 
 
-def _interrupt_after_first_row(args, out, timeout=120):
+def _interrupt_after_first_row(args, out, timeout=120, env=None):
     """Starts the CLI in its own process group, sends SIGINT to the whole group (as a terminal's
     Ctrl-C does) once a result row is written; returns (returncode, stderr)."""
     p = subprocess.Popen(
         [str(BATCH), *args],
-        env=ENV,
+        env=env or ENV,
         cwd=REPO,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -620,12 +620,14 @@ def test_issue11_ctrl_c_prints_one_clean_line(tmp_path, mode, request):
     sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1=str([round(0.05 * i, 2) for i in range(1, 21)]))
     out = tmp_path / "o"
     args = ["run", str(sweep_file), "--out", str(out), "--no-progress"]
-    args += {
-        "serial": ["--serial"],
-        "local": ["--workers", "2"],
-        "scheduler": ["--scheduler", request.getfixturevalue("cluster")["address"] if mode == "scheduler" else ""],
-    }[mode]
-    code, stderr = _interrupt_after_first_row(args, out)
+    env = None
+    if mode == "scheduler":
+        cluster = request.getfixturevalue("cluster")
+        args += ["--scheduler", cluster["address"], *cluster["client_args"]]
+        env = cluster["env"]
+    else:
+        args += {"serial": ["--serial"], "local": ["--workers", "2"]}[mode]
+    code, stderr = _interrupt_after_first_row(args, out, env=env)
     assert code == 130, stderr
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     assert stderr.count("batch: interrupted") == 1 and stderr.strip().splitlines()[-1].startswith("batch: interrupted")
