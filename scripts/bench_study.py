@@ -10,27 +10,26 @@ metrics over [10 s, T]), i.e. what the default study runs.
   on the same cases, alternating case by case (a load change on the shared machine hits
   both); one warm-up case per engine and controller excluded (FMU loading). Every pair of rows
   must agree bit for bit.
-* Worker path and scaling, in --rounds interleaved rounds (this VM switches between a fast and
-  a slow state every few seconds, so one block per setup measures the machine's state as much
-  as the setup). Each round runs the same cases
+* Worker path, in --rounds rounds (this VM switches between a fast and a slow state every
+  few seconds, so only measurements close in time compare): each case runs, one after the
+  other (the order rotated from case to case),
   - in this process (``--serial``),
   - on the embedded LocalCluster of 1 worker (aerialfmu.batch.cluster.local_cluster: the
     study's and the batch runner's, with cluster.WORKER_CONFIG),
-  - on a LocalCluster of 1 worker with Dask's default configuration (what the worker path
-    cost before WORKER_CONFIG),
-  - on the embedded LocalCluster of 2 workers,
-  - on 2 plain processes (multiprocessing, no Dask: what the machine gives two CPU-bound
-    processes, so Dask's share of a shortfall can be told from the machine's).
-  Start-up and a warm-up case per controller and worker excluded. Per case: wall_time_s (the
-  row's, measured inside the task), the task thread's CPU time and its minor page faults.
-  Reported per round (the pairs): the median per-case cost in-process and in 1 worker, and
-  their ratio (target <= 1.10); over the rounds, the rates (cases/s) and the 2-worker rate
-  against twice the same round's in-process rate (target >= 85 %) and against the 2 plain
-  processes. Every row of every setup must equal the in-process row of its case (metrics and
-  status, bit for bit).
-* The batch runner's worker path (aerialfmu.batch.runner.run_case, the FMPy Session): --batch-
-  cases cold 12 s Foftsmc cases, in-process and in the same 1-worker clusters, interleaved in
-  each round, compared the same way.
+  - on a LocalCluster of 1 worker with Dask's default configuration (the worker path before
+    WORKER_CONFIG).
+  Per case: wall_time_s (the row's, measured inside the task), the task thread's CPU time and
+  its minor page faults. Printed per round (the pairs): the medians over the round's cases
+  and the 1-worker / in-process ratio (target <= 1.10). Then the same for the batch runner's
+  worker path (aerialfmu.batch.runner.run_case, the FMPy Session): --batch-cases cold 12 s
+  Foftsmc cases.
+* Scaling, in the same rounds: a block of the cases in this process, on the embedded
+  LocalCluster of 2 workers, and on 2 plain processes (multiprocessing, no Dask, started
+  before any Dask nanny: what the machine gives two CPU-bound processes, so Dask's share of a
+  shortfall can be told from the machine's); the 2-worker rate against twice the same round's
+  in-process rate (target >= 85 %) and against the 2 plain processes.
+Start-up and a warm-up case per controller and worker are excluded. Every row of every setup
+must equal the in-process row of its case (status and metrics, bit for bit).
 The 1-minute load average is printed before and after.
 """
 
@@ -111,7 +110,8 @@ def _pool_init(assets: dict, warm: list[dict]) -> None:
 
 
 class Block:
-    """One setup's measurements of the study cases (and the batch cases), round by round."""
+    """One setup's measurements, round by round: the rate of a block of the study cases, and
+    the per-case medians of the study cases and of the batch cases."""
 
     def __init__(self):
         self.rate: list[float] = []  # cases/s of the block
@@ -122,8 +122,7 @@ class Block:
         self.batch_cpu: list[float] = []
         self.batch_faults: list[float] = []
 
-    def add(self, measurements: list[dict], seconds: float) -> None:
-        self.rate.append(len(measurements) / seconds)
+    def add(self, measurements: list[dict]) -> None:
         self.wall.append(statistics.median(m["row"]["wall_time_s"] for m in measurements))
         self.cpu.append(statistics.median(m["cpu_s"] for m in measurements))
         self.faults.append(statistics.median(m["faults"] for m in measurements))
@@ -132,6 +131,18 @@ class Block:
         self.batch_wall.append(statistics.median(m["row"]["wall_time_s"] for m in measurements))
         self.batch_cpu.append(statistics.median(m["cpu_s"] for m in measurements))
         self.batch_faults.append(statistics.median(m["faults"] for m in measurements))
+
+
+def alternating(fn: Callable[[dict], dict], tasks: list[dict], clients: dict) -> dict[str, list[dict]]:
+    """Each task in this process and on each 1-worker client, one after the other (the order
+    rotated from task to task), so that every setup sees the machine's state of the moment:
+    {"in-process" | client key: [measured(fn, task)]}."""
+    setups = ["in-process", *clients]
+    out: dict[str, list[dict]] = {k: [] for k in setups}
+    for k, t in enumerate(tasks):
+        for key in setups[k % len(setups) :] + setups[: k % len(setups)]:
+            out[key].append(fn(t) if key == "in-process" else clients[key].submit(fn, t, pure=False).result())
+    return out
 
 
 def _check(measurements: list[dict], reference: list[dict] | None, where: str) -> None:
@@ -205,27 +216,37 @@ def rounds(tasks: list[dict], btasks: list[dict], assets: dict, n_rounds: int) -
         runner.run_case(btasks[0])  # this process's batch Session
         for t in warm:
             run.run_case(t)
+        singles = {k: clients[k] for k in ("1 worker", DASK_DEFAULTS)}
         for _ in range(n_rounds):
-            t0 = time.perf_counter()
-            reference = [study_case(t) for t in tasks]
-            blocks["in-process"].add(reference, time.perf_counter() - t0)
+            # The per-case costs: the study's cases, then the batch runner's, alternating.
+            got = alternating(study_case, tasks, singles)
+            reference = got["in-process"]
             _check(reference, None, "in-process")
-            batch_reference = [batch_case(t) for t in btasks]
-            blocks["in-process"].add_batch(batch_reference)
-            _check(batch_reference, None, "batch in-process")
-            for key, client in clients.items():
-                t0 = time.perf_counter()
-                got = client.gather([client.submit(study_case, t, pure=False) for t in tasks])
-                blocks[key].add(got, time.perf_counter() - t0)
-                _check(got, reference, key)
-                if key != "2 workers":
-                    got = client.gather([client.submit(batch_case, t, pure=False) for t in btasks])
-                    blocks[key].add_batch(got)
-                    _check(got, batch_reference, f"batch, {key}")
+            for key, measurements in got.items():
+                _check(measurements, reference, key)
+                blocks[key].add(measurements)
+            got = alternating(batch_case, btasks, singles)
+            _check(got["in-process"], None, "batch in-process")
+            for key, measurements in got.items():
+                _check(measurements, got["in-process"], f"batch, {key}")
+                blocks[key].add_batch(measurements)
+            # The rates: a block of the cases per setup.
             t0 = time.perf_counter()
-            got = pool.map(study_case, tasks, chunksize=1)
-            blocks["2 processes"].add(got, time.perf_counter() - t0)
-            _check(got, reference, "2 processes")
+            got_in = [study_case(t) for t in tasks]
+            blocks["in-process"].rate.append(len(tasks) / (time.perf_counter() - t0))
+            _check(got_in, reference, "in-process block")
+            t0 = time.perf_counter()
+            got_in = clients["2 workers"].gather(
+                [clients["2 workers"].submit(study_case, t, pure=False) for t in tasks]
+            )
+            blocks["2 workers"].rate.append(len(tasks) / (time.perf_counter() - t0))
+            blocks["2 workers"].add(got_in)
+            _check(got_in, reference, "2 workers")
+            t0 = time.perf_counter()
+            got_in = pool.map(study_case, tasks, chunksize=1)
+            blocks["2 processes"].rate.append(len(tasks) / (time.perf_counter() - t0))
+            blocks["2 processes"].add(got_in)
+            _check(got_in, reference, "2 processes")
     return blocks, environments
 
 
@@ -247,7 +268,8 @@ def _pair_lines(walls, cpus, faults) -> list[str]:
 def report(blocks: dict[str, Block], environments: dict, n_tasks: int, n_batch: int) -> list[str]:
     inp, one, dflt = blocks["in-process"], blocks["1 worker"], blocks[DASK_DEFAULTS]
     lines = [
-        "worker path, per case (median over the round's cases; wall_time_s, task-thread CPU s, minor page faults):",
+        "worker path, per case, each case in-process, in 1 worker and in 1 worker of Dask's defaults in turn "
+        "(median over the round's cases; wall_time_s, task-thread CPU s, minor page faults):",
         f"  {'round':>5}  {'in-process':>10}  {'1 worker':>10}  {'ratio':>6}  {'Dask defaults':>13}  {'ratio':>6}"
         f"  {'CPU in-proc / 1 w / defaults':>28}  {'faults':>17}",
     ]
@@ -278,7 +300,12 @@ def report(blocks: dict[str, Block], environments: dict, n_tasks: int, n_batch: 
         f"scaling, native engine, {len(inp.rate)} interleaved rounds of the {n_tasks} cases "
         "(median [min-max] of the rounds):",
     ]
-    lines += [f"  {k:<24} {_spread(b.rate, '.2f')} cases/s" for k, b in blocks.items()]
+    lines += [
+        f"  {k:<24} {_spread(b.rate, '.2f')} cases/s"
+        + (f", per case {_spread(b.wall, '.3f')} s wall, {_spread(b.cpu, '.3f')} s CPU" if k != "in-process" else "")
+        for k, b in blocks.items()
+        if b.rate
+    ]
     two, pool = blocks["2 workers"], blocks["2 processes"]
     per_round = {
         "2 workers / (2 x in-process)": [d / (2 * i) for d, i in zip(two.rate, inp.rate)],
