@@ -33,7 +33,9 @@ fn main() {
     assert!(live_memory::installed());
     let fmus = load::fmus();
 
-    println!("-- {instances} live instances of each model (instantiated, initialized; heap from the allocator's counts)");
+    println!(
+        "-- {instances} live instances of each model (instantiated, initialized; heap from the allocator's counts)"
+    );
     for fmu in &fmus {
         let r = load::many_instances(fmu, instances);
         let n = r.count as f64;
@@ -56,7 +58,11 @@ fn main() {
     println!("-- {threads} threads vs 1: {thread_steps} steps in total per model, 16 instances each stepping its own");
     let jobs = 16;
     let per_job = thread_steps / jobs;
-    let report = |name: &str, seq: Vec<Vec<u64>>, par: Vec<Vec<u64>>, t1: std::time::Duration, t4: std::time::Duration| {
+    let report = |name: &str,
+                  seq: Vec<Vec<u64>>,
+                  par: Vec<Vec<u64>>,
+                  t1: std::time::Duration,
+                  t4: std::time::Duration| {
         println!(
             "{name:<18} 1 thread {:>6.2} s, {threads} threads {:>6.2} s: throughput x{:.2}; results bit-identical: {}",
             t1.as_secs_f64(),
@@ -69,7 +75,8 @@ fn main() {
         load::sequential_and_threaded(jobs, threads, |k| load::closed_loop_job(&plant, &foftsmc, k, per_job));
     report("plant+Foftsmc loop", seq, par, t1, t4);
     for fmu in fmus.iter().filter(|f| f.description.info.model_identifier != "AerialManipulator") {
-        let (seq, par, t1, t4) = load::sequential_and_threaded(jobs, threads, |k| load::standalone_job(fmu, k, per_job));
+        let (seq, par, t1, t4) =
+            load::sequential_and_threaded(jobs, threads, |k| load::standalone_job(fmu, k, per_job));
         report(fmu.description.info.model_identifier, seq, par, t1, t4);
     }
 

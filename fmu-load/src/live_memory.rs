@@ -1,50 +1,57 @@
-//! A global allocator that keeps process-wide counts of live heap bytes, allocations and
-//! frees. Install it in a binary with
+//! A global allocator that keeps per-thread counts of heap bytes (allocated minus freed),
+//! allocations and frees: each thread's own work is counted, not a test harness's thread
+//! beside it. Install it in a binary with
 //! `#[global_allocator] static A: LiveMemory = LiveMemory;` (the benchmark and the bounds
 //! tests do); without it, [`snapshot`] reads zeros (see [`installed`]).
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
+use std::cell::Cell;
 
-static LIVE_BYTES: AtomicI64 = AtomicI64::new(0);
-static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
-static FREES: AtomicU64 = AtomicU64::new(0);
+thread_local! {
+    static LIVE_BYTES: Cell<i64> = const { Cell::new(0) };
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    static FREES: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Adds to this thread's counts (nothing while its thread-locals are torn down).
+fn note(bytes: i64, allocations: u64, frees: u64) {
+    let _ = LIVE_BYTES.try_with(|c| c.set(c.get() + bytes));
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + allocations));
+    let _ = FREES.try_with(|c| c.set(c.get() + frees));
+}
 
 /// Forwards to the system allocator and counts.
 #[derive(Debug)]
 pub struct LiveMemory;
 
-// SAFETY: every call is forwarded unchanged to the system allocator; the counters are atomics.
+// SAFETY: every call is forwarded unchanged to the system allocator; the counters are
+// thread-local cells with constant initializers, which never allocate.
 unsafe impl GlobalAlloc for LiveMemory {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         // SAFETY: forwarded with the caller's layout.
         let p = unsafe { System.alloc(layout) };
         if !p.is_null() {
-            LIVE_BYTES.fetch_add(layout.size() as i64, Relaxed);
-            ALLOCATIONS.fetch_add(1, Relaxed);
+            note(layout.size() as i64, 1, 0);
         }
         p
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         // SAFETY: `ptr` came from `System` with this layout.
         unsafe { System.dealloc(ptr, layout) };
-        LIVE_BYTES.fetch_sub(layout.size() as i64, Relaxed);
-        FREES.fetch_add(1, Relaxed);
+        note(-(layout.size() as i64), 0, 1);
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         // SAFETY: forwarded unchanged.
         let p = unsafe { System.realloc(ptr, layout, new_size) };
         if !p.is_null() {
             // A realloc frees one block and allocates one.
-            LIVE_BYTES.fetch_add(new_size as i64 - layout.size() as i64, Relaxed);
-            ALLOCATIONS.fetch_add(1, Relaxed);
-            FREES.fetch_add(1, Relaxed);
+            note(new_size as i64 - layout.size() as i64, 1, 1);
         }
         p
     }
 }
 
-/// The process-wide counts at one moment.
+/// This thread's counts at one moment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Snapshot {
     pub live_bytes: i64,
@@ -60,7 +67,11 @@ impl Snapshot {
 }
 
 pub fn snapshot() -> Snapshot {
-    Snapshot { live_bytes: LIVE_BYTES.load(Relaxed), allocations: ALLOCATIONS.load(Relaxed), frees: FREES.load(Relaxed) }
+    Snapshot {
+        live_bytes: LIVE_BYTES.with(Cell::get),
+        allocations: ALLOCATIONS.with(Cell::get),
+        frees: FREES.with(Cell::get),
+    }
 }
 
 /// Whether [`LiveMemory`] is this binary's global allocator.

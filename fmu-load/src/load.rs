@@ -128,11 +128,10 @@ impl Wiring {
             if input.base_type != BaseType::Float64 || input.causality != Causality::Input {
                 continue;
             }
-            if let Some(output) = src
-                .description
-                .variables
-                .iter()
-                .find(|v| v.name == input.name && v.base_type == BaseType::Float64 && v.causality == Causality::Output)
+            if let Some(output) =
+                src.description.variables.iter().find(|v| {
+                    v.name == input.name && v.base_type == BaseType::Float64 && v.causality == Causality::Output
+                })
             {
                 from.push(output.value_reference);
                 to.push(input.value_reference);
@@ -146,7 +145,10 @@ impl Wiring {
     pub fn transfer(&mut self, src: &Instance<'_>, dst: &Instance<'_>) {
         // SAFETY: live instances; arrays of the stated lengths.
         unsafe {
-            assert_eq!((src.fmu.api.get_real)(src.c, self.from.as_ptr(), self.from.len(), self.buffer.as_mut_ptr()), OK);
+            assert_eq!(
+                (src.fmu.api.get_real)(src.c, self.from.as_ptr(), self.from.len(), self.buffer.as_mut_ptr()),
+                OK
+            );
             assert_eq!((dst.fmu.api.set_real)(dst.c, self.to.as_ptr(), self.to.len(), self.buffer.as_ptr()), OK);
         }
     }
@@ -212,7 +214,8 @@ impl<'a> ClosedLoop<'a> {
         assert_eq!(self.controller.get_state(&mut state), OK);
         let mut size = 0usize;
         // SAFETY: live instance, its own state, writable size.
-        let status = unsafe { (self.controller.fmu.api.serialized_fmu_state_size)(self.controller.c, state, &mut size) };
+        let status =
+            unsafe { (self.controller.fmu.api.serialized_fmu_state_size)(self.controller.c, state, &mut size) };
         assert_eq!(status, OK);
         assert_eq!(self.controller.free_state(&mut state), OK);
         size
