@@ -33,6 +33,33 @@ fn main() {
     assert!(live_memory::installed());
     let fmus = load::fmus();
 
+    // fmi2Instantiate finds the model by describing each listed model until the GUID
+    // matches; this library lists all six, so a model late in the list pays for the
+    // descriptions of the ones before it, which its shipped library does not list.
+    let describe_us = |describe: fn() -> Result<fmi_core::ModelDescription, String>| {
+        let start = std::time::Instant::now();
+        for _ in 0..100 {
+            std::hint::black_box(describe().expect("description"));
+        }
+        start.elapsed().as_secs_f64() * 1e6 / 100.0
+    };
+    use fmi_core::describe;
+    let describe_costs = [
+        ("AerialManipulator", describe_us(describe::<aerial_manipulator::fmu::AerialManipulatorFmu>), "fmu-plant"),
+        ("Foftsmc", describe_us(describe::<controllers::fmu::FoftsmcFmu>), "fmu-controller"),
+        ("Ftsmc", describe_us(describe::<controllers::fmu::FtsmcFmu>), "fmu-controller"),
+        ("Pid", describe_us(describe::<controllers::fmu::PidFmu>), "fmu-controller"),
+        ("Sensors", describe_us(describe::<sensors::Sensors>), "fmu-sensors"),
+        ("Oscillator", describe_us(describe::<oscillator::Oscillator>), "fmu-example"),
+    ];
+    println!("-- one model description (fmi2Instantiate builds one per listed model until the GUID matches)");
+    for (k, (name, us, library)) in describe_costs.iter().enumerate() {
+        let foreign = describe_costs[..k].iter().filter(|(_, _, l)| l != library).fold(0.0, |sum, (_, us, _)| sum + us);
+        println!(
+            "{name:<18} {us:>7.1} us; of this benchmark's instantiate, {foreign:.1} us describe models its own library ({library}) does not list"
+        );
+    }
+
     println!(
         "-- {instances} live instances of each model (instantiated, initialized; heap from the allocator's counts)"
     );
