@@ -284,6 +284,7 @@ fn build(mut args: Args) -> CommandResult {
     registry::check()?;
     let selected = registry::select(&names).map_err(|e| Failure::Usage(e, CMD))?;
     let platforms = platforms::parse(selection.as_deref().unwrap_or("all")).map_err(|e| Failure::Usage(e, CMD))?;
+    platforms::check_host()?;
     let root = workspace::root()?;
 
     // Describe first: a broken variable table fails before a long build.

@@ -79,7 +79,23 @@ pub const ALL: [&Platform; 3] = [&LINUX64, &WIN64, &AARCH64_LINUX];
 /// The environment variable that restricts a build, as `--platforms` does.
 pub const PLATFORMS_VARIABLE: &str = "FMU_PACK_PLATFORMS";
 
+/// The packager describes the FMUs and builds the linux64 binary on the machine it runs on,
+/// so that machine must be x86-64 Linux; anywhere else its "host" binary would land in the
+/// wrong folder.
+pub fn check_host() -> Result<(), String> {
+    if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+        Ok(())
+    } else {
+        Err(format!(
+            "fmu-pack build runs on x86-64 Linux (its own build is the linux64 binary); this is {}-{}",
+            std::env::consts::ARCH,
+            std::env::consts::OS
+        ))
+    }
+}
+
 impl Platform {
+    /// The platform of the machine that runs the packager (checked by [`check_host`]).
     pub fn is_host(&self) -> bool {
         self == &LINUX64
     }
