@@ -343,3 +343,99 @@ pub fn standalone_job(fmu: &Fmu, k: usize, steps: usize) -> Vec<u64> {
     let outputs = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     instance.get_real(&outputs).expect("outputs").iter().map(|v| v.to_bits()).collect()
 }
+
+/// One FMU's `fmi2DoStep` cost on the inputs it gets in the closed loop.
+#[derive(Debug, Clone, Copy)]
+pub struct ReplayCost {
+    /// fmi2SetReal of the step's inputs, then fmi2DoStep [ns per step] (median of batches).
+    pub set_and_step_ns: f64,
+    /// fmi2SetReal of the same inputs alone [ns per step] (median of batches).
+    pub set_only_ns: f64,
+    /// The difference: fmi2DoStep alone [ns per step].
+    pub do_step_ns: f64,
+    /// Whether the replayed instance ended with the closed loop's output bits (so the replay
+    /// computed what the loop computed).
+    pub same_bits: bool,
+}
+
+/// The FMU-compute floor of a closed loop, measured on the loop's own inputs: the plant and the
+/// controller each replay, on a fresh instance, the input values they were given at every step
+/// of one closed-loop run. (The controllers' own benchmark holds the inputs at take-off, where
+/// `libm::pow` takes its fast paths, so it underestimates the controller's step in flight.)
+#[derive(Debug, Clone, Copy)]
+pub struct DoStepFloor {
+    pub steps: usize,
+    pub plant: ReplayCost,
+    pub controller: ReplayCost,
+}
+
+/// Records `steps` closed-loop steps of plant + `controller`, then replays each FMU's inputs.
+pub fn do_step_floor(plant: &Fmu, controller: &Fmu, steps: usize) -> DoStepFloor {
+    let mut system = ClosedLoop::new(plant, controller, "floor");
+    let (mut to_plant, mut to_controller) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+    for _ in 0..steps {
+        to_controller.push(system.to_controller.buffer.clone());
+        system.step();
+        to_plant.push(system.to_plant.buffer.clone());
+    }
+    let bits = |i: &Instance<'_>| {
+        let outputs = i.fmu.value_references(BaseType::Float64, Some(Causality::Output));
+        i.get_real(&outputs).expect("outputs").iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    };
+    let (plant_bits, controller_bits) = (bits(&system.plant), bits(&system.controller));
+    DoStepFloor {
+        steps,
+        plant: replay(plant, &system.to_plant.to, &to_plant, system.h, &plant_bits, &bits),
+        controller: replay(controller, &system.to_controller.to, &to_controller, system.h, &controller_bits, &bits),
+    }
+}
+
+/// Replays `inputs[k]` (for the value references `vrs`) before step k on a fresh instance,
+/// in batches of 1000 steps; then times the same fmi2SetReal calls alone on another instance.
+fn replay(
+    fmu: &Fmu,
+    vrs: &[u32],
+    inputs: &[Vec<f64>],
+    h: f64,
+    loop_bits: &[u64],
+    bits: &dyn Fn(&Instance<'_>) -> Vec<u64>,
+) -> ReplayCost {
+    const BATCH: usize = 1000;
+    let set = |i: &Instance<'_>, values: &[f64]| {
+        // SAFETY: live instance; arrays of the stated lengths.
+        let status = unsafe { (i.fmu.api.set_real)(i.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        assert_eq!(status, OK);
+    };
+    let median = |mut ns: Vec<f64>| {
+        ns.sort_by(f64::total_cmp);
+        ns[ns.len() / 2]
+    };
+    let stepped = fmu.instantiate("replay");
+    stepped.initialize();
+    let mut t = 0.0;
+    let mut set_and_step = Vec::new();
+    for batch in inputs.chunks(BATCH) {
+        let start = Instant::now();
+        for values in batch {
+            set(&stepped, values);
+            assert_eq!(stepped.do_step(t, h), OK, "replay at t = {t}: {:?}", stepped.log_entries());
+            t += h;
+        }
+        set_and_step.push(start.elapsed().as_nanos() as f64 / batch.len() as f64);
+    }
+    let same_bits = bits(&stepped) == loop_bits;
+    let set_only_instance = fmu.instantiate("replay.set");
+    set_only_instance.initialize();
+    let set_only: Vec<f64> = inputs
+        .chunks(BATCH)
+        .map(|batch| {
+            let start = Instant::now();
+            for values in batch {
+                set(&set_only_instance, std::hint::black_box(values));
+            }
+            start.elapsed().as_nanos() as f64 / batch.len() as f64
+        })
+        .collect();
+    let (set_and_step_ns, set_only_ns) = (median(set_and_step), median(set_only));
+    ReplayCost { set_and_step_ns, set_only_ns, do_step_ns: set_and_step_ns - set_only_ns, same_bits }
+}
