@@ -14,7 +14,7 @@ macro_rules! export_fmus {
     ($($model:ty),+ $(,)?) => {
         static FMI2_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
 
-        $crate::__fmi2_functions!(export);
+        $crate::__fmi2_functions!(export fmi2_api);
 
         /// The model descriptions this library serves, for tests.
         pub fn fmi2_descriptions() -> Vec<Result<$crate::__core::ModelDescription, String>> {

@@ -7,13 +7,13 @@
 //! it may be called, the `Api` field, the C parameters and return type, and the call into
 //! [`ffi`](crate::ffi).
 
-/// Expands the function list in one of its forms: `enum`, `api`, `export` or
-/// `callback name (args)` (calls `name! { (args) cname field; ... }` for every instance function).
+/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api`,
+/// `callback name (args)`; see `fmi_abi`'s `functions.rs`).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_functions {
     ($($form:tt)*) => {
-        $crate::__fmi2_expand! { [$($form)*]
+        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
         without_instance {
             fmi2GetTypesPlatform get_types_platform() -> fmi2String {
                 $crate::ffi::get_types_platform()
@@ -150,93 +150,5 @@ macro_rules! __fmi2_functions {
             }
         }
         }
-    };
-}
-
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi2_expand {
-    (
-        [$($form:tt)*]
-        without_instance {
-            $($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*
-        }
-        with_instance {
-            $($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*
-        }
-    ) => {
-        $crate::__fmi2_expand! { @$($form)*;
-            [$($free_c $free_field ($($free_arg: $free_ty),*) -> $free_ret $free_body)*]
-            [$($c $function $field [$states] ($($arg: $ty),*) -> $ret $body)*]
-        }
-    };
-    (@enum;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        /// Every instance function of the FMI 2.0 common + Co-Simulation API
-        /// (`fmi2GetTypesPlatform`, `fmi2GetVersion` and `fmi2Instantiate` have no instance).
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum Function { $($function),* }
-
-        impl Function {
-            pub const ALL: &[Function] = &[$(Function::$function),*];
-
-            /// The calling-sequence table of the standard (FMI 2.0.4, section 4.2.4).
-            pub const fn allowed_states(self) -> StateSet {
-                match self { $(Function::$function => $states),* }
-            }
-
-            /// The C name, for messages.
-            pub const fn c_name(self) -> &'static str {
-                match self { $(Function::$function => stringify!($c)),* }
-            }
-        }
-    };
-    (@api;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        /// Function pointers to the `fmi2*` functions of one library (see `export_fmus!`).
-        #[derive(Debug, Clone, Copy)]
-        #[allow(clippy::unused_unit)]
-        pub struct Api {
-            $(pub $free_field: unsafe extern "C" fn($($free_ty),*) -> $free_ret,)*
-            $(pub $field: unsafe extern "C" fn($($ty),*) -> $ret,)*
-        }
-    };
-    (@export;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        #[allow(unused_imports)]
-        use $crate::types::*;
-
-        $(
-            /// # Safety
-            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
-            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $free_c($($free_arg: $free_ty),*) -> $free_ret $free_body
-        )*
-        $(
-            /// # Safety
-            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
-            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $c($($arg: $ty),*) -> $ret $body
-        )*
-
-        /// The exported functions as typed pointers, for in-process tests of this library
-        /// (a Rust item: not in the shared library's dynamic symbol table).
-        pub fn fmi2_api() -> $crate::Api {
-            $crate::Api { $($free_field: $free_c,)* $($field: $c,)* }
-        }
-    };
-    (@callback $callback:ident ($($args:tt)*);
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        $callback! { ($($args)*) $($c $field;)* }
     };
 }

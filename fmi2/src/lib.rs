@@ -9,7 +9,7 @@
 //! fmi2::export_fmus!(my_models::Oscillator);
 //! ```
 //!
-//! Its `unsafe` code is in `ffi.rs`, `logging.rs` and the exported functions of `export.rs`.
+//! Its `unsafe` code is in `ffi.rs`, `logging.rs` and the bodies of the function list (`functions.rs`).
 
 pub mod api;
 mod export;
@@ -22,5 +22,7 @@ pub mod types;
 pub use api::Api;
 pub use state_machine::{Function, State, StateSet};
 
+#[doc(hidden)]
+pub use fmi_abi as __abi;
 #[doc(hidden)]
 pub use fmi_core as __core;

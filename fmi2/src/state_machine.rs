@@ -36,37 +36,14 @@ impl State {
             InstanceState::Fatal => Fatal,
         }
     }
-
-    const fn bit(self) -> u16 {
-        1 << (self as u16)
-    }
 }
 
-/// A set of states, as a bit mask.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StateSet(u16);
-
-impl StateSet {
-    const fn of(states: &[State]) -> Self {
-        let mut mask = 0;
-        let mut i = 0;
-        while i < states.len() {
-            mask |= states[i].bit();
-            i += 1;
-        }
-        StateSet(mask)
-    }
-    pub const fn contains(self, state: State) -> bool {
-        self.0 & state.bit() != 0
-    }
-}
+fmi_abi::__state_set!(State);
 
 use State::*;
 
-const EVERY_STATE: StateSet =
-    StateSet::of(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error, Fatal]);
-const ANY_BUT_FATAL: StateSet =
-    StateSet::of(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+const EVERY_STATE: StateSet = StateSet::of(&State::ALL);
+const ANY_BUT_FATAL: StateSet = EVERY_STATE.without(StateSet::of(&[Fatal]));
 const AFTER_INITIALIZATION_STARTED: StateSet =
     StateSet::of(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 const SETTABLE: StateSet = StateSet::of(&[Instantiated, InitializationMode, StepComplete]);

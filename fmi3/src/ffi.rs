@@ -1,4 +1,4 @@
-//! The FMI 3.0 C boundary: with `export.rs`, the only `unsafe` of this crate. Every entry
+//! The FMI 3.0 C boundary: with the bodies in `functions.rs`, the only `unsafe` of this crate. Every entry
 //! point has the three parts of the FMI 2.0 boundary (panic/NULL boundary, checked
 //! arguments, one safe call into the shared core); status becomes `fmi3Status` in
 //! [`status`] only. The argument helpers are `fmi_abi`'s, shared with FMI 2.0.
@@ -608,6 +608,16 @@ pub unsafe fn do_step(
 /// As [`boundary`].
 pub unsafe fn unsupported(c: fmi3Instance, function: Function, capability: &str) -> fmi3Status {
     unsafe { boundary(c, function, |_| Err(Fault::error(format!("not supported: {capability}")))) }
+}
+
+/// What the functions of a capability this FMU lacks name as missing.
+pub mod missing {
+    pub const EVENT_MODE: &str = "Event Mode (hasEventMode=false)";
+    pub const CLOCKS: &str = "clocks (this FMU has no Clock variables)";
+    pub const DEPENDENCIES: &str = "variable dependencies (no providesPerElementDependencies)";
+    pub const DERIVATIVES: &str = "derivatives (providesDirectionalDerivatives=false, providesAdjointDerivatives=false, maxOutputDerivativeOrder=0)";
+    pub const MODEL_EXCHANGE: &str = "Model Exchange (this FMU implements only Co-Simulation)";
+    pub const SCHEDULED_EXECUTION: &str = "Scheduled Execution (this FMU implements only Co-Simulation)";
 }
 
 pub fn get_version() -> fmi3String {

@@ -2,8 +2,9 @@
 //!
 //! The model-facing core (the [`fmi_core::Model`] trait, variable tables, set/get checks,
 //! doStep time checks, the FMU-state store and its serialized format) is `fmi_core`'s; this
-//! crate adds only what is FMI 3.0's: its C types, its states and calling-sequence table, its
-//! logger callback, the C boundary and the export macro. A library exports both standards
+//! crate adds only what is FMI 3.0's: its C types, its one function list (`functions.rs`), its
+//! states and calling-sequence table, its logger callback, the C boundary, the export macro
+//! and the table of typed function pointers ([`Api`]) for in-process tests. A library exports both standards
 //! with two lines, one binary serving two archives:
 //!
 //! ```ignore
@@ -15,13 +16,18 @@
 //! references are the FMI 2.0 ones, and the independent variable `time` (which FMI 3.0
 //! requires) gets the next free one, [`time_value_reference`].
 
+pub mod api;
 mod export;
 pub mod ffi;
+mod functions;
 mod state_machine;
 pub mod types;
 
+pub use api::Api;
 pub use state_machine::{Function, State, StateSet};
 
+#[doc(hidden)]
+pub use fmi_abi as __abi;
 #[doc(hidden)]
 pub use fmi_core as __core;
 

@@ -6,7 +6,7 @@ use fmi_core::{BaseType, Causality, Variability};
 use fmi3::types::*;
 use fmi3::{Function, State};
 
-use crate::{ERROR, Fmu, Instance, OK, bits, f};
+use crate::{ERROR, Fmu, Instance, OK, bits};
 
 /// Steps used by the run-based checks.
 const STEPS: usize = 200;
@@ -87,7 +87,7 @@ fn instance_in<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
     let i = fmu.instantiate("sequence");
     let api = &fmu.api;
     // SAFETY: live instance.
-    let configure = || assert_eq!(unsafe { f!(api.enter_configuration_mode)(i.c) }, OK, "{:?}", i.log_entries());
+    let configure = || assert_eq!(unsafe { (api.enter_configuration_mode)(i.c) }, OK, "{:?}", i.log_entries());
     match state {
         State::Instantiated => {}
         State::ConfigurationMode => configure(),
@@ -100,7 +100,7 @@ fn instance_in<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
         // SAFETY: live instance.
         State::Terminated => {
             i.initialize();
-            assert_eq!(unsafe { f!(api.terminate)(i.c) }, OK);
+            assert_eq!(unsafe { (api.terminate)(i.c) }, OK);
         }
         State::Error => assert_eq!(i.do_step(0.0, fmu.step_size()).0, ERROR, "doStep before initialization"),
         State::StepDiscarded | State::Fatal => unreachable!("{state:?} is not reachable with these models"),
@@ -121,43 +121,43 @@ pub fn call(i: &Instance<'_>, function: Function) -> fmi3Status {
     // SAFETY: every pointer is NULL with a zero length, or points to a live local.
     unsafe {
         match function {
-            SetDebugLogging => f!(api.set_debug_logging)(c, false, 0, std::ptr::null()),
+            SetDebugLogging => (api.set_debug_logging)(c, false, 0, std::ptr::null()),
             FreeInstance => OK, // not called here: it would end the instance
-            EnterInitializationMode => f!(api.enter_initialization_mode)(c, false, 0.0, 0.0, false, 0.0),
-            ExitInitializationMode => f!(api.exit_initialization_mode)(c),
-            EnterEventMode => f!(api.enter_event_mode)(c),
-            Terminate => f!(api.terminate)(c),
-            Reset => f!(api.reset)(c),
-            GetFloat32 => f!(api.get_float32)(c, no_vr, 0, mut_null.cast(), 0),
-            GetFloat64 => f!(api.get_float64)(c, no_vr, 0, &mut real, 0),
-            GetInt8 => f!(api.get_int8)(c, no_vr, 0, mut_null.cast(), 0),
-            GetUInt8 => f!(api.get_uint8)(c, no_vr, 0, mut_null.cast(), 0),
-            GetInt16 => f!(api.get_int16)(c, no_vr, 0, mut_null.cast(), 0),
-            GetUInt16 => f!(api.get_uint16)(c, no_vr, 0, mut_null.cast(), 0),
-            GetInt32 => f!(api.get_int32)(c, no_vr, 0, mut_null.cast(), 0),
-            GetUInt32 => f!(api.get_uint32)(c, no_vr, 0, mut_null.cast(), 0),
-            GetInt64 => f!(api.get_int64)(c, no_vr, 0, mut_null.cast(), 0),
-            GetUInt64 => f!(api.get_uint64)(c, no_vr, 0, mut_null.cast(), 0),
-            GetBoolean => f!(api.get_boolean)(c, no_vr, 0, &mut flag, 0),
-            GetString => f!(api.get_string)(c, no_vr, 0, mut_null.cast(), 0),
-            GetBinary => f!(api.get_binary)(c, no_vr, 0, &mut size, mut_null.cast(), 0),
-            GetClock => f!(api.get_clock)(c, no_vr, 0, &mut flag),
-            SetFloat32 => f!(api.set_float32)(c, no_vr, 0, std::ptr::null(), 0),
-            SetFloat64 => f!(api.set_float64)(c, no_vr, 0, &real, 0),
-            SetInt8 => f!(api.set_int8)(c, no_vr, 0, std::ptr::null(), 0),
-            SetUInt8 => f!(api.set_uint8)(c, no_vr, 0, std::ptr::null(), 0),
-            SetInt16 => f!(api.set_int16)(c, no_vr, 0, std::ptr::null(), 0),
-            SetUInt16 => f!(api.set_uint16)(c, no_vr, 0, std::ptr::null(), 0),
-            SetInt32 => f!(api.set_int32)(c, no_vr, 0, std::ptr::null(), 0),
-            SetUInt32 => f!(api.set_uint32)(c, no_vr, 0, std::ptr::null(), 0),
-            SetInt64 => f!(api.set_int64)(c, no_vr, 0, std::ptr::null(), 0),
-            SetUInt64 => f!(api.set_uint64)(c, no_vr, 0, std::ptr::null(), 0),
-            SetBoolean => f!(api.set_boolean)(c, no_vr, 0, &flag, 0),
-            SetString => f!(api.set_string)(c, no_vr, 0, std::ptr::null(), 0),
-            SetBinary => f!(api.set_binary)(c, no_vr, 0, &size, std::ptr::null(), 0),
-            SetClock => f!(api.set_clock)(c, no_vr, 0, &flag),
-            GetNumberOfVariableDependencies => f!(api.get_number_of_variable_dependencies)(c, 0, &mut size),
-            GetVariableDependencies => f!(api.get_variable_dependencies)(
+            EnterInitializationMode => (api.enter_initialization_mode)(c, false, 0.0, 0.0, false, 0.0),
+            ExitInitializationMode => (api.exit_initialization_mode)(c),
+            EnterEventMode => (api.enter_event_mode)(c),
+            Terminate => (api.terminate)(c),
+            Reset => (api.reset)(c),
+            GetFloat32 => (api.get_float32)(c, no_vr, 0, mut_null.cast(), 0),
+            GetFloat64 => (api.get_float64)(c, no_vr, 0, &mut real, 0),
+            GetInt8 => (api.get_int8)(c, no_vr, 0, mut_null.cast(), 0),
+            GetUInt8 => (api.get_uint8)(c, no_vr, 0, mut_null.cast(), 0),
+            GetInt16 => (api.get_int16)(c, no_vr, 0, mut_null.cast(), 0),
+            GetUInt16 => (api.get_uint16)(c, no_vr, 0, mut_null.cast(), 0),
+            GetInt32 => (api.get_int32)(c, no_vr, 0, mut_null.cast(), 0),
+            GetUInt32 => (api.get_uint32)(c, no_vr, 0, mut_null.cast(), 0),
+            GetInt64 => (api.get_int64)(c, no_vr, 0, mut_null.cast(), 0),
+            GetUInt64 => (api.get_uint64)(c, no_vr, 0, mut_null.cast(), 0),
+            GetBoolean => (api.get_boolean)(c, no_vr, 0, &mut flag, 0),
+            GetString => (api.get_string)(c, no_vr, 0, mut_null.cast(), 0),
+            GetBinary => (api.get_binary)(c, no_vr, 0, &mut size, mut_null.cast(), 0),
+            GetClock => (api.get_clock)(c, no_vr, 0, &mut flag),
+            SetFloat32 => (api.set_float32)(c, no_vr, 0, std::ptr::null(), 0),
+            SetFloat64 => (api.set_float64)(c, no_vr, 0, &real, 0),
+            SetInt8 => (api.set_int8)(c, no_vr, 0, std::ptr::null(), 0),
+            SetUInt8 => (api.set_uint8)(c, no_vr, 0, std::ptr::null(), 0),
+            SetInt16 => (api.set_int16)(c, no_vr, 0, std::ptr::null(), 0),
+            SetUInt16 => (api.set_uint16)(c, no_vr, 0, std::ptr::null(), 0),
+            SetInt32 => (api.set_int32)(c, no_vr, 0, std::ptr::null(), 0),
+            SetUInt32 => (api.set_uint32)(c, no_vr, 0, std::ptr::null(), 0),
+            SetInt64 => (api.set_int64)(c, no_vr, 0, std::ptr::null(), 0),
+            SetUInt64 => (api.set_uint64)(c, no_vr, 0, std::ptr::null(), 0),
+            SetBoolean => (api.set_boolean)(c, no_vr, 0, &flag, 0),
+            SetString => (api.set_string)(c, no_vr, 0, std::ptr::null(), 0),
+            SetBinary => (api.set_binary)(c, no_vr, 0, &size, std::ptr::null(), 0),
+            SetClock => (api.set_clock)(c, no_vr, 0, &flag),
+            GetNumberOfVariableDependencies => (api.get_number_of_variable_dependencies)(c, 0, &mut size),
+            GetVariableDependencies => (api.get_variable_dependencies)(
                 c,
                 0,
                 std::ptr::null_mut(),
@@ -167,59 +167,57 @@ pub fn call(i: &Instance<'_>, function: Function) -> fmi3Status {
                 0,
             ),
             GetFMUState => {
-                let s = f!(api.get_fmu_state)(c, &mut state);
+                let s = (api.get_fmu_state)(c, &mut state);
                 if s == OK {
-                    f!(api.free_fmu_state)(c, &mut state);
+                    (api.free_fmu_state)(c, &mut state);
                 }
                 s
             }
-            SetFMUState => f!(api.set_fmu_state)(c, std::ptr::dangling_mut::<u8>().cast()),
-            FreeFMUState => f!(api.free_fmu_state)(c, &mut state),
-            SerializedFMUStateSize => f!(api.serialized_fmu_state_size)(c, std::ptr::null_mut(), &mut size),
-            SerializeFMUState => f!(api.serialize_fmu_state)(c, std::ptr::null_mut(), std::ptr::null_mut(), 0),
-            DeserializeFMUState => f!(api.deserialize_fmu_state)(c, std::ptr::null(), 0, &mut state),
-            GetDirectionalDerivative => {
-                f!(api.get_directional_derivative)(c, no_vr, 0, no_vr, 0, &real, 0, &mut real, 0)
-            }
-            GetAdjointDerivative => f!(api.get_adjoint_derivative)(c, no_vr, 0, no_vr, 0, &real, 0, &mut real, 0),
-            EnterConfigurationMode => f!(api.enter_configuration_mode)(c),
-            ExitConfigurationMode => f!(api.exit_configuration_mode)(c),
-            GetIntervalDecimal => f!(api.get_interval_decimal)(c, no_vr, 0, &mut real, mut_null.cast()),
+            SetFMUState => (api.set_fmu_state)(c, std::ptr::dangling_mut::<u8>().cast()),
+            FreeFMUState => (api.free_fmu_state)(c, &mut state),
+            SerializedFMUStateSize => (api.serialized_fmu_state_size)(c, std::ptr::null_mut(), &mut size),
+            SerializeFMUState => (api.serialize_fmu_state)(c, std::ptr::null_mut(), std::ptr::null_mut(), 0),
+            DeserializeFMUState => (api.deserialize_fmu_state)(c, std::ptr::null(), 0, &mut state),
+            GetDirectionalDerivative => (api.get_directional_derivative)(c, no_vr, 0, no_vr, 0, &real, 0, &mut real, 0),
+            GetAdjointDerivative => (api.get_adjoint_derivative)(c, no_vr, 0, no_vr, 0, &real, 0, &mut real, 0),
+            EnterConfigurationMode => (api.enter_configuration_mode)(c),
+            ExitConfigurationMode => (api.exit_configuration_mode)(c),
+            GetIntervalDecimal => (api.get_interval_decimal)(c, no_vr, 0, &mut real, mut_null.cast()),
             GetIntervalFraction => {
                 let [a, b] = &mut u64s;
-                f!(api.get_interval_fraction)(c, no_vr, 0, a, b, mut_null.cast())
+                (api.get_interval_fraction)(c, no_vr, 0, a, b, mut_null.cast())
             }
-            GetShiftDecimal => f!(api.get_shift_decimal)(c, no_vr, 0, &mut real),
+            GetShiftDecimal => (api.get_shift_decimal)(c, no_vr, 0, &mut real),
             GetShiftFraction => {
                 let [a, b] = &mut u64s;
-                f!(api.get_shift_fraction)(c, no_vr, 0, a, b)
+                (api.get_shift_fraction)(c, no_vr, 0, a, b)
             }
-            SetIntervalDecimal => f!(api.set_interval_decimal)(c, no_vr, 0, &real),
-            SetIntervalFraction => f!(api.set_interval_fraction)(c, no_vr, 0, &u64s[0], &u64s[1]),
-            SetShiftDecimal => f!(api.set_shift_decimal)(c, no_vr, 0, &real),
-            SetShiftFraction => f!(api.set_shift_fraction)(c, no_vr, 0, &u64s[0], &u64s[1]),
-            EvaluateDiscreteStates => f!(api.evaluate_discrete_states)(c),
+            SetIntervalDecimal => (api.set_interval_decimal)(c, no_vr, 0, &real),
+            SetIntervalFraction => (api.set_interval_fraction)(c, no_vr, 0, &u64s[0], &u64s[1]),
+            SetShiftDecimal => (api.set_shift_decimal)(c, no_vr, 0, &real),
+            SetShiftFraction => (api.set_shift_fraction)(c, no_vr, 0, &u64s[0], &u64s[1]),
+            EvaluateDiscreteStates => (api.evaluate_discrete_states)(c),
             UpdateDiscreteStates => {
                 let [a, b, d, e, g, _] = &mut flags;
-                f!(api.update_discrete_states)(c, a, b, d, e, g, &mut real)
+                (api.update_discrete_states)(c, a, b, d, e, g, &mut real)
             }
-            EnterContinuousTimeMode => f!(api.enter_continuous_time_mode)(c),
+            EnterContinuousTimeMode => (api.enter_continuous_time_mode)(c),
             CompletedIntegratorStep => {
                 let [a, b, ..] = &mut flags;
-                f!(api.completed_integrator_step)(c, false, a, b)
+                (api.completed_integrator_step)(c, false, a, b)
             }
-            SetTime => f!(api.set_time)(c, 0.0),
-            SetContinuousStates => f!(api.set_continuous_states)(c, &real, 0),
-            GetContinuousStateDerivatives => f!(api.get_continuous_state_derivatives)(c, &mut real, 0),
-            GetEventIndicators => f!(api.get_event_indicators)(c, &mut real, 0),
-            GetContinuousStates => f!(api.get_continuous_states)(c, &mut real, 0),
-            GetNominalsOfContinuousStates => f!(api.get_nominals_of_continuous_states)(c, &mut real, 0),
-            GetNumberOfEventIndicators => f!(api.get_number_of_event_indicators)(c, &mut size),
-            GetNumberOfContinuousStates => f!(api.get_number_of_continuous_states)(c, &mut size),
-            EnterStepMode => f!(api.enter_step_mode)(c),
-            GetOutputDerivatives => f!(api.get_output_derivatives)(c, no_vr, 0, std::ptr::null(), &mut real, 0),
+            SetTime => (api.set_time)(c, 0.0),
+            SetContinuousStates => (api.set_continuous_states)(c, &real, 0),
+            GetContinuousStateDerivatives => (api.get_continuous_state_derivatives)(c, &mut real, 0),
+            GetEventIndicators => (api.get_event_indicators)(c, &mut real, 0),
+            GetContinuousStates => (api.get_continuous_states)(c, &mut real, 0),
+            GetNominalsOfContinuousStates => (api.get_nominals_of_continuous_states)(c, &mut real, 0),
+            GetNumberOfEventIndicators => (api.get_number_of_event_indicators)(c, &mut size),
+            GetNumberOfContinuousStates => (api.get_number_of_continuous_states)(c, &mut size),
+            EnterStepMode => (api.enter_step_mode)(c),
+            GetOutputDerivatives => (api.get_output_derivatives)(c, no_vr, 0, std::ptr::null(), &mut real, 0),
             DoStep => i.do_step(0.0, h).0,
-            ActivateModelPartition => f!(api.activate_model_partition)(c, 0, 0.0),
+            ActivateModelPartition => (api.activate_model_partition)(c, 0, 0.0),
         }
     }
 }
@@ -230,7 +228,7 @@ pub fn lifecycle(fmu: &Fmu) {
     let i = fmu.instantiate("lifecycle");
     // SAFETY: a live instance, a NULL category list of length 0.
     let api = &fmu.api;
-    let version = unsafe { std::ffi::CStr::from_ptr(f!(api.get_version)()) };
+    let version = unsafe { std::ffi::CStr::from_ptr((api.get_version)()) };
     assert_eq!(version.to_str(), Ok("3.0"));
     assert_eq!(i.enter_initialization(0.0, Some(1e6)), OK, "{:?}", i.log_entries());
     for v in fmu.description.variables.iter().filter(|v| v.base_type == BaseType::Float64) {
@@ -249,11 +247,11 @@ pub fn lifecycle(fmu: &Fmu) {
     i.initialize();
     i.run(0.0, h, 3);
     // SAFETY: live instance.
-    assert_eq!(unsafe { f!(api.reset)(i.c) }, OK, "{:?}", i.log_entries());
+    assert_eq!(unsafe { (api.reset)(i.c) }, OK, "{:?}", i.log_entries());
     i.initialize();
     assert_eq!(bits(&i.run(0.0, h, STEPS)), bits(&first), "run after fmi3Reset differs");
     // SAFETY: live instance.
-    assert_eq!(unsafe { f!(api.terminate)(i.c) }, OK);
+    assert_eq!(unsafe { (api.terminate)(i.c) }, OK);
     assert!(i.get_float64(&fmu.value_references(BaseType::Float64, None)).is_ok(), "get after terminate");
     assert!(!i.log_entries().iter().any(|e| e.status >= ERROR), "errors logged: {:?}", i.log_entries());
 }
@@ -296,7 +294,7 @@ pub fn unsupported_functions(fmu: &Fmu) {
     let token = std::ffi::CString::new(fmu.description.guid.clone()).unwrap();
     // SAFETY: valid C strings; the logger's environment outlives the calls.
     unsafe {
-        let me = f!(api.instantiate_model_exchange)(
+        let me = (api.instantiate_model_exchange)(
             c"me".as_ptr(),
             token.as_ptr(),
             std::ptr::null(),
@@ -305,7 +303,7 @@ pub fn unsupported_functions(fmu: &Fmu) {
             env,
             Some(crate::record),
         );
-        let se = f!(api.instantiate_scheduled_execution)(
+        let se = (api.instantiate_scheduled_execution)(
             c"se".as_ptr(),
             token.as_ptr(),
             std::ptr::null(),
@@ -328,26 +326,26 @@ pub fn null_arguments(fmu: &Fmu) {
     let null = std::ptr::null_mut();
     // SAFETY: the layer must reject a NULL instance without dereferencing anything.
     unsafe {
-        assert_eq!(f!(api.do_step)(null, 0.0, 0.1, false, null.cast(), null.cast(), null.cast(), null.cast()), ERROR);
-        assert_eq!(f!(api.get_float64)(null, std::ptr::null(), 0, null.cast(), 0), ERROR);
-        assert_eq!(f!(api.exit_initialization_mode)(null), ERROR);
-        f!(api.free_instance)(null);
+        assert_eq!((api.do_step)(null, 0.0, 0.1, false, null.cast(), null.cast(), null.cast(), null.cast()), ERROR);
+        assert_eq!((api.get_float64)(null, std::ptr::null(), 0, null.cast(), 0), ERROR);
+        assert_eq!((api.exit_initialization_mode)(null), ERROR);
+        (api.free_instance)(null);
     }
     let i = instance_in(fmu, State::StepMode);
     let vr = fmu.value_references(BaseType::Float64, Some(Causality::Output));
     // SAFETY: NULL arrays with non-zero lengths must be refused.
     unsafe {
-        assert_eq!(f!(api.get_float64)(i.c, std::ptr::null(), 1, null.cast(), 1), ERROR);
+        assert_eq!((api.get_float64)(i.c, std::ptr::null(), 1, null.cast(), 1), ERROR);
         assert!(i.logged("is NULL"));
         let i = instance_in(fmu, State::StepMode);
-        assert_eq!(f!(api.get_float64)(i.c, vr.as_ptr(), 1, null.cast(), 1), ERROR);
+        assert_eq!((api.get_float64)(i.c, vr.as_ptr(), 1, null.cast(), 1), ERROR);
         let i = instance_in(fmu, State::StepMode);
         let mut flag = false;
         let h = fmu.step_size();
-        assert_eq!(f!(api.do_step)(i.c, 0.0, h, false, &mut flag, &mut flag, null.cast(), null.cast()), ERROR);
+        assert_eq!((api.do_step)(i.c, 0.0, h, false, &mut flag, &mut flag, null.cast(), null.cast()), ERROR);
         assert!(i.logged("earlyReturn is NULL"), "{:?}", i.log_entries());
         let i = instance_in(fmu, State::StepMode);
-        assert_eq!(f!(api.get_fmu_state)(i.c, null.cast()), ERROR);
+        assert_eq!((api.get_fmu_state)(i.c, null.cast()), ERROR);
     }
 }
 
@@ -414,7 +412,7 @@ pub fn n_values(fmu: &Fmu) {
     for n_values in [vr.len() - 1, vr.len() + 1] {
         let i = instance_in(fmu, State::StepMode);
         // SAFETY: `values` holds at least n_values elements.
-        let status = unsafe { f!(api.get_float64)(i.c, vr.as_ptr(), vr.len(), values.as_mut_ptr(), n_values) };
+        let status = unsafe { (api.get_float64)(i.c, vr.as_ptr(), vr.len(), values.as_mut_ptr(), n_values) };
         assert_eq!(status, ERROR);
         assert!(
             i.logged(&format!("nValues = {n_values} but nValueReferences = {}", vr.len())),
@@ -438,7 +436,7 @@ pub fn n_values(fmu: &Fmu) {
         let x = i.get_float64(&settable).expect("get");
         // SAFETY: `x` holds settable.len() elements, nValues is one less.
         let status =
-            unsafe { f!(api.set_float64)(i.c, settable.as_ptr(), settable.len(), x.as_ptr(), settable.len() - 1) };
+            unsafe { (api.set_float64)(i.c, settable.as_ptr(), settable.len(), x.as_ptr(), settable.len() - 1) };
         assert_eq!(status, ERROR, "fmi3SetFloat64 with nValues != nValueReferences");
         assert!(i.logged("nValues"), "{:?}", i.log_entries());
     }
@@ -456,19 +454,19 @@ pub fn configuration_mode(fmu: &Fmu) {
     let api = &fmu.api;
     let i = instance_in(fmu, State::ConfigurationMode);
     // SAFETY: live instance.
-    assert_eq!(unsafe { f!(api.exit_configuration_mode)(i.c) }, OK);
+    assert_eq!(unsafe { (api.exit_configuration_mode)(i.c) }, OK);
     i.initialize();
     i.run(0.0, h, STEPS / 2);
     // SAFETY: live instance.
-    assert_eq!(unsafe { f!(api.enter_configuration_mode)(i.c) }, OK, "Reconfiguration Mode from Step Mode");
+    assert_eq!(unsafe { (api.enter_configuration_mode)(i.c) }, OK, "Reconfiguration Mode from Step Mode");
     assert_eq!(i.do_step((0..STEPS / 2).fold(0.0, |t, _| t + h), h).0, ERROR, "doStep in Reconfiguration Mode");
     // The failed call put the instance in Error: restart from a fresh one for the second half.
     let i = instance_in(fmu, State::StepMode);
     let mut trace = i.run(0.0, h, STEPS / 2);
     // SAFETY: live instance.
     unsafe {
-        assert_eq!(f!(api.enter_configuration_mode)(i.c), OK);
-        assert_eq!(f!(api.exit_configuration_mode)(i.c), OK);
+        assert_eq!((api.enter_configuration_mode)(i.c), OK);
+        assert_eq!((api.exit_configuration_mode)(i.c), OK);
     }
     trace.extend(i.run((0..STEPS / 2).fold(0.0, |t, _| t + h), h, STEPS / 2));
     assert_eq!(bits(&trace), bits(&reference), "run through Reconfiguration Mode differs");

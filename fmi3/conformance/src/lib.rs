@@ -6,9 +6,9 @@
 //! fmi3_conformance::standard_tests!(fmu_example);
 //! ```
 //!
-//! The function table [`Api`] is typed with the official header typedefs of fmi-sys
-//! (`fmi3DoStepTYPE`, ...), so building it from a library's functions checks every one of
-//! the 75 exported signatures at compile time.
+//! The function table [`Api`] is `fmi3`'s, generated from its one function list;
+//! [`check_signatures_against_official_headers`] compares each of the 75 signatures with the
+//! official header typedef of fmi-sys (`fmi3DoStepTYPE`, ...) at compile time.
 #![allow(unsafe_code)]
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
@@ -22,93 +22,24 @@ use fmi3::types::*;
 pub mod bench;
 pub mod checks;
 
-/// The 75 functions of `fmi3Functions.h` of one library, typed by the official headers.
-#[derive(Debug, Clone, Copy)]
-pub struct Api {
-    pub get_version: h::fmi3GetVersionTYPE,
-    pub set_debug_logging: h::fmi3SetDebugLoggingTYPE,
-    pub instantiate_model_exchange: h::fmi3InstantiateModelExchangeTYPE,
-    pub instantiate_co_simulation: h::fmi3InstantiateCoSimulationTYPE,
-    pub instantiate_scheduled_execution: h::fmi3InstantiateScheduledExecutionTYPE,
-    pub free_instance: h::fmi3FreeInstanceTYPE,
-    pub enter_initialization_mode: h::fmi3EnterInitializationModeTYPE,
-    pub exit_initialization_mode: h::fmi3ExitInitializationModeTYPE,
-    pub enter_event_mode: h::fmi3EnterEventModeTYPE,
-    pub terminate: h::fmi3TerminateTYPE,
-    pub reset: h::fmi3ResetTYPE,
-    pub get_float32: h::fmi3GetFloat32TYPE,
-    pub get_float64: h::fmi3GetFloat64TYPE,
-    pub get_int8: h::fmi3GetInt8TYPE,
-    pub get_uint8: h::fmi3GetUInt8TYPE,
-    pub get_int16: h::fmi3GetInt16TYPE,
-    pub get_uint16: h::fmi3GetUInt16TYPE,
-    pub get_int32: h::fmi3GetInt32TYPE,
-    pub get_uint32: h::fmi3GetUInt32TYPE,
-    pub get_int64: h::fmi3GetInt64TYPE,
-    pub get_uint64: h::fmi3GetUInt64TYPE,
-    pub get_boolean: h::fmi3GetBooleanTYPE,
-    pub get_string: h::fmi3GetStringTYPE,
-    pub get_binary: h::fmi3GetBinaryTYPE,
-    pub get_clock: h::fmi3GetClockTYPE,
-    pub set_float32: h::fmi3SetFloat32TYPE,
-    pub set_float64: h::fmi3SetFloat64TYPE,
-    pub set_int8: h::fmi3SetInt8TYPE,
-    pub set_uint8: h::fmi3SetUInt8TYPE,
-    pub set_int16: h::fmi3SetInt16TYPE,
-    pub set_uint16: h::fmi3SetUInt16TYPE,
-    pub set_int32: h::fmi3SetInt32TYPE,
-    pub set_uint32: h::fmi3SetUInt32TYPE,
-    pub set_int64: h::fmi3SetInt64TYPE,
-    pub set_uint64: h::fmi3SetUInt64TYPE,
-    pub set_boolean: h::fmi3SetBooleanTYPE,
-    pub set_string: h::fmi3SetStringTYPE,
-    pub set_binary: h::fmi3SetBinaryTYPE,
-    pub set_clock: h::fmi3SetClockTYPE,
-    pub get_number_of_variable_dependencies: h::fmi3GetNumberOfVariableDependenciesTYPE,
-    pub get_variable_dependencies: h::fmi3GetVariableDependenciesTYPE,
-    pub get_fmu_state: h::fmi3GetFMUStateTYPE,
-    pub set_fmu_state: h::fmi3SetFMUStateTYPE,
-    pub free_fmu_state: h::fmi3FreeFMUStateTYPE,
-    pub serialized_fmu_state_size: h::fmi3SerializedFMUStateSizeTYPE,
-    pub serialize_fmu_state: h::fmi3SerializeFMUStateTYPE,
-    pub deserialize_fmu_state: h::fmi3DeserializeFMUStateTYPE,
-    pub get_directional_derivative: h::fmi3GetDirectionalDerivativeTYPE,
-    pub get_adjoint_derivative: h::fmi3GetAdjointDerivativeTYPE,
-    pub enter_configuration_mode: h::fmi3EnterConfigurationModeTYPE,
-    pub exit_configuration_mode: h::fmi3ExitConfigurationModeTYPE,
-    pub get_interval_decimal: h::fmi3GetIntervalDecimalTYPE,
-    pub get_interval_fraction: h::fmi3GetIntervalFractionTYPE,
-    pub get_shift_decimal: h::fmi3GetShiftDecimalTYPE,
-    pub get_shift_fraction: h::fmi3GetShiftFractionTYPE,
-    pub set_interval_decimal: h::fmi3SetIntervalDecimalTYPE,
-    pub set_interval_fraction: h::fmi3SetIntervalFractionTYPE,
-    pub set_shift_decimal: h::fmi3SetShiftDecimalTYPE,
-    pub set_shift_fraction: h::fmi3SetShiftFractionTYPE,
-    pub evaluate_discrete_states: h::fmi3EvaluateDiscreteStatesTYPE,
-    pub update_discrete_states: h::fmi3UpdateDiscreteStatesTYPE,
-    pub enter_continuous_time_mode: h::fmi3EnterContinuousTimeModeTYPE,
-    pub completed_integrator_step: h::fmi3CompletedIntegratorStepTYPE,
-    pub set_time: h::fmi3SetTimeTYPE,
-    pub set_continuous_states: h::fmi3SetContinuousStatesTYPE,
-    pub get_continuous_state_derivatives: h::fmi3GetContinuousStateDerivativesTYPE,
-    pub get_event_indicators: h::fmi3GetEventIndicatorsTYPE,
-    pub get_continuous_states: h::fmi3GetContinuousStatesTYPE,
-    pub get_nominals_of_continuous_states: h::fmi3GetNominalsOfContinuousStatesTYPE,
-    pub get_number_of_event_indicators: h::fmi3GetNumberOfEventIndicatorsTYPE,
-    pub get_number_of_continuous_states: h::fmi3GetNumberOfContinuousStatesTYPE,
-    pub enter_step_mode: h::fmi3EnterStepModeTYPE,
-    pub get_output_derivatives: h::fmi3GetOutputDerivativesTYPE,
-    pub do_step: h::fmi3DoStepTYPE,
-    pub activate_model_partition: h::fmi3ActivateModelPartitionTYPE,
-}
+pub use fmi3::Api;
 
-/// `f!(api.do_step)`: the function pointer (every field is set by [`standard_tests!`]).
-macro_rules! f {
-    ($api:ident . $field:ident) => {
-        $api.$field.expect(stringify!($field))
+/// `let _: h::fmi3XTYPE = Some(api.x);` for every instance function of the list.
+macro_rules! check_against_header {
+    (($api:ident) $($c_name:ident $field:ident;)*) => {
+        paste::paste! { $(let _: h::[<$c_name TYPE>] = Some($api.$field);)* }
     };
 }
-pub(crate) use f;
+
+/// Compile-time check that every exported signature equals the official FMI 3.0 header's
+/// typedef (`fmi3DoStepTYPE`, ...): this function does not compile otherwise.
+pub fn check_signatures_against_official_headers(api: &Api) {
+    let _: h::fmi3GetVersionTYPE = Some(api.get_version);
+    let _: h::fmi3InstantiateModelExchangeTYPE = Some(api.instantiate_model_exchange);
+    let _: h::fmi3InstantiateCoSimulationTYPE = Some(api.instantiate_co_simulation);
+    let _: h::fmi3InstantiateScheduledExecutionTYPE = Some(api.instantiate_scheduled_execution);
+    fmi3::__fmi3_functions!(callback check_against_header (api));
+}
 
 /// One logged message.
 #[derive(Debug, Clone, PartialEq)]
@@ -227,7 +158,7 @@ impl Fmu {
         let api = &self.api;
         // SAFETY: valid C strings and a logger whose environment outlives the instance.
         let c = unsafe {
-            f!(api.instantiate_co_simulation)(
+            (api.instantiate_co_simulation)(
                 name.as_ptr(),
                 token.as_ptr(),
                 c"/tmp/fmu resources/".as_ptr(),
@@ -295,13 +226,13 @@ impl Instance<'_> {
     pub fn enter_initialization(&self, start: f64, stop: Option<f64>) -> fmi3Status {
         let api = self.api();
         // SAFETY: live instance.
-        unsafe { f!(api.enter_initialization_mode)(self.c, false, 0.0, start, stop.is_some(), stop.unwrap_or(0.0)) }
+        unsafe { (api.enter_initialization_mode)(self.c, false, 0.0, start, stop.is_some(), stop.unwrap_or(0.0)) }
     }
 
     pub fn exit_initialization(&self) -> fmi3Status {
         let api = self.api();
         // SAFETY: live instance.
-        unsafe { f!(api.exit_initialization_mode)(self.c) }
+        unsafe { (api.exit_initialization_mode)(self.c) }
     }
 
     /// Enter (t = 0, no stop time) + exit, asserting each returns fmi3OK.
@@ -322,7 +253,7 @@ impl Instance<'_> {
         };
         // SAFETY: live instance, four writable out-arguments.
         let status = unsafe {
-            f!(api.do_step)(
+            (api.do_step)(
                 self.c,
                 t,
                 h,
@@ -340,34 +271,34 @@ impl Instance<'_> {
         let mut values = vec![f64::NAN; vr.len()];
         let api = self.api();
         // SAFETY: arrays of vr.len() elements.
-        let status = unsafe { f!(api.get_float64)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr(), vr.len()) };
+        let status = unsafe { (api.get_float64)(self.c, vr.as_ptr(), vr.len(), values.as_mut_ptr(), vr.len()) };
         if status == OK { Ok(values) } else { Err(status) }
     }
 
     pub fn set_float64(&self, vr: &[u32], values: &[f64]) -> fmi3Status {
         let api = self.api();
         // SAFETY: arrays of the given lengths.
-        unsafe { f!(api.set_float64)(self.c, vr.as_ptr(), vr.len(), values.as_ptr(), values.len()) }
+        unsafe { (api.set_float64)(self.c, vr.as_ptr(), vr.len(), values.as_ptr(), values.len()) }
     }
 
     pub fn get_state(&self) -> Result<fmi3FMUState, fmi3Status> {
         let mut state: fmi3FMUState = std::ptr::null_mut();
         let api = self.api();
         // SAFETY: a writable slot.
-        let status = unsafe { f!(api.get_fmu_state)(self.c, &mut state) };
+        let status = unsafe { (api.get_fmu_state)(self.c, &mut state) };
         if status == OK { Ok(state) } else { Err(status) }
     }
 
     pub fn set_state(&self, state: fmi3FMUState) -> fmi3Status {
         let api = self.api();
         // SAFETY: the layer only uses the pointer as a key.
-        unsafe { f!(api.set_fmu_state)(self.c, state) }
+        unsafe { (api.set_fmu_state)(self.c, state) }
     }
 
     pub fn free_state(&self, mut state: fmi3FMUState) -> fmi3Status {
         let api = self.api();
         // SAFETY: a writable slot.
-        unsafe { f!(api.free_fmu_state)(self.c, &mut state) }
+        unsafe { (api.free_fmu_state)(self.c, &mut state) }
     }
 
     pub fn serialize(&self, state: fmi3FMUState) -> Result<Vec<u8>, fmi3Status> {
@@ -375,12 +306,12 @@ impl Instance<'_> {
         let mut size = 0usize;
         // SAFETY: size is writable; bytes has `size` bytes.
         unsafe {
-            let status = f!(api.serialized_fmu_state_size)(self.c, state, &mut size);
+            let status = (api.serialized_fmu_state_size)(self.c, state, &mut size);
             if status != OK {
                 return Err(status);
             }
             let mut bytes = vec![0u8; size];
-            let status = f!(api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr(), size);
+            let status = (api.serialize_fmu_state)(self.c, state, bytes.as_mut_ptr(), size);
             if status == OK { Ok(bytes) } else { Err(status) }
         }
     }
@@ -389,7 +320,7 @@ impl Instance<'_> {
         let api = self.api();
         let mut state: fmi3FMUState = std::ptr::null_mut();
         // SAFETY: bytes readable; state writable.
-        let status = unsafe { f!(api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut state) };
+        let status = unsafe { (api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut state) };
         if status == OK { Ok(state) } else { Err(status) }
     }
 
@@ -413,7 +344,7 @@ impl Drop for Instance<'_> {
     fn drop(&mut self) {
         let api = self.api();
         // SAFETY: live instance, freed exactly once.
-        unsafe { f!(api.free_instance)(self.c) }
+        unsafe { (api.free_instance)(self.c) }
     }
 }
 
@@ -428,86 +359,7 @@ pub fn bits(trace: &[Vec<f64>]) -> Vec<Vec<u64>> {
 #[macro_export]
 macro_rules! fmus {
     ($lib:ident) => {{
-        use $lib::fmi3_abi as x;
-        // Every field is typed by the official header's typedef: this does not compile
-        // unless each exported signature equals the standard's.
-        let api = $crate::Api {
-            get_version: Some(x::fmi3GetVersion),
-            set_debug_logging: Some(x::fmi3SetDebugLogging),
-            instantiate_model_exchange: Some(x::fmi3InstantiateModelExchange),
-            instantiate_co_simulation: Some(x::fmi3InstantiateCoSimulation),
-            instantiate_scheduled_execution: Some(x::fmi3InstantiateScheduledExecution),
-            free_instance: Some(x::fmi3FreeInstance),
-            enter_initialization_mode: Some(x::fmi3EnterInitializationMode),
-            exit_initialization_mode: Some(x::fmi3ExitInitializationMode),
-            enter_event_mode: Some(x::fmi3EnterEventMode),
-            terminate: Some(x::fmi3Terminate),
-            reset: Some(x::fmi3Reset),
-            get_float32: Some(x::fmi3GetFloat32),
-            get_float64: Some(x::fmi3GetFloat64),
-            get_int8: Some(x::fmi3GetInt8),
-            get_uint8: Some(x::fmi3GetUInt8),
-            get_int16: Some(x::fmi3GetInt16),
-            get_uint16: Some(x::fmi3GetUInt16),
-            get_int32: Some(x::fmi3GetInt32),
-            get_uint32: Some(x::fmi3GetUInt32),
-            get_int64: Some(x::fmi3GetInt64),
-            get_uint64: Some(x::fmi3GetUInt64),
-            get_boolean: Some(x::fmi3GetBoolean),
-            get_string: Some(x::fmi3GetString),
-            get_binary: Some(x::fmi3GetBinary),
-            get_clock: Some(x::fmi3GetClock),
-            set_float32: Some(x::fmi3SetFloat32),
-            set_float64: Some(x::fmi3SetFloat64),
-            set_int8: Some(x::fmi3SetInt8),
-            set_uint8: Some(x::fmi3SetUInt8),
-            set_int16: Some(x::fmi3SetInt16),
-            set_uint16: Some(x::fmi3SetUInt16),
-            set_int32: Some(x::fmi3SetInt32),
-            set_uint32: Some(x::fmi3SetUInt32),
-            set_int64: Some(x::fmi3SetInt64),
-            set_uint64: Some(x::fmi3SetUInt64),
-            set_boolean: Some(x::fmi3SetBoolean),
-            set_string: Some(x::fmi3SetString),
-            set_binary: Some(x::fmi3SetBinary),
-            set_clock: Some(x::fmi3SetClock),
-            get_number_of_variable_dependencies: Some(x::fmi3GetNumberOfVariableDependencies),
-            get_variable_dependencies: Some(x::fmi3GetVariableDependencies),
-            get_fmu_state: Some(x::fmi3GetFMUState),
-            set_fmu_state: Some(x::fmi3SetFMUState),
-            free_fmu_state: Some(x::fmi3FreeFMUState),
-            serialized_fmu_state_size: Some(x::fmi3SerializedFMUStateSize),
-            serialize_fmu_state: Some(x::fmi3SerializeFMUState),
-            deserialize_fmu_state: Some(x::fmi3DeserializeFMUState),
-            get_directional_derivative: Some(x::fmi3GetDirectionalDerivative),
-            get_adjoint_derivative: Some(x::fmi3GetAdjointDerivative),
-            enter_configuration_mode: Some(x::fmi3EnterConfigurationMode),
-            exit_configuration_mode: Some(x::fmi3ExitConfigurationMode),
-            get_interval_decimal: Some(x::fmi3GetIntervalDecimal),
-            get_interval_fraction: Some(x::fmi3GetIntervalFraction),
-            get_shift_decimal: Some(x::fmi3GetShiftDecimal),
-            get_shift_fraction: Some(x::fmi3GetShiftFraction),
-            set_interval_decimal: Some(x::fmi3SetIntervalDecimal),
-            set_interval_fraction: Some(x::fmi3SetIntervalFraction),
-            set_shift_decimal: Some(x::fmi3SetShiftDecimal),
-            set_shift_fraction: Some(x::fmi3SetShiftFraction),
-            evaluate_discrete_states: Some(x::fmi3EvaluateDiscreteStates),
-            update_discrete_states: Some(x::fmi3UpdateDiscreteStates),
-            enter_continuous_time_mode: Some(x::fmi3EnterContinuousTimeMode),
-            completed_integrator_step: Some(x::fmi3CompletedIntegratorStep),
-            set_time: Some(x::fmi3SetTime),
-            set_continuous_states: Some(x::fmi3SetContinuousStates),
-            get_continuous_state_derivatives: Some(x::fmi3GetContinuousStateDerivatives),
-            get_event_indicators: Some(x::fmi3GetEventIndicators),
-            get_continuous_states: Some(x::fmi3GetContinuousStates),
-            get_nominals_of_continuous_states: Some(x::fmi3GetNominalsOfContinuousStates),
-            get_number_of_event_indicators: Some(x::fmi3GetNumberOfEventIndicators),
-            get_number_of_continuous_states: Some(x::fmi3GetNumberOfContinuousStates),
-            enter_step_mode: Some(x::fmi3EnterStepMode),
-            get_output_derivatives: Some(x::fmi3GetOutputDerivatives),
-            do_step: Some(x::fmi3DoStep),
-            activate_model_partition: Some(x::fmi3ActivateModelPartition),
-        };
+        let api = $lib::fmi3_abi::fmi3_api();
         $lib::fmi3_descriptions()
             .into_iter()
             .map(|d| $crate::Fmu { api, fmi2: $lib::fmi2_api(), description: d.expect("model description") })
@@ -522,6 +374,10 @@ macro_rules! standard_tests {
     ($lib:ident) => {
         fn fmi3_fmus() -> Vec<$crate::Fmu> {
             $crate::fmus!($lib)
+        }
+        #[test]
+        fn fmi3_signatures_match_the_official_headers() {
+            $crate::check_signatures_against_official_headers(&$lib::fmi3_abi::fmi3_api());
         }
         $crate::__standard_test!(fmi3_full_lifecycle_and_reset, lifecycle);
         $crate::__standard_test!(fmi3_every_function_in_every_state, calling_sequence);
