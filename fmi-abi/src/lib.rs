@@ -1,7 +1,8 @@
 //! What the `fmi2` and `fmi3` C boundaries share: the expansion of a standard's one function
 //! list (`functions.rs`), the one cast of an instance handle ([`Handle`]), the one panic
 //! boundary of every instance function ([`call`]) and of the functions without an instance
-//! ([`guard`]), and reading C arguments (strings and arrays) into checked Rust values. The version-neutral logic is in `fmi_core`, which has no `unsafe`.
+//! ([`guard`]), the FMU-state functions ([`fmu_state`]), and reading C arguments (strings and
+//! arrays) into checked Rust values. The version-neutral logic is in `fmi_core`, which has no `unsafe`.
 #![allow(unsafe_code)]
 
 use std::ffi::{CStr, c_char, c_void};
@@ -9,6 +10,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use fmi_core::{AnyInstance, Fault, FmiResult, LogCategory, Status, panic_message};
 
+pub mod fmu_state;
 mod functions;
 
 /// What an instance handle (`fmi2Component`, `fmi3Instance`) points to: a standard's instance

@@ -4,8 +4,8 @@
 //! `fmi2*` symbols to these functions.
 #![allow(unsafe_code)]
 
-use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
-use fmi_core::{AnyInstance, Fault, FmiResult, LogCategory, ModelEntry, StateHandle, Status, resource_directory};
+use fmi_abi::{Call, Handle, c_str, fmu_state, guard, slice, slice_mut};
+use fmi_core::{AnyInstance, Fault, FmiResult, LogCategory, ModelEntry, Status, resource_directory};
 use std::ffi::{c_char, c_int};
 
 use crate::logging::logger;
@@ -324,27 +324,13 @@ pub unsafe fn set_string(
 /// # Safety
 /// As [`boundary`]; `state` is NULL or points to a writable `fmi2FMUstate`.
 pub unsafe fn get_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        boundary(c, Function::GetFMUstate, |i| {
-            let slot = state.as_mut().ok_or_else(|| Fault::error("argument FMUstate is NULL"))?;
-            let reuse = (!slot.is_null()).then_some(*slot as StateHandle);
-            *slot = i.get_fmu_state(reuse)? as fmi2FMUstate;
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::GetFMUstate, |i| fmu_state::get(i, state, "FMUstate")) }
 }
 
 /// # Safety
 /// As [`boundary`]. `state` is only used as a key, never dereferenced.
 pub unsafe fn set_fmu_state(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        boundary(c, Function::SetFMUstate, |i| {
-            if state.is_null() {
-                return Err(Fault::error("argument FMUstate is NULL"));
-            }
-            i.set_fmu_state(state as StateHandle)
-        })
-    }
+    unsafe { boundary(c, Function::SetFMUstate, |i| fmu_state::set(i, state, "FMUstate")) }
 }
 
 /// `fmi2FreeFMUstate`: a NULL `*state` is a no-op; `*state` is set to NULL.
@@ -352,29 +338,13 @@ pub unsafe fn set_fmu_state(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status
 /// # Safety
 /// As [`get_fmu_state`].
 pub unsafe fn free_fmu_state(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    unsafe {
-        boundary(c, Function::FreeFMUstate, |i| {
-            let Some(slot) = state.as_mut() else { return Ok(()) };
-            if slot.is_null() {
-                return Ok(());
-            }
-            i.free_fmu_state(*slot as StateHandle)?;
-            *slot = std::ptr::null_mut();
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::FreeFMUstate, |i| fmu_state::free(i, state)) }
 }
 
 /// # Safety
 /// As [`boundary`]; `size` is NULL or writable.
 pub unsafe fn serialized_fmu_state_size(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    unsafe {
-        boundary(c, Function::SerializedFMUstateSize, |i| {
-            let size = size.as_mut().ok_or_else(|| Fault::error("argument size is NULL"))?;
-            *size = i.serialize_fmu_state(state as StateHandle)?.len();
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::SerializedFMUstateSize, |i| fmu_state::serialized_size(i, state, size)) }
 }
 
 /// # Safety
@@ -385,20 +355,7 @@ pub unsafe fn serialize_fmu_state(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    unsafe {
-        boundary(c, Function::SerializeFMUstate, |i| {
-            let serialized = i.serialize_fmu_state(state as StateHandle)?;
-            if size < serialized.len() {
-                return Err(Fault::error(format!(
-                    "buffer of {size} bytes is smaller than the {} bytes needed",
-                    serialized.len()
-                )));
-            }
-            let out = slice_mut(bytes as *mut u8, serialized.len(), "serializedState")?;
-            out.copy_from_slice(&serialized);
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::SerializeFMUstate, |i| fmu_state::serialize(i, state, bytes as *mut u8, size)) }
 }
 
 /// # Safety
@@ -411,11 +368,7 @@ pub unsafe fn deserialize_fmu_state(
 ) -> fmi2Status {
     unsafe {
         boundary(c, Function::DeSerializeFMUstate, |i| {
-            let slot = state.as_mut().ok_or_else(|| Fault::error("argument FMUstate is NULL"))?;
-            let bytes = slice(bytes as *const u8, size, "serializedState")?;
-            let reuse = (!slot.is_null()).then_some(*slot as StateHandle);
-            *slot = i.deserialize_fmu_state(bytes, reuse)? as fmi2FMUstate;
-            Ok(())
+            fmu_state::deserialize(i, bytes as *const u8, size, state, "FMUstate")
         })
     }
 }

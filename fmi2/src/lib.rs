@@ -9,7 +9,8 @@
 //! fmi2::export_fmus!(my_models::Oscillator);
 //! ```
 //!
-//! Its `unsafe` code is in `ffi.rs`, `logging.rs` and the bodies of the function list (`functions.rs`).
+//! Its `unsafe` code is in `ffi.rs`, `logging.rs` and the bodies of the function list
+//! (`functions.rs`).
 
 pub mod api;
 mod export;

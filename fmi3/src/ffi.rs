@@ -1,13 +1,13 @@
-//! The FMI 3.0 C boundary: with the bodies in `functions.rs`, the only `unsafe` of this crate. Every entry
-//! point has the three parts of the FMI 2.0 boundary (panic/NULL boundary, checked
-//! arguments, one safe call into the shared core); status becomes `fmi3Status` in
-//! [`status`] only. The argument helpers are `fmi_abi`'s, shared with FMI 2.0.
+//! The FMI 3.0 C boundary: with the bodies of `functions.rs`, the only `unsafe` of this
+//! crate. Every entry point has the three parts of the FMI 2.0 boundary (panic/NULL boundary,
+//! checked arguments, one safe call into the shared core); status becomes `fmi3Status` in
+//! [`status`] only. The argument and FMU-state helpers are `fmi_abi`'s, shared with FMI 2.0.
 #![allow(unsafe_code)]
 
 use std::ffi::CStr;
 use std::path::PathBuf;
 
-use fmi_abi::{Call, Handle, c_str, guard, slice, slice_mut};
+use fmi_abi::{Call, Handle, c_str, fmu_state, guard, slice, slice_mut};
 use fmi_core::{AnyInstance, Fault, FmiResult, InstanceState, LogCategory, LogSink, Logger, ModelEntry, Status};
 
 use crate::types::*;
@@ -478,25 +478,17 @@ pub unsafe fn no_variables_of_type(
 /// # Safety
 /// As [`boundary`]; `state` is NULL or points to a writable `fmi3FMUState`.
 pub unsafe fn get_fmu_state(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    unsafe {
-        boundary(c, Function::GetFMUState, |i| {
-            let slot = state.as_mut().ok_or_else(|| Fault::error("argument FMUState is NULL"))?;
-            let reuse = (!slot.is_null()).then_some(*slot as usize);
-            *slot = i.instance.get_fmu_state(reuse)? as fmi3FMUState;
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::GetFMUState, |i| fmu_state::get(&mut *i.instance, state, "FMUState")) }
 }
 
+/// Restoring a state ends (Re)configuration Mode: the state is the core's.
+///
 /// # Safety
 /// As [`boundary`]. `state` is only used as a key, never dereferenced.
 pub unsafe fn set_fmu_state(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
     unsafe {
         boundary(c, Function::SetFMUState, |i| {
-            if state.is_null() {
-                return Err(Fault::error("argument FMUState is NULL"));
-            }
-            i.instance.set_fmu_state(state as usize)?;
+            fmu_state::set(&mut *i.instance, state, "FMUState")?;
             i.configuring = false;
             Ok(())
         })
@@ -508,26 +500,13 @@ pub unsafe fn set_fmu_state(c: fmi3Instance, state: fmi3FMUState) -> fmi3Status 
 /// # Safety
 /// As [`get_fmu_state`].
 pub unsafe fn free_fmu_state(c: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
-    unsafe {
-        boundary(c, Function::FreeFMUState, |i| {
-            let Some(slot) = state.as_mut().filter(|slot| !slot.is_null()) else { return Ok(()) };
-            i.instance.free_fmu_state(*slot as usize)?;
-            *slot = std::ptr::null_mut();
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::FreeFMUState, |i| fmu_state::free(&mut *i.instance, state)) }
 }
 
 /// # Safety
 /// As [`boundary`]; `size` is NULL or writable.
 pub unsafe fn serialized_fmu_state_size(c: fmi3Instance, state: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    unsafe {
-        boundary(c, Function::SerializedFMUStateSize, |i| {
-            let size = size.as_mut().ok_or_else(|| Fault::error("argument size is NULL"))?;
-            *size = i.instance.serialize_fmu_state(state as usize)?.len();
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::SerializedFMUStateSize, |i| fmu_state::serialized_size(&*i.instance, state, size)) }
 }
 
 /// # Safety
@@ -538,16 +517,7 @@ pub unsafe fn serialize_fmu_state(
     bytes: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    unsafe {
-        boundary(c, Function::SerializeFMUState, |i| {
-            let serialized = i.instance.serialize_fmu_state(state as usize)?;
-            if size < serialized.len() {
-                return Err(Fault::error(format!("buffer of {size} bytes, {} bytes needed", serialized.len())));
-            }
-            slice_mut(bytes, serialized.len(), "serializedState")?.copy_from_slice(&serialized);
-            Ok(())
-        })
-    }
+    unsafe { boundary(c, Function::SerializeFMUState, |i| fmu_state::serialize(&*i.instance, state, bytes, size)) }
 }
 
 /// # Safety
@@ -560,10 +530,7 @@ pub unsafe fn deserialize_fmu_state(
 ) -> fmi3Status {
     unsafe {
         boundary(c, Function::DeserializeFMUState, |i| {
-            let slot = state.as_mut().ok_or_else(|| Fault::error("argument FMUState is NULL"))?;
-            let reuse = (!slot.is_null()).then_some(*slot as usize);
-            *slot = i.instance.deserialize_fmu_state(slice(bytes, size, "serializedState")?, reuse)? as fmi3FMUState;
-            Ok(())
+            fmu_state::deserialize(&mut *i.instance, bytes, size, state, "FMUState")
         })
     }
 }

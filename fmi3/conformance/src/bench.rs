@@ -78,7 +78,7 @@ pub fn measure_fmi3_vs_fmi2(fmu: &Fmu) -> Fmi3VsFmi2 {
     let fmi3 = fmu.instantiate("bench3");
     fmi3.initialize();
     let api3 = &fmu.api;
-    let (do_step3, get3) = ((api3.do_step), (api3.get_float64));
+    let (do_step3, get3) = (api3.do_step, api3.get_float64);
     let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
 
     let api2 = &fmu.fmi2;
