@@ -26,6 +26,11 @@ impl LogCategory {
         LogCategory::Model,
     ];
 
+    /// The category's bit in [`Logger`]'s mask of enabled categories.
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+
     /// The name in modelDescription.xml and in log messages.
     pub const fn name(self) -> &'static CStr {
         match self {
@@ -54,6 +59,9 @@ impl LogCategory {
         Self::ALL.into_iter().find(|c| c.name().to_bytes() == name.as_bytes())
     }
 }
+
+/// [`Logger`]'s mask with every category enabled.
+const ALL_CATEGORIES: u8 = (1 << LogCategory::ALL.len()) - 1;
 
 /// `(name, description)` of every category, for the description writers.
 pub const LOG_CATEGORIES: [(&str, &str); 6] = {
@@ -84,11 +92,16 @@ pub trait LogSink: Send + std::fmt::Debug {
 /// unless the importer switched `logStatusWarning` off with SetDebugLogging (a warning
 /// says a result may be wrong, so it does not wait for debug logging); other messages only
 /// when their category is enabled.
+///
+/// [`Logger::log`] is inlined: with the message's category off it costs one test of a bit
+/// mask (every FMI call logs itself under `logCalls`), and only a message that is sent is
+/// converted and handed to the sink.
 #[derive(Debug)]
 pub struct Logger {
     sink: Option<Box<dyn LogSink>>,
     instance_name: CString,
-    enabled: [bool; LOG_CATEGORIES.len()],
+    /// Bit `category as u8` set: the category is enabled.
+    enabled: u8,
     warnings: bool,
 }
 
@@ -98,7 +111,7 @@ impl Logger {
         Self {
             sink,
             instance_name: to_c_string(instance_name),
-            enabled: [logging_on; LOG_CATEGORIES.len()],
+            enabled: if logging_on { ALL_CATEGORIES } else { 0 },
             warnings: true,
         }
     }
@@ -115,7 +128,7 @@ impl Logger {
     /// SetDebugLogging: with no categories, switch all; unknown categories are an error.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         if categories.is_empty() {
-            self.enabled = [on; LOG_CATEGORIES.len()];
+            self.enabled = if on { ALL_CATEGORIES } else { 0 };
             self.warnings = on;
             return Ok(());
         }
@@ -130,7 +143,11 @@ impl Logger {
             }
         }
         for category in chosen {
-            self.enabled[category as usize] = on;
+            if on {
+                self.enabled |= category.bit();
+            } else {
+                self.enabled &= !category.bit();
+            }
             if category == LogCategory::StatusWarning {
                 self.warnings = on;
             }
@@ -139,21 +156,38 @@ impl Logger {
     }
 
     /// Logs `message` with `status` under `category`.
+    #[inline]
     pub fn log(&self, status: Status, category: LogCategory, message: &str) {
-        let always = matches!(status, Status::Error | Status::Fatal) || (status == Status::Warning && self.warnings);
-        if !(always || self.enabled[category as usize]) {
-            return;
+        if self.sends(status, category) {
+            self.send(status, category, message);
         }
+    }
+
+    /// Whether a message of `status` under `category` goes to the importer (see [`Logger`]).
+    #[inline]
+    fn sends(&self, status: Status, category: LogCategory) -> bool {
+        match status {
+            Status::Error | Status::Fatal => true,
+            Status::Warning if self.warnings => true,
+            _ => self.enabled & category.bit() != 0,
+        }
+    }
+
+    /// The slow path of [`Self::log`]: out of line, so the inlined check stays small.
+    #[inline(never)]
+    fn send(&self, status: Status, category: LogCategory, message: &str) {
         let Some(sink) = &self.sink else { return };
         sink.send(&self.instance_name, status, category.name(), &to_c_string(message));
     }
 
     /// Logs an informational model message (category `logModel`).
+    #[inline]
     pub fn info(&self, message: &str) {
         self.log(Status::Ok, LogCategory::Model, message);
     }
 
     /// Logs a warning (category `logStatusWarning`).
+    #[inline]
     pub fn warning(&self, message: &str) {
         self.log(Status::Warning, LogCategory::StatusWarning, message);
     }
@@ -162,4 +196,57 @@ impl Logger {
 /// A C string from any Rust string: interior NULs are replaced, never a reason to fail.
 fn to_c_string(text: &str) -> CString {
     CString::new(text.replace('\0', "\u{FFFD}")).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rule of [`Logger`]'s doc, written out independently of the mask.
+    fn rule(status: Status, category: LogCategory, enabled: &[LogCategory], warnings: bool) -> bool {
+        matches!(status, Status::Error | Status::Fatal)
+            || (status == Status::Warning && warnings)
+            || enabled.contains(&category)
+    }
+
+    #[test]
+    fn the_mask_sends_exactly_what_the_rule_says() {
+        use LogCategory::*;
+        let statuses = [Status::Ok, Status::Warning, Status::Discard, Status::Error, Status::Fatal, Status::Pending];
+        // (loggingOn at instantiation, SetDebugLogging(on, categories)) -> enabled, warnings
+        type Setting = (bool, Option<(bool, &'static [&'static str])>, &'static [LogCategory], bool);
+        let settings: [Setting; 6] = [
+            (false, None, &[], true),
+            (true, None, &LogCategory::ALL, true),
+            (
+                true,
+                Some((false, &["logCalls"])),
+                &[StatusWarning, StatusDiscard, StatusError, StatusFatal, Model],
+                true,
+            ),
+            (
+                true,
+                Some((false, &["logStatusWarning", "logModel"])),
+                &[StatusDiscard, StatusError, StatusFatal, Calls],
+                false,
+            ),
+            (false, Some((true, &["logCalls"])), &[Calls], true),
+            (true, Some((false, &[])), &[], false),
+        ];
+        for (logging_on, switch, enabled, warnings) in settings {
+            let mut logger = Logger::with_sink(None, "test", logging_on);
+            if let Some((on, categories)) = switch {
+                logger.set_debug_logging(on, categories).unwrap();
+            }
+            for status in statuses {
+                for category in LogCategory::ALL {
+                    assert_eq!(
+                        logger.sends(status, category),
+                        rule(status, category, enabled, warnings),
+                        "loggingOn {logging_on}, {switch:?}: {status:?} {category:?}"
+                    );
+                }
+            }
+        }
+    }
 }
