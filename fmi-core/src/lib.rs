@@ -13,6 +13,7 @@
 //! step mode); the writers spell them per standard.
 #![forbid(unsafe_code)]
 
+pub mod declare;
 pub mod description;
 mod entry;
 mod instance;

@@ -2,6 +2,10 @@
 //! initial, unit, range, description and accessors. Value references (the table index),
 //! get/set dispatch, the modelDescription.xml entries, ModelStructure and the GUID all derive
 //! from that one declaration. Start values are the accessor applied to `M::default()`.
+//!
+//! Models declare their tables with [`variables!`](crate::variables) (named fields); the
+//! builders below (`Variable::parameter(name, unit, description, get, set)`, ...) are the
+//! positional form, kept for small tables in tests.
 
 /// `causality` of the standard.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,6 +147,20 @@ impl<M> Variable<M> {
         accessor: Accessor<M>,
     ) -> Self {
         Self { name, description, causality, variability, accessor, tunable_guard: None, depends_on: &[] }
+    }
+
+    /// The constructor behind [`variables!`](crate::variables), which names every argument.
+    #[doc(hidden)]
+    pub fn declared(
+        name: &'static str,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        accessor: Accessor<M>,
+        tunable_guard: Option<fn(&M) -> Option<String>>,
+        depends_on: &'static [&'static str],
+    ) -> Self {
+        Self { tunable_guard, depends_on, ..Self::new(name, description, causality, variability, accessor) }
     }
 
     /// A fixed Real parameter (`initial="exact"`): set before initialization.

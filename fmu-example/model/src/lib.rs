@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable, variables};
 
 /// The most internal RK4 steps one doStep may take (about 0.5 s of work): a longer step is
 /// refused, so that every call does bounded work.
@@ -115,28 +115,22 @@ impl Model for Oscillator {
     }
 
     fn variables() -> Vec<Variable<Self>> {
-        type V = Variable<Oscillator>;
-        vec![
-            V::parameter("mass", "kg", "Mass", |m| m.mass, |m, v| m.mass = v).min(1e-9),
-            V::parameter("stiffness", "N/m", "Spring stiffness", |m| m.stiffness, |m, v| m.stiffness = v).min(0.0),
-            V::parameter("damping", "N.s/m", "Damping coefficient", |m| m.damping, |m, v| m.damping = v)
-                .min(0.0)
-                .tunable(),
-            V::parameter("x0", "m", "Initial position", |m| m.x0, |m, v| m.x0 = v),
-            V::parameter("v0", "m/s", "Initial velocity", |m| m.v0, |m, v| m.v0 = v),
-            V::parameter(
-                "max_internal_step",
-                "s",
-                "Longest internal RK4 step",
-                |m| m.max_internal_step,
-                |m, v| m.max_internal_step = v,
-            )
-            .range(1e-6, 1.0),
-            V::integer_parameter(
-                "fault_injection",
-                "Test hook: 0 none, 1 panic in doStep, 2 non-finite state, 3 model error (from fault_time on)",
-                |m| m.fault as i32,
-                |m, v| {
+        variables! { Oscillator;
+            parameter mass: Float64 { unit: "kg", min: 1e-9, description: "Mass", value: mass },
+            parameter stiffness: Float64 { unit: "N/m", min: 0.0, description: "Spring stiffness", value: stiffness },
+            parameter damping: Float64 {
+                unit: "N.s/m", min: 0.0, tunable: true, description: "Damping coefficient", value: damping,
+            },
+            parameter x0: Float64 { unit: "m", description: "Initial position", value: x0 },
+            parameter v0: Float64 { unit: "m/s", description: "Initial velocity", value: v0 },
+            parameter max_internal_step: Float64 {
+                unit: "s", min: 1e-6, max: 1.0, description: "Longest internal RK4 step", value: max_internal_step,
+            },
+            parameter fault_injection: Int32 {
+                min: 0, max: 3,
+                description: "Test hook: 0 none, 1 panic in doStep, 2 non-finite state, 3 model error (from fault_time on)",
+                get: |m| m.fault as i32,
+                set: |m, v| {
                     m.fault = match v {
                         1 => FaultInjection::Panic,
                         2 => FaultInjection::NotFinite,
@@ -144,25 +138,19 @@ impl Model for Oscillator {
                         _ => FaultInjection::None,
                     }
                 },
-            )
-            .int_range(0, 3),
-            V::parameter(
-                "fault_time",
-                "s",
-                "Time from which the fault is injected",
-                |m| m.fault_time,
-                |m, v| m.fault_time = v,
-            ),
-            V::input("force", "N", "External force", |m| m.force, |m, v| m.force = v),
-            V::boolean_input("brake", "Doubles the damping while true", |m| m.brake, |m, v| m.brake = v),
-            V::output("x", "m", "Position", |m| m.x),
-            V::output("v", "m/s", "Velocity", |m| m.v),
-            V::output("a", "m/s2", "Acceleration at the end of the last step", |m| m.a),
-            V::integer_output("internal_steps", "Number of internal RK4 steps taken", |m| m.internal_steps),
-            V::local("energy", "N.m", "Mechanical energy", |m| {
-                0.5 * m.mass * m.v * m.v + 0.5 * m.stiffness * m.x * m.x
-            }),
-        ]
+            },
+            parameter fault_time: Float64 { unit: "s", description: "Time from which the fault is injected", value: fault_time },
+            input force: Float64 { unit: "N", description: "External force", value: force },
+            input brake: Boolean { description: "Doubles the damping while true", value: brake },
+            output x: Float64 { unit: "m", description: "Position", value: x },
+            output v: Float64 { unit: "m/s", description: "Velocity", value: v },
+            output a: Float64 { unit: "m/s2", description: "Acceleration at the end of the last step", value: a },
+            output internal_steps: Int32 { description: "Number of internal RK4 steps taken", value: internal_steps },
+            local energy: Float64 {
+                unit: "N.m", description: "Mechanical energy",
+                get: |m| 0.5 * m.mass * m.v * m.v + 0.5 * m.stiffness * m.x * m.x,
+            },
+        }
     }
 
     fn exit_initialization_mode(&mut self, _start_time: f64, _log: &Logger) -> Result<(), ModelError> {
