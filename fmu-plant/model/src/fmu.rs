@@ -16,7 +16,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use fmi_core::{DefaultExperiment, LogCategory, Logger, Model, ModelError, ModelInfo, Status, Variable};
+use fmi_core::{DefaultExperiment, LogCategory, Logger, Model, ModelError, ModelInfo, Status, Variable, variables};
 
 use crate::{
     ArmSource, ArmTrajectory, InitialState, Inputs, JointMotion, JointSine, N_LINKS, Params, Plant, StartMode,
@@ -227,100 +227,10 @@ impl AerialManipulatorFmu {
     }
 }
 
-/// `$j`-th link (1-based literal): mass, COM, inertia tensor (paper Table 1).
-macro_rules! link_variables {
-    ($vars:ident, $j:literal) => {{
-        const J: usize = $j - 1;
-        $vars.push(
-            V::parameter(
-                concat!("link", $j, "_mass"),
-                "kg",
-                concat!("Mass of link ", $j, " (Table 1)"),
-                |m| m.params.links[J].mass,
-                |m, v| m.params.links[J].mass = v,
-            )
-            .min(MIN_MASS),
-        );
-        $vars.push(V::parameter(
-            concat!("link", $j, "_com_x"),
-            "m",
-            concat!("COM of link ", $j, ", x in link frame ", $j, " (Table 1)"),
-            |m| m.params.links[J].com_link.x,
-            |m, v| m.params.links[J].com_link.x = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("link", $j, "_com_y"),
-            "m",
-            concat!("COM of link ", $j, ", y in link frame ", $j, " (Table 1)"),
-            |m| m.params.links[J].com_link.y,
-            |m, v| m.params.links[J].com_link.y = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("link", $j, "_com_z"),
-            "m",
-            concat!("COM of link ", $j, ", z in link frame ", $j, " (Table 1)"),
-            |m| m.params.links[J].com_link.z,
-            |m, v| m.params.links[J].com_link.z = v,
-        ));
-        inertia_variable!($vars, $j, "xx", 0, 0);
-        inertia_variable!($vars, $j, "yy", 1, 1);
-        inertia_variable!($vars, $j, "zz", 2, 2);
-        inertia_variable!($vars, $j, "xy", 0, 1);
-        inertia_variable!($vars, $j, "xz", 0, 2);
-        inertia_variable!($vars, $j, "yz", 1, 2);
-    }};
-}
-
-/// One entry of link `$j`'s inertia matrix about its COM (sets both symmetric entries).
-macro_rules! inertia_variable {
-    ($vars:ident, $j:literal, $entry:literal, $r:literal, $c:literal) => {{
-        let v = V::parameter(
-            concat!("link", $j, "_I_", $entry),
-            "kg.m2",
-            concat!("Inertia matrix of link ", $j, " about its COM, link-frame axes, element ", $entry, " (Table 1)"),
-            |m| m.params.links[$j - 1].inertia_com_link[($r, $c)],
-            |m, v| {
-                m.params.links[$j - 1].inertia_com_link[($r, $c)] = v;
-                m.params.links[$j - 1].inertia_com_link[($c, $r)] = v;
-            },
-        );
-        $vars.push(if $r == $c { v.min(0.0) } else { v });
-    }};
-}
-
-/// Modified-DH row `$j` (paper Table 2).
-macro_rules! dh_variables {
-    ($vars:ident, $j:literal) => {{
-        const J: usize = $j - 1;
-        $vars.push(V::parameter(
-            concat!("dh", $j, "_alpha"),
-            "rad",
-            concat!("Modified DH alpha_{i-1} of row i = ", $j, " (Table 2)"),
-            |m| m.params.dh[J].alpha_prev,
-            |m, v| m.params.dh[J].alpha_prev = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("dh", $j, "_a"),
-            "m",
-            concat!("Modified DH a_{i-1} of row i = ", $j, " (Table 2)"),
-            |m| m.params.dh[J].a_prev,
-            |m, v| m.params.dh[J].a_prev = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("dh", $j, "_d"),
-            "m",
-            concat!("Modified DH d_", $j, " (Table 2)"),
-            |m| m.params.dh[J].d,
-            |m, v| m.params.dh[J].d = v,
-        ));
-        $vars.push(V::parameter(
-            concat!("dh", $j, "_theta_offset"),
-            "rad",
-            concat!("Joint offset: theta_", $j, " = q", $j, " + offset (Table 2)"),
-            |m| m.params.dh[J].theta_offset,
-            |m, v| m.params.dh[J].theta_offset = v,
-        ));
-    }};
+/// Sets entry `(r, c)` of a symmetric matrix and its mirror `(c, r)`.
+fn set_symmetric(matrix: &mut Matrix3<f64>, (r, c): (usize, usize), value: f64) {
+    matrix[(r, c)] = value;
+    matrix[(c, r)] = value;
 }
 
 /// The eq. (26) amplitudes and frequencies can change between steps until the arm motion
@@ -336,70 +246,6 @@ fn arm_sines_tunable(m: &AerialManipulatorFmu) -> Option<String> {
     }
 }
 
-/// Eq. (26) trajectory of joint `$j`: `q = bias + A sin(omega (t - t0))`.
-macro_rules! trajectory_variables {
-    ($vars:ident, $j:literal) => {{
-        const J: usize = $j - 1;
-        $vars.push(V::parameter(
-            concat!("arm_q", $j, "_bias"),
-            "rad",
-            concat!("Eq. (26): constant part of q", $j, " (also its value before arm_t0)"),
-            |m| m.arm.joints[J].bias,
-            |m, v| m.arm.joints[J].bias = v,
-        ));
-        $vars.push(
-            V::parameter(
-                concat!("arm_q", $j, "_amplitude"),
-                "rad",
-                concat!("Eq. (26): amplitude of the sine of q", $j, " (tunable until arm_t0)"),
-                |m| m.arm.joints[J].amplitude,
-                |m, v| m.arm.joints[J].amplitude = v,
-            )
-            .tunable_while(arm_sines_tunable),
-        );
-        $vars.push(
-            V::parameter(
-                concat!("arm_q", $j, "_omega"),
-                "rad/s",
-                concat!("Eq. (26): angular frequency of the sine of q", $j, " (tunable until arm_t0)"),
-                |m| m.arm.joints[J].omega,
-                |m, v| m.arm.joints[J].omega = v,
-            )
-            .tunable_while(arm_sines_tunable),
-        );
-    }};
-}
-
-/// External joint inputs `q_in`, `qd_in`, `qdd_in` of joint `$j`.
-macro_rules! joint_inputs {
-    ($vars:ident, $j:literal) => {{
-        const J: usize = $j - 1;
-        $vars.push(V::input(
-            concat!("q", $j, "_in"),
-            "rad",
-            concat!("Joint angle q", $j, " at currentCommunicationPoint (arm_source = 1)"),
-            |m| m.joint_inputs.q[J],
-            |m, v| m.joint_inputs.q[J] = v,
-        ));
-        $vars.push(V::input(
-            concat!("qd", $j, "_in"),
-            "rad/s",
-            concat!("Joint rate of q", $j, " at currentCommunicationPoint (arm_source = 1)"),
-            |m| m.joint_inputs.qd[J],
-            |m, v| m.joint_inputs.qd[J] = v,
-        ));
-        $vars.push(V::input(
-            concat!("qdd", $j, "_in"),
-            "rad/s2",
-            concat!("Joint acceleration of q", $j, ", held over the step (arm_source = 1)"),
-            |m| m.joint_inputs.qdd[J],
-            |m, v| m.joint_inputs.qdd[J] = v,
-        ));
-    }};
-}
-
-type V = Variable<AerialManipulatorFmu>;
-
 impl Model for AerialManipulatorFmu {
     fn info() -> ModelInfo {
         ModelInfo {
@@ -414,215 +260,237 @@ impl Model for AerialManipulatorFmu {
     }
 
     fn variables() -> Vec<Variable<Self>> {
-        let mut vars: Vec<V> = Vec::with_capacity(160);
+        variables! { AerialManipulatorFmu;
+            // ---- Parameters: UAV (Section 4.1) ----
+            parameter m_b: Float64 { unit: "kg", min: MIN_MASS, description: "UAV mass m_b", value: params.base_mass },
+            for ($e, $i) in [("xx", 0), ("yy", 1), ("zz", 2)] {
+                parameter ["J_b_", $e]: Float64 {
+                    unit: "kg.m2", min: 0.0,
+                    description: concat!("UAV inertia J_b about O, body axes, element ", $e),
+                    value: params.base_inertia_body[($i, $i)],
+                },
+            },
+            for ($e, $r, $c) in [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)] {
+                parameter ["J_b_", $e]: Float64 {
+                    unit: "kg.m2",
+                    description: concat!("UAV inertia J_b about O, body axes, element ", $e),
+                    get: |m| m.params.base_inertia_body[($r, $c)],
+                    set: |m, v| set_symmetric(&mut m.params.base_inertia_body, ($r, $c), v),
+                },
+            },
+            parameter wheelbase: Float64 {
+                unit: "m", min: 0.0,
+                description: "Wheelbase l (informational: thrust and torques are inputs)",
+                value: params.wheelbase,
+            },
+            parameter gravity: Float64 {
+                unit: "m/s2", description: "Gravitational acceleration g (world gravity +g e3, NED)", value: params.gravity,
+            },
 
-        // ---- Parameters: UAV (Section 4.1) ----
-        vars.push(
-            V::parameter("m_b", "kg", "UAV mass m_b", |m| m.params.base_mass, |m, v| m.params.base_mass = v)
-                .min(MIN_MASS),
-        );
-        macro_rules! base_inertia {
-            ($entry:literal, $r:literal, $c:literal) => {{
-                let v = V::parameter(
-                    concat!("J_b_", $entry),
-                    "kg.m2",
-                    concat!("UAV inertia J_b about O, body axes, element ", $entry),
-                    |m| m.params.base_inertia_body[($r, $c)],
-                    |m, v| {
-                        m.params.base_inertia_body[($r, $c)] = v;
-                        m.params.base_inertia_body[($c, $r)] = v;
+            // ---- Parameters: arm links (Table 1) and modified DH table (Table 2) ----
+            for ($j) in [1, 2, 3, 4] {
+                parameter ["link", $j, "_mass"]: Float64 {
+                    unit: "kg", min: MIN_MASS,
+                    description: concat!("Mass of link ", $j, " (Table 1)"),
+                    value: params.links[$j - 1].mass,
+                },
+                for ($i, $x) in [(0, "x"), (1, "y"), (2, "z")] {
+                    parameter ["link", $j, "_com_", $x]: Float64 {
+                        unit: "m",
+                        description: concat!("COM of link ", $j, ", ", $x, " in link frame ", $j, " (Table 1)"),
+                        value: params.links[$j - 1].com_link[$i],
                     },
-                );
-                vars.push(if $r == $c { v.min(0.0) } else { v });
-            }};
+                },
+                for ($e, $i) in [("xx", 0), ("yy", 1), ("zz", 2)] {
+                    parameter ["link", $j, "_I_", $e]: Float64 {
+                        unit: "kg.m2", min: 0.0,
+                        description: concat!(
+                            "Inertia matrix of link ", $j, " about its COM, link-frame axes, element ", $e, " (Table 1)"
+                        ),
+                        value: params.links[$j - 1].inertia_com_link[($i, $i)],
+                    },
+                },
+                for ($e, $r, $c) in [("xy", 0, 1), ("xz", 0, 2), ("yz", 1, 2)] {
+                    parameter ["link", $j, "_I_", $e]: Float64 {
+                        unit: "kg.m2",
+                        description: concat!(
+                            "Inertia matrix of link ", $j, " about its COM, link-frame axes, element ", $e, " (Table 1)"
+                        ),
+                        get: |m| m.params.links[$j - 1].inertia_com_link[($r, $c)],
+                        set: |m, v| set_symmetric(&mut m.params.links[$j - 1].inertia_com_link, ($r, $c), v),
+                    },
+                },
+            },
+            for ($j) in [1, 2, 3, 4] {
+                parameter ["dh", $j, "_alpha"]: Float64 {
+                    unit: "rad",
+                    description: concat!("Modified DH alpha_{i-1} of row i = ", $j, " (Table 2)"),
+                    value: params.dh[$j - 1].alpha_prev,
+                },
+                parameter ["dh", $j, "_a"]: Float64 {
+                    unit: "m",
+                    description: concat!("Modified DH a_{i-1} of row i = ", $j, " (Table 2)"),
+                    value: params.dh[$j - 1].a_prev,
+                },
+                parameter ["dh", $j, "_d"]: Float64 {
+                    unit: "m", description: concat!("Modified DH d_", $j, " (Table 2)"), value: params.dh[$j - 1].d,
+                },
+                parameter ["dh", $j, "_theta_offset"]: Float64 {
+                    unit: "rad",
+                    description: concat!("Joint offset: theta_", $j, " = q", $j, " + offset (Table 2)"),
+                    value: params.dh[$j - 1].theta_offset,
+                },
+            },
+
+            // ---- Parameters: integrator ----
+            parameter dt_internal: Float64 {
+                unit: "s", min: DT_INTERNAL_RANGE.0, max: DT_INTERNAL_RANGE.1,
+                description: "Fixed internal step of the classic RK4 integrator",
+                value: params.dt_internal,
+            },
+
+            // ---- Parameters: initial state ----
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                parameter [$x, "0"]: Float64 {
+                    unit: "m", description: concat!("Initial position of O, world ", $north), value: initial.position_world[$i],
+                },
+            },
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                parameter ["v", $x, "0"]: Float64 {
+                    unit: "m/s", description: concat!("Initial velocity of O, world ", $north), value: initial.velocity_world[$i],
+                },
+            },
+            for ($i, $angle, $roll) in [(0, "phi", "roll"), (1, "theta", "pitch"), (2, "psi", "yaw")] {
+                parameter [$angle, "0"]: Float64 {
+                    unit: "rad", description: concat!("Initial ", $roll, " (ZYX Euler)"), value: initial.euler_zyx[$i],
+                },
+            },
+            for ($i, $rate, $roll) in [(0, "p", "roll"), (1, "q", "pitch"), (2, "r", "yaw")] {
+                parameter [$rate, "0"]: Float64 {
+                    unit: "rad/s", description: concat!("Initial body ", $roll, " rate (FRD)"), value: initial.omega_body[$i],
+                },
+            },
+
+            // ---- Parameters: arm motion (eq. 26) ----
+            parameter arm_source: Int32 {
+                min: ARM_SOURCE_TRAJECTORY, max: ARM_SOURCE_EXTERNAL,
+                description: "Joint motion source: 0 = eq. (26) trajectory, 1 = external inputs q*_in, qd*_in, qdd*_in",
+                value: arm.source,
+            },
+            parameter arm_start_mode: Int32 {
+                min: START_PAPER, max: START_BLENDED,
+                description: "Start of eq. (26) at arm_t0: 0 = paper (no impulse), 1 = momentum-consistent impulse, \
+                              2 = smooth blend over arm_blend_duration",
+                value: arm.start_mode,
+            },
+            parameter arm_t0: Float64 { unit: "s", description: "Start time t0 of the eq. (26) motion", value: arm.t0 },
+            parameter arm_blend_duration: Float64 {
+                unit: "s", min: MIN_BLEND_DURATION,
+                description: "Duration of the quintic amplitude ramp (arm_start_mode = 2)",
+                value: arm.blend_duration,
+            },
+            for ($j) in [1, 2, 3, 4] {
+                parameter ["arm_q", $j, "_bias"]: Float64 {
+                    unit: "rad",
+                    description: concat!("Eq. (26): constant part of q", $j, " (also its value before arm_t0)"),
+                    value: arm.joints[$j - 1].bias,
+                },
+                parameter ["arm_q", $j, "_amplitude"]: Float64 {
+                    unit: "rad", tunable_while: arm_sines_tunable,
+                    description: concat!("Eq. (26): amplitude of the sine of q", $j, " (tunable until arm_t0)"),
+                    value: arm.joints[$j - 1].amplitude,
+                },
+                parameter ["arm_q", $j, "_omega"]: Float64 {
+                    unit: "rad/s", tunable_while: arm_sines_tunable,
+                    description: concat!("Eq. (26): angular frequency of the sine of q", $j, " (tunable until arm_t0)"),
+                    value: arm.joints[$j - 1].omega,
+                },
+            },
+
+            // ---- Inputs (held over the communication step) ----
+            input F: Float64 {
+                unit: "N", description: "Total rotor thrust along body -e3 (start: hover thrust m_UAM g)", value: inputs.thrust,
+            },
+            for ($i, $x) in [(0, "x"), (1, "y"), (2, "z")] {
+                input ["tau_", $x]: Float64 {
+                    unit: "N.m", description: concat!("Rotor torque, body ", $x, " (FRD)"), value: inputs.torque_body[$i],
+                },
+            },
+            for ($j) in [1, 2, 3, 4] {
+                input ["q", $j, "_in"]: Float64 {
+                    unit: "rad",
+                    description: concat!("Joint angle q", $j, " at currentCommunicationPoint (arm_source = 1)"),
+                    value: joint_inputs.q[$j - 1],
+                },
+                input ["qd", $j, "_in"]: Float64 {
+                    unit: "rad/s",
+                    description: concat!("Joint rate of q", $j, " at currentCommunicationPoint (arm_source = 1)"),
+                    value: joint_inputs.qd[$j - 1],
+                },
+                input ["qdd", $j, "_in"]: Float64 {
+                    unit: "rad/s2",
+                    description: concat!("Joint acceleration of q", $j, ", held over the step (arm_source = 1)"),
+                    value: joint_inputs.qdd[$j - 1],
+                },
+            },
+
+            // ---- Outputs (cached at the end of each step) ----
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                output [$x]: Float64 {
+                    unit: "m", description: concat!("Position of O, world ", $north, " (NED)"), value: outputs.position_world[$i],
+                },
+            },
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                output ["v", $x]: Float64 {
+                    unit: "m/s", description: concat!("Velocity of O, world ", $north, " (NED)"), value: outputs.velocity_world[$i],
+                },
+            },
+            for ($i, $angle, $roll) in [(0, "phi", "Roll"), (1, "theta", "Pitch"), (2, "psi", "Yaw")] {
+                output [$angle]: Float64 {
+                    unit: "rad", description: concat!($roll, " (ZYX Euler)"), value: outputs.euler_zyx[$i],
+                },
+            },
+            for ($i, $rate, $roll) in [(0, "p", "roll"), (1, "q", "pitch"), (2, "r", "yaw")] {
+                output [$rate]: Float64 {
+                    unit: "rad/s", description: concat!("Body ", $roll, " rate (FRD)"), value: outputs.omega_body[$i],
+                },
+            },
+            for ($j) in [1, 2, 3, 4] {
+                output ["q", $j]: Float64 {
+                    unit: "rad", description: concat!("Joint angle q", $j), value: outputs.joint_angles[$j - 1],
+                },
+            },
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                output ["F_cd_", $x]: Float64 {
+                    unit: "N", description: concat!("Coupling force F_cd, world ", $north, " (form 8)"), value: outputs.f_cd_world[$i],
+                },
+            },
+            for ($i, $x) in [(0, "x"), (1, "y"), (2, "z")] {
+                output ["tau_cd_", $x]: Float64 {
+                    unit: "N.m", description: concat!("Coupling torque tau_cd, body ", $x, " (form 8)"), value: outputs.tau_cd_body[$i],
+                },
+            },
+            for ($i, $x) in [(0, "x"), (1, "y"), (2, "z")] {
+                output ["r_oc_", $x]: Float64 {
+                    unit: "m", description: concat!("O to system COM, body ", $x, " (eq. 6)"), value: outputs.r_oc_body[$i],
+                },
+            },
+
+            // ---- Locals: total momentum (a conservation check), computed from the plant's
+            // state when read (not on every step) ----
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                local ["momentum_", $x]: Float64 {
+                    unit: "N.s", description: concat!("Total linear momentum, world ", $north),
+                    get: |m| m.plant.as_ref().map_or(0.0, |p| p.momentum().linear_world[$i]),
+                },
+            },
+            for ($i, $x, $north) in [(0, "x", "north"), (1, "y", "east"), (2, "z", "down")] {
+                local ["angular_momentum_", $x]: Float64 {
+                    unit: "N.m.s", description: concat!("Total angular momentum about the world origin, ", $north),
+                    get: |m| m.plant.as_ref().map_or(0.0, |p| p.momentum().angular_world[$i]),
+                },
+            },
         }
-        base_inertia!("xx", 0, 0);
-        base_inertia!("yy", 1, 1);
-        base_inertia!("zz", 2, 2);
-        base_inertia!("xy", 0, 1);
-        base_inertia!("xz", 0, 2);
-        base_inertia!("yz", 1, 2);
-        vars.push(
-            V::parameter(
-                "wheelbase",
-                "m",
-                "Wheelbase l (informational: thrust and torques are inputs)",
-                |m| m.params.wheelbase,
-                |m, v| m.params.wheelbase = v,
-            )
-            .min(0.0),
-        );
-        vars.push(V::parameter(
-            "gravity",
-            "m/s2",
-            "Gravitational acceleration g (world gravity +g e3, NED)",
-            |m| m.params.gravity,
-            |m, v| m.params.gravity = v,
-        ));
-
-        // ---- Parameters: arm links (Table 1) and modified DH table (Table 2) ----
-        link_variables!(vars, 1);
-        link_variables!(vars, 2);
-        link_variables!(vars, 3);
-        link_variables!(vars, 4);
-        dh_variables!(vars, 1);
-        dh_variables!(vars, 2);
-        dh_variables!(vars, 3);
-        dh_variables!(vars, 4);
-
-        // ---- Parameters: integrator ----
-        vars.push(
-            V::parameter(
-                "dt_internal",
-                "s",
-                "Fixed internal step of the classic RK4 integrator",
-                |m| m.params.dt_internal,
-                |m, v| m.params.dt_internal = v,
-            )
-            .range(DT_INTERNAL_RANGE.0, DT_INTERNAL_RANGE.1),
-        );
-
-        // ---- Parameters: initial state ----
-        macro_rules! initial {
-            ($name:literal, $unit:literal, $desc:literal, $field:ident, $i:literal) => {
-                vars.push(V::parameter($name, $unit, $desc, |m| m.initial.$field[$i], |m, v| m.initial.$field[$i] = v))
-            };
-        }
-        initial!("x0", "m", "Initial position of O, world north", position_world, 0);
-        initial!("y0", "m", "Initial position of O, world east", position_world, 1);
-        initial!("z0", "m", "Initial position of O, world down", position_world, 2);
-        initial!("vx0", "m/s", "Initial velocity of O, world north", velocity_world, 0);
-        initial!("vy0", "m/s", "Initial velocity of O, world east", velocity_world, 1);
-        initial!("vz0", "m/s", "Initial velocity of O, world down", velocity_world, 2);
-        initial!("phi0", "rad", "Initial roll (ZYX Euler)", euler_zyx, 0);
-        initial!("theta0", "rad", "Initial pitch (ZYX Euler)", euler_zyx, 1);
-        initial!("psi0", "rad", "Initial yaw (ZYX Euler)", euler_zyx, 2);
-        initial!("p0", "rad/s", "Initial body roll rate (FRD)", omega_body, 0);
-        initial!("q0", "rad/s", "Initial body pitch rate (FRD)", omega_body, 1);
-        initial!("r0", "rad/s", "Initial body yaw rate (FRD)", omega_body, 2);
-
-        // ---- Parameters: arm motion (eq. 26) ----
-        vars.push(
-            V::integer_parameter(
-                "arm_source",
-                "Joint motion source: 0 = eq. (26) trajectory, 1 = external inputs q*_in, qd*_in, qdd*_in",
-                |m| m.arm.source,
-                |m, v| m.arm.source = v,
-            )
-            .int_range(ARM_SOURCE_TRAJECTORY, ARM_SOURCE_EXTERNAL),
-        );
-        vars.push(
-            V::integer_parameter(
-                "arm_start_mode",
-                "Start of eq. (26) at arm_t0: 0 = paper (no impulse), 1 = momentum-consistent impulse, \
-                 2 = smooth blend over arm_blend_duration",
-                |m| m.arm.start_mode,
-                |m, v| m.arm.start_mode = v,
-            )
-            .int_range(START_PAPER, START_BLENDED),
-        );
-        vars.push(V::parameter(
-            "arm_t0",
-            "s",
-            "Start time t0 of the eq. (26) motion",
-            |m| m.arm.t0,
-            |m, v| m.arm.t0 = v,
-        ));
-        vars.push(
-            V::parameter(
-                "arm_blend_duration",
-                "s",
-                "Duration of the quintic amplitude ramp (arm_start_mode = 2)",
-                |m| m.arm.blend_duration,
-                |m, v| m.arm.blend_duration = v,
-            )
-            .min(MIN_BLEND_DURATION),
-        );
-        trajectory_variables!(vars, 1);
-        trajectory_variables!(vars, 2);
-        trajectory_variables!(vars, 3);
-        trajectory_variables!(vars, 4);
-
-        // ---- Inputs (held over the communication step) ----
-        vars.push(V::input(
-            "F",
-            "N",
-            "Total rotor thrust along body -e3 (start: hover thrust m_UAM g)",
-            |m| m.inputs.thrust,
-            |m, v| m.inputs.thrust = v,
-        ));
-        vars.push(V::input(
-            "tau_x",
-            "N.m",
-            "Rotor torque, body x (FRD)",
-            |m| m.inputs.torque_body.x,
-            |m, v| m.inputs.torque_body.x = v,
-        ));
-        vars.push(V::input(
-            "tau_y",
-            "N.m",
-            "Rotor torque, body y (FRD)",
-            |m| m.inputs.torque_body.y,
-            |m, v| m.inputs.torque_body.y = v,
-        ));
-        vars.push(V::input(
-            "tau_z",
-            "N.m",
-            "Rotor torque, body z (FRD)",
-            |m| m.inputs.torque_body.z,
-            |m, v| m.inputs.torque_body.z = v,
-        ));
-        joint_inputs!(vars, 1);
-        joint_inputs!(vars, 2);
-        joint_inputs!(vars, 3);
-        joint_inputs!(vars, 4);
-
-        // ---- Outputs (cached at the end of each step) ----
-        macro_rules! output {
-            ($name:literal, $unit:literal, $desc:literal, $field:ident, $i:literal) => {
-                vars.push(V::output($name, $unit, $desc, |m| m.outputs.$field[$i]))
-            };
-        }
-        // Locals are computed from the plant's state when read (not on every step).
-        macro_rules! local {
-            ($name:literal, $unit:literal, $desc:literal, $field:ident, $i:literal) => {
-                vars.push(V::local($name, $unit, $desc, |m| m.plant.as_ref().map_or(0.0, |p| p.momentum().$field[$i])))
-            };
-        }
-        output!("x", "m", "Position of O, world north (NED)", position_world, 0);
-        output!("y", "m", "Position of O, world east (NED)", position_world, 1);
-        output!("z", "m", "Position of O, world down (NED)", position_world, 2);
-        output!("vx", "m/s", "Velocity of O, world north (NED)", velocity_world, 0);
-        output!("vy", "m/s", "Velocity of O, world east (NED)", velocity_world, 1);
-        output!("vz", "m/s", "Velocity of O, world down (NED)", velocity_world, 2);
-        output!("phi", "rad", "Roll (ZYX Euler)", euler_zyx, 0);
-        output!("theta", "rad", "Pitch (ZYX Euler)", euler_zyx, 1);
-        output!("psi", "rad", "Yaw (ZYX Euler)", euler_zyx, 2);
-        output!("p", "rad/s", "Body roll rate (FRD)", omega_body, 0);
-        output!("q", "rad/s", "Body pitch rate (FRD)", omega_body, 1);
-        output!("r", "rad/s", "Body yaw rate (FRD)", omega_body, 2);
-        output!("q1", "rad", "Joint angle q1", joint_angles, 0);
-        output!("q2", "rad", "Joint angle q2", joint_angles, 1);
-        output!("q3", "rad", "Joint angle q3", joint_angles, 2);
-        output!("q4", "rad", "Joint angle q4", joint_angles, 3);
-        output!("F_cd_x", "N", "Coupling force F_cd, world north (form 8)", f_cd_world, 0);
-        output!("F_cd_y", "N", "Coupling force F_cd, world east (form 8)", f_cd_world, 1);
-        output!("F_cd_z", "N", "Coupling force F_cd, world down (form 8)", f_cd_world, 2);
-        output!("tau_cd_x", "N.m", "Coupling torque tau_cd, body x (form 8)", tau_cd_body, 0);
-        output!("tau_cd_y", "N.m", "Coupling torque tau_cd, body y (form 8)", tau_cd_body, 1);
-        output!("tau_cd_z", "N.m", "Coupling torque tau_cd, body z (form 8)", tau_cd_body, 2);
-        output!("r_oc_x", "m", "O to system COM, body x (eq. 6)", r_oc_body, 0);
-        output!("r_oc_y", "m", "O to system COM, body y (eq. 6)", r_oc_body, 1);
-        output!("r_oc_z", "m", "O to system COM, body z (eq. 6)", r_oc_body, 2);
-
-        // ---- Locals: total momentum (a conservation check) ----
-        local!("momentum_x", "N.s", "Total linear momentum, world north", linear_world, 0);
-        local!("momentum_y", "N.s", "Total linear momentum, world east", linear_world, 1);
-        local!("momentum_z", "N.s", "Total linear momentum, world down", linear_world, 2);
-        local!("angular_momentum_x", "N.m.s", "Total angular momentum about the world origin, north", angular_world, 0);
-        local!("angular_momentum_y", "N.m.s", "Total angular momentum about the world origin, east", angular_world, 1);
-        local!("angular_momentum_z", "N.m.s", "Total angular momentum about the world origin, down", angular_world, 2);
-        vars
     }
 
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError> {
