@@ -9,12 +9,13 @@
 //!     variables! { Lag;
 //!         parameter tau: Float64 { unit: "s", min: 1e-9, description: "Time constant", value: tau },
 //!         input u: Float64 { unit: "", description: "Input", value: u },
+//!         output (y_0, y_1): [Float64; 2] { unit: "", description: "Output", value: y },
 //!         for ($i, $axis) in [(0, "x"), (1, "y")] {
 //!             output ["y_", $axis]: Float64 { unit: "", description: concat!("Output ", $axis), value: y[$i] },
 //!         },
 //!     }
 //! }
-//! assert_eq!(table().iter().map(|v| v.name).collect::<Vec<_>>(), ["tau", "u", "y_x", "y_y"]);
+//! assert_eq!(table().iter().map(|v| v.name).collect::<Vec<_>>(), ["tau", "u", "y_0", "y_1", "y_x", "y_y"]);
 //! ```
 //!
 //! A declaration is `KIND NAME: TYPE { FIELDS }`:
@@ -32,6 +33,9 @@
 //!   - `tunable: true` or `tunable_while: GUARD` (parameters only; see
 //!     [`Variable::tunable_while`](crate::Variable::tunable_while));
 //!   - `depends_on: [NAMES]` (outputs only; see [`Variable::depends_on`](crate::Variable::depends_on)).
+//!
+//! An array `KIND (NAME0, NAME1, ..): [TYPE; N] { FIELDS }` declares N variables with the same
+//! fields; its `value: PLACE` gives element i the place `PLACE[i]`.
 //!
 //! A family `for ($a, $b) in [(A1, B1), (A2, B2)] { DECLARATIONS }` (or `for ($j) in [1, 2]`)
 //! repeats its declarations once per tuple, with `$a`, `$b` replaced by its elements; families
@@ -89,9 +93,17 @@ macro_rules! __variable_item {
             stringify!($($other)*)
         ));
     };
+    // An array: `input (x, y, z): [Float64; 3] { .., value: PLACE }`, element i reads PLACE[i].
+    ($vars:ident; $model:ty; $kind:ident ($($name:tt),+ $(,)?) : [$ty:ident; $len:literal] { $($fields:tt)* }) => {{
+        const _: () = assert!(
+            [$(stringify!($name)),+].len() == $len,
+            "variables!: an array declaration needs as many names as its length"
+        );
+        $crate::__variable_array!($vars; $model; $kind $ty [$($fields)*] [0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15] $($name)+);
+    }};
     ($vars:ident; $model:ty; $kind:ident $name:tt : $ty:ident { $($fields:tt)* }) => {
         $vars.push($crate::__variable_fields!(
-            @field [$model; $kind; $ty; $name] { [] [] [] [] [] [] [] [] } $($fields)*
+            @field [$model; $kind; $ty; $name; ()] { [] [] [] [] [] [] [] [] } $($fields)*
         ));
     };
     ($vars:ident; $model:ty; $($other:tt)*) => {
@@ -99,6 +111,22 @@ macro_rules! __variable_item {
             "variables!: a declaration is `KIND NAME: TYPE { FIELDS }`, got: ",
             stringify!($($other)*)
         ));
+    };
+}
+
+/// The elements of an array declaration, each with the next index.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __variable_array {
+    ($vars:ident; $model:ty; $kind:ident $ty:ident [$($fields:tt)*] [$index:tt $($indices:tt)*] $name:tt $($names:tt)*) => {
+        $vars.push($crate::__variable_fields!(
+            @field [$model; $kind; $ty; $name; ([$index])] { [] [] [] [] [] [] [] [] } $($fields)*
+        ));
+        $crate::__variable_array!($vars; $model; $kind $ty [$($fields)*] [$($indices)*] $($names)*);
+    };
+    ($vars:ident; $model:ty; $kind:ident $ty:ident [$($fields:tt)*] [$($indices:tt)*]) => {};
+    ($vars:ident; $model:ty; $kind:ident $ty:ident [$($fields:tt)*] [] $($names:tt)+) => {
+        ::core::compile_error!("variables!: an array declaration has at most 16 elements")
     };
 }
 
@@ -138,19 +166,21 @@ macro_rules! __variable_fields {
     (@field $h:tt { $u:tt $d:tt $mn:tt $mx:tt [] [] $t:tt $dp:tt } value: $($rest:tt)*) => {
         $crate::__variable_fields!(@place $h { $u $d $mn $mx [] [] $t $dp } [] $($rest)*)
     };
-    (@place $h:tt { $u:tt $d:tt $mn:tt $mx:tt [] [] $t:tt $dp:tt } [$($p:tt)+] $(, $($rest:tt)*)?) => {
-        $crate::__variable_fields!(@field $h { $u $d $mn $mx [|m| m.$($p)+] [@place $($p)+] $t $dp } $($($rest)*)?)
+    (@place [$model:ty; $kind:ident; $ty:ident; $name:tt; ($($index:tt)*)] { $u:tt $d:tt $mn:tt $mx:tt [] [] $t:tt $dp:tt }
+        [$($p:tt)+] $(, $($rest:tt)*)?) => {
+        $crate::__variable_fields!(@field [$model; $kind; $ty; $name; ($($index)*)]
+            { $u $d $mn $mx [|m| m.$($p)+ $($index)*] [@place $($p)+ $($index)*] $t $dp } $($($rest)*)?)
     };
     (@place $h:tt $slots:tt [$($p:tt)*] $next:tt $($rest:tt)*) => {
         $crate::__variable_fields!(@place $h $slots [$($p)* $next] $($rest)*)
     };
-    (@place [$model:ty; $kind:ident; $ty:ident; $name:tt] $slots:tt []) => {
+    (@place [$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] $slots:tt []) => {
         ::core::compile_error!(concat!("variables!: `value:` of `", stringify!($name), "` needs a place on the model"))
     };
-    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt] $slots:tt $(,)?) => {
-        $crate::__variable_build!([$model; $kind; $ty; $name] $slots)
+    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] $slots:tt $(,)?) => {
+        $crate::__variable_build!([$model; $kind; $ty; $name; $index] $slots)
     };
-    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt] $slots:tt
+    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] $slots:tt
         $field:ident : $($rest:tt)*) => {
         ::core::compile_error!(concat!(
             "variables!: `", stringify!($name), "`: field `", stringify!($field),
@@ -159,7 +189,7 @@ macro_rules! __variable_fields {
             "min, max, tunable, tunable_while, depends_on"
         ))
     };
-    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt] $slots:tt $($rest:tt)*) => {
+    (@field [$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] $slots:tt $($rest:tt)*) => {
         ::core::compile_error!(concat!(
             "variables!: `", stringify!($name), "`: expected `FIELD: VALUE, ..`, got: ", stringify!($($rest)*)
         ))
@@ -170,13 +200,24 @@ macro_rules! __variable_fields {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __variable_build {
-    ([$model:ty; $kind:ident; $ty:ident; $name:tt] { $u:tt [] $($rest:tt)* }) => {
+    ([$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] { $u:tt [] $($rest:tt)* }) => {
         ::core::compile_error!(concat!("variables!: `", stringify!($name), "` needs a `description:`"))
     };
-    ([$model:ty; $kind:ident; $ty:ident; $name:tt] { $u:tt $d:tt $mn:tt $mx:tt [] $($rest:tt)* }) => {
+    ([$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] { $u:tt $d:tt $mn:tt $mx:tt [] $($rest:tt)* }) => {
         ::core::compile_error!(concat!("variables!: `", stringify!($name), "` needs `value:` or `get:`"))
     };
-    ([$model:ty; $kind:ident; $ty:ident; $name:tt] { $u:tt [$d:expr] $mn:tt $mx:tt $g:tt $s:tt $t:tt $dp:tt }) => {
+    ([$model:ty; $kind:ident; $ty:ident; $name:tt; ()] $slots:tt) => {
+        $crate::__variable_build!(@checked [$model; $kind; $ty; $name] $slots)
+    };
+    ([$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] { $u:tt $d:tt $mn:tt $mx:tt $g:tt [@place $($p:tt)*] $t:tt $dp:tt }) => {
+        $crate::__variable_build!(@checked [$model; $kind; $ty; $name] { $u $d $mn $mx $g [@place $($p)*] $t $dp })
+    };
+    ([$model:ty; $kind:ident; $ty:ident; $name:tt; $index:tt] $slots:tt) => {
+        ::core::compile_error!(concat!(
+            "variables!: `", stringify!($name), "`: an array declaration takes `value:`, not `get:`/`set:`"
+        ))
+    };
+    (@checked [$model:ty; $kind:ident; $ty:ident; $name:tt] { $u:tt [$d:expr] $mn:tt $mx:tt $g:tt $s:tt $t:tt $dp:tt }) => {
         $crate::Variable::<$model>::declared(
             $crate::__variable_name!($name),
             $d,

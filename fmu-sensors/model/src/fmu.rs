@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable, variables};
 
 use crate::noise::NormalStream;
 
@@ -154,61 +154,6 @@ fn not_initialized() -> ModelError {
     ModelError::new("internal error: Sensors used before exitInitializationMode")
 }
 
-/// The input `NAME_true` and the output `NAME` of one axis.
-macro_rules! axis {
-    ($vars:ident, $group:expr, $axis:literal, $name:literal, $unit:literal, $what:literal) => {
-        $vars.push(V::input(
-            concat!($name, "_true"),
-            $unit,
-            concat!("True ", $what, " (the plant's output ", $name, ")"),
-            |m| m.truth[$group as usize][$axis],
-            |m, v| m.truth[$group as usize][$axis] = v,
-        ));
-        $vars.push(
-            V::output(
-                $name,
-                $unit,
-                concat!("Measured ", $what, " (", $name, "_true + bias + noise, sampled and held)"),
-                |m| m.measured($group, $axis),
-            )
-            .depends_on(&[concat!($name, "_true")]),
-        );
-    };
-}
-
-/// The parameters `sigma_<group>`, `bias_<group>`, `sample_period_<group>`.
-macro_rules! group_parameters {
-    ($vars:ident, $group:expr, $suffix:literal, $unit:literal) => {
-        $vars.push(
-            V::parameter(
-                concat!("sigma_", $suffix),
-                $unit,
-                concat!("Standard deviation of the white noise on the ", $suffix, " (0: none)"),
-                |m| m.settings[$group as usize].sigma,
-                |m, v| m.settings[$group as usize].sigma = v,
-            )
-            .min(0.0),
-        );
-        $vars.push(V::parameter(
-            concat!("bias_", $suffix),
-            $unit,
-            concat!("Constant bias on every axis of the ", $suffix),
-            |m| m.settings[$group as usize].bias,
-            |m, v| m.settings[$group as usize].bias = v,
-        ));
-        $vars.push(
-            V::parameter(
-                concat!("sample_period_", $suffix),
-                "s",
-                concat!("Sample period of the ", $suffix, " sensor, held in between (0: every communication point)"),
-                |m| m.settings[$group as usize].sample_period,
-                |m, v| m.settings[$group as usize].sample_period = v,
-            )
-            .range(0.0, 10.0),
-        );
-    };
-}
-
 type V = Variable<Sensors>;
 
 impl Model for Sensors {
@@ -224,37 +169,61 @@ impl Model for Sensors {
         }
     }
 
-    // `axis!` pushes an input and an output per axis: the table is a sequence of macro calls,
-    // which a `vec![..]` literal cannot hold.
-    #[allow(clippy::vec_init_then_push)]
-    fn variables() -> Vec<Variable<Self>> {
-        let mut vars = Vec::new();
-        axis!(vars, Group::Position, 0, "x", "m", "position of O, world north (NED)");
-        axis!(vars, Group::Position, 1, "y", "m", "position of O, world east (NED)");
-        axis!(vars, Group::Position, 2, "z", "m", "position of O, world down (NED)");
-        axis!(vars, Group::Attitude, 0, "phi", "rad", "roll (ZYX Euler)");
-        axis!(vars, Group::Attitude, 1, "theta", "rad", "pitch (ZYX Euler)");
-        axis!(vars, Group::Attitude, 2, "psi", "rad", "yaw (ZYX Euler)");
-        axis!(vars, Group::Velocity, 0, "vx", "m/s", "velocity of O, world north (NED)");
-        axis!(vars, Group::Velocity, 1, "vy", "m/s", "velocity of O, world east (NED)");
-        axis!(vars, Group::Velocity, 2, "vz", "m/s", "velocity of O, world down (NED)");
-        axis!(vars, Group::BodyRate, 0, "p", "rad/s", "body roll rate (FRD)");
-        axis!(vars, Group::BodyRate, 1, "q", "rad/s", "body pitch rate (FRD)");
-        axis!(vars, Group::BodyRate, 2, "r", "rad/s", "body yaw rate (FRD)");
-        vars.push(
-            V::integer_parameter(
-                "seed",
-                "Seed of the noise generator (Xoshiro256++ seeded by SplitMix64; group g uses stream g)",
-                |m| m.seed,
-                |m, v| m.seed = v,
-            )
-            .int_range(0, i32::MAX),
-        );
-        group_parameters!(vars, Group::Position, "position", "m");
-        group_parameters!(vars, Group::Attitude, "attitude", "rad");
-        group_parameters!(vars, Group::Velocity, "velocity", "m/s");
-        group_parameters!(vars, Group::BodyRate, "rate", "rad/s");
-        vars
+    fn variables() -> Vec<V> {
+        variables! { Sensors;
+            // Per axis: the input `NAME_true` and the output `NAME`.
+            for ($group, $axis, $name, $unit, $what) in [
+                (Position, 0, "x", "m", "position of O, world north (NED)"),
+                (Position, 1, "y", "m", "position of O, world east (NED)"),
+                (Position, 2, "z", "m", "position of O, world down (NED)"),
+                (Attitude, 0, "phi", "rad", "roll (ZYX Euler)"),
+                (Attitude, 1, "theta", "rad", "pitch (ZYX Euler)"),
+                (Attitude, 2, "psi", "rad", "yaw (ZYX Euler)"),
+                (Velocity, 0, "vx", "m/s", "velocity of O, world north (NED)"),
+                (Velocity, 1, "vy", "m/s", "velocity of O, world east (NED)"),
+                (Velocity, 2, "vz", "m/s", "velocity of O, world down (NED)"),
+                (BodyRate, 0, "p", "rad/s", "body roll rate (FRD)"),
+                (BodyRate, 1, "q", "rad/s", "body pitch rate (FRD)"),
+                (BodyRate, 2, "r", "rad/s", "body yaw rate (FRD)"),
+            ] {
+                input [$name, "_true"]: Float64 {
+                    unit: $unit,
+                    description: concat!("True ", $what, " (the plant's output ", $name, ")"),
+                    value: truth[Group::$group as usize][$axis],
+                },
+                output [$name]: Float64 {
+                    unit: $unit,
+                    description: concat!("Measured ", $what, " (", $name, "_true + bias + noise, sampled and held)"),
+                    depends_on: [concat!($name, "_true")],
+                    get: |m| m.measured(Group::$group, $axis),
+                },
+            },
+            parameter seed: Int32 {
+                min: 0, max: i32::MAX,
+                description: "Seed of the noise generator (Xoshiro256++ seeded by SplitMix64; group g uses stream g)",
+                value: seed,
+            },
+            // Per group: `sigma_<group>`, `bias_<group>`, `sample_period_<group>`.
+            for ($group, $suffix, $unit) in
+                [(Position, "position", "m"), (Attitude, "attitude", "rad"), (Velocity, "velocity", "m/s"), (BodyRate, "rate", "rad/s")]
+            {
+                parameter ["sigma_", $suffix]: Float64 {
+                    unit: $unit, min: 0.0,
+                    description: concat!("Standard deviation of the white noise on the ", $suffix, " (0: none)"),
+                    value: settings[Group::$group as usize].sigma,
+                },
+                parameter ["bias_", $suffix]: Float64 {
+                    unit: $unit,
+                    description: concat!("Constant bias on every axis of the ", $suffix),
+                    value: settings[Group::$group as usize].bias,
+                },
+                parameter ["sample_period_", $suffix]: Float64 {
+                    unit: "s", min: 0.0, max: 10.0,
+                    description: concat!("Sample period of the ", $suffix, " sensor, held in between (0: every communication point)"),
+                    value: settings[Group::$group as usize].sample_period,
+                },
+            },
+        }
     }
 
     /// Starts the noise streams and takes the first sample (at the start time) of each group.
