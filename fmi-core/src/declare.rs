@@ -261,7 +261,10 @@ macro_rules! __variable_causality {
     };
     ($kind:ident $name:tt) => {
         ::core::compile_error!(concat!(
-            "variables!: `", stringify!($name), "`: unknown kind `", stringify!($kind),
+            "variables!: `",
+            stringify!($name),
+            "`: unknown kind `",
+            stringify!($kind),
             "` (parameter, input, output or local)"
         ))
     };

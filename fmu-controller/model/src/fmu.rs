@@ -18,8 +18,9 @@
 
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
-use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
+use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable, variables};
 
+use crate::allocation::AllocationParams;
 use crate::laws::{RhoSource, SurfaceReading, T2Reading};
 use crate::reference::{ReferenceMode, ReferenceSource, TakeoffParams};
 use crate::{Command, ControlLaw, Disturbance, Foftsmc, FoftsmcParams, Measurement, Pid, PidParams, Reference};
@@ -36,6 +37,9 @@ pub trait ControllerKind: Clone + Default + Send + Serialize + DeserializeOwned 
     /// Whether `law` (restored from a serialized state) was built from these parameters at
     /// the sample period `h`.
     fn built_from(&self, law: &Self::Law, h: f64) -> bool;
+    /// The allocation parameters (the same variables in every law).
+    fn allocation(&self) -> &AllocationParams;
+    fn allocation_mut(&mut self) -> &mut AllocationParams;
 }
 
 /// The most law samples one doStep may run (a communication step of 10^6 sample periods):
@@ -102,205 +106,110 @@ impl<K: ControllerKind> Default for ControllerFmu<K> {
     }
 }
 
-/// Three Real parameters for the components of an array field: `per_axis!(V, ["a", "b", "c"],
-/// unit, description, kind.position.c1)`.
-macro_rules! per_axis {
-    ($v:ty, [$n0:literal, $n1:literal, $n2:literal], $unit:literal, $desc:literal, $($path:ident).+) => {
-        [
-            <$v>::parameter($n0, $unit, $desc, |m| m.$($path).+[0], |m, v| m.$($path).+[0] = v),
-            <$v>::parameter($n1, $unit, $desc, |m| m.$($path).+[1], |m, v| m.$($path).+[1] = v),
-            <$v>::parameter($n2, $unit, $desc, |m| m.$($path).+[2], |m, v| m.$($path).+[2] = v),
-        ]
-    };
-}
-
-/// Three Real inputs for the components of an array field.
-macro_rules! input_axes {
-    ($v:ty, [$n0:literal, $n1:literal, $n2:literal], $unit:literal, $desc:literal, $($path:ident).+) => {
-        [
-            <$v>::input($n0, $unit, $desc, |m| m.$($path).+[0], |m, v| m.$($path).+[0] = v),
-            <$v>::input($n1, $unit, $desc, |m| m.$($path).+[1], |m, v| m.$($path).+[1] = v),
-            <$v>::input($n2, $unit, $desc, |m| m.$($path).+[2], |m, v| m.$($path).+[2] = v),
-        ]
-    };
-}
-
-/// Three Real outputs for the components of an array field.
-macro_rules! output_axes {
-    ($v:ty, [$n0:literal, $n1:literal, $n2:literal], $unit:literal, $desc:literal, $($path:ident).+) => {
-        [
-            <$v>::output($n0, $unit, $desc, |m| m.$($path).+[0]),
-            <$v>::output($n1, $unit, $desc, |m| m.$($path).+[1]),
-            <$v>::output($n2, $unit, $desc, |m| m.$($path).+[2]),
-        ]
-    };
-}
-
 impl<K: ControllerKind> ControllerFmu<K> {
     /// The variables every controller FMU has.
     fn shared_variables() -> Vec<Variable<Self>> {
-        type V<K> = Variable<ControllerFmu<K>>;
-        let mut v: Vec<V<K>> = Vec::new();
-        // Inputs, named after the plant's outputs so that they wire up by name.
-        v.extend(input_axes!(
-            V<K>,
-            ["x", "y", "z"],
-            "m",
-            "Measured position of O (world NED)",
-            measurement.position_world
-        ));
-        v.extend(input_axes!(
-            V<K>,
-            ["vx", "vy", "vz"],
-            "m/s",
-            "Measured velocity of O (world NED)",
-            measurement.velocity_world
-        ));
-        v.extend(input_axes!(V<K>, ["phi", "theta", "psi"], "rad", "Measured ZYX Euler angles", measurement.euler));
-        v.extend(input_axes!(V<K>, ["p", "q", "r"], "rad/s", "Measured body rates (FRD)", measurement.omega_body));
-        v.extend(input_axes!(
-            V<K>,
-            ["F_cd_x", "F_cd_y", "F_cd_z"],
-            "N",
-            "Coupling force F_cd of the arm (world NED), for the switching gain",
-            disturbance.f_cd_world
-        ));
-        v.extend(input_axes!(
-            V<K>,
-            ["tau_cd_x", "tau_cd_y", "tau_cd_z"],
-            "N.m",
-            "Coupling torque tau_cd of the arm (body FRD), for the switching gain",
-            disturbance.tau_cd_body
-        ));
-        v.extend(input_axes!(
-            V<K>,
-            ["x_ref_in", "y_ref_in", "z_ref_in"],
-            "m",
-            "External reference position (world NED; reference_mode = 1)",
-            external_reference.position
-        ));
-        v.extend(input_axes!(
-            V<K>,
-            ["vx_ref_in", "vy_ref_in", "vz_ref_in"],
-            "m/s",
-            "External reference velocity (reference_mode = 1)",
-            external_reference.velocity
-        ));
-        v.extend(input_axes!(
-            V<K>,
-            ["ax_ref_in", "ay_ref_in", "az_ref_in"],
-            "m/s2",
-            "External reference acceleration (reference_mode = 1)",
-            external_reference.acceleration
-        ));
-        v.push(V::<K>::input(
-            "psi_ref_in",
-            "rad",
-            "External reference yaw (reference_mode = 1)",
-            |m| m.external_reference.yaw,
-            |m, x| m.external_reference.yaw = x,
-        ));
-        // Command outputs, named after the plant's inputs.
-        v.push(V::<K>::output("F", "N", "Total thrust command", |m| m.command.thrust));
-        v.extend(output_axes!(
-            V<K>,
-            ["tau_x", "tau_y", "tau_z"],
-            "N.m",
-            "Body torque command (FRD)",
-            command.torque_body
-        ));
-        // Diagnostics.
-        v.extend(output_axes!(
-            V<K>,
-            ["x_r", "y_r", "z_r"],
-            "m",
-            "Reference position tracked (world NED)",
-            reference.position
-        ));
-        v.push(V::<K>::output("psi_r", "rad", "Reference yaw tracked", |m| m.reference.yaw));
-        v.extend(output_axes!(
-            V<K>,
-            ["phi_d", "theta_d", "psi_d"],
-            "rad",
-            "Desired Euler angles from the position loop (before the command filter)",
-            command.diagnostics.euler_desired
-        ));
-        v.extend(output_axes!(
-            V<K>,
-            ["u_x", "u_y", "u_z"],
-            "m/s2",
-            "Virtual acceleration of the position loop (eq. 14, world NED)",
-            command.diagnostics.u_position_world
-        ));
-        v.extend(output_axes!(
-            V<K>,
-            ["s_x", "s_y", "s_z"],
-            "m/s",
-            "Position-loop sliding variables (eq. 9; 0 for PID)",
-            command.diagnostics.s_position
-        ));
-        v.extend(output_axes!(
-            V<K>,
-            ["s_phi", "s_theta", "s_psi"],
-            "rad/s",
-            "Attitude-loop sliding variables (eq. 21; 0 for PID)",
-            command.diagnostics.s_attitude
-        ));
-        // Shared parameters.
-        v.push(
-            V::<K>::parameter(
-                "sample_period",
-                "s",
-                "Sample period of the control law and its fractional operators. Use a communication \
-                 step of at most this: a longer step holds the inputs over several samples (a delay of \
-                 up to one step), which destabilises the loop (README: stability limit); the FMU then \
-                 logs a warning once",
-                |m| m.sample_period,
-                |m, x| m.sample_period = x,
-            )
-            .range(1e-5, 0.1),
-        );
-        v.push(
-            V::<K>::integer_parameter(
-                "reference_mode",
-                "0 = built-in take-off to hover (paper 4.1), 1 = reference from the *_ref_in inputs",
-                |m| m.reference_mode,
-                |m, x| m.reference_mode = x,
-            )
-            .int_range(0, 1),
-        );
-        v.extend(per_axis!(
-            V<K>,
-            ["takeoff_x", "takeoff_y", "takeoff_z"],
-            "m",
-            "Hover position of the built-in reference (world NED; z = -1 is 1 m altitude)",
-            takeoff.target_position_world
-        ));
-        v.push(V::<K>::parameter(
-            "takeoff_yaw",
-            "rad",
-            "Hover yaw of the built-in reference",
-            |m| m.takeoff.target_yaw,
-            |m, x| m.takeoff.target_yaw = x,
-        ));
-        v.push(V::<K>::parameter(
-            "takeoff_start",
-            "s",
-            "Start time of the take-off",
-            |m| m.takeoff.start_time,
-            |m, x| m.takeoff.start_time = x,
-        ));
-        v.push(
-            V::<K>::parameter(
-                "takeoff_duration",
-                "s",
-                "Duration of the smooth (C3) take-off from the initial pose",
-                |m| m.takeoff.duration,
-                |m, x| m.takeoff.duration = x,
-            )
-            .min(1e-3),
-        );
-        v
+        variables! { Self;
+            // Inputs, named after the plant's outputs so that they wire up by name.
+            input (x, y, z): [Float64; 3] {
+                unit: "m", description: "Measured position of O (world NED)", value: measurement.position_world,
+            },
+            input (vx, vy, vz): [Float64; 3] {
+                unit: "m/s", description: "Measured velocity of O (world NED)", value: measurement.velocity_world,
+            },
+            input (phi, theta, psi): [Float64; 3] {
+                unit: "rad", description: "Measured ZYX Euler angles", value: measurement.euler,
+            },
+            input (p, q, r): [Float64; 3] {
+                unit: "rad/s", description: "Measured body rates (FRD)", value: measurement.omega_body,
+            },
+            input (F_cd_x, F_cd_y, F_cd_z): [Float64; 3] {
+                unit: "N",
+                description: "Coupling force F_cd of the arm (world NED), for the switching gain",
+                value: disturbance.f_cd_world,
+            },
+            input (tau_cd_x, tau_cd_y, tau_cd_z): [Float64; 3] {
+                unit: "N.m",
+                description: "Coupling torque tau_cd of the arm (body FRD), for the switching gain",
+                value: disturbance.tau_cd_body,
+            },
+            input (x_ref_in, y_ref_in, z_ref_in): [Float64; 3] {
+                unit: "m",
+                description: "External reference position (world NED; reference_mode = 1)",
+                value: external_reference.position,
+            },
+            input (vx_ref_in, vy_ref_in, vz_ref_in): [Float64; 3] {
+                unit: "m/s",
+                description: "External reference velocity (reference_mode = 1)",
+                value: external_reference.velocity,
+            },
+            input (ax_ref_in, ay_ref_in, az_ref_in): [Float64; 3] {
+                unit: "m/s2",
+                description: "External reference acceleration (reference_mode = 1)",
+                value: external_reference.acceleration,
+            },
+            input psi_ref_in: Float64 {
+                unit: "rad", description: "External reference yaw (reference_mode = 1)", value: external_reference.yaw,
+            },
+            // Command outputs, named after the plant's inputs.
+            output F: Float64 { unit: "N", description: "Total thrust command", value: command.thrust },
+            output (tau_x, tau_y, tau_z): [Float64; 3] {
+                unit: "N.m", description: "Body torque command (FRD)", value: command.torque_body,
+            },
+            // Diagnostics.
+            output (x_r, y_r, z_r): [Float64; 3] {
+                unit: "m", description: "Reference position tracked (world NED)", value: reference.position,
+            },
+            output psi_r: Float64 { unit: "rad", description: "Reference yaw tracked", value: reference.yaw },
+            output (phi_d, theta_d, psi_d): [Float64; 3] {
+                unit: "rad",
+                description: "Desired Euler angles from the position loop (before the command filter)",
+                value: command.diagnostics.euler_desired,
+            },
+            output (u_x, u_y, u_z): [Float64; 3] {
+                unit: "m/s2",
+                description: "Virtual acceleration of the position loop (eq. 14, world NED)",
+                value: command.diagnostics.u_position_world,
+            },
+            output (s_x, s_y, s_z): [Float64; 3] {
+                unit: "m/s",
+                description: "Position-loop sliding variables (eq. 9; 0 for PID)",
+                value: command.diagnostics.s_position,
+            },
+            output (s_phi, s_theta, s_psi): [Float64; 3] {
+                unit: "rad/s",
+                description: "Attitude-loop sliding variables (eq. 21; 0 for PID)",
+                value: command.diagnostics.s_attitude,
+            },
+            // Shared parameters.
+            parameter sample_period: Float64 {
+                unit: "s", min: 1e-5, max: 0.1,
+                description: "Sample period of the control law and its fractional operators. Use a communication \
+                              step of at most this: a longer step holds the inputs over several samples (a delay of \
+                              up to one step), which destabilises the loop (README: stability limit); the FMU then \
+                              logs a warning once",
+                value: sample_period,
+            },
+            parameter reference_mode: Int32 {
+                min: 0, max: 1,
+                description: "0 = built-in take-off to hover (paper 4.1), 1 = reference from the *_ref_in inputs",
+                value: reference_mode,
+            },
+            parameter (takeoff_x, takeoff_y, takeoff_z): [Float64; 3] {
+                unit: "m",
+                description: "Hover position of the built-in reference (world NED; z = -1 is 1 m altitude)",
+                value: takeoff.target_position_world,
+            },
+            parameter takeoff_yaw: Float64 {
+                unit: "rad", description: "Hover yaw of the built-in reference", value: takeoff.target_yaw,
+            },
+            parameter takeoff_start: Float64 { unit: "s", description: "Start time of the take-off", value: takeoff.start_time },
+            parameter takeoff_duration: Float64 {
+                unit: "s", min: 1e-3,
+                description: "Duration of the smooth (C3) take-off from the initial pose",
+                value: takeoff.duration,
+            },
+        }
     }
 
     /// Runs the law at every sample instant in `[t, t + h)`.
@@ -416,21 +325,21 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
     }
 }
 
-/// The paper's FOFTSMC (eqs. 9-14, 21-23).
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
-pub struct FoftsmcKind {
-    pub params: FoftsmcParams,
-}
-
-/// FTSMC: the integer-order limit of FOFTSMC (gamma1 = 1, gamma2 = 0), same gains.
+/// The sliding-mode laws: the paper's FOFTSMC (eqs. 9-14, 21-23) with `FRACTIONAL`, and FTSMC,
+/// its integer-order limit (gamma1 = 1, gamma2 = 0) with the same gains, without.
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct FtsmcKind {
+pub struct SlidingModeKind<const FRACTIONAL: bool> {
     pub params: FoftsmcParams,
 }
 
-impl Default for FtsmcKind {
+/// The paper's FOFTSMC (eqs. 9-14, 21-23).
+pub type FoftsmcKind = SlidingModeKind<true>;
+/// FTSMC: the integer-order limit of FOFTSMC (gamma1 = 1, gamma2 = 0), same gains.
+pub type FtsmcKind = SlidingModeKind<false>;
+
+impl<const FRACTIONAL: bool> Default for SlidingModeKind<FRACTIONAL> {
     fn default() -> Self {
-        Self { params: FoftsmcParams::ftsmc() }
+        Self { params: if FRACTIONAL { FoftsmcParams::default() } else { FoftsmcParams::ftsmc() } }
     }
 }
 
@@ -441,87 +350,193 @@ pub struct PidKind {
 }
 
 /// Allocation parameters (mass, gravity, limits), shared by all three laws.
-macro_rules! allocation_variables {
-    ($v:ty, $($path:ident).+) => {{
-        type A = $v;
-        [
-            A::parameter("mass", "kg", "Total mass m_UAM used by the controller", |m| m.$($path).+.mass, |m, x| m.$($path).+.mass = x).min(1e-6),
-            A::parameter("gravity", "m/s2", "Gravity used by the controller", |m| m.$($path).+.gravity, |m, x| m.$($path).+.gravity = x).min(0.0),
-            A::parameter("tilt_max", "rad", "Tilt limit of the thrust direction", |m| m.$($path).+.tilt_max, |m, x| m.$($path).+.tilt_max = x).range(1e-3, 1.5),
-            A::parameter("thrust_min", "N", "Lower thrust limit", |m| m.$($path).+.thrust_min, |m, x| m.$($path).+.thrust_min = x).min(0.0),
-            A::parameter("thrust_max", "N", "Upper thrust limit", |m| m.$($path).+.thrust_max, |m, x| m.$($path).+.thrust_max = x).min(0.0),
-        ]
-    }};
+fn allocation_variables<K: ControllerKind>() -> Vec<Variable<ControllerFmu<K>>> {
+    variables! { ControllerFmu<K>;
+        parameter mass: Float64 {
+            unit: "kg", min: 1e-6, description: "Total mass m_UAM used by the controller",
+            get: |m| m.kind.allocation().mass, set: |m, x| m.kind.allocation_mut().mass = x,
+        },
+        parameter gravity: Float64 {
+            unit: "m/s2", min: 0.0, description: "Gravity used by the controller",
+            get: |m| m.kind.allocation().gravity, set: |m, x| m.kind.allocation_mut().gravity = x,
+        },
+        parameter tilt_max: Float64 {
+            unit: "rad", min: 1e-3, max: 1.5, description: "Tilt limit of the thrust direction",
+            get: |m| m.kind.allocation().tilt_max, set: |m, x| m.kind.allocation_mut().tilt_max = x,
+        },
+        parameter thrust_min: Float64 {
+            unit: "N", min: 0.0, description: "Lower thrust limit",
+            get: |m| m.kind.allocation().thrust_min, set: |m, x| m.kind.allocation_mut().thrust_min = x,
+        },
+        parameter thrust_max: Float64 {
+            unit: "N", min: 0.0, description: "Upper thrust limit",
+            get: |m| m.kind.allocation().thrust_max, set: |m, x| m.kind.allocation_mut().thrust_max = x,
+        },
+    }
 }
 
-/// The gains of the sliding-mode laws as variables; `fractional` adds the four orders.
-macro_rules! sliding_mode_gains {
-    ($v:ty, $fractional:expr) => {{
-        type V = $v;
-        let mut v: Vec<V> = Vec::new();
-        if $fractional {
-            v.push(V::parameter("gamma_p1", "", "Position loop order gamma_p1 of D^gamma1 (eq. 11-12)", |m| m.kind.params.position.gamma1, |m, x| m.kind.params.position.gamma1 = x).range(0.0, 1.0));
-            v.push(V::parameter("gamma_p2", "", "Position loop order gamma_p2 of I^gamma2 (eq. 9)", |m| m.kind.params.position.gamma2, |m, x| m.kind.params.position.gamma2 = x).range(0.0, 1.0));
-            v.push(V::parameter("gamma_a1", "", "Attitude loop order gamma_a1 (eq. 21-23)", |m| m.kind.params.attitude.gamma1, |m, x| m.kind.params.attitude.gamma1 = x).range(0.0, 1.0));
-            v.push(V::parameter("gamma_a2", "", "Attitude loop order gamma_a2 (eq. 21)", |m| m.kind.params.attitude.gamma2, |m, x| m.kind.params.attitude.gamma2 = x).range(0.0, 1.0));
-        }
-        v.extend(per_axis!(V, ["c1_x", "c1_y", "c1_z"], "", "Position surface gain c1 (eq. 9)", kind.params.position.c1));
-        v.extend(per_axis!(V, ["c2_x", "c2_y", "c2_z"], "", "Position surface gain c2 (eq. 9)", kind.params.position.c2));
-        v.extend(per_axis!(V, ["h1_x", "h1_y", "h1_z"], "m/s2", "Position reaching gain h1 (eq. 13)", kind.params.position.h1));
-        v.extend(per_axis!(V, ["h2_x", "h2_y", "h2_z"], "1/s", "Position reaching gain h2 (eq. 13)", kind.params.position.h2));
-        v.extend(per_axis!(V, ["rho0_x", "rho0_y", "rho0_z"], "m/s2", "Constant part of the position switching gain rho (eq. 13)", kind.params.position.rho_constant));
-        v.push(V::parameter("D_p", "", "Position exponent D of sig^D(e) (eq. 9)", |m| m.kind.params.position.d_exp, |m, x| m.kind.params.position.d_exp = x).min(1e-6));
-        v.push(V::parameter("I_p", "", "Position exponent I of |e|^I (eq. 9)", |m| m.kind.params.position.i_exp, |m, x| m.kind.params.position.i_exp = x).min(1e-6));
-        v.push(V::parameter("boundary_layer_p", "m/s", "Position boundary layer of sat(S) (0 = sign, the paper)", |m| m.kind.params.position.boundary_layer, |m, x| m.kind.params.position.boundary_layer = x).min(0.0));
-        v.extend(per_axis!(V, ["c1_phi", "c1_theta", "c1_psi"], "", "Attitude surface gain c1 (eq. 21)", kind.params.attitude.c1));
-        v.extend(per_axis!(V, ["c2_phi", "c2_theta", "c2_psi"], "", "Attitude surface gain c2 (eq. 21)", kind.params.attitude.c2));
-        v.extend(per_axis!(V, ["h1_phi", "h1_theta", "h1_psi"], "rad/s2", "Attitude reaching gain h1 (eq. 23)", kind.params.attitude.h1));
-        v.extend(per_axis!(V, ["h2_phi", "h2_theta", "h2_psi"], "1/s", "Attitude reaching gain h2 (eq. 23)", kind.params.attitude.h2));
-        v.extend(per_axis!(V, ["rho0_phi", "rho0_theta", "rho0_psi"], "rad/s2", "Constant part of the attitude switching gain rho (eq. 23)", kind.params.attitude.rho_constant));
-        v.push(V::parameter("D_a", "", "Attitude exponent D (eq. 21)", |m| m.kind.params.attitude.d_exp, |m, x| m.kind.params.attitude.d_exp = x).min(1e-6));
-        v.push(V::parameter("I_a", "", "Attitude exponent I (eq. 21)", |m| m.kind.params.attitude.i_exp, |m, x| m.kind.params.attitude.i_exp = x).min(1e-6));
-        v.push(V::parameter("boundary_layer_a", "rad/s", "Attitude boundary layer of sat(S) (0 = sign, the paper)", |m| m.kind.params.attitude.boundary_layer, |m, x| m.kind.params.attitude.boundary_layer = x).min(0.0));
-        v.push(V::integer_parameter("surface_reading", "Reading of eq. (9)/(21): 0 = sign(e) outside the integral (as printed), 1 = inside (default, see README)", |m| match m.kind.params.surface_reading { SurfaceReading::SignOutside => 0, SurfaceReading::SignInside => 1 }, |m, x| m.kind.params.surface_reading = if x == 0 { SurfaceReading::SignOutside } else { SurfaceReading::SignInside }).int_range(0, 1));
-        v.push(V::integer_parameter("t2_reading", "Reading of T2 in eq. (12)/(23): 0 = as printed, 1 = exact derivative of the surface term (default)", |m| match m.kind.params.t2_reading { T2Reading::AsPrinted => 0, T2Reading::ExactDerivative => 1 }, |m, x| m.kind.params.t2_reading = if x == 0 { T2Reading::AsPrinted } else { T2Reading::ExactDerivative }).int_range(0, 1));
-        v.push(V::integer_parameter("rho_source", "Switching gain rho: 0 = from the F_cd/tau_cd inputs (low-passed), 1 = constant rho0_*", |m| match m.kind.params.rho_source { RhoSource::Disturbance => 0, RhoSource::Constant => 1 }, |m, x| m.kind.params.rho_source = if x == 0 { RhoSource::Disturbance } else { RhoSource::Constant }).int_range(0, 1));
-        v.push(V::parameter("rho_scale", "", "Factor on the measured disturbance in rho", |m| m.kind.params.rho_scale, |m, x| m.kind.params.rho_scale = x).min(0.0));
-        v.push(V::parameter("disturbance_filter_tau", "s", "Low-pass time constant on F_cd/tau_cd before they become rho (0 = none)", |m| m.kind.params.disturbance_filter_time_constant, |m, x| m.kind.params.disturbance_filter_time_constant = x).min(0.0));
-        v.extend(per_axis!(V, ["J_xx", "J_yy", "J_zz"], "kg.m2", "UAV inertia diagonal used by the controller", kind.params.inertia_body));
-        v.push(V::parameter("command_filter_omega", "rad/s", "Natural frequency of the attitude command filter", |m| m.kind.params.command_filter.natural_frequency, |m, x| m.kind.params.command_filter.natural_frequency = x).min(1e-3));
-        v.push(V::parameter("command_filter_zeta", "", "Damping ratio of the attitude command filter", |m| m.kind.params.command_filter.damping, |m, x| m.kind.params.command_filter.damping = x).min(1e-3));
-        v.extend(allocation_variables!(V, kind.params.allocation));
-        v
-    }};
-}
-
-impl ControllerKind for FoftsmcKind {
+impl<const FRACTIONAL: bool> ControllerKind for SlidingModeKind<FRACTIONAL> {
     type Law = Foftsmc;
-    const IDENTIFIER: &'static str = "Foftsmc";
-    const DESCRIPTION: &'static str =
-        "Fractional-order fast terminal sliding mode controller (Zheng et al., eqs. 9-23) for the aerial manipulator";
+    const IDENTIFIER: &'static str = if FRACTIONAL { "Foftsmc" } else { "Ftsmc" };
+    const DESCRIPTION: &'static str = if FRACTIONAL {
+        "Fractional-order fast terminal sliding mode controller (Zheng et al., eqs. 9-23) for the aerial manipulator"
+    } else {
+        "Fast terminal sliding mode controller: the integer-order limit (gamma1 = 1, gamma2 = 0) of Foftsmc, same gains"
+    };
     fn build(&self, h: f64) -> Result<Foftsmc, String> {
         Foftsmc::new(self.params, h)
-    }
-    fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
-        sliding_mode_gains!(Variable<ControllerFmu<FoftsmcKind>>, true)
     }
     fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
         law.built_from(&self.params, h)
     }
-}
+    fn allocation(&self) -> &AllocationParams {
+        &self.params.allocation
+    }
+    fn allocation_mut(&mut self) -> &mut AllocationParams {
+        &mut self.params.allocation
+    }
 
-impl ControllerKind for FtsmcKind {
-    type Law = Foftsmc;
-    const IDENTIFIER: &'static str = "Ftsmc";
-    const DESCRIPTION: &'static str = "Fast terminal sliding mode controller: the integer-order limit (gamma1 = 1, gamma2 = 0) of Foftsmc, same gains";
-    fn build(&self, h: f64) -> Result<Foftsmc, String> {
-        Foftsmc::new(self.params, h)
-    }
+    /// The gains; FOFTSMC adds the four fractional orders in front.
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
-        sliding_mode_gains!(Variable<ControllerFmu<FtsmcKind>>, false)
-    }
-    fn built_from(&self, law: &Foftsmc, h: f64) -> bool {
-        law.built_from(&self.params, h)
+        let orders = if !FRACTIONAL {
+            Vec::new()
+        } else {
+            variables! { ControllerFmu<Self>;
+                parameter gamma_p1: Float64 {
+                    unit: "", min: 0.0, max: 1.0,
+                    description: "Position loop order gamma_p1 of D^gamma1 (eq. 11-12)",
+                    value: kind.params.position.gamma1,
+                },
+                parameter gamma_p2: Float64 {
+                    unit: "", min: 0.0, max: 1.0,
+                    description: "Position loop order gamma_p2 of I^gamma2 (eq. 9)",
+                    value: kind.params.position.gamma2,
+                },
+                parameter gamma_a1: Float64 {
+                    unit: "", min: 0.0, max: 1.0,
+                    description: "Attitude loop order gamma_a1 (eq. 21-23)",
+                    value: kind.params.attitude.gamma1,
+                },
+                parameter gamma_a2: Float64 {
+                    unit: "", min: 0.0, max: 1.0,
+                    description: "Attitude loop order gamma_a2 (eq. 21)",
+                    value: kind.params.attitude.gamma2,
+                },
+            }
+        };
+        let gains = variables! { ControllerFmu<Self>;
+            parameter (c1_x, c1_y, c1_z): [Float64; 3] {
+                unit: "", description: "Position surface gain c1 (eq. 9)", value: kind.params.position.c1,
+            },
+            parameter (c2_x, c2_y, c2_z): [Float64; 3] {
+                unit: "", description: "Position surface gain c2 (eq. 9)", value: kind.params.position.c2,
+            },
+            parameter (h1_x, h1_y, h1_z): [Float64; 3] {
+                unit: "m/s2", description: "Position reaching gain h1 (eq. 13)", value: kind.params.position.h1,
+            },
+            parameter (h2_x, h2_y, h2_z): [Float64; 3] {
+                unit: "1/s", description: "Position reaching gain h2 (eq. 13)", value: kind.params.position.h2,
+            },
+            parameter (rho0_x, rho0_y, rho0_z): [Float64; 3] {
+                unit: "m/s2",
+                description: "Constant part of the position switching gain rho (eq. 13)",
+                value: kind.params.position.rho_constant,
+            },
+            parameter D_p: Float64 {
+                unit: "", min: 1e-6, description: "Position exponent D of sig^D(e) (eq. 9)", value: kind.params.position.d_exp,
+            },
+            parameter I_p: Float64 {
+                unit: "", min: 1e-6, description: "Position exponent I of |e|^I (eq. 9)", value: kind.params.position.i_exp,
+            },
+            parameter boundary_layer_p: Float64 {
+                unit: "m/s", min: 0.0,
+                description: "Position boundary layer of sat(S) (0 = sign, the paper)",
+                value: kind.params.position.boundary_layer,
+            },
+            parameter (c1_phi, c1_theta, c1_psi): [Float64; 3] {
+                unit: "", description: "Attitude surface gain c1 (eq. 21)", value: kind.params.attitude.c1,
+            },
+            parameter (c2_phi, c2_theta, c2_psi): [Float64; 3] {
+                unit: "", description: "Attitude surface gain c2 (eq. 21)", value: kind.params.attitude.c2,
+            },
+            parameter (h1_phi, h1_theta, h1_psi): [Float64; 3] {
+                unit: "rad/s2", description: "Attitude reaching gain h1 (eq. 23)", value: kind.params.attitude.h1,
+            },
+            parameter (h2_phi, h2_theta, h2_psi): [Float64; 3] {
+                unit: "1/s", description: "Attitude reaching gain h2 (eq. 23)", value: kind.params.attitude.h2,
+            },
+            parameter (rho0_phi, rho0_theta, rho0_psi): [Float64; 3] {
+                unit: "rad/s2",
+                description: "Constant part of the attitude switching gain rho (eq. 23)",
+                value: kind.params.attitude.rho_constant,
+            },
+            parameter D_a: Float64 {
+                unit: "", min: 1e-6, description: "Attitude exponent D (eq. 21)", value: kind.params.attitude.d_exp,
+            },
+            parameter I_a: Float64 {
+                unit: "", min: 1e-6, description: "Attitude exponent I (eq. 21)", value: kind.params.attitude.i_exp,
+            },
+            parameter boundary_layer_a: Float64 {
+                unit: "rad/s", min: 0.0,
+                description: "Attitude boundary layer of sat(S) (0 = sign, the paper)",
+                value: kind.params.attitude.boundary_layer,
+            },
+            parameter surface_reading: Int32 {
+                min: 0, max: 1,
+                description: "Reading of eq. (9)/(21): 0 = sign(e) outside the integral (as printed), 1 = inside \
+                              (default, see README)",
+                get: |m| match m.kind.params.surface_reading {
+                    SurfaceReading::SignOutside => 0,
+                    SurfaceReading::SignInside => 1,
+                },
+                set: |m, x| {
+                    m.kind.params.surface_reading = if x == 0 { SurfaceReading::SignOutside } else { SurfaceReading::SignInside }
+                },
+            },
+            parameter t2_reading: Int32 {
+                min: 0, max: 1,
+                description: "Reading of T2 in eq. (12)/(23): 0 = as printed, 1 = exact derivative of the surface \
+                              term (default)",
+                get: |m| match m.kind.params.t2_reading {
+                    T2Reading::AsPrinted => 0,
+                    T2Reading::ExactDerivative => 1,
+                },
+                set: |m, x| {
+                    m.kind.params.t2_reading = if x == 0 { T2Reading::AsPrinted } else { T2Reading::ExactDerivative }
+                },
+            },
+            parameter rho_source: Int32 {
+                min: 0, max: 1,
+                description: "Switching gain rho: 0 = from the F_cd/tau_cd inputs (low-passed), 1 = constant rho0_*",
+                get: |m| match m.kind.params.rho_source {
+                    RhoSource::Disturbance => 0,
+                    RhoSource::Constant => 1,
+                },
+                set: |m, x| m.kind.params.rho_source = if x == 0 { RhoSource::Disturbance } else { RhoSource::Constant },
+            },
+            parameter rho_scale: Float64 {
+                unit: "", min: 0.0, description: "Factor on the measured disturbance in rho", value: kind.params.rho_scale,
+            },
+            parameter disturbance_filter_tau: Float64 {
+                unit: "s", min: 0.0,
+                description: "Low-pass time constant on F_cd/tau_cd before they become rho (0 = none)",
+                value: kind.params.disturbance_filter_time_constant,
+            },
+            parameter (J_xx, J_yy, J_zz): [Float64; 3] {
+                unit: "kg.m2", description: "UAV inertia diagonal used by the controller", value: kind.params.inertia_body,
+            },
+            parameter command_filter_omega: Float64 {
+                unit: "rad/s", min: 1e-3,
+                description: "Natural frequency of the attitude command filter",
+                value: kind.params.command_filter.natural_frequency,
+            },
+            parameter command_filter_zeta: Float64 {
+                unit: "", min: 1e-3,
+                description: "Damping ratio of the attitude command filter",
+                value: kind.params.command_filter.damping,
+            },
+        };
+        [orders, gains, allocation_variables()].concat()
     }
 }
 
@@ -536,49 +551,55 @@ impl ControllerKind for PidKind {
     fn built_from(&self, law: &Pid, h: f64) -> bool {
         *law.params() == self.params && law.sample_period() == h
     }
+    fn allocation(&self) -> &AllocationParams {
+        &self.params.allocation
+    }
+    fn allocation_mut(&mut self) -> &mut AllocationParams {
+        &mut self.params.allocation
+    }
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
-        type V = Variable<ControllerFmu<PidKind>>;
-        let mut v: Vec<V> = Vec::new();
-        v.extend(per_axis!(V, ["kp_x", "kp_y", "kp_z"], "1/s", "Position P gain", kind.params.kp_position));
-        v.extend(per_axis!(V, ["kp_vx", "kp_vy", "kp_vz"], "1/s", "Velocity P gain", kind.params.kp_velocity));
-        v.extend(per_axis!(V, ["ki_vx", "ki_vy", "ki_vz"], "1/s2", "Velocity I gain", kind.params.ki_velocity));
-        v.extend(per_axis!(V, ["kd_vx", "kd_vy", "kd_vz"], "", "Velocity D gain", kind.params.kd_velocity));
-        v.extend(per_axis!(
-            V,
-            ["v_int_limit_x", "v_int_limit_y", "v_int_limit_z"],
-            "m/s2",
-            "Anti-windup limit of the velocity integral",
-            kind.params.velocity_integral_limit
-        ));
-        v.extend(per_axis!(V, ["kp_phi", "kp_theta", "kp_psi"], "1/s", "Attitude P gain", kind.params.kp_attitude));
-        v.extend(per_axis!(
-            V,
-            ["kp_p", "kp_q", "kp_r"],
-            "N.m.s",
-            "Rate P gain (torque per rad/s)",
-            kind.params.kp_rate
-        ));
-        v.extend(per_axis!(V, ["ki_p", "ki_q", "ki_r"], "N.m", "Rate I gain (torque per rad)", kind.params.ki_rate));
-        v.extend(per_axis!(V, ["kd_p", "kd_q", "kd_r"], "", "Rate D gain (torque per rad/s2)", kind.params.kd_rate));
-        v.extend(per_axis!(
-            V,
-            ["rate_int_limit_p", "rate_int_limit_q", "rate_int_limit_r"],
-            "N.m",
-            "Anti-windup limit of the rate integral",
-            kind.params.rate_integral_limit
-        ));
-        v.push(
-            V::parameter(
-                "d_filter_tau",
-                "s",
-                "Time constant of the low-pass on every D term",
-                |m| m.kind.params.d_filter_time_constant,
-                |m, x| m.kind.params.d_filter_time_constant = x,
-            )
-            .min(0.0),
-        );
-        v.extend(allocation_variables!(V, kind.params.allocation));
-        v
+        let gains = variables! { ControllerFmu<Self>;
+            parameter (kp_x, kp_y, kp_z): [Float64; 3] {
+                unit: "1/s", description: "Position P gain", value: kind.params.kp_position,
+            },
+            parameter (kp_vx, kp_vy, kp_vz): [Float64; 3] {
+                unit: "1/s", description: "Velocity P gain", value: kind.params.kp_velocity,
+            },
+            parameter (ki_vx, ki_vy, ki_vz): [Float64; 3] {
+                unit: "1/s2", description: "Velocity I gain", value: kind.params.ki_velocity,
+            },
+            parameter (kd_vx, kd_vy, kd_vz): [Float64; 3] {
+                unit: "", description: "Velocity D gain", value: kind.params.kd_velocity,
+            },
+            parameter (v_int_limit_x, v_int_limit_y, v_int_limit_z): [Float64; 3] {
+                unit: "m/s2",
+                description: "Anti-windup limit of the velocity integral",
+                value: kind.params.velocity_integral_limit,
+            },
+            parameter (kp_phi, kp_theta, kp_psi): [Float64; 3] {
+                unit: "1/s", description: "Attitude P gain", value: kind.params.kp_attitude,
+            },
+            parameter (kp_p, kp_q, kp_r): [Float64; 3] {
+                unit: "N.m.s", description: "Rate P gain (torque per rad/s)", value: kind.params.kp_rate,
+            },
+            parameter (ki_p, ki_q, ki_r): [Float64; 3] {
+                unit: "N.m", description: "Rate I gain (torque per rad)", value: kind.params.ki_rate,
+            },
+            parameter (kd_p, kd_q, kd_r): [Float64; 3] {
+                unit: "", description: "Rate D gain (torque per rad/s2)", value: kind.params.kd_rate,
+            },
+            parameter (rate_int_limit_p, rate_int_limit_q, rate_int_limit_r): [Float64; 3] {
+                unit: "N.m",
+                description: "Anti-windup limit of the rate integral",
+                value: kind.params.rate_integral_limit,
+            },
+            parameter d_filter_tau: Float64 {
+                unit: "s", min: 0.0,
+                description: "Time constant of the low-pass on every D term",
+                value: kind.params.d_filter_time_constant,
+            },
+        };
+        [gains, allocation_variables()].concat()
     }
 }
 

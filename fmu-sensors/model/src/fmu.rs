@@ -154,8 +154,6 @@ fn not_initialized() -> ModelError {
     ModelError::new("internal error: Sensors used before exitInitializationMode")
 }
 
-type V = Variable<Sensors>;
-
 impl Model for Sensors {
     fn info() -> ModelInfo {
         ModelInfo {
@@ -169,7 +167,7 @@ impl Model for Sensors {
         }
     }
 
-    fn variables() -> Vec<V> {
+    fn variables() -> Vec<Variable<Self>> {
         variables! { Sensors;
             // Per axis: the input `NAME_true` and the output `NAME`.
             for ($group, $axis, $name, $unit, $what) in [
