@@ -37,6 +37,26 @@
 //! An array `KIND (NAME0, NAME1, ..): [TYPE; N] { FIELDS }` declares N variables with the same
 //! fields; its `value: PLACE` gives element i the place `PLACE[i]`.
 //!
+//! Mistakes are compile errors that name the variable: a missing `description:`, a Float64
+//! without `unit:`, a field given twice (so a unit cannot stand in a description's place), an
+//! unknown field, a setter on an output, `depends_on` off an output, `tunable` off a parameter:
+//! ```compile_fail
+//! # struct M { x: f64 }
+//! let _ = fmi_core::variables! { M; parameter x: Float64 { description: "no unit", value: x } };
+//! ```
+//! ```compile_fail
+//! # struct M { x: f64 }
+//! let _ = fmi_core::variables! { M; parameter x: Float64 { unit: "m", unit: "Position", value: x } };
+//! ```
+//! ```compile_fail
+//! # struct M { x: f64 }
+//! let _ = fmi_core::variables! { M; output x: Float64 { unit: "m", description: "X", get: |m| m.x, set: |m, v| m.x = v } };
+//! ```
+//! ```compile_fail
+//! # struct M { x: f64 }
+//! let _ = fmi_core::variables! { M; input x: Float64 { unit: "m", description: "X", value: x, tunable: true } };
+//! ```
+//!
 //! A family `for ($a, $b) in [(A1, B1), (A2, B2)] { DECLARATIONS }` (or `for ($j) in [1, 2]`)
 //! repeats its declarations once per tuple, with `$a`, `$b` replaced by its elements; families
 //! nest. Declarations are separated by commas; the table is in declaration order (the value
@@ -401,4 +421,138 @@ macro_rules! __variable_setter {
             "variables!: `", stringify!($name), "`: an ", stringify!($kind), " is not settable (no `set:`)"
         ))
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Accessor, Causality, Variability, Variable};
+
+    #[derive(Default)]
+    struct Toy {
+        gain: f64,
+        matrix: [[f64; 2]; 2],
+        links: [[f64; 3]; 2],
+        count: i32,
+        on: bool,
+        u: f64,
+        y: [f64; 3],
+        locked: bool,
+    }
+
+    fn locked(m: &Toy) -> Option<String> {
+        m.locked.then(|| "locked".to_string())
+    }
+
+    fn table() -> Vec<Variable<Toy>> {
+        variables! { Toy;
+            parameter gain: Float64 { unit: "1/s", min: 0.0, max: 2.0, tunable_while: locked, description: "Gain", value: gain },
+            parameter "matrix_xy": Float64 {
+                unit: "",
+                description: "Off-diagonal entry (sets both)",
+                get: |m| m.matrix[0][1],
+                set: |m, v| {
+                    m.matrix[0][1] = v;
+                    m.matrix[1][0] = v;
+                },
+            },
+            for ($j) in [1, 2] {
+                for ($i, $x) in [(0, "x"), (1, "y"), (2, "z")] {
+                    parameter ["link", $j, "_", $x]: Float64 {
+                        unit: "m", description: concat!("Link ", $j, ", ", $x), value: links[$j - 1][$i],
+                    },
+                },
+            },
+            parameter count: Int32 { min: 1, description: "Count", tunable: true, value: count },
+            input on: Boolean { description: "Switch", value: on },
+            input u: Float64 { unit: "V", description: "Input", value: u },
+            output (y_a, y_b, y_c): [Float64; 3] { unit: "V", description: "Outputs", depends_on: ["u"], value: y },
+            output n: Int32 { description: "Count out", get: |m| 2 * m.count },
+            local sum: Float64 { unit: "V", description: "Sum", get: |m| m.y.iter().sum() },
+        }
+    }
+
+    #[test]
+    fn names_order_and_kinds() {
+        let vars = table();
+        let names: Vec<_> = vars.iter().map(|v| v.name).collect();
+        assert_eq!(
+            names,
+            [
+                "gain",
+                "matrix_xy",
+                "link1_x",
+                "link1_y",
+                "link1_z",
+                "link2_x",
+                "link2_y",
+                "link2_z",
+                "count",
+                "on",
+                "u",
+                "y_a",
+                "y_b",
+                "y_c",
+                "n",
+                "sum"
+            ]
+        );
+        assert_eq!(vars[3].description, "Link 1, y");
+        let kinds: Vec<_> = vars.iter().map(|v| (v.causality, v.variability)).collect();
+        assert_eq!(kinds[0], (Causality::Parameter, Variability::Tunable));
+        assert_eq!(kinds[1], (Causality::Parameter, Variability::Fixed));
+        assert_eq!(kinds[8], (Causality::Parameter, Variability::Tunable));
+        assert_eq!(kinds[9], (Causality::Input, Variability::Discrete));
+        assert_eq!(kinds[10], (Causality::Input, Variability::Continuous));
+        assert_eq!(kinds[11], (Causality::Output, Variability::Continuous));
+        assert_eq!(kinds[14], (Causality::Output, Variability::Discrete));
+        assert_eq!(kinds[15], (Causality::Local, Variability::Continuous));
+        assert!(vars[0].tunable_guard.is_some() && vars[8].tunable_guard.is_none());
+        assert_eq!(vars[12].depends_on, ["u"]);
+        assert!(vars[10].depends_on.is_empty());
+        assert!(vars.iter().map(|v| v.is_settable()).eq([true; 11].into_iter().chain([false; 5])));
+    }
+
+    #[test]
+    fn accessors_read_and_write_their_places() {
+        let vars = table();
+        let mut toy = Toy::default();
+        for (k, v) in vars.iter().enumerate() {
+            match v.accessor {
+                Accessor::Float64 { set: Some(set), get, .. } => {
+                    set(&mut toy, k as f64);
+                    assert_eq!(get(&toy), k as f64, "{}", v.name);
+                }
+                Accessor::Int32 { set: Some(set), get, .. } => {
+                    set(&mut toy, 7);
+                    assert_eq!(get(&toy), 7);
+                }
+                Accessor::Boolean { set: Some(set), get } => {
+                    set(&mut toy, true);
+                    assert!(get(&toy));
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(toy.matrix, [[0.0, 1.0], [1.0, 0.0]]);
+        assert_eq!(toy.links, [[2.0, 3.0, 4.0], [5.0, 6.0, 7.0]]);
+        toy.y = [1.0, 2.0, 4.0];
+        let read: Vec<f64> = vars[11..]
+            .iter()
+            .filter_map(|v| match v.accessor {
+                Accessor::Float64 { get, .. } => Some(get(&toy)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(read, [1.0, 2.0, 4.0, 7.0]);
+        toy.locked = true;
+        assert_eq!((vars[0].tunable_guard.unwrap())(&toy).as_deref(), Some("locked"));
+        match vars[0].accessor {
+            Accessor::Float64 { unit, min, max, .. } => assert_eq!((unit, min, max), ("1/s", Some(0.0), Some(2.0))),
+            _ => unreachable!(),
+        }
+        match vars[8].accessor {
+            Accessor::Int32 { min, max, .. } => assert_eq!((min, max), (Some(1), None)),
+            _ => unreachable!(),
+        }
+    }
 }
