@@ -551,6 +551,28 @@ mod tests {
     use super::*;
     use fmi_core::{Accessor, Causality};
 
+    /// Every inertia variable moves its entry and, off the diagonal, the mirror entry with it.
+    #[test]
+    fn inertia_variables_keep_the_matrices_symmetric() {
+        let default = AerialManipulatorFmu::default();
+        let mut m = default.clone();
+        let mut count = 0;
+        for v in AerialManipulatorFmu::variables() {
+            if let (true, Accessor::Float64 { get, set: Some(set), .. }) =
+                (v.name.starts_with("J_b_") || v.name.contains("_I_"), v.accessor)
+            {
+                let moved = get(&m) + 0.01;
+                set(&mut m, moved);
+                count += 1;
+            }
+        }
+        assert_eq!(count, 6 * (1 + N_LINKS));
+        assert_eq!(m.params.base_inertia_body, default.params.base_inertia_body.add_scalar(0.01));
+        for (link, default) in m.params.links.iter().zip(&default.params.links) {
+            assert_eq!(link.inertia_com_link, default.inertia_com_link.add_scalar(0.01));
+        }
+    }
+
     /// `outputs_finite` sees every output: a NaN in any field of [`Outputs`] is reported, and
     /// exactly one output variable reads that field.
     #[test]
