@@ -425,61 +425,45 @@ impl<const FRACTIONAL: bool> ControllerKind for SlidingModeKind<FRACTIONAL> {
             }
         };
         let gains = variables! { ControllerFmu<Self>;
-            parameter (c1_x, c1_y, c1_z): [Float64; 3] {
-                unit: "", description: "Position surface gain c1 (eq. 9)", value: kind.params.position.c1,
-            },
-            parameter (c2_x, c2_y, c2_z): [Float64; 3] {
-                unit: "", description: "Position surface gain c2 (eq. 9)", value: kind.params.position.c2,
-            },
-            parameter (h1_x, h1_y, h1_z): [Float64; 3] {
-                unit: "m/s2", description: "Position reaching gain h1 (eq. 13)", value: kind.params.position.h1,
-            },
-            parameter (h2_x, h2_y, h2_z): [Float64; 3] {
-                unit: "1/s", description: "Position reaching gain h2 (eq. 13)", value: kind.params.position.h2,
-            },
-            parameter (rho0_x, rho0_y, rho0_z): [Float64; 3] {
-                unit: "m/s2",
-                description: "Constant part of the position switching gain rho (eq. 13)",
-                value: kind.params.position.rho_constant,
-            },
-            parameter D_p: Float64 {
-                unit: "", min: 1e-6, description: "Position exponent D of sig^D(e) (eq. 9)", value: kind.params.position.d_exp,
-            },
-            parameter I_p: Float64 {
-                unit: "", min: 1e-6, description: "Position exponent I of |e|^I (eq. 9)", value: kind.params.position.i_exp,
-            },
-            parameter boundary_layer_p: Float64 {
-                unit: "m/s", min: 0.0,
-                description: "Position boundary layer of sat(S) (0 = sign, the paper)",
-                value: kind.params.position.boundary_layer,
-            },
-            parameter (c1_phi, c1_theta, c1_psi): [Float64; 3] {
-                unit: "", description: "Attitude surface gain c1 (eq. 21)", value: kind.params.attitude.c1,
-            },
-            parameter (c2_phi, c2_theta, c2_psi): [Float64; 3] {
-                unit: "", description: "Attitude surface gain c2 (eq. 21)", value: kind.params.attitude.c2,
-            },
-            parameter (h1_phi, h1_theta, h1_psi): [Float64; 3] {
-                unit: "rad/s2", description: "Attitude reaching gain h1 (eq. 23)", value: kind.params.attitude.h1,
-            },
-            parameter (h2_phi, h2_theta, h2_psi): [Float64; 3] {
-                unit: "1/s", description: "Attitude reaching gain h2 (eq. 23)", value: kind.params.attitude.h2,
-            },
-            parameter (rho0_phi, rho0_theta, rho0_psi): [Float64; 3] {
-                unit: "rad/s2",
-                description: "Constant part of the attitude switching gain rho (eq. 23)",
-                value: kind.params.attitude.rho_constant,
-            },
-            parameter D_a: Float64 {
-                unit: "", min: 1e-6, description: "Attitude exponent D (eq. 21)", value: kind.params.attitude.d_exp,
-            },
-            parameter I_a: Float64 {
-                unit: "", min: 1e-6, description: "Attitude exponent I (eq. 21)", value: kind.params.attitude.i_exp,
-            },
-            parameter boundary_layer_a: Float64 {
-                unit: "rad/s", min: 0.0,
-                description: "Attitude boundary layer of sat(S) (0 = sign, the paper)",
-                value: kind.params.attitude.boundary_layer,
+            // The position loop (eqs. 9-13) and the attitude loop (eqs. 21-23) have the same gains.
+            for ($loop, $Loop, $x, $y, $z, $p, $surface, $reaching, $gain_unit, $layer_unit, $of_d, $of_i) in [
+                (position, "Position", "x", "y", "z", "p", "9", "13", "m/s2", "m/s", " of sig^D(e)", " of |e|^I"),
+                (attitude, "Attitude", "phi", "theta", "psi", "a", "21", "23", "rad/s2", "rad/s", "", ""),
+            ] {
+                parameter (["c1_", $x], ["c1_", $y], ["c1_", $z]): [Float64; 3] {
+                    unit: "", description: concat!($Loop, " surface gain c1 (eq. ", $surface, ")"), value: kind.params.$loop.c1,
+                },
+                parameter (["c2_", $x], ["c2_", $y], ["c2_", $z]): [Float64; 3] {
+                    unit: "", description: concat!($Loop, " surface gain c2 (eq. ", $surface, ")"), value: kind.params.$loop.c2,
+                },
+                parameter (["h1_", $x], ["h1_", $y], ["h1_", $z]): [Float64; 3] {
+                    unit: $gain_unit,
+                    description: concat!($Loop, " reaching gain h1 (eq. ", $reaching, ")"),
+                    value: kind.params.$loop.h1,
+                },
+                parameter (["h2_", $x], ["h2_", $y], ["h2_", $z]): [Float64; 3] {
+                    unit: "1/s", description: concat!($Loop, " reaching gain h2 (eq. ", $reaching, ")"), value: kind.params.$loop.h2,
+                },
+                parameter (["rho0_", $x], ["rho0_", $y], ["rho0_", $z]): [Float64; 3] {
+                    unit: $gain_unit,
+                    description: concat!("Constant part of the ", stringify!($loop), " switching gain rho (eq. ", $reaching, ")"),
+                    value: kind.params.$loop.rho_constant,
+                },
+                parameter ["D_", $p]: Float64 {
+                    unit: "", min: 1e-6,
+                    description: concat!($Loop, " exponent D", $of_d, " (eq. ", $surface, ")"),
+                    value: kind.params.$loop.d_exp,
+                },
+                parameter ["I_", $p]: Float64 {
+                    unit: "", min: 1e-6,
+                    description: concat!($Loop, " exponent I", $of_i, " (eq. ", $surface, ")"),
+                    value: kind.params.$loop.i_exp,
+                },
+                parameter ["boundary_layer_", $p]: Float64 {
+                    unit: $layer_unit, min: 0.0,
+                    description: concat!($Loop, " boundary layer of sat(S) (0 = sign, the paper)"),
+                    value: kind.params.$loop.boundary_layer,
+                },
             },
             parameter surface_reading: Int32 {
                 min: 0, max: 1,
