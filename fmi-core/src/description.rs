@@ -89,23 +89,45 @@ pub struct ModelDescription {
     pub initial_unknowns: Vec<usize>,
 }
 
+/// A variable table that cannot be described: the packager reports it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DescriptionError {
+    #[error("variable '{name}' is declared twice")]
+    DuplicateVariable { name: String },
+    #[error("variable '{variable}' has unknown unit '{unit}'")]
+    UnknownUnit { variable: String, unit: String },
+    #[error("output '{output}' depends on '{dependency}', which is not an input")]
+    DependencyNotAnInput { output: String, dependency: String },
+    #[error("output '{output}' depends on '{dependency}', which is not a variable")]
+    DependencyNotAVariable { output: String, dependency: String },
+    /// A variable with a start value (a parameter or an input) that cannot be set.
+    #[error("variable '{variable}' is a {causality} but has no setter")]
+    StartWithoutSetter { variable: String, causality: String },
+    /// `start` is the start value's XML text.
+    #[error("start value {start} of '{variable}' is not finite or outside its declared range")]
+    StartOutOfRange { variable: String, start: String },
+}
+
 /// Describes model `M`. Fails when a variable is declared inconsistently (duplicate name,
 /// unknown unit, start value outside its range, ...): the packager reports it.
-pub fn describe<M: Model>() -> Result<ModelDescription, String> {
+pub fn describe<M: Model>() -> Result<ModelDescription, DescriptionError> {
     let variables_table = M::variables();
     let defaults = M::default();
     let mut variables = Vec::with_capacity(variables_table.len());
     let mut units: Vec<UnitDefinition> = Vec::new();
     for (index, variable) in variables_table.iter().enumerate() {
         if variables_table[..index].iter().any(|v| v.name == variable.name) {
-            return Err(format!("variable '{}' is declared twice", variable.name));
+            return Err(DescriptionError::DuplicateVariable { name: variable.name.to_string() });
         }
         let description = describe_variable(variable, index as u32, &defaults)?;
         if !description.unit.is_empty() && !units.iter().any(|u| u.name == description.unit) {
             let unit = KNOWN_UNITS
                 .iter()
                 .find(|u| u.name == description.unit)
-                .ok_or_else(|| format!("variable '{}' has unknown unit '{}'", variable.name, description.unit))?;
+                .ok_or_else(|| DescriptionError::UnknownUnit {
+                    variable: variable.name.to_string(),
+                    unit: description.unit.to_string(),
+                })?;
             units.push(*unit);
         }
         variables.push(description);
@@ -115,7 +137,7 @@ pub fn describe<M: Model>() -> Result<ModelDescription, String> {
     let output_dependencies = outputs
         .iter()
         .map(|&index| input_indices(&variables_table, &variables_table[index - 1]))
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<Result<Vec<_>, DescriptionError>>()?;
     let initial_unknowns: Vec<usize> = variables
         .iter()
         .enumerate()
@@ -140,14 +162,14 @@ pub fn describe<M: Model>() -> Result<ModelDescription, String> {
 }
 
 /// The 1-based indices of the inputs `output` declares it depends on.
-fn input_indices<M>(table: &[Variable<M>], output: &Variable<M>) -> Result<Vec<usize>, String> {
+fn input_indices<M>(table: &[Variable<M>], output: &Variable<M>) -> Result<Vec<usize>, DescriptionError> {
     output
         .depends_on
         .iter()
         .map(|name| match table.iter().position(|v| v.name == *name) {
             Some(i) if table[i].causality == Causality::Input => Ok(i + 1),
-            Some(_) => Err(format!("output '{}' depends on '{name}', which is not an input", output.name)),
-            None => Err(format!("output '{}' depends on '{name}', which is not a variable", output.name)),
+            Some(_) => Err(DescriptionError::DependencyNotAnInput { output: output.name.to_string(), dependency: name.to_string() }),
+            None => Err(DescriptionError::DependencyNotAVariable { output: output.name.to_string(), dependency: name.to_string() }),
         })
         .collect()
 }
@@ -156,7 +178,7 @@ fn describe_variable<M>(
     variable: &Variable<M>,
     value_reference: u32,
     defaults: &M,
-) -> Result<VariableDescription, String> {
+) -> Result<VariableDescription, DescriptionError> {
     let (unit, min, max, current) = match &variable.accessor {
         Accessor::Float64 { unit, min, max, get, .. } => {
             let v = get(defaults);
@@ -172,7 +194,10 @@ fn describe_variable<M>(
         check_start(variable.name, start, min, max)?;
     }
     if variable.has_start() && !variable.is_settable() {
-        return Err(format!("variable '{}' is a {} but has no setter", variable.name, variable.causality.xml()));
+        return Err(DescriptionError::StartWithoutSetter {
+            variable: variable.name.to_string(),
+            causality: variable.causality.xml().to_string(),
+        });
     }
     Ok(VariableDescription {
         name: variable.name,
@@ -189,7 +214,12 @@ fn describe_variable<M>(
     })
 }
 
-fn check_start(name: &str, start: StartValue, min: Option<StartValue>, max: Option<StartValue>) -> Result<(), String> {
+fn check_start(
+    name: &str,
+    start: StartValue,
+    min: Option<StartValue>,
+    max: Option<StartValue>,
+) -> Result<(), DescriptionError> {
     let out_of_range = match (start, min, max) {
         (StartValue::Float64(v), lo, hi) => {
             !v.is_finite()
@@ -202,7 +232,7 @@ fn check_start(name: &str, start: StartValue, min: Option<StartValue>, max: Opti
         (StartValue::Boolean(_), _, _) => false,
     };
     if out_of_range {
-        return Err(format!("start value {} of '{name}' is not finite or outside its declared range", start.xml()));
+        return Err(DescriptionError::StartOutOfRange { variable: name.to_string(), start: start.xml() });
     }
     Ok(())
 }

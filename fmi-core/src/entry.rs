@@ -4,13 +4,13 @@
 use std::path::PathBuf;
 
 use crate::instance::{AnyInstance, Instance};
-use crate::{Logger, Model, ModelDescription, describe};
+use crate::{DescriptionError, Logger, Model, ModelDescription, describe};
 
 /// One model a library can instantiate, found by its GUID (FMI 3.0: its instantiationToken,
 /// the same string).
 #[derive(Debug, Clone, Copy)]
 pub struct ModelEntry {
-    describe: fn() -> Result<ModelDescription, String>,
+    describe: fn() -> Result<ModelDescription, DescriptionError>,
     create: fn(String, Logger, Option<PathBuf>) -> Box<dyn AnyInstance>,
 }
 
@@ -23,7 +23,7 @@ impl ModelEntry {
     }
 
     /// The model's description (its GUID, variables, ...).
-    pub fn describe(&self) -> Result<ModelDescription, String> {
+    pub fn describe(&self) -> Result<ModelDescription, DescriptionError> {
         (self.describe)()
     }
 
@@ -32,7 +32,7 @@ impl ModelEntry {
         (self.create)(guid, logger, resources)
     }
 
-    pub fn guid(&self) -> Result<String, String> {
+    pub fn guid(&self) -> Result<String, DescriptionError> {
         self.describe().map(|d| d.guid)
     }
 }

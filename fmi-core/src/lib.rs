@@ -23,11 +23,11 @@ mod state;
 mod status;
 mod variables;
 
-pub use description::{ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
+pub use description::{DescriptionError, ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
 pub use entry::{ModelEntry, panic_message, resource_directory};
 pub use instance::{AnyInstance, StateHandle};
 pub use logging::{LOG_CATEGORIES, LogCategory, LogSink, Logger};
 pub use model::{DefaultExperiment, Model, ModelInfo};
 pub use state::InstanceState;
-pub use status::{Fault, FmiResult, ModelError, Status};
+pub use status::{Fault, FmiResult, ModelError, Status, UnknownLogCategory};
 pub use variables::{Accessor, BaseType, Causality, Initial, Variability, Variable};

@@ -113,7 +113,7 @@ impl Logger {
     }
 
     /// SetDebugLogging: with no categories, switch all; unknown categories are an error.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), crate::UnknownLogCategory> {
         if categories.is_empty() {
             self.enabled = [on; LOG_CATEGORIES.len()];
             self.warnings = on;
@@ -123,10 +123,7 @@ impl Logger {
         for name in categories {
             match LogCategory::from_name(name) {
                 Some(category) => chosen.push(category),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-                    return Err(format!("unknown log category '{name}' (known: {})", known.join(", ")));
-                }
+                None => return Err(crate::UnknownLogCategory { name: name.to_string() }),
             }
         }
         for category in chosen {

@@ -28,28 +28,41 @@ impl Status {
 }
 
 /// An error raised by model code: the simulation of this instance cannot continue
-/// (reported as Error, the instance goes to the Error state).
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelError(pub String);
+/// (reported as Error, the instance goes to the Error state). Its message is logged as is.
+///
+/// Each model crate has its own error enum and a `From` impl into [`ModelError::Model`], so
+/// that `?` works in the model's `Model` methods.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelError {
+    /// The model's own typed error.
+    #[error(transparent)]
+    Model(Box<dyn std::error::Error + Send + Sync + 'static>),
+    /// A one-off message of code that has no error type of its own.
+    #[error("{0}")]
+    Message(String),
+}
 
 impl ModelError {
+    /// A one-off message ([`ModelError::Message`]); model crates use their typed errors.
     pub fn new(message: impl Into<String>) -> Self {
-        Self(message.into())
+        Self::Message(message.into())
+    }
+
+    /// Wraps a model's typed error ([`ModelError::Model`]).
+    pub fn model(error: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Self::Model(Box::new(error))
     }
 }
 
-impl std::fmt::Display for ModelError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+/// The names given to `SetDebugLogging` include one that is not a log category.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown log category '{name}' (known: {})", known_log_categories())]
+pub struct UnknownLogCategory {
+    pub name: String,
 }
 
-impl std::error::Error for ModelError {}
-
-impl From<String> for ModelError {
-    fn from(message: String) -> Self {
-        Self(message)
-    }
+fn known_log_categories() -> String {
+    crate::logging::LOG_CATEGORIES.iter().map(|(c, _)| *c).collect::<Vec<_>>().join(", ")
 }
 
 /// A failed FMI call: the status to return and the message to log.
@@ -60,17 +73,18 @@ pub struct Fault {
 }
 
 impl Fault {
-    pub fn error(message: impl Into<String>) -> Self {
-        Self { status: Status::Error, message: message.into() }
+    /// An Error with `message` (a text or a typed error's message).
+    pub fn error(message: impl std::fmt::Display) -> Self {
+        Self { status: Status::Error, message: message.to_string() }
     }
-    pub fn discard(message: impl Into<String>) -> Self {
-        Self { status: Status::Discard, message: message.into() }
+    pub fn discard(message: impl std::fmt::Display) -> Self {
+        Self { status: Status::Discard, message: message.to_string() }
     }
 }
 
 impl From<ModelError> for Fault {
     fn from(e: ModelError) -> Self {
-        Fault::error(e.0)
+        Fault::error(e)
     }
 }
 

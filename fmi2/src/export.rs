@@ -17,7 +17,7 @@ macro_rules! export_fmus {
         $crate::__fmi2_functions!(export);
 
         /// The model descriptions this library serves, for tests.
-        pub fn fmi2_descriptions() -> Vec<Result<$crate::__core::ModelDescription, String>> {
+        pub fn fmi2_descriptions() -> Vec<Result<$crate::__core::ModelDescription, $crate::__core::DescriptionError>> {
             vec![$($crate::__core::describe::<$model>()),+]
         }
     };

@@ -19,7 +19,7 @@ macro_rules! export_fmus {
         static FMI3_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
 
         /// The model descriptions this library serves, for tests.
-        pub fn fmi3_descriptions() -> Vec<Result<$crate::__core::ModelDescription, String>> {
+        pub fn fmi3_descriptions() -> Vec<Result<$crate::__core::ModelDescription, $crate::__core::DescriptionError>> {
             vec![$($crate::__core::describe::<$model>()),+]
         }
 

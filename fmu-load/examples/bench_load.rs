@@ -36,7 +36,7 @@ fn main() {
     // fmi2Instantiate finds the model by describing each listed model until the GUID
     // matches; this library lists all six, so a model late in the list pays for the
     // descriptions of the ones before it, which its shipped library does not list.
-    let describe_us = |describe: fn() -> Result<fmi_core::ModelDescription, String>| {
+    let describe_us = |describe: fn() -> Result<fmi_core::ModelDescription, fmi_core::DescriptionError>| {
         let start = std::time::Instant::now();
         for _ in 0..100 {
             std::hint::black_box(describe().expect("description"));

@@ -18,7 +18,7 @@ pub struct FmuModel {
     /// when a description fails).
     pub model_identifier: fn() -> &'static str,
     /// `fmi_core::describe::<M>`.
-    pub describe: fn() -> Result<ModelDescription, String>,
+    pub describe: fn() -> Result<ModelDescription, fmi_core::DescriptionError>,
     /// `direct_feedthrough::<M>`.
     pub direct_feedthrough: fn() -> Vec<(&'static str, &'static str)>,
 }

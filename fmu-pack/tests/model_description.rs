@@ -381,8 +381,11 @@ fn dependencies_on_unknown_or_non_input_variables_are_rejected() {
             Ok(())
         }
     }
+    use fmi_core::DescriptionError;
     let unknown = fmi_core::describe::<Bad<0>>().unwrap_err();
-    assert!(unknown.contains("'y' depends on 'nope', which is not a variable"), "{unknown}");
+    assert_eq!(unknown, DescriptionError::DependencyNotAVariable { output: "y".into(), dependency: "nope".into() });
+    assert_eq!(unknown.to_string(), "output 'y' depends on 'nope', which is not a variable");
     let parameter = fmi_core::describe::<Bad<1>>().unwrap_err();
-    assert!(parameter.contains("'y' depends on 'k', which is not an input"), "{parameter}");
+    assert_eq!(parameter, DescriptionError::DependencyNotAnInput { output: "y".into(), dependency: "k".into() });
+    assert_eq!(parameter.to_string(), "output 'y' depends on 'k', which is not an input");
 }

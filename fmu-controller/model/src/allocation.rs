@@ -12,7 +12,7 @@
 //! the tilt `acos(f_z/|f|)` stays within `tilt_max` (vertical priority, as PX4); then `F` is
 //! clamped to `[thrust_min, thrust_max]`, keeping the direction.
 
-use crate::{GRAVITY, M_UAM_NOMINAL, check_nonnegative, check_positive};
+use crate::{GRAVITY, M_UAM_NOMINAL, ParameterError, check_nonnegative, check_positive};
 
 /// Parameters of the allocation.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -47,24 +47,18 @@ impl Default for AllocationParams {
 
 impl AllocationParams {
     /// Checks ranges; the error names the field and its value.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ParameterError> {
         check_positive("allocation.mass", self.mass)?;
         check_positive("allocation.gravity", self.gravity)?;
         if !(self.tilt_max > 0.0 && self.tilt_max < std::f64::consts::FRAC_PI_2) {
-            return Err(format!("allocation.tilt_max must be in (0, pi/2) rad, got {}", self.tilt_max));
+            return Err(ParameterError::TiltMax(self.tilt_max));
         }
         check_nonnegative("allocation.thrust_min", self.thrust_min)?;
         if !(self.thrust_max.is_finite() && self.thrust_max > self.thrust_min) {
-            return Err(format!(
-                "allocation.thrust_max must be finite and > thrust_min = {}, got {}",
-                self.thrust_min, self.thrust_max
-            ));
+            return Err(ParameterError::ThrustMax { thrust_min: self.thrust_min, thrust_max: self.thrust_max });
         }
         if !(self.min_vertical_fraction > 0.0 && self.min_vertical_fraction <= 1.0) {
-            return Err(format!(
-                "allocation.min_vertical_fraction must be in (0, 1], got {}",
-                self.min_vertical_fraction
-            ));
+            return Err(ParameterError::MinVerticalFraction(self.min_vertical_fraction));
         }
         Ok(())
     }

@@ -7,7 +7,7 @@
 //! the filter is stable and exact for any `wn h`. The output after pushing `r_k` is the state at
 //! `t_{k+1}` and `xddot = wn^2 (r_k - x) - 2 zeta wn xdot` evaluated on it.
 
-use crate::{check_nonnegative, check_positive};
+use crate::{ParameterError, check_nonnegative, check_positive};
 
 /// Parameters of the command filter.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -56,7 +56,7 @@ pub struct CommandFilter {
 
 impl CommandFilter {
     /// Builds the filter for sample period `h` (s).
-    pub fn new(params: CommandFilterParams, h: f64) -> Result<Self, String> {
+    pub fn new(params: CommandFilterParams, h: f64) -> Result<Self, ParameterError> {
         check_positive("command_filter.natural_frequency", params.natural_frequency)?;
         check_nonnegative("command_filter.damping", params.damping)?;
         check_positive("sample period h", h)?;

@@ -20,6 +20,8 @@ use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
 use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
+use crate::error::{ControllerFmuError, ParameterError};
+
 use crate::laws::{RhoSource, SurfaceReading, T2Reading};
 use crate::reference::{ReferenceMode, ReferenceSource, TakeoffParams};
 use crate::{Command, ControlLaw, Disturbance, Foftsmc, FoftsmcParams, Measurement, Pid, PidParams, Reference};
@@ -30,7 +32,7 @@ pub trait ControllerKind: Clone + Default + Send + Serialize + DeserializeOwned 
     const IDENTIFIER: &'static str;
     const DESCRIPTION: &'static str;
     /// Builds the law from these parameters at the sample period `h` [s].
-    fn build(&self, h: f64) -> Result<Self::Law, String>;
+    fn build(&self, h: f64) -> Result<Self::Law, ParameterError>;
     /// The law's own parameters (appended after the shared variables).
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>>;
     /// Whether `law` (restored from a serialized state) was built from these parameters at
@@ -307,22 +309,21 @@ impl<K: ControllerKind> ControllerFmu<K> {
     /// Runs the samples in `[t, t + h)` on the inputs held at `t`; returns how many ran.
     fn advance(&mut self, t: f64, h: f64) -> Result<u64, ModelError> {
         let (Some(law), Some(source)) = (self.law.as_mut(), self.reference_source.as_mut()) else {
-            return Err(ModelError::new("internal error: controller used before exitInitializationMode"));
+            return Err(ControllerFmuError::NotInitialized.into());
         };
         let end = t + h;
         if h / self.sample_period > MAX_SAMPLES_PER_STEP {
-            return Err(ModelError::new(format!(
-                "communicationStepSize {h:e} s is more than {MAX_SAMPLES_PER_STEP:e} sample periods of {} s",
-                self.sample_period
-            )));
+            return Err(ControllerFmuError::TooManySamples {
+                h,
+                max_samples: MAX_SAMPLES_PER_STEP,
+                sample_period: self.sample_period,
+            }
+            .into());
         }
         // The sample clock must be at this step (it is, unless a state was tampered with).
         let first = self.next_sample as f64 * self.sample_period;
         if !(self.sample_period > 0.0 && first >= t - self.sample_period && first < end + self.sample_period) {
-            return Err(ModelError::new(format!(
-                "sample clock at {first} s does not match the step [{t}, {end}) s (sample_period {})",
-                self.sample_period
-            )));
+            return Err(ControllerFmuError::SampleClockMismatch { first, t, end, sample_period: self.sample_period }.into());
         }
         let first_sample = self.next_sample;
         loop {
@@ -364,10 +365,10 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
 
     fn exit_initialization_mode(&mut self, start_time: f64, _log: &Logger) -> Result<(), ModelError> {
         let law =
-            self.kind.build(self.sample_period).map_err(|e| ModelError::new(format!("invalid parameter: {e}")))?;
+            self.kind.build(self.sample_period).map_err(ControllerFmuError::InvalidParameter)?;
         let mode = if self.reference_mode == 1 { ReferenceMode::External } else { ReferenceMode::Takeoff };
         let source =
-            ReferenceSource::new(mode, self.takeoff).map_err(|e| ModelError::new(format!("invalid parameter: {e}")))?;
+            ReferenceSource::new(mode, self.takeoff).map_err(ControllerFmuError::InvalidParameter)?;
         self.next_sample = (start_time / self.sample_period - 1e-9).ceil().max(0.0) as u64;
         // The outputs in and right after InitializationMode: the reference and command of the
         // first sample, from the current inputs, computed on copies of the law and the
@@ -406,12 +407,12 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
     /// A restored state must be one this FMU could have reached: its parameters valid as a
     /// whole (not only each within its range), and the law built from exactly them.
     fn validate_restored_state(&self) -> Result<(), ModelError> {
-        self.kind.build(self.sample_period).map_err(|e| ModelError::new(format!("invalid parameters: {e}")))?;
+        self.kind.build(self.sample_period).map_err(ControllerFmuError::InvalidRestoredParameters)?;
         match (&self.law, &self.reference_source) {
             (None, None) => Ok(()),
             (Some(law), Some(_)) if self.kind.built_from(law, self.sample_period) => Ok(()),
-            (Some(_), Some(_)) => Err(ModelError::new("the control law's parameters differ from the FMU's")),
-            _ => Err(ModelError::new("the control law and the reference are not both initialized")),
+            (Some(_), Some(_)) => Err(ControllerFmuError::LawParametersDiffer.into()),
+            _ => Err(ControllerFmuError::NotBothInitialized.into()),
         }
     }
 }
@@ -499,7 +500,7 @@ impl ControllerKind for FoftsmcKind {
     const IDENTIFIER: &'static str = "Foftsmc";
     const DESCRIPTION: &'static str =
         "Fractional-order fast terminal sliding mode controller (Zheng et al., eqs. 9-23) for the aerial manipulator";
-    fn build(&self, h: f64) -> Result<Foftsmc, String> {
+    fn build(&self, h: f64) -> Result<Foftsmc, ParameterError> {
         Foftsmc::new(self.params, h)
     }
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
@@ -514,7 +515,7 @@ impl ControllerKind for FtsmcKind {
     type Law = Foftsmc;
     const IDENTIFIER: &'static str = "Ftsmc";
     const DESCRIPTION: &'static str = "Fast terminal sliding mode controller: the integer-order limit (gamma1 = 1, gamma2 = 0) of Foftsmc, same gains";
-    fn build(&self, h: f64) -> Result<Foftsmc, String> {
+    fn build(&self, h: f64) -> Result<Foftsmc, ParameterError> {
         Foftsmc::new(self.params, h)
     }
     fn law_variables() -> Vec<Variable<ControllerFmu<Self>>> {
@@ -530,7 +531,7 @@ impl ControllerKind for PidKind {
     const IDENTIFIER: &'static str = "Pid";
     const DESCRIPTION: &'static str =
         "PX4-style cascade PID (position P, velocity PID, attitude P, rate PID) with the paper's gains";
-    fn build(&self, h: f64) -> Result<Pid, String> {
+    fn build(&self, h: f64) -> Result<Pid, ParameterError> {
         Pid::new(self.params, h)
     }
     fn built_from(&self, law: &Pid, h: f64) -> bool {

@@ -19,11 +19,13 @@
 pub mod allocation;
 pub mod attitude;
 pub mod command_filter;
+pub mod error;
 pub mod fmu;
 pub mod fractional;
 pub mod laws;
 pub mod reference;
 
+pub use error::{ControllerFmuError, ParameterError};
 pub use laws::{ControlLaw, Foftsmc, FoftsmcParams, Pid, PidParams};
 
 /// Standard gravity used by the controllers by default, m/s^2.
@@ -162,12 +164,12 @@ pub fn wrap_angle(a: f64) -> f64 {
     if w <= -std::f64::consts::PI { w + two_pi } else { w }
 }
 
-pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{name} must be finite and > 0, got {v}")) }
+pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), ParameterError> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ParameterError::NotPositive { name: name.to_string(), value: v }) }
 }
 
-pub(crate) fn check_nonnegative(name: &str, v: f64) -> Result<(), String> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(format!("{name} must be finite and >= 0, got {v}")) }
+pub(crate) fn check_nonnegative(name: &str, v: f64) -> Result<(), ParameterError> {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(ParameterError::Negative { name: name.to_string(), value: v }) }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@
 //! whose velocity, acceleration and jerk vanish at both ends (C3 trajectory). Yaw moves the same
 //! way from the measured initial yaw to `target_yaw` (along the shortest arc).
 
-use crate::{Measurement, Reference, check_positive, wrap_angle};
+use crate::{Measurement, ParameterError, Reference, check_positive, wrap_angle};
 
 /// Parameters of the take-off profile.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -55,16 +55,16 @@ pub struct TakeoffReference {
 }
 
 impl TakeoffReference {
-    pub fn new(params: TakeoffParams) -> Result<Self, String> {
+    pub fn new(params: TakeoffParams) -> Result<Self, ParameterError> {
         check_positive("takeoff.duration", params.duration)?;
         if !params.start_time.is_finite() {
-            return Err(format!("takeoff.start_time must be finite, got {}", params.start_time));
+            return Err(ParameterError::TakeoffStartTime(params.start_time));
         }
         if params.target_position_world.iter().any(|v| !v.is_finite()) || !params.target_yaw.is_finite() {
-            return Err(format!(
-                "takeoff target must be finite, got {:?}, yaw {}",
-                params.target_position_world, params.target_yaw
-            ));
+            return Err(ParameterError::TakeoffTarget {
+                position: params.target_position_world,
+                yaw: params.target_yaw,
+            });
         }
         Ok(Self { params, start: None })
     }
@@ -115,7 +115,7 @@ pub struct ReferenceSource {
 }
 
 impl ReferenceSource {
-    pub fn new(mode: ReferenceMode, takeoff: TakeoffParams) -> Result<Self, String> {
+    pub fn new(mode: ReferenceMode, takeoff: TakeoffParams) -> Result<Self, ParameterError> {
         Ok(Self { mode, takeoff: TakeoffReference::new(takeoff)? })
     }
 

@@ -236,16 +236,19 @@ fn reset_restores_initial_behaviour() {
 
 #[test]
 fn invalid_parameters_are_rejected_with_names() {
+    use controllers::ParameterError;
     let mut p = FoftsmcParams::default();
     p.position.gamma1 = 1.5;
     let err = Foftsmc::new(p, H).unwrap_err();
-    assert!(err.contains("position.gamma1") && err.contains("1.5"), "{err}");
+    assert_eq!(err, ParameterError::OutsideUnitInterval { name: "position.gamma1".into(), value: 1.5 });
+    assert_eq!(err.to_string(), "position.gamma1 must be in [0, 1], got 1.5");
     let err = Foftsmc::new(FoftsmcParams::default(), 0.0).unwrap_err();
-    assert!(err.contains("sample period"), "{err}");
+    assert_eq!(err.to_string(), "sample period h must be finite and > 0, got 0");
     let mut p = FoftsmcParams::default();
     p.allocation.tilt_max = 2.0;
-    assert!(Foftsmc::new(p, H).unwrap_err().contains("tilt_max"));
+    assert_eq!(Foftsmc::new(p, H).unwrap_err(), ParameterError::TiltMax(2.0));
     let mut p = PidParams::default();
     p.kp_rate[2] = -1.0;
-    assert!(Pid::new(p, H).unwrap_err().contains("kp_rate[2]"));
+    let err = Pid::new(p, H).unwrap_err();
+    assert_eq!(err.to_string(), "kp_rate[2] must be finite and >= 0, got -1");
 }

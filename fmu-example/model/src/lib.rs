@@ -25,6 +25,24 @@ pub enum FaultInjection {
     Error = 3,
 }
 
+/// Error of the oscillator.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OscillatorError {
+    /// [`FaultInjection::Error`].
+    #[error("injected model error at t = {t}")]
+    Injected { t: f64 },
+    #[error(
+        "communicationStepSize {h:e} s needs more than {max_steps:e} internal steps of max_internal_step {max_internal_step:e} s"
+    )]
+    TooManyInternalSteps { h: f64, max_steps: f64, max_internal_step: f64 },
+}
+
+impl From<OscillatorError> for ModelError {
+    fn from(e: OscillatorError) -> Self {
+        ModelError::model(e)
+    }
+}
+
 /// The oscillator: parameters, input, state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Oscillator {
@@ -179,16 +197,17 @@ impl Model for Oscillator {
                 FaultInjection::None => {}
                 FaultInjection::Panic => panic!("injected panic at t = {t}"),
                 FaultInjection::NotFinite => self.v = f64::NAN,
-                FaultInjection::Error => return Err(ModelError::new(format!("injected model error at t = {t}"))),
+                FaultInjection::Error => return Err(OscillatorError::Injected { t }.into()),
             }
         }
         // NaN steps are refused by the layer before they get here.
         if h / self.max_internal_step > MAX_INTERNAL_STEPS {
-            return Err(ModelError::new(format!(
-                "communicationStepSize {h:e} s needs more than {MAX_INTERNAL_STEPS:e} internal steps of \
-                 max_internal_step {:e} s",
-                self.max_internal_step
-            )));
+            return Err(OscillatorError::TooManyInternalSteps {
+                h,
+                max_steps: MAX_INTERNAL_STEPS,
+                max_internal_step: self.max_internal_step,
+            }
+            .into());
         }
         let (n, dt) = substeps::split(h, self.max_internal_step);
         for _ in 0..n {

@@ -82,13 +82,13 @@ impl Inputs {
     /// Checks that every input is finite; the message names the quantity.
     pub fn check(&self) -> Result<(), crate::PlantError> {
         if !self.thrust.is_finite() {
-            return Err(crate::PlantError(format!("input thrust must be finite, got {}", self.thrust)));
+            return Err(crate::PlantError::InputNotFinite { name: "thrust".to_string(), value: self.thrust });
         }
         if let Some(i) = self.torque_body.iter().position(|x| !x.is_finite()) {
-            return Err(crate::PlantError(format!(
-                "input torque_body[{i}] must be finite, got {}",
-                self.torque_body[i]
-            )));
+            return Err(crate::PlantError::InputNotFinite {
+                name: format!("torque_body[{i}]"),
+                value: self.torque_body[i],
+            });
         }
         Ok(())
     }

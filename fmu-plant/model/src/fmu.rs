@@ -18,6 +18,8 @@ use serde::{Deserialize, Serialize};
 
 use fmi_core::{DefaultExperiment, LogCategory, Logger, Model, ModelError, ModelInfo, Status, Variable};
 
+use crate::error::PlantFmuError;
+
 use crate::{
     ArmSource, ArmTrajectory, InitialState, Inputs, JointMotion, JointSine, N_LINKS, Params, Plant, StartMode,
     quaternion_from_euler_zyx,
@@ -187,10 +189,7 @@ fn check_inertia(names: &str, m: &Matrix3<f64>) -> Result<(), ModelError> {
     if m.cholesky().is_some() {
         Ok(())
     } else {
-        Err(ModelError::new(format!(
-            "parameters {names} must form a positive definite inertia matrix, got {:?}",
-            m.as_slice()
-        )))
+        Err(PlantFmuError::InertiaNotPositiveDefinite { names: names.to_string(), matrix: *m }.into())
     }
 }
 
@@ -203,13 +202,10 @@ impl AerialManipulatorFmu {
             check_inertia(&format!("link{}_I_*", j + 1), &link.inertia_com_link)?;
         }
         if !matches!(self.arm.source, ARM_SOURCE_TRAJECTORY | ARM_SOURCE_EXTERNAL) {
-            return Err(ModelError::new(format!("parameter arm_source must be 0 or 1, got {}", self.arm.source)));
+            return Err(PlantFmuError::InvalidArmSource(self.arm.source).into());
         }
         if !matches!(self.arm.start_mode, START_PAPER | START_IMPULSE | START_BLENDED) {
-            return Err(ModelError::new(format!(
-                "parameter arm_start_mode must be 0, 1 or 2, got {}",
-                self.arm.start_mode
-            )));
+            return Err(PlantFmuError::InvalidArmStartMode(self.arm.start_mode).into());
         }
         let mut params = self.params.clone();
         params.arm = self.arm.arm_source();
@@ -627,7 +623,7 @@ impl Model for AerialManipulatorFmu {
 
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError> {
         let (params, init) = self.plant_setup(start_time)?;
-        let plant = Plant::new(params, init).map_err(|e| ModelError::new(format!("invalid parameters: {e}")))?;
+        let plant = Plant::new(params, init).map_err(PlantFmuError::InvalidParameters)?;
         // Initial outputs with the inputs held at initialization (the plant's own initial
         // derivatives use zero inputs).
         self.outputs = Outputs::of(&plant, &plant.evaluate(&self.inputs));
@@ -646,18 +642,18 @@ impl Model for AerialManipulatorFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> Result<(), ModelError> {
-        let plant = self.plant.as_mut().ok_or_else(|| ModelError::new("doStep before initialization"))?;
+        let plant = self.plant.as_mut().ok_or(PlantFmuError::NotInitialized)?;
         // Tunable arm sines (set since the last step) take effect now, if the motion has not started.
         if let ArmSource::Trajectory(trajectory) = &plant.params().arm {
             let wanted = (self.arm.joints.map(|j| j.amplitude), self.arm.joints.map(|j| j.omega));
             if wanted != (trajectory.joints.map(|j| j.amplitude), trajectory.joints.map(|j| j.omega)) {
-                plant.retune_arm_sines(wanted.0, wanted.1).map_err(|e| ModelError::new(e.0))?;
+                plant.retune_arm_sines(wanted.0, wanted.1)?;
             }
         }
         let arm = matches!(plant.params().arm, ArmSource::External).then_some(&self.joint_inputs);
         plant
             .step(t, h, &self.inputs, arm)
-            .map_err(|e| ModelError::new(format!("step from currentCommunicationPoint {t}: {e}")))?;
+            .map_err(|source| PlantFmuError::Step { t, source })?;
         self.outputs = Outputs::of(plant, plant.derivatives());
         Ok(())
     }
@@ -669,9 +665,9 @@ impl Model for AerialManipulatorFmu {
 
     fn validate_restored_state(&self) -> Result<(), ModelError> {
         if let Some(plant) = &self.plant {
-            plant.params().validate().map_err(|e| ModelError::new(e.0))?;
+            plant.params().validate()?;
             if !plant.base_state().is_finite() || !plant.joints().is_finite() {
-                return Err(ModelError::new("restored plant state is not finite"));
+                return Err(PlantFmuError::RestoredStateNotFinite.into());
             }
         }
         Ok(())

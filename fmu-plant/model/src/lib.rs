@@ -60,7 +60,7 @@ pub use dynamics::{
     ArmTerms, BaseState, Derivatives, Inputs, Momentum, arm_terms, arm_terms_reduced, dynamics,
     dynamics_with_arm_terms, momentum, momentum_conserving_jump, stage_accelerations,
 };
-pub use error::PlantError;
+pub use error::{PlantError, PlantFmuError};
 pub use inertia::{MutableInertia, mutable_inertia};
 pub use joints::JointMotion;
 pub use kinematics::{ArmKinematics, LinkKinematics, ReducedArm, arm_kinematics};
@@ -178,19 +178,19 @@ impl Plant {
     pub fn new(params: Params, init: InitialState) -> Result<Self, PlantError> {
         params.validate()?;
         if !init.time.is_finite() {
-            return Err(PlantError(format!("initial time must be finite, got {}", init.time)));
+            return Err(PlantError::InitialNotFinite { quantity: "time", value: init.time.to_string() });
         }
         if !init.base.is_finite() {
-            return Err(PlantError(format!("initial base state must be finite, got {:?}", init.base)));
+            return Err(PlantError::InitialNotFinite { quantity: "base state", value: format!("{:?}", init.base) });
         }
         let joints = match &params.arm {
             ArmSource::Trajectory(tr) => tr.eval(init.time),
             ArmSource::External => {
                 if !init.external_joints.is_finite() {
-                    return Err(PlantError(format!(
-                        "initial external joint motion must be finite, got {:?}",
-                        init.external_joints
-                    )));
+                    return Err(PlantError::InitialNotFinite {
+                        quantity: "external joint motion",
+                        value: format!("{:?}", init.external_joints),
+                    });
                 }
                 init.external_joints
             }
@@ -217,17 +217,17 @@ impl Plant {
     /// the divergence guards of [`Params`].
     pub fn step(&mut self, t: f64, h: f64, inputs: &Inputs, arm: Option<&JointMotion>) -> Result<(), PlantError> {
         if !t.is_finite() {
-            return Err(PlantError(format!("currentCommunicationPoint must be finite, got {t}")));
+            return Err(PlantError::CommunicationPointNotFinite { t });
         }
         if !(h.is_finite() && h > 0.0) {
-            return Err(PlantError(format!("communicationStepSize must be finite and > 0, got {h}")));
+            return Err(PlantError::StepSizeNotPositive { h });
         }
         if h / self.params.dt_internal > MAX_SUBSTEPS {
-            return Err(PlantError(format!(
-                "communicationStepSize {h:e} needs more than {MAX_SUBSTEPS:e} sub-steps of \
-                 dt_internal {}",
-                self.params.dt_internal
-            )));
+            return Err(PlantError::TooManySubsteps {
+                h,
+                max_substeps: MAX_SUBSTEPS,
+                dt_internal: self.params.dt_internal,
+            });
         }
         inputs.check()?;
         let params = &self.params;
@@ -273,7 +273,7 @@ impl Plant {
             }
             (ArmSource::External, Some(jm)) => {
                 if !jm.is_finite() {
-                    return Err(PlantError(format!("input joint motion must be finite, got {jm:?}")));
+                    return Err(PlantError::JointMotionNotFinite { motion: format!("{jm:?}") });
                 }
                 base = integrate(params, cache, &base, t, t_end, inputs, |s| jm.extrapolate(s - t)).0;
                 // `t_end - t` (not `h`): the offset the last stage used, so that its cached
@@ -281,10 +281,10 @@ impl Plant {
                 jm.extrapolate(t_end - t)
             }
             (ArmSource::Trajectory(_), Some(_)) => {
-                return Err(PlantError("joint motion given but the arm source is Trajectory (expected None)".into()));
+                return Err(PlantError::UnexpectedJointMotion);
             }
             (ArmSource::External, None) => {
-                return Err(PlantError("arm source is External but no joint motion was given".into()));
+                return Err(PlantError::MissingJointMotion);
             }
         };
         // No renormalisation here: the last RK4 sub-step returns a normalised quaternion and
@@ -294,7 +294,7 @@ impl Plant {
         // the cache hits (and keeps serving the next step's first stage).
         let derivatives = dynamics_with_arm_terms(params, cache.get(params, &joints_end), &base, inputs);
         if !(derivatives.accel_world.iter().chain(&derivatives.omega_dot_body)).all(|x| x.is_finite()) {
-            return Err(PlantError(format!("accelerations became non-finite at t = {t_end}")));
+            return Err(PlantError::AccelerationsNotFinite { t: t_end });
         }
         self.time = t_end;
         self.base = base;
@@ -318,16 +318,13 @@ impl Plant {
     /// a run that had them from the start. Anything else is an error.
     pub fn retune_arm_sines(&mut self, amplitudes: [f64; 4], omegas: [f64; 4]) -> Result<(), PlantError> {
         let ArmSource::Trajectory(trajectory) = &mut self.params.arm else {
-            return Err(PlantError("the arm sines can only be changed in trajectory mode".into()));
+            return Err(PlantError::RetuneWithoutTrajectory);
         };
         if self.time >= trajectory.t0 {
-            return Err(PlantError(format!(
-                "the arm sines can only be changed before the motion starts at t0 = {} (time is {})",
-                trajectory.t0, self.time
-            )));
+            return Err(PlantError::RetuneAfterStart { t0: trajectory.t0, time: self.time });
         }
         if amplitudes.iter().chain(&omegas).any(|v| !v.is_finite()) {
-            return Err(PlantError(format!("arm amplitudes {amplitudes:?} and omegas {omegas:?} must be finite")));
+            return Err(PlantError::RetuneNotFinite { amplitudes, omegas });
         }
         for (joint, (a, w)) in trajectory.joints.iter_mut().zip(amplitudes.into_iter().zip(omegas)) {
             joint.amplitude = a;
@@ -458,14 +455,14 @@ fn check_state(params: &Params, base: &BaseState, t: f64) -> Result<(), PlantErr
     ];
     for (name, value, limit) in checks {
         if !value.is_finite() {
-            return Err(PlantError(format!("state {name} became non-finite ({value}) at t = {t}")));
+            return Err(PlantError::StateNotFinite { name, value, t });
         }
         if value > limit {
-            return Err(PlantError(format!("state {name} = {value} exceeds the divergence limit {limit} at t = {t}")));
+            return Err(PlantError::Diverged { name, value, limit, t });
         }
     }
     if !base.world_from_body.coords.iter().all(|x| x.is_finite()) {
-        return Err(PlantError(format!("state world_from_body became non-finite at t = {t}")));
+        return Err(PlantError::AttitudeNotFinite { t });
     }
     Ok(())
 }

@@ -84,7 +84,7 @@ impl Params {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(PlantError(format!("parameter {name} must be finite and > 0, got {v}")))
+                Err(PlantError::ParameterNotPositive { name: name.to_string(), value: v })
             }
         };
         finite_pos("base_mass", self.base_mass)?;
@@ -93,22 +93,22 @@ impl Params {
         finite_pos("max_rate", self.max_rate)?;
         finite_pos("max_distance", self.max_distance)?;
         if !(self.gravity.is_finite()) {
-            return Err(PlantError(format!("parameter gravity must be finite, got {}", self.gravity)));
+            return Err(PlantError::ParameterNotFinite { name: "gravity".to_string(), value: self.gravity });
         }
         if !self.wheelbase.is_finite() {
-            return Err(PlantError(format!("parameter wheelbase must be finite, got {}", self.wheelbase)));
+            return Err(PlantError::ParameterNotFinite { name: "wheelbase".to_string(), value: self.wheelbase });
         }
         spd("base_inertia_body", &self.base_inertia_body)?;
         for (j, l) in self.links.iter().enumerate() {
             finite_pos(&format!("links[{j}].mass"), l.mass)?;
             if !l.com_link.iter().all(|x| x.is_finite()) {
-                return Err(PlantError(format!("parameter links[{j}].com_link must be finite")));
+                return Err(PlantError::ParameterComponentNotFinite { name: format!("links[{j}].com_link") });
             }
             spd(&format!("links[{j}].inertia_com_link"), &l.inertia_com_link)?;
         }
         for (j, r) in self.dh.iter().enumerate() {
             if ![r.alpha_prev, r.a_prev, r.d, r.theta_offset].iter().all(|x| x.is_finite()) {
-                return Err(PlantError(format!("parameter dh[{j}] must be finite")));
+                return Err(PlantError::ParameterComponentNotFinite { name: format!("dh[{j}]") });
             }
         }
         self.arm.validate()
@@ -121,7 +121,7 @@ fn spd(name: &str, m: &Matrix3<f64>) -> Result<(), crate::PlantError> {
     if m.iter().all(|x| x.is_finite()) && sym && m.cholesky().is_some() {
         Ok(())
     } else {
-        Err(crate::PlantError(format!("parameter {name} must be a finite symmetric positive definite matrix, got {m}")))
+        Err(crate::PlantError::InertiaNotPositiveDefinite { name: name.to_string(), matrix: *m })
     }
 }
 

@@ -172,16 +172,16 @@ impl ArmTrajectory {
 
     fn validate(&self) -> Result<(), PlantError> {
         if !self.t0.is_finite() {
-            return Err(PlantError(format!("parameter arm t0 must be finite, got {}", self.t0)));
+            return Err(PlantError::ParameterNotFinite { name: "arm t0".to_string(), value: self.t0 });
         }
         if let StartMode::Blended { duration } = self.start
             && !(duration.is_finite() && duration > 0.0)
         {
-            return Err(PlantError(format!("parameter arm blend duration must be finite and > 0, got {duration}")));
+            return Err(PlantError::ParameterNotPositive { name: "arm blend duration".to_string(), value: duration });
         }
         for (j, js) in self.joints.iter().enumerate() {
             if ![js.bias, js.amplitude, js.omega].iter().all(|x| x.is_finite()) {
-                return Err(PlantError(format!("parameter arm joints[{j}] must be finite")));
+                return Err(PlantError::ParameterComponentNotFinite { name: format!("arm joints[{j}]") });
             }
         }
         Ok(())

@@ -340,13 +340,15 @@ fn g_errors_leave_state_unchanged() {
     ];
     for (inputs, name) in cases {
         let err = plant.step(0.01, 0.01, &inputs, None).unwrap_err();
-        assert!(err.0.contains(name), "message {err} should name {name}");
+        assert!(matches!(&err, PlantError::InputNotFinite { name: n, .. } if n == name), "{err} should name {name}");
+        assert!(err.to_string().starts_with(&format!("input {name} must be finite, got ")), "{err}");
         assert_eq!(plant, saved);
     }
     let ok = Inputs::default();
-    assert!(plant.step(0.01, 0.0, &ok, None).unwrap_err().0.contains("communicationStepSize"));
+    assert_eq!(plant.step(0.01, 0.0, &ok, None).unwrap_err(), PlantError::StepSizeNotPositive { h: 0.0 });
     assert!(plant.step(0.01, f64::NAN, &ok, None).is_err());
-    assert!(plant.step(f64::NAN, 0.01, &ok, None).unwrap_err().0.contains("currentCommunicationPoint"));
+    let err = plant.step(f64::NAN, 0.01, &ok, None).unwrap_err();
+    assert_eq!(err.to_string(), "currentCommunicationPoint must be finite, got NaN");
     assert!(plant.step(0.01, 0.01, &ok, Some(&JointMotion::nominal())).is_err());
     assert_eq!(plant, saved);
     // Divergence: a large torque drives |omega| past max_rate; an absurd one overflows.
@@ -354,11 +356,12 @@ fn g_errors_leave_state_unchanged() {
     let saved_guarded = guarded.clone();
     let big = Inputs { thrust: 0.0, torque_body: Vector3::new(100.0, 0.0, 0.0) };
     let err = guarded.step(0.0, 0.01, &big, None).unwrap_err();
-    assert!(err.0.contains("omega_body") && err.0.contains("exceeds"), "{err}");
+    assert!(matches!(err, PlantError::Diverged { name: "|omega_body| [rad/s]", limit: 10.0, .. }), "{err}");
+    assert!(err.to_string().contains("omega_body") && err.to_string().contains("exceeds"), "{err}");
     assert_eq!(guarded, saved_guarded);
     let huge = Inputs { thrust: 0.0, torque_body: Vector3::new(1e200, 0.0, 0.0) };
     let err = plant.step(0.01, 0.01, &huge, None).unwrap_err();
-    assert!(err.0.contains("non-finite") || err.0.contains("exceeds"), "{err}");
+    assert!(err.to_string().contains("non-finite") || err.to_string().contains("exceeds"), "{err}");
     assert_eq!(plant, saved);
     // External mode: missing or non-finite joint motion.
     let params = Params { arm: ArmSource::External, ..Params::default() };
@@ -367,7 +370,9 @@ fn g_errors_leave_state_unchanged() {
     assert!(ext.step(0.0, 0.01, &ok, None).is_err());
     let mut bad = JointMotion::nominal();
     bad.qd[2] = f64::NAN;
-    assert!(ext.step(0.0, 0.01, &ok, Some(&bad)).unwrap_err().0.contains("joint motion"));
+    let err = ext.step(0.0, 0.01, &ok, Some(&bad)).unwrap_err();
+    assert!(matches!(err, PlantError::JointMotionNotFinite { .. }), "{err}");
+    assert!(err.to_string().contains("joint motion"), "{err}");
     assert_eq!(ext, saved);
     // Bad parameters and initial state.
     assert!(Plant::new(Params { dt_internal: 0.0, ..Params::default() }, InitialState::default()).is_err());

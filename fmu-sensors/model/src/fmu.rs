@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use fmi_core::{DefaultExperiment, Logger, Model, ModelError, ModelInfo, Variable};
 
+use crate::error::SensorsError;
 use crate::noise::NormalStream;
 
 /// The sensor groups, in the order of the variable table and of the noise streams.
@@ -67,7 +68,7 @@ struct GroupState {
 
 impl GroupState {
     fn draw(&mut self) -> Result<(), ModelError> {
-        self.noise = self.stream.normals().map_err(|_| ModelError::new("degenerate noise generator state"))?;
+        self.noise = self.stream.normals().map_err(SensorsError::from)?;
         Ok(())
     }
 }
@@ -134,10 +135,7 @@ impl Sensors {
         let last = ((end - start + tolerance) / period).floor();
         let due = last - state.next_sample as f64 + 1.0;
         if !due.is_finite() || due > MAX_SAMPLES_PER_STEP {
-            return Err(ModelError::new(format!(
-                "communicationStepSize {h} s from {t} s needs {due} samples of sample_period {period} s \
-                 (at most {MAX_SAMPLES_PER_STEP})"
-            )));
+            return Err(SensorsError::TooManySamples { h, t, due, period, max_samples: MAX_SAMPLES_PER_STEP }.into());
         }
         while state.next_sample as f64 <= last {
             let t_k = start + state.next_sample as f64 * period;
@@ -151,7 +149,7 @@ impl Sensors {
 }
 
 fn not_initialized() -> ModelError {
-    ModelError::new("internal error: Sensors used before exitInitializationMode")
+    SensorsError::NotInitialized.into()
 }
 
 /// The input `NAME_true` and the output `NAME` of one axis.
@@ -260,7 +258,7 @@ impl Model for Sensors {
     /// Starts the noise streams and takes the first sample (at the start time) of each group.
     fn exit_initialization_mode(&mut self, start_time: f64, _log: &Logger) -> Result<(), ModelError> {
         self.start_time = start_time;
-        let seed = u64::try_from(self.seed).map_err(|_| ModelError::new(format!("seed {} < 0", self.seed)))?;
+        let seed = u64::try_from(self.seed).map_err(|_| SensorsError::NegativeSeed(self.seed))?;
         let mut groups: [GroupState; GROUPS] = std::array::from_fn(|g| GroupState {
             stream: NormalStream::new(seed, g as u32),
             noise: [0.0; 3],
@@ -287,14 +285,14 @@ impl Model for Sensors {
     fn validate_restored_state(&self) -> Result<(), ModelError> {
         let finite = |values: &[f64]| values.iter().all(|v| v.is_finite());
         if !finite(self.truth.as_flattened()) || !self.start_time.is_finite() {
-            return Err(ModelError::new("restored inputs or start time are not finite"));
+            return Err(SensorsError::RestoredInputsNotFinite.into());
         }
         for (g, state) in self.groups.iter().flatten().enumerate() {
             if !finite(&state.noise) || !finite(&state.held) {
-                return Err(ModelError::new(format!("restored sensor group {g} holds non-finite values")));
+                return Err(SensorsError::RestoredGroupNotFinite { group: g }.into());
             }
             if !state.stream.is_usable() {
-                return Err(ModelError::new(format!("restored noise generator of sensor group {g} is degenerate")));
+                return Err(SensorsError::RestoredGeneratorDegenerate { group: g }.into());
             }
         }
         Ok(())

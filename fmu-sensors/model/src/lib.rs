@@ -23,8 +23,10 @@
 
 #![deny(unsafe_code)]
 
+pub mod error;
 pub mod fmu;
 pub mod noise;
 
+pub use error::SensorsError;
 pub use fmu::{GROUPS, Group, GroupSettings, Sensors, motion_capture_imu};
 pub use noise::NormalStream;

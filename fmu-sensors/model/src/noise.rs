@@ -29,7 +29,8 @@ pub struct NormalStream {
 }
 
 /// The generator produced no accepted pair in [`MAX_POLAR_ATTEMPTS`] tries.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("degenerate noise generator state")]
 pub struct DegenerateGenerator;
 
 impl NormalStream {

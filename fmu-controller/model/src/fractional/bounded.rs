@@ -102,16 +102,13 @@ impl BoundedConfig {
     /// Checks the ranges documented on the fields.
     pub fn validate(&self) -> Result<(), OperatorError> {
         if !(1..=MAX_WINDOW).contains(&self.window) {
-            return Err(OperatorError(format!("bounded GL window must be in 1..={MAX_WINDOW}, got {}", self.window)));
+            return Err(OperatorError::WindowOutOfRange(self.window));
         }
         if !(0.05..=2.0).contains(&self.log_spacing) {
-            return Err(OperatorError(format!(
-                "bounded GL log_spacing must be in [0.05, 2], got {}",
-                self.log_spacing
-            )));
+            return Err(OperatorError::LogSpacingOutOfRange(self.log_spacing));
         }
         if !(self.horizon.is_finite() && self.horizon > 0.0) {
-            return Err(OperatorError(format!("bounded GL horizon must be finite and > 0 s, got {}", self.horizon)));
+            return Err(OperatorError::HorizonNotPositive(self.horizon));
         }
         Ok(())
     }
@@ -416,12 +413,14 @@ impl Coefficients {
                 break;
             }
             if decay.len() == max_modes {
-                return Err(OperatorError(format!(
-                    "bounded GL needs more than {max_modes} modes (window {w_len}, log_spacing {dx}, \
-                     horizon {} s = {horizon_steps:e} steps at h = {h} s) but the state is limited to \
-                     {MAX_STATE_FLOATS} floats: reduce the horizon or the window, or increase log_spacing",
-                    config.horizon
-                )));
+                return Err(OperatorError::TooManyModes {
+                    max_modes,
+                    window: w_len,
+                    log_spacing: dx,
+                    horizon: config.horizon,
+                    horizon_steps,
+                    h,
+                });
             }
             decay.push(libm::exp(-s));
             gain.push(b);
@@ -450,7 +449,7 @@ impl Coefficients {
         let all_finite = window_weights.iter().chain(&decay).chain(&gain).all(|v| v.is_finite());
         let scale = libm::pow(h, -a);
         if !all_finite || !scale.is_finite() {
-            return Err(OperatorError(format!("bounded GL coefficients are not finite for order {order}, h = {h} s")));
+            return Err(OperatorError::CoefficientsNotFinite { order, h });
         }
         // The fastest mode decays by e^{-s_max} per step.
         let s_max = -libm::log(decay.iter().fold(1.0f64, |m, &q| m.min(q)));
@@ -521,32 +520,23 @@ impl TryFrom<BoundedGlState> for BoundedGl {
 
     fn try_from(s: BoundedGlState) -> Result<Self, Self::Error> {
         let mut op = BoundedGl::with_config(s.kind, s.order, s.h, s.config)
-            .map_err(|e| OperatorError(format!("invalid BoundedGl state: {e}")))?;
+            .map_err(|e| OperatorError::StateParameters(Box::new(e)))?;
         let (ring_len, modal_len) = (op.ring_len(), op.state.modal.len());
         if s.ring.len() != ring_len {
-            return Err(OperatorError(format!(
-                "invalid BoundedGl state: expected ring length {ring_len} but got {}",
-                s.ring.len()
-            )));
+            return Err(OperatorError::StateRingLength { expected: ring_len, got: s.ring.len() });
         }
         if s.modal.len() != modal_len {
-            return Err(OperatorError(format!(
-                "invalid BoundedGl state: expected {modal_len} modal sums but got {}",
-                s.modal.len()
-            )));
+            return Err(OperatorError::StateModalLength { expected: modal_len, got: s.modal.len() });
         }
         let head = s.head as usize;
         if head >= ring_len.max(1) {
-            return Err(OperatorError(format!(
-                "invalid BoundedGl state: expected ring head < {} but got {head}",
-                ring_len.max(1)
-            )));
+            return Err(OperatorError::StateHead { bound: ring_len.max(1), head });
         }
         if let Some(i) = s.ring.iter().position(|v| !v.is_finite()) {
-            return Err(OperatorError(format!("invalid BoundedGl state: ring[{i}] is not finite ({})", s.ring[i])));
+            return Err(OperatorError::StateRingNotFinite { index: i, value: s.ring[i] });
         }
         if let Some(i) = s.modal.iter().position(|v| !v.is_finite()) {
-            return Err(OperatorError(format!("invalid BoundedGl state: modal[{i}] is not finite ({})", s.modal[i])));
+            return Err(OperatorError::StateModalNotFinite { index: i, value: s.modal[i] });
         }
         let mut ring = s.ring;
         if op.coef.method.ring_copies() == 2 {

@@ -45,24 +45,51 @@ pub fn gl_exponent(kind: Kind, order: f64) -> f64 {
     }
 }
 
-/// Error for an operator that cannot be built.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OperatorError(pub String);
-
-impl std::fmt::Display for OperatorError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Error for an operator that cannot be built, or a serialized operator state that is not
+/// one [`BoundedGl`] could have reached.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OperatorError {
+    #[error("fractional order must be in [0, 1], got {0}")]
+    OrderOutOfRange(f64),
+    #[error("sample period h must be finite and > 0, got {0}")]
+    SamplePeriodNotPositive(f64),
+    #[error("bounded GL window must be in 1..={MAX_WINDOW}, got {0}")]
+    WindowOutOfRange(usize),
+    #[error("bounded GL log_spacing must be in [0.05, 2], got {0}")]
+    LogSpacingOutOfRange(f64),
+    #[error("bounded GL horizon must be finite and > 0 s, got {0}")]
+    HorizonNotPositive(f64),
+    /// The configuration needs more modal sums than the state may hold.
+    #[error(
+        "bounded GL needs more than {max_modes} modes (window {window}, log_spacing {log_spacing}, \
+         horizon {horizon} s = {horizon_steps:e} steps at h = {h} s) but the state is limited to \
+         {MAX_STATE_FLOATS} floats: reduce the horizon or the window, or increase log_spacing"
+    )]
+    TooManyModes { max_modes: usize, window: usize, log_spacing: f64, horizon: f64, horizon_steps: f64, h: f64 },
+    #[error("bounded GL coefficients are not finite for order {order}, h = {h} s")]
+    CoefficientsNotFinite { order: f64, h: f64 },
+    /// A serialized state whose order, step or configuration is rejected.
+    #[error("invalid BoundedGl state: {0}")]
+    StateParameters(Box<OperatorError>),
+    #[error("invalid BoundedGl state: expected ring length {expected} but got {got}")]
+    StateRingLength { expected: usize, got: usize },
+    #[error("invalid BoundedGl state: expected {expected} modal sums but got {got}")]
+    StateModalLength { expected: usize, got: usize },
+    #[error("invalid BoundedGl state: expected ring head < {bound} but got {head}")]
+    StateHead { bound: usize, head: usize },
+    #[error("invalid BoundedGl state: ring[{index}] is not finite ({value})")]
+    StateRingNotFinite { index: usize, value: f64 },
+    #[error("invalid BoundedGl state: modal[{index}] is not finite ({value})")]
+    StateModalNotFinite { index: usize, value: f64 },
 }
-impl std::error::Error for OperatorError {}
 
 /// Checks the order and the sample period shared by both engines.
 pub(crate) fn check_order_and_step(order: f64, h: f64) -> Result<(), OperatorError> {
     if !(0.0..=1.0).contains(&order) {
-        return Err(OperatorError(format!("fractional order must be in [0, 1], got {order}")));
+        return Err(OperatorError::OrderOutOfRange(order));
     }
     if !(h.is_finite() && h > 0.0) {
-        return Err(OperatorError(format!("sample period h must be finite and > 0, got {h}")));
+        return Err(OperatorError::SamplePeriodNotPositive(h));
     }
     Ok(())
 }

@@ -381,7 +381,8 @@ fn fractional_state_is_bounded() {
     // A config that would need more than the bound is an error, not a bigger state.
     let huge = BoundedConfig { window: 64, log_spacing: 0.2, horizon: 1e9 };
     let err = BoundedGl::with_config(Kind::Integral, 0.5, 1e-3, huge).unwrap_err();
-    assert!(err.0.contains("limited to 128 floats"), "{err}");
+    assert!(matches!(err, super::OperatorError::TooManyModes { window: 64, max_modes: 63, .. }), "{err}");
+    assert!(err.to_string().contains("limited to 128 floats"), "{err}");
 }
 
 // ---------------------------------------------------------------------------------------------

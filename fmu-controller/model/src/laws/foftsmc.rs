@@ -32,9 +32,9 @@
 use crate::allocation::{AllocationParams, allocate};
 use crate::attitude::EulerTrig;
 use crate::command_filter::{CommandFilter, CommandFilterParams};
-use crate::fractional::{BoundedGl, Kind};
+use crate::fractional::{BoundedGl, Kind, OperatorError};
 use crate::{
-    Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, Reference, check_nonnegative, check_positive, sig,
+    Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, ParameterError, Reference, check_nonnegative, check_positive, sig,
     sign, wrap_angle,
 };
 
@@ -149,10 +149,10 @@ impl SurfaceGains {
         }
     }
 
-    fn validate(&self, name: &str) -> Result<(), String> {
+    fn validate(&self, name: &str) -> Result<(), ParameterError> {
         for (field, v) in [("gamma1", self.gamma1), ("gamma2", self.gamma2)] {
             if !(0.0..=1.0).contains(&v) {
-                return Err(format!("{name}.{field} must be in [0, 1], got {v}"));
+                return Err(ParameterError::OutsideUnitInterval { name: format!("{name}.{field}"), value: v });
             }
         }
         check_positive(&format!("{name}.d_exp"), self.d_exp)?;
@@ -239,7 +239,7 @@ impl FoftsmcParams {
     }
 
     /// Checks every field; the error names the field and its value.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ParameterError> {
         self.position.validate("position")?;
         self.attitude.validate("attitude")?;
         check_nonnegative("rho_scale", self.rho_scale)?;
@@ -296,9 +296,9 @@ struct SurfaceOutput {
 }
 
 impl Surface {
-    fn new(g: &SurfaceGains, surface: SurfaceReading, t2: T2Reading, h: f64) -> Result<Self, String> {
-        let op = |order: f64| -> Result<Axes, String> {
-            let axis = || BoundedGl::new(Kind::Integral, order, h).map_err(|e| e.to_string());
+    fn new(g: &SurfaceGains, surface: SurfaceReading, t2: T2Reading, h: f64) -> Result<Self, OperatorError> {
+        let op = |order: f64| -> Result<Axes, OperatorError> {
+            let axis = || BoundedGl::new(Kind::Integral, order, h);
             Ok([axis()?, axis()?, axis()?])
         };
         let merged =
@@ -459,7 +459,7 @@ impl DisturbanceFilter {
 
 impl Foftsmc {
     /// Builds the controller for sample period `h` (s); `update` must then be called every h.
-    pub fn new(params: FoftsmcParams, h: f64) -> Result<Self, String> {
+    pub fn new(params: FoftsmcParams, h: f64) -> Result<Self, ParameterError> {
         params.validate()?;
         check_positive("sample period h", h)?;
         let surface = |g: &SurfaceGains| Surface::new(g, params.surface_reading, params.t2_reading, h);

@@ -17,7 +17,9 @@
 
 use crate::allocation::{AllocationParams, allocate};
 use crate::attitude::{euler_rate_matrix, mat_vec};
-use crate::{Command, Diagnostics, Disturbance, Measurement, Reference, check_nonnegative, check_positive, wrap_angle};
+use crate::{
+    Command, Diagnostics, Disturbance, Measurement, ParameterError, Reference, check_nonnegative, check_positive, wrap_angle,
+};
 
 /// Parameters of [`Pid`]. Defaults: the paper's gains (DESIGN.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -69,7 +71,7 @@ impl Default for PidParams {
 
 impl PidParams {
     /// Checks every field; the error names the field and its value.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), ParameterError> {
         let groups: [(&str, &[f64; 3]); 10] = [
             ("kp_position", &self.kp_position),
             ("kp_velocity", &self.kp_velocity),
@@ -109,7 +111,7 @@ pub struct FilteredDerivative {
 }
 
 impl FilteredDerivative {
-    pub fn new(tau: f64, h: f64) -> Result<Self, String> {
+    pub fn new(tau: f64, h: f64) -> Result<Self, ParameterError> {
         check_nonnegative("d_filter_time_constant", tau)?;
         check_positive("sample period h", h)?;
         Ok(Self { tau, h, previous: 0.0, value: 0.0, initialized: false })
@@ -161,7 +163,7 @@ pub struct Pid {
 }
 
 impl Pid {
-    pub fn new(params: PidParams, h: f64) -> Result<Self, String> {
+    pub fn new(params: PidParams, h: f64) -> Result<Self, ParameterError> {
         params.validate()?;
         check_positive("sample period h", h)?;
         let fd = || FilteredDerivative::new(params.d_filter_time_constant, h);
