@@ -91,6 +91,7 @@ pub struct ModelDescription {
 
 /// A variable table that cannot be described: the packager reports it.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum DescriptionError {
     #[error("variable '{name}' is declared twice")]
     DuplicateVariable { name: String },

@@ -21,6 +21,7 @@ const HEADER_LEN: usize = 8 + 4 + 4;
 
 /// A serialized FMU state that cannot be written, or is not exactly one this FMU wrote.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StateError {
     #[error("cannot encode the FMU state: {0}")]
     Encode(postcard::Error),
@@ -30,6 +31,7 @@ pub enum StateError {
 
 /// Why a serialized FMU state is rejected.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum StateDefect {
     #[error("{len} bytes is shorter than the smallest valid state")]
     TooShort { len: usize },

@@ -33,6 +33,7 @@ impl Status {
 /// Each model crate has its own error enum and a `From` impl into [`ModelError::Model`], so
 /// that `?` works in the model's `Model` methods.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// The model's own typed error.
     #[error(transparent)]
@@ -90,3 +91,24 @@ impl From<ModelError> for Fault {
 
 /// Result of every safe FMI operation.
 pub type FmiResult<T = ()> = Result<T, Fault>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_pass_through_to_the_fault() {
+        let unknown = UnknownLogCategory { name: "logNope".into() };
+        assert_eq!(
+            Fault::error(&unknown).message,
+            "unknown log category 'logNope' (known: logStatusWarning, logStatusDiscard, logStatusError, \
+             logStatusFatal, logCalls, logModel)"
+        );
+        #[derive(Debug, thiserror::Error)]
+        #[error("model says {0}")]
+        struct Typed(u8);
+        let fault = Fault::from(ModelError::model(Typed(7)));
+        assert_eq!((fault.status, fault.message.as_str()), (Status::Error, "model says 7"));
+        assert_eq!(Fault::from(ModelError::new("plain")).message, "plain");
+    }
+}

@@ -27,6 +27,7 @@ pub enum FaultInjection {
 
 /// Error of the oscillator.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OscillatorError {
     /// [`FaultInjection::Error`].
     #[error("injected model error at t = {t}")]

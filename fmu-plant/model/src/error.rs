@@ -4,6 +4,7 @@ use nalgebra::Matrix3;
 
 /// Error of the plant; the message names the offending quantity and its value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlantError {
     #[error("parameter {name} must be finite and > 0, got {value}")]
     ParameterNotPositive { name: String, value: f64 },
@@ -50,6 +51,7 @@ pub enum PlantError {
 
 /// Error of the plant's FMU adapter ([`crate::fmu`]): its messages name the FMI variables.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlantFmuError {
     /// The matrix is printed in column-major order.
     #[error("parameters {names} must form a positive definite inertia matrix, got {:?}", .matrix.as_slice())]
@@ -77,5 +79,54 @@ impl From<PlantError> for fmi_core::ModelError {
 impl From<PlantFmuError> for fmi_core::ModelError {
     fn from(e: PlantFmuError) -> Self {
         fmi_core::ModelError::model(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The messages are those of the former `PlantError(String)` (the literals below).
+    #[test]
+    fn messages_name_the_quantity_and_its_value() {
+        let cases: [(PlantError, &str); 6] = [
+            (
+                PlantError::ParameterNotPositive { name: "links[2].mass".into(), value: -1.0 },
+                "parameter links[2].mass must be finite and > 0, got -1",
+            ),
+            (PlantError::ParameterComponentNotFinite { name: "dh[3]".into() }, "parameter dh[3] must be finite"),
+            (
+                PlantError::TooManySubsteps { h: 1e3, max_substeps: 1e8, dt_internal: 1e-6 },
+                "communicationStepSize 1e3 needs more than 1e8 sub-steps of dt_internal 0.000001",
+            ),
+            (
+                PlantError::Diverged { name: "|omega_body| [rad/s]", value: 12.5, limit: 10.0, t: 0.01 },
+                "state |omega_body| [rad/s] = 12.5 exceeds the divergence limit 10 at t = 0.01",
+            ),
+            (
+                PlantError::RetuneNotFinite { amplitudes: [0.0, f64::NAN, 0.0, 0.0], omegas: [1.0; 4] },
+                "arm amplitudes [0.0, NaN, 0.0, 0.0] and omegas [1.0, 1.0, 1.0, 1.0] must be finite",
+            ),
+            (
+                PlantError::InitialNotFinite { quantity: "time", value: f64::INFINITY.to_string() },
+                "initial time must be finite, got inf",
+            ),
+        ];
+        for (error, message) in cases {
+            assert_eq!(error.to_string(), message);
+        }
+        let singular = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0);
+        let adapter = PlantFmuError::InertiaNotPositiveDefinite { names: "J_b_*".into(), matrix: singular };
+        assert_eq!(
+            adapter.to_string(),
+            "parameters J_b_* must form a positive definite inertia matrix, got \
+             [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0]"
+        );
+        let step = PlantFmuError::Step { t: 0.5, source: PlantError::StepSizeNotPositive { h: 0.0 } };
+        assert_eq!(
+            step.to_string(),
+            "step from currentCommunicationPoint 0.5: communicationStepSize must be finite and > 0, got 0"
+        );
+        assert_eq!(fmi_core::ModelError::from(step.clone()).to_string(), step.to_string());
     }
 }

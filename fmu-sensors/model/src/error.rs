@@ -4,6 +4,7 @@ use crate::noise::DegenerateGenerator;
 
 /// Error of the Sensors FMU.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SensorsError {
     #[error("internal error: Sensors used before exitInitializationMode")]
     NotInitialized,
@@ -26,5 +27,24 @@ pub enum SensorsError {
 impl From<SensorsError> for fmi_core::ModelError {
     fn from(e: SensorsError) -> Self {
         fmi_core::ModelError::model(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The messages are those of the former `ModelError::new` calls (the literals below).
+    #[test]
+    fn messages_are_unchanged() {
+        let many = SensorsError::TooManySamples { h: 10.0, t: 0.0, due: 2e6, period: 5e-6, max_samples: 1e6 };
+        assert_eq!(
+            many.to_string(),
+            "communicationStepSize 10 s from 0 s needs 2000000 samples of sample_period 0.000005 s (at most 1000000)"
+        );
+        assert_eq!(SensorsError::NegativeSeed(-3).to_string(), "seed -3 < 0");
+        assert_eq!(SensorsError::from(DegenerateGenerator).to_string(), "degenerate noise generator state");
+        let restored = fmi_core::ModelError::from(SensorsError::RestoredGroupNotFinite { group: 2 });
+        assert_eq!(restored.to_string(), "restored sensor group 2 holds non-finite values");
     }
 }

@@ -48,6 +48,7 @@ pub fn gl_exponent(kind: Kind, order: f64) -> f64 {
 /// Error for an operator that cannot be built, or a serialized operator state that is not
 /// one [`BoundedGl`] could have reached.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum OperatorError {
     #[error("fractional order must be in [0, 1], got {0}")]
     OrderOutOfRange(f64),
