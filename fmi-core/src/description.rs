@@ -122,13 +122,12 @@ pub fn describe<M: Model>() -> Result<ModelDescription, DescriptionError> {
         }
         let description = describe_variable(variable, index as u32, &defaults)?;
         if !description.unit.is_empty() && !units.iter().any(|u| u.name == description.unit) {
-            let unit = KNOWN_UNITS
-                .iter()
-                .find(|u| u.name == description.unit)
-                .ok_or_else(|| DescriptionError::UnknownUnit {
+            let unit = KNOWN_UNITS.iter().find(|u| u.name == description.unit).ok_or_else(|| {
+                DescriptionError::UnknownUnit {
                     variable: variable.name.to_string(),
                     unit: description.unit.to_string(),
-                })?;
+                }
+            })?;
             units.push(*unit);
         }
         variables.push(description);
@@ -169,8 +168,14 @@ fn input_indices<M>(table: &[Variable<M>], output: &Variable<M>) -> Result<Vec<u
         .iter()
         .map(|name| match table.iter().position(|v| v.name == *name) {
             Some(i) if table[i].causality == Causality::Input => Ok(i + 1),
-            Some(_) => Err(DescriptionError::DependencyNotAnInput { output: output.name.to_string(), dependency: name.to_string() }),
-            None => Err(DescriptionError::DependencyNotAVariable { output: output.name.to_string(), dependency: name.to_string() }),
+            Some(_) => Err(DescriptionError::DependencyNotAnInput {
+                output: output.name.to_string(),
+                dependency: name.to_string(),
+            }),
+            None => Err(DescriptionError::DependencyNotAVariable {
+                output: output.name.to_string(),
+                dependency: name.to_string(),
+            }),
         })
         .collect()
 }

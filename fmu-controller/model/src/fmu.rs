@@ -323,7 +323,9 @@ impl<K: ControllerKind> ControllerFmu<K> {
         // The sample clock must be at this step (it is, unless a state was tampered with).
         let first = self.next_sample as f64 * self.sample_period;
         if !(self.sample_period > 0.0 && first >= t - self.sample_period && first < end + self.sample_period) {
-            return Err(ControllerFmuError::SampleClockMismatch { first, t, end, sample_period: self.sample_period }.into());
+            return Err(
+                ControllerFmuError::SampleClockMismatch { first, t, end, sample_period: self.sample_period }.into()
+            );
         }
         let first_sample = self.next_sample;
         loop {
@@ -364,11 +366,9 @@ impl<K: ControllerKind> Model for ControllerFmu<K> {
     }
 
     fn exit_initialization_mode(&mut self, start_time: f64, _log: &Logger) -> Result<(), ModelError> {
-        let law =
-            self.kind.build(self.sample_period).map_err(ControllerFmuError::InvalidParameter)?;
+        let law = self.kind.build(self.sample_period).map_err(ControllerFmuError::InvalidParameter)?;
         let mode = if self.reference_mode == 1 { ReferenceMode::External } else { ReferenceMode::Takeoff };
-        let source =
-            ReferenceSource::new(mode, self.takeoff).map_err(ControllerFmuError::InvalidParameter)?;
+        let source = ReferenceSource::new(mode, self.takeoff).map_err(ControllerFmuError::InvalidParameter)?;
         self.next_sample = (start_time / self.sample_period - 1e-9).ceil().max(0.0) as u64;
         // The outputs in and right after InitializationMode: the reference and command of the
         // first sample, from the current inputs, computed on copies of the law and the

@@ -165,7 +165,11 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 pub(crate) fn check_positive(name: &str, v: f64) -> Result<(), ParameterError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(ParameterError::NotPositive { name: name.to_string(), value: v }) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ParameterError::NotPositive { name: name.to_string(), value: v })
+    }
 }
 
 pub(crate) fn check_nonnegative(name: &str, v: f64) -> Result<(), ParameterError> {

@@ -651,9 +651,7 @@ impl Model for AerialManipulatorFmu {
             }
         }
         let arm = matches!(plant.params().arm, ArmSource::External).then_some(&self.joint_inputs);
-        plant
-            .step(t, h, &self.inputs, arm)
-            .map_err(|source| PlantFmuError::Step { t, source })?;
+        plant.step(t, h, &self.inputs, arm).map_err(|source| PlantFmuError::Step { t, source })?;
         self.outputs = Outputs::of(plant, plant.derivatives());
         Ok(())
     }

@@ -34,8 +34,8 @@ use crate::attitude::EulerTrig;
 use crate::command_filter::{CommandFilter, CommandFilterParams};
 use crate::fractional::{BoundedGl, Kind, OperatorError};
 use crate::{
-    Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, ParameterError, Reference, check_nonnegative, check_positive, sig,
-    sign, wrap_angle,
+    Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, ParameterError, Reference, check_nonnegative,
+    check_positive, sig, sign, wrap_angle,
 };
 
 /// Reading of the third term of the surface (9)/(21): where the `e^chi = sign(e)` factor sits.

@@ -18,7 +18,8 @@
 use crate::allocation::{AllocationParams, allocate};
 use crate::attitude::{euler_rate_matrix, mat_vec};
 use crate::{
-    Command, Diagnostics, Disturbance, Measurement, ParameterError, Reference, check_nonnegative, check_positive, wrap_angle,
+    Command, Diagnostics, Disturbance, Measurement, ParameterError, Reference, check_nonnegative, check_positive,
+    wrap_angle,
 };
 
 /// Parameters of [`Pid`]. Defaults: the paper's gains (DESIGN.md section 5).
