@@ -126,7 +126,7 @@ impl Logger {
     }
 
     /// SetDebugLogging: with no categories, switch all; unknown categories are an error.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), crate::UnknownLogCategory> {
         if categories.is_empty() {
             self.enabled = if on { ALL_CATEGORIES } else { 0 };
             self.warnings = on;
@@ -136,10 +136,7 @@ impl Logger {
         for name in categories {
             match LogCategory::from_name(name) {
                 Some(category) => chosen.push(category),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
-                    return Err(format!("unknown log category '{name}' (known: {})", known.join(", ")));
-                }
+                None => return Err(crate::UnknownLogCategory { name: name.to_string() }),
             }
         }
         for category in chosen {
