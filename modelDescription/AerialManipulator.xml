@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AerialManipulator" guid="{3a2a5163-20a1-5464-9d24-d29b4710fa25}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="AerialManipulator" guid="{a41326f8-ffa6-5cab-9bb1-8cc2fc71236b}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="AerialManipulator" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="AerialManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -40,6 +41,9 @@
     </Unit>
     <Unit name="N.m.s">
       <BaseUnit kg="1" m="2" s="-1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -475,35 +479,128 @@
     <ScalarVariable name="angular_momentum_z" valueReference="140" description="Total angular momentum about the world origin, down" causality="local" variability="continuous" initial="calculated">
       <Real unit="N.m.s"/>
     </ScalarVariable>
+    <ScalarVariable name="state_x" valueReference="141" description="ME state: position of O, world north (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_x)" valueReference="142" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="142"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_y" valueReference="143" description="ME state: position of O, world east (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_y)" valueReference="144" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="144"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_z" valueReference="145" description="ME state: position of O, world down (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_z)" valueReference="146" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="146"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_vx" valueReference="147" description="ME state: velocity of O, world north (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_vx)" valueReference="148" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="148"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_vy" valueReference="149" description="ME state: velocity of O, world east (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_vy)" valueReference="150" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="150"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_vz" valueReference="151" description="ME state: velocity of O, world down (NED)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_vz)" valueReference="152" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="152"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_qw" valueReference="153" description="ME state: quaternion world_from_body, scalar part" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_qw)" valueReference="154" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="154"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_qx" valueReference="155" description="ME state: quaternion world_from_body, x part" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_qx)" valueReference="156" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="156"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_qy" valueReference="157" description="ME state: quaternion world_from_body, y part" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_qy)" valueReference="158" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="158"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_qz" valueReference="159" description="ME state: quaternion world_from_body, z part" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_qz)" valueReference="160" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="1/s" derivative="160"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_p" valueReference="161" description="ME state: body roll rate (FRD)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_p)" valueReference="162" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="162"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_q" valueReference="163" description="ME state: body pitch rate (FRD)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_q)" valueReference="164" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="164"/>
+    </ScalarVariable>
+    <ScalarVariable name="state_r" valueReference="165" description="ME state: body yaw rate (FRD)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state_r)" valueReference="166" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="166"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="111" dependencies=""/>
-      <Unknown index="112" dependencies=""/>
-      <Unknown index="113" dependencies=""/>
-      <Unknown index="114" dependencies=""/>
-      <Unknown index="115" dependencies=""/>
-      <Unknown index="116" dependencies=""/>
-      <Unknown index="117" dependencies=""/>
-      <Unknown index="118" dependencies=""/>
-      <Unknown index="119" dependencies=""/>
-      <Unknown index="120" dependencies=""/>
-      <Unknown index="121" dependencies=""/>
-      <Unknown index="122" dependencies=""/>
-      <Unknown index="123" dependencies=""/>
-      <Unknown index="124" dependencies=""/>
-      <Unknown index="125" dependencies=""/>
-      <Unknown index="126" dependencies=""/>
-      <Unknown index="127" dependencies=""/>
-      <Unknown index="128" dependencies=""/>
-      <Unknown index="129" dependencies=""/>
-      <Unknown index="130" dependencies=""/>
-      <Unknown index="131" dependencies=""/>
-      <Unknown index="132" dependencies=""/>
-      <Unknown index="133" dependencies=""/>
-      <Unknown index="134" dependencies=""/>
-      <Unknown index="135" dependencies=""/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="143"/>
+      <Unknown index="145"/>
+      <Unknown index="147"/>
+      <Unknown index="149"/>
+      <Unknown index="151"/>
+      <Unknown index="153"/>
+      <Unknown index="155"/>
+      <Unknown index="157"/>
+      <Unknown index="159"/>
+      <Unknown index="161"/>
+      <Unknown index="163"/>
+      <Unknown index="165"/>
+      <Unknown index="167"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="111"/>
       <Unknown index="112"/>
@@ -530,6 +627,32 @@
       <Unknown index="133"/>
       <Unknown index="134"/>
       <Unknown index="135"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -40,6 +40,9 @@ pub struct VariableDescription {
     pub min: Option<StartValue>,
     pub max: Option<StartValue>,
     pub start: Option<StartValue>,
+    /// Model Exchange: the 1-based index of the state this variable is the derivative of
+    /// (FMI 2.0 `derivative=`; FMI 3.0 uses its value reference).
+    pub derivative: Option<usize>,
 }
 
 /// A `<Unit>` with its SI base-unit exponents (kg, m, s, A, K, mol, cd, rad).
@@ -87,6 +90,18 @@ pub struct ModelDescription {
     /// 1-based indices of `ModelStructure/InitialUnknowns`: outputs and calculated
     /// parameters with `initial="calculated"` or `"approx"`.
     pub initial_unknowns: Vec<usize>,
+    /// The Model Exchange interface, when the model offers it.
+    pub model_exchange: Option<ModelExchangeDescription>,
+}
+
+/// What modelDescription.xml says about the Model Exchange interface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelExchangeDescription {
+    /// Per continuous state, in state-vector order: the 1-based indices of the state variable
+    /// and of its derivative (`ModelStructure/Derivatives` lists the derivatives in this order).
+    pub states: Vec<(usize, usize)>,
+    /// `numberOfEventIndicators` (events are time events only).
+    pub number_of_event_indicators: usize,
 }
 
 /// Describes model `M`. Fails when a variable is declared inconsistently (duplicate name,
@@ -116,11 +131,22 @@ pub fn describe<M: Model>() -> Result<ModelDescription, String> {
         .iter()
         .map(|&index| input_indices(&variables_table, &variables_table[index - 1]))
         .collect::<Result<Vec<_>, String>>()?;
+    let model_exchange = match M::model_exchange() {
+        None => None,
+        Some(me) => Some(describe_model_exchange(&mut variables, me.state_variables)?),
+    };
+    // FMI 2.0 section 2.2.8: outputs, calculated parameters and (Model Exchange) the states
+    // and derivatives, with initial "approx" or "calculated".
+    let is_state_or_derivative = |index: usize| {
+        model_exchange.as_ref().is_some_and(|me: &ModelExchangeDescription| {
+            me.states.iter().any(|&(state, derivative)| state == index || derivative == index)
+        })
+    };
     let initial_unknowns: Vec<usize> = variables
         .iter()
         .enumerate()
-        .filter(|(_, v)| {
-            matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
+        .filter(|(i, v)| {
+            (matches!(v.causality, Causality::Output | Causality::CalculatedParameter) || is_state_or_derivative(i + 1))
                 && matches!(v.initial, Some(Initial::Calculated | Initial::Approx))
         })
         .map(|(i, _)| i + 1)
@@ -134,9 +160,41 @@ pub fn describe<M: Model>() -> Result<ModelDescription, String> {
         outputs,
         output_dependencies,
         initial_unknowns,
+        model_exchange,
     };
     description.guid = interface_guid(&description);
     Ok(description)
+}
+
+/// The states and derivatives of the Model Exchange interface, by name; marks each derivative
+/// variable with its state.
+fn describe_model_exchange(
+    variables: &mut [VariableDescription],
+    state_variables: &[(&'static str, &'static str)],
+) -> Result<ModelExchangeDescription, String> {
+    let index_of = |variables: &[VariableDescription], name: &str| {
+        variables
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| i + 1)
+            .ok_or_else(|| format!("continuous state variable '{name}' is not a variable"))
+    };
+    let mut states = Vec::with_capacity(state_variables.len());
+    for &(state, derivative) in state_variables {
+        let (s, d) = (index_of(variables, state)?, index_of(variables, derivative)?);
+        for index in [s, d] {
+            let v = &variables[index - 1];
+            if v.base_type != BaseType::Float64 || v.variability != Variability::Continuous {
+                return Err(format!("continuous state or derivative '{}' must be a continuous Real", v.name));
+            }
+        }
+        if states.iter().any(|&(other, _): &(usize, usize)| other == s) || variables[d - 1].derivative.is_some() {
+            return Err(format!("continuous state '{state}' or derivative '{derivative}' is declared twice"));
+        }
+        variables[d - 1].derivative = Some(s);
+        states.push((s, d));
+    }
+    Ok(ModelExchangeDescription { states, number_of_event_indicators: 0 })
 }
 
 /// The 1-based indices of the inputs `output` declares it depends on.
@@ -186,6 +244,7 @@ fn describe_variable<M>(
         min,
         max,
         start,
+        derivative: None,
     })
 }
 
@@ -254,6 +313,13 @@ fn interface_guid(description: &ModelDescription) -> String {
         if !inputs.is_empty() {
             let _ = writeln!(canonical, "dependencies|{output}|{inputs:?}");
         }
+    }
+    // Only a Model Exchange interface adds text: the GUIDs of Co-Simulation-only models stay.
+    if let Some(me) = &description.model_exchange {
+        for (state, derivative) in &me.states {
+            let _ = writeln!(canonical, "model-exchange|{state}|{derivative}");
+        }
+        let _ = writeln!(canonical, "event-indicators|{}", me.number_of_event_indicators);
     }
     for (name, _) in description.log_categories {
         let _ = writeln!(canonical, "log|{name}");

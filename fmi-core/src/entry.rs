@@ -12,6 +12,8 @@ use crate::{Logger, Model, ModelDescription, describe};
 pub struct ModelEntry {
     describe: fn() -> Result<ModelDescription, String>,
     create: fn(String, Logger, Option<PathBuf>) -> Box<dyn AnyInstance>,
+    create_model_exchange: fn(String, Logger, Option<PathBuf>) -> Option<Box<dyn AnyInstance>>,
+    provides_model_exchange: fn() -> bool,
 }
 
 impl ModelEntry {
@@ -19,7 +21,22 @@ impl ModelEntry {
         fn create<M: Model>(guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
             Box::new(Instance::<M>::new(guid, logger, resources))
         }
-        Self { describe: describe::<M>, create: create::<M> }
+        fn create_model_exchange<M: Model>(
+            guid: String,
+            logger: Logger,
+            resources: Option<PathBuf>,
+        ) -> Option<Box<dyn AnyInstance>> {
+            Instance::<M>::new_model_exchange(guid, logger, resources).map(|i| Box::new(i) as Box<dyn AnyInstance>)
+        }
+        fn provides_model_exchange<M: Model>() -> bool {
+            M::model_exchange().is_some()
+        }
+        Self {
+            describe: describe::<M>,
+            create: create::<M>,
+            create_model_exchange: create_model_exchange::<M>,
+            provides_model_exchange: provides_model_exchange::<M>,
+        }
     }
 
     /// The model's description (its GUID, variables, ...).
@@ -30,6 +47,22 @@ impl ModelEntry {
     /// A new instance of the model, in state Instantiated.
     pub fn create(&self, guid: String, logger: Logger, resources: Option<PathBuf>) -> Box<dyn AnyInstance> {
         (self.create)(guid, logger, resources)
+    }
+
+    /// Whether the model offers Model Exchange.
+    pub fn provides_model_exchange(&self) -> bool {
+        (self.provides_model_exchange)()
+    }
+
+    /// A new Model Exchange instance, in state Instantiated; `None` when the model is
+    /// Co-Simulation only.
+    pub fn create_model_exchange(
+        &self,
+        guid: String,
+        logger: Logger,
+        resources: Option<PathBuf>,
+    ) -> Option<Box<dyn AnyInstance>> {
+        (self.create_model_exchange)(guid, logger, resources)
     }
 
     pub fn guid(&self) -> Result<String, String> {

@@ -7,7 +7,10 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Accessor, Causality, Fault, FmiResult, InstanceState, Logger, Model, Status, Variable, serialization};
+use crate::{
+    Accessor, Causality, EventUpdate, Fault, FmiResult, InstanceState, Logger, Model, ModelExchange, Status, Variable,
+    serialization,
+};
 
 /// Tolerance for matching `currentCommunicationPoint` with the instance's time: importers
 /// accumulate `t += h`, which drifts by a few ulps per step.
@@ -44,9 +47,22 @@ struct RealInput<M> {
     max: f64,
 }
 
+/// The interface an instance was instantiated for (FMI 2.0 `fmuType`, FMI 3.0 the
+/// instantiate function).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
 /// An FMU instance of model `M`.
 pub struct Instance<M: Model> {
     guid: String,
+    interface: Interface,
+    /// The model's Model Exchange functions, in a Model Exchange instance only.
+    model_exchange: Option<ModelExchange<M>>,
+    /// Model Exchange: time, states or inputs changed since the outputs were last computed.
+    outputs_stale: bool,
     logger: Logger,
     #[allow(dead_code)]
     resource_directory: Option<PathBuf>,
@@ -93,9 +109,9 @@ pub trait AnyInstance: Send {
     fn exit_initialization_mode(&mut self) -> FmiResult;
     fn terminate(&mut self) -> FmiResult;
     fn reset(&mut self) -> FmiResult;
-    fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult;
-    fn get_int32(&self, vr: &[u32], values: &mut [i32]) -> FmiResult;
-    fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> FmiResult;
+    fn get_float64(&mut self, vr: &[u32], values: &mut [f64]) -> FmiResult;
+    fn get_int32(&mut self, vr: &[u32], values: &mut [i32]) -> FmiResult;
+    fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> FmiResult;
     fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> FmiResult;
     fn set_int32(&mut self, vr: &[u32], values: &[i32]) -> FmiResult;
     fn set_boolean(&mut self, vr: &[u32], values: &[bool]) -> FmiResult;
@@ -107,9 +123,41 @@ pub trait AnyInstance: Send {
     fn deserialize_fmu_state(&mut self, bytes: &[u8], reuse: Option<StateHandle>) -> FmiResult<StateHandle>;
     fn do_step(&mut self, current_communication_point: f64, communication_step_size: f64) -> FmiResult;
     fn last_successful_time(&self) -> f64;
+
+    // ---- Model Exchange (an error in a Co-Simulation instance) ----
+    /// The interface this instance was instantiated for.
+    fn interface(&self) -> Interface;
+    /// Number of continuous states (0 in a Co-Simulation instance).
+    fn number_of_continuous_states(&self) -> usize;
+    fn enter_event_mode(&mut self) -> FmiResult;
+    /// One event iteration (FMI 2.0 `fmi2NewDiscreteStates`, FMI 3.0 `fmi3UpdateDiscreteStates`).
+    fn new_discrete_states(&mut self) -> FmiResult<EventUpdate>;
+    fn enter_continuous_time_mode(&mut self) -> FmiResult;
+    /// Returns whether the importer must enter Event Mode now (a time event was passed).
+    fn completed_integrator_step(&mut self) -> FmiResult<bool>;
+    fn set_time(&mut self, time: f64) -> FmiResult;
+    fn get_continuous_states(&self, x: &mut [f64]) -> FmiResult;
+    fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult;
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> FmiResult;
+    fn get_nominals_of_continuous_states(&self, nominals: &mut [f64]) -> FmiResult;
+    /// The model has no event indicators: only `ni = 0` is accepted.
+    fn get_event_indicators(&self, indicators: &mut [f64]) -> FmiResult;
 }
 
 impl<M: Model> Instance<M> {
+    /// A Model Exchange instance, if `M` offers the interface.
+    pub(crate) fn new_model_exchange(
+        guid: String,
+        logger: Logger,
+        resource_directory: Option<PathBuf>,
+    ) -> Option<Self> {
+        let model_exchange = M::model_exchange()?;
+        let mut instance = Self::new(guid, logger, resource_directory);
+        instance.interface = Interface::ModelExchange;
+        instance.model_exchange = Some(model_exchange);
+        Some(instance)
+    }
+
     pub(crate) fn new(guid: String, logger: Logger, resource_directory: Option<PathBuf>) -> Self {
         let variables = M::variables();
         let real_outputs = variables
@@ -140,6 +188,9 @@ impl<M: Model> Instance<M> {
             .collect();
         Self {
             guid,
+            interface: Interface::CoSimulation,
+            model_exchange: None,
+            outputs_stale: true,
             logger,
             resource_directory,
             variables,
@@ -199,12 +250,21 @@ impl<M: Model> Instance<M> {
                     v.causality.xml()
                 )));
             }
-            if self.core.state == InstanceState::StepMode
-                && let Some(reason) = v.tunable_guard.and_then(|guard| guard(&self.core.model))
-            {
+            let simulating = matches!(
+                self.core.state,
+                InstanceState::StepMode | InstanceState::EventMode | InstanceState::ContinuousTimeMode
+            );
+            if self.core.state == InstanceState::ContinuousTimeMode && v.causality != Causality::Input {
+                return Err(Fault::error(format!(
+                    "variable '{}' (vr {r}) is a {} and cannot be set in Continuous-Time Mode (only inputs can)",
+                    v.name,
+                    v.causality.xml()
+                )));
+            }
+            if simulating && let Some(reason) = v.tunable_guard.and_then(|guard| guard(&self.core.model)) {
                 return Err(Fault::error(format!("variable '{}' (vr {r}) cannot be set now: {reason}", v.name)));
             }
-            if self.core.state == InstanceState::StepMode && !v.settable_during_simulation() {
+            if simulating && !v.settable_during_simulation() {
                 return Err(Fault::error(format!(
                     "variable '{}' (vr {r}) is a {} {} and can only be set before fmi2ExitInitializationMode",
                     v.name,
@@ -263,6 +323,40 @@ impl<M: Model> Instance<M> {
 
     fn type_mismatch(v: &Variable<M>, vr: u32, expected: &str) -> Fault {
         Fault::error(format!("value reference {vr} is {} variable '{}', not {expected}", v.base_type().xml(), v.name))
+    }
+
+    /// Model Exchange: recomputes the outputs from the current time, states and inputs if any
+    /// changed since (the getters read the model's output fields).
+    fn refresh_outputs(&mut self) -> FmiResult {
+        if self.outputs_stale
+            && let Some(me) = &self.model_exchange
+            && matches!(
+                self.core.state,
+                InstanceState::EventMode | InstanceState::ContinuousTimeMode | InstanceState::Terminated
+            )
+        {
+            (me.update_outputs)(&mut self.core.model)?;
+            self.outputs_stale = false;
+        }
+        Ok(())
+    }
+
+    /// The Model Exchange functions, or the error of a Co-Simulation instance.
+    fn model_exchange(&self) -> FmiResult<ModelExchange<M>> {
+        self.model_exchange.ok_or_else(|| {
+            Fault::error("this is a Model Exchange function, but the instance was instantiated for Co-Simulation")
+        })
+    }
+
+    /// The model's states, in an array of `n` elements (the number the importer gives).
+    fn check_state_count(&self, me: &ModelExchange<M>, n: usize, name: &str) -> FmiResult {
+        let expected = me.number_of_states();
+        if n != expected {
+            return Err(Fault::error(format!(
+                "expected {name} = {expected} (the number of continuous states) but got {n}"
+            )));
+        }
+        Ok(())
     }
 
     fn state_entry(&mut self, handle: StateHandle) -> FmiResult<&mut Box<Core<M>>> {
@@ -336,7 +430,14 @@ impl<M: Model> AnyInstance for Instance<M> {
         let start_time = self.core.start_time;
         self.core.model.exit_initialization_mode(start_time, &self.logger)?;
         self.core.time = start_time;
-        self.core.state = InstanceState::StepMode;
+        self.core.state = match &self.model_exchange {
+            Some(me) => {
+                (me.enter_model_exchange)(&mut self.core.model, start_time)?;
+                self.outputs_stale = true;
+                InstanceState::EventMode
+            }
+            None => InstanceState::StepMode,
+        };
         self.invalidate_preview();
         self.check_finite()
     }
@@ -348,11 +449,13 @@ impl<M: Model> AnyInstance for Instance<M> {
 
     fn reset(&mut self) -> FmiResult {
         self.core = Core::new(M::default());
+        self.outputs_stale = true;
         self.invalidate_preview();
         Ok(())
     }
 
-    fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+    fn get_float64(&mut self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+        self.refresh_outputs()?;
         let model = self.readable_model()?;
         // Fast path: every reference is a Real variable.
         if vr.iter().all(|&r| matches!(self.real_getters.get(r as usize), Some(Some(_)))) {
@@ -378,7 +481,8 @@ impl<M: Model> AnyInstance for Instance<M> {
         Ok(())
     }
 
-    fn get_int32(&self, vr: &[u32], values: &mut [i32]) -> FmiResult {
+    fn get_int32(&mut self, vr: &[u32], values: &mut [i32]) -> FmiResult {
+        self.refresh_outputs()?;
         let model = self.readable_model()?;
         for &r in vr {
             let v = self.variable(r)?;
@@ -394,7 +498,8 @@ impl<M: Model> AnyInstance for Instance<M> {
         Ok(())
     }
 
-    fn get_boolean(&self, vr: &[u32], values: &mut [bool]) -> FmiResult {
+    fn get_boolean(&mut self, vr: &[u32], values: &mut [bool]) -> FmiResult {
+        self.refresh_outputs()?;
         let model = self.readable_model()?;
         for &r in vr {
             let v = self.variable(r)?;
@@ -501,6 +606,7 @@ impl<M: Model> AnyInstance for Instance<M> {
     fn set_fmu_state(&mut self, handle: StateHandle) -> FmiResult {
         let core = (**self.state_entry(handle)?).clone();
         self.core = core;
+        self.outputs_stale = true;
         self.invalidate_preview();
         Ok(())
     }
@@ -529,6 +635,16 @@ impl<M: Model> AnyInstance for Instance<M> {
             || matches!(core.state, InstanceState::Fatal | InstanceState::StepCanceled)
         {
             return Err(Fault::error("serialized FMU state rejected: invalid time, stop time or state"));
+        }
+        let other_interface = match self.interface {
+            Interface::CoSimulation => core.state.is_model_exchange(),
+            Interface::ModelExchange => core.state.is_co_simulation(),
+        };
+        if other_interface {
+            return Err(Fault::error(format!(
+                "serialized FMU state rejected: its state {:?} belongs to the other interface (this instance is {:?})",
+                core.state, self.interface
+            )));
         }
         self.check_declared_ranges(&core.model)?;
         core.model
@@ -561,5 +677,102 @@ impl<M: Model> AnyInstance for Instance<M> {
 
     fn last_successful_time(&self) -> f64 {
         self.core.time
+    }
+
+    fn interface(&self) -> Interface {
+        self.interface
+    }
+
+    fn number_of_continuous_states(&self) -> usize {
+        self.model_exchange.map_or(0, |me| me.number_of_states())
+    }
+
+    fn enter_event_mode(&mut self) -> FmiResult {
+        self.model_exchange()?;
+        self.core.state = InstanceState::EventMode;
+        Ok(())
+    }
+
+    fn new_discrete_states(&mut self) -> FmiResult<EventUpdate> {
+        let me = self.model_exchange()?;
+        let update = (me.time_event)(&mut self.core.model, self.core.time)?;
+        self.outputs_stale = true;
+        Ok(update)
+    }
+
+    fn enter_continuous_time_mode(&mut self) -> FmiResult {
+        self.model_exchange()?;
+        self.core.state = InstanceState::ContinuousTimeMode;
+        Ok(())
+    }
+
+    fn completed_integrator_step(&mut self) -> FmiResult<bool> {
+        let me = self.model_exchange()?;
+        // A time event the solver stepped over (or onto) is due now.
+        Ok((me.next_time_event)(&self.core.model).is_some_and(|t_event| t_event <= self.core.time))
+    }
+
+    fn set_time(&mut self, time: f64) -> FmiResult {
+        let me = self.model_exchange()?;
+        if !time.is_finite() {
+            return Err(Fault::error(format!("time must be finite, got {time}")));
+        }
+        (me.set_time)(&mut self.core.model, time)?;
+        self.core.time = time;
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) -> FmiResult {
+        let me = self.model_exchange()?;
+        self.check_state_count(&me, x.len(), "nx")?;
+        (me.continuous_states)(&self.core.model, x);
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
+        let me = self.model_exchange()?;
+        self.check_state_count(&me, x.len(), "nx")?;
+        if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Fault::error(format!(
+                "continuous state {i} ('{}') must be finite, got {v}",
+                me.state_variables[i].0
+            )));
+        }
+        (me.set_continuous_states)(&mut self.core.model, x)?;
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> FmiResult {
+        let me = self.model_exchange()?;
+        self.check_state_count(&me, dx.len(), "nx")?;
+        (me.derivatives)(&mut self.core.model, dx)?;
+        self.outputs_stale = false;
+        match dx.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(i) => Err(Fault::error(format!(
+                "derivative '{}' is not finite at t = {}: {}",
+                me.state_variables[i].1, self.core.time, dx[i]
+            ))),
+        }
+    }
+
+    fn get_nominals_of_continuous_states(&self, nominals: &mut [f64]) -> FmiResult {
+        let me = self.model_exchange()?;
+        self.check_state_count(&me, nominals.len(), "nx")?;
+        (me.nominals)(&self.core.model, nominals);
+        Ok(())
+    }
+
+    fn get_event_indicators(&self, indicators: &mut [f64]) -> FmiResult {
+        self.model_exchange()?;
+        if !indicators.is_empty() {
+            return Err(Fault::error(format!(
+                "expected ni = 0 (this model has no event indicators: its events are time events) but got {}",
+                indicators.len()
+            )));
+        }
+        Ok(())
     }
 }

@@ -13,6 +13,7 @@
 //! step mode); the writers spell them per standard.
 #![forbid(unsafe_code)]
 
+mod continuous;
 pub mod description;
 mod entry;
 mod instance;
@@ -23,9 +24,12 @@ mod state;
 mod status;
 mod variables;
 
-pub use description::{ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
+pub use continuous::{ContinuousModel, EventUpdate, ModelExchange};
+pub use description::{
+    ModelDescription, ModelExchangeDescription, StartValue, UnitDefinition, VariableDescription, describe,
+};
 pub use entry::{ModelEntry, panic_message, resource_directory};
-pub use instance::{AnyInstance, StateHandle};
+pub use instance::{AnyInstance, Interface, StateHandle};
 pub use logging::{LOG_CATEGORIES, LogCategory, LogSink, Logger};
 pub use model::{DefaultExperiment, Model, ModelInfo};
 pub use state::InstanceState;

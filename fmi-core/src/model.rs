@@ -2,7 +2,7 @@
 
 use serde::{Serialize, de::DeserializeOwned};
 
-use crate::{ModelError, Variable, logging::Logger};
+use crate::{ModelError, ModelExchange, Variable, logging::Logger};
 
 /// The `<DefaultExperiment>` of modelDescription.xml.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,6 +67,13 @@ pub trait Model: Clone + Default + Send + Serialize + DeserializeOwned + 'static
     /// taken at its word: `Some(false)` or `None` (the default) runs the per-output check,
     /// which also names the offending output.
     fn outputs_finite(&self) -> Option<bool> {
+        None
+    }
+
+    /// The Model Exchange interface, if the model offers one (`None`, the default: Co-Simulation
+    /// only). A [`ContinuousModel`](crate::ContinuousModel) returns
+    /// `Some(ModelExchange::of::<Self>())`.
+    fn model_exchange() -> Option<ModelExchange<Self>> {
         None
     }
 }

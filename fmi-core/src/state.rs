@@ -1,6 +1,6 @@
 //! The instance's place in the calling sequence, in FMI 3.0 names. Each boundary maps it to
 //! its standard's states (FMI 2.0: StepComplete, StepFailed; FMI 3.0 adds Configuration Mode
-//! over it) and owns the table of which function is allowed where.
+//! over it; Model Exchange adds Event Mode and Continuous-Time Mode) and owns the table of which function is allowed where.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,4 +18,20 @@ pub enum InstanceState {
     Terminated,
     Error,
     Fatal,
+    /// Model Exchange: Event Mode (after initialization and at every event).
+    EventMode,
+    /// Model Exchange: Continuous-Time Mode (the importer's solver integrates).
+    ContinuousTimeMode,
+}
+
+impl InstanceState {
+    /// Whether the state belongs to the Model Exchange calling sequence only.
+    pub const fn is_model_exchange(self) -> bool {
+        matches!(self, InstanceState::EventMode | InstanceState::ContinuousTimeMode)
+    }
+
+    /// Whether the state belongs to the Co-Simulation calling sequence only.
+    pub const fn is_co_simulation(self) -> bool {
+        matches!(self, InstanceState::StepMode | InstanceState::StepDiscarded | InstanceState::StepCanceled)
+    }
 }

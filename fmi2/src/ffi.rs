@@ -60,14 +60,25 @@ unsafe fn boundary(
         return status(Status::Error);
     };
     let state = State::of(component.instance.state());
+    let interface = component.instance.interface();
+    let other_interface = function.interface().is_some_and(|i| i != interface);
     let call = Call {
         c_name: function.c_name(),
         is_do_step: function == Function::DoStep,
-        allowed: function.allowed_states().contains(state),
+        allowed: function.allowed_states().contains(state) && !other_interface,
         fatal: state == State::Fatal,
         recovery: "fmi2Reset or fmi2SetFMUstate",
     };
-    let illegal = || format!("Illegal call sequence: {} is not allowed in state {state:?}", function.c_name());
+    let illegal = || {
+        if other_interface {
+            format!(
+                "Illegal call: {} belongs to the other interface; this instance was instantiated as {interface:?}",
+                function.c_name()
+            )
+        } else {
+            format!("Illegal call sequence: {} is not allowed in state {state:?}", function.c_name())
+        }
+    };
     status(fmi_abi::call(component, call, illegal, |c| body(&mut *c.instance)))
 }
 
@@ -99,8 +110,8 @@ pub unsafe fn instantiate(
         if name.is_empty() {
             return fail("instanceName must be a non-empty string".into());
         }
-        if fmu_type != fmi2CoSimulation {
-            return fail(format!("fmuType {fmu_type} is not supported: this FMU implements only fmi2CoSimulation (1)"));
+        if fmu_type != fmi2CoSimulation && fmu_type != fmi2ModelExchange {
+            return fail(format!("fmuType {fmu_type} is not fmi2ModelExchange (0) or fmi2CoSimulation (1)"));
         }
         // SAFETY: as above.
         let Some(guid) = (unsafe { c_str(fmu_guid) }) else { return fail("fmuGUID is NULL".into()) };
@@ -111,8 +122,20 @@ pub unsafe fn instantiate(
                     // SAFETY: as above.
                     let location = unsafe { c_str(fmu_resource_location) };
                     let resources = location.as_deref().and_then(resource_directory);
-                    let instance = entry.create(g, logger, resources);
-                    return Handle::into_raw(COMPONENT_TAG, Component { instance });
+                    if fmu_type == fmi2CoSimulation {
+                        let instance = entry.create(g, logger, resources);
+                        return Handle::into_raw(COMPONENT_TAG, Component { instance });
+                    }
+                    if !entry.provides_model_exchange() {
+                        return fail(format!(
+                            "fmuType fmi2ModelExchange (0): model {} is Co-Simulation only (use fmi2CoSimulation, 1)",
+                            entry.describe().map(|d| d.info.model_identifier).unwrap_or("?")
+                        ));
+                    }
+                    return match entry.create_model_exchange(g, logger, resources) {
+                        Some(instance) => Handle::into_raw(COMPONENT_TAG, Component { instance }),
+                        None => std::ptr::null_mut(),
+                    };
                 }
                 Ok(g) => known.push(g),
                 Err(e) => return fail(format!("model description is inconsistent: {e}")),
@@ -184,6 +207,8 @@ pub unsafe fn simple(c: fmi2Component, function: Function) -> fmi2Status {
             Function::ExitInitializationMode => i.exit_initialization_mode(),
             Function::Terminate => i.terminate(),
             Function::Reset => i.reset(),
+            Function::EnterEventMode => i.enter_event_mode(),
+            Function::EnterContinuousTimeMode => i.enter_continuous_time_mode(),
             _ => Err(Fault::error("internal error: not a simple function")),
         })
     }
@@ -428,6 +453,81 @@ pub unsafe fn do_step(
     communication_step_size: fmi2Real,
 ) -> fmi2Status {
     unsafe { boundary(c, Function::DoStep, |i| i.do_step(current_communication_point, communication_step_size)) }
+}
+
+/// `fmi2NewDiscreteStates`: one event iteration; the model never needs a second one (its
+/// discrete state changes only at time events) and never terminates the simulation.
+///
+/// # Safety
+/// As [`boundary`]; `event_info` is NULL or writable.
+pub unsafe fn new_discrete_states(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+    unsafe {
+        boundary(c, Function::NewDiscreteStates, |i| {
+            let out = event_info.as_mut().ok_or_else(|| Fault::error("argument fmi2eventInfo is NULL"))?;
+            let update = i.new_discrete_states()?;
+            let boolean = |b: bool| if b { fmi2True } else { fmi2False };
+            *out = fmi2EventInfo {
+                newDiscreteStatesNeeded: fmi2False,
+                terminateSimulation: fmi2False,
+                nominalsOfContinuousStatesChanged: fmi2False,
+                valuesOfContinuousStatesChanged: boolean(update.continuous_states_changed),
+                nextEventTimeDefined: boolean(update.next_event_time.is_some()),
+                nextEventTime: update.next_event_time.unwrap_or(0.0),
+            };
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// As [`boundary`]; `enter_event_mode` and `terminate_simulation` are NULL or writable.
+pub unsafe fn completed_integrator_step(
+    c: fmi2Component,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsafe {
+        boundary(c, Function::CompletedIntegratorStep, |i| {
+            let enter = enter_event_mode.as_mut().ok_or_else(|| Fault::error("argument enterEventMode is NULL"))?;
+            let terminate =
+                terminate_simulation.as_mut().ok_or_else(|| Fault::error("argument terminateSimulation is NULL"))?;
+            let event_due = i.completed_integrator_step()?;
+            *enter = if event_due { fmi2True } else { fmi2False };
+            *terminate = fmi2False;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// As [`boundary`].
+pub unsafe fn set_time(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    unsafe { boundary(c, Function::SetTime, |i| i.set_time(time)) }
+}
+
+/// # Safety
+/// As [`boundary`]; `x` points to `nx` elements when `nx > 0`.
+pub unsafe fn set_continuous_states(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    unsafe { boundary(c, Function::SetContinuousStates, |i| i.set_continuous_states(slice(x, nx, "x")?)) }
+}
+
+/// The Model Exchange functions that fill an array of `n` Reals: derivatives, event
+/// indicators, states, nominals.
+///
+/// # Safety
+/// As [`boundary`]; `values` points to `n` writable elements when `n > 0`.
+pub unsafe fn get_state_vector(c: fmi2Component, function: Function, values: *mut fmi2Real, n: usize) -> fmi2Status {
+    unsafe {
+        boundary(c, function, |i| match function {
+            Function::GetDerivatives => i.get_derivatives(slice_mut(values, n, "derivatives")?),
+            Function::GetEventIndicators => i.get_event_indicators(slice_mut(values, n, "eventIndicators")?),
+            Function::GetContinuousStates => i.get_continuous_states(slice_mut(values, n, "x")?),
+            Function::GetNominalsOfContinuousStates => {
+                i.get_nominals_of_continuous_states(slice_mut(values, n, "x_nominal")?)
+            }
+            _ => Err(Fault::error("internal error: not a state-vector function")),
+        })
+    }
 }
 
 /// Functions this FMU does not provide (directional derivatives, input/output derivatives,

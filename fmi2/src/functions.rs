@@ -52,7 +52,7 @@ macro_rules! __fmi2_functions {
             fmi2ExitInitializationMode ExitInitializationMode exit_initialization_mode [StateSet::of(&[InitializationMode])] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::ExitInitializationMode) }
             }
-            fmi2Terminate Terminate terminate [StateSet::of(&[StepComplete, StepFailed])] (c: fmi2Component) -> fmi2Status {
+            fmi2Terminate Terminate terminate [SIMULATING] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::Terminate) }
             }
             fmi2Reset Reset reset [ANY_BUT_FATAL] (c: fmi2Component) -> fmi2Status {
@@ -70,7 +70,7 @@ macro_rules! __fmi2_functions {
             fmi2GetString GetString get_string [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
                 unsafe { $crate::ffi::get_string(c, vr, nvr, value) }
             }
-            fmi2SetReal SetReal set_real [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+            fmi2SetReal SetReal set_real [SETTABLE_REAL] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
                 unsafe { $crate::ffi::set_real(c, vr, nvr, value) }
             }
             fmi2SetInteger SetInteger set_integer [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
@@ -110,7 +110,7 @@ macro_rules! __fmi2_functions {
                     )
                 }
             }
-            fmi2SetRealInputDerivatives SetRealInputDerivatives set_real_input_derivatives [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+            fmi2SetRealInputDerivatives SetRealInputDerivatives set_real_input_derivatives [StateSet::of(&[Instantiated, InitializationMode, StepComplete])] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
                 let _ = (vr, nvr, order, value);
                 unsafe {
                     $crate::ffi::unsupported(c, $crate::Function::SetRealInputDerivatives, "input derivatives (canInterpolateInputs=false)")
@@ -148,6 +148,37 @@ macro_rules! __fmi2_functions {
             fmi2GetStringStatus GetStringStatus get_string_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
                 unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStringStatus, s, value) }
             }
+            fmi2EnterEventMode EnterEventMode enter_event_mode [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::EnterEventMode) }
+            }
+            fmi2NewDiscreteStates NewDiscreteStates new_discrete_states [EVENT_MODE] (c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+                unsafe { $crate::ffi::new_discrete_states(c, fmi2eventInfo) }
+            }
+            fmi2EnterContinuousTimeMode EnterContinuousTimeMode enter_continuous_time_mode [EVENT_MODE] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::EnterContinuousTimeMode) }
+            }
+            fmi2CompletedIntegratorStep CompletedIntegratorStep completed_integrator_step [CONTINUOUS_TIME_MODE] (c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status {
+                let _ = noSetFMUStatePriorToCurrentPoint;
+                unsafe { $crate::ffi::completed_integrator_step(c, enterEventMode, terminateSimulation) }
+            }
+            fmi2SetTime SetTime set_time [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component, time: fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::set_time(c, time) }
+            }
+            fmi2SetContinuousStates SetContinuousStates set_continuous_states [CONTINUOUS_TIME_MODE] (c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::set_continuous_states(c, x, nx) }
+            }
+            fmi2GetDerivatives GetDerivatives get_derivatives [MODEL_EXCHANGE_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetDerivatives, derivatives, nx) }
+            }
+            fmi2GetEventIndicators GetEventIndicators get_event_indicators [MODEL_EXCHANGE_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetEventIndicators, eventIndicators, ni) }
+            }
+            fmi2GetContinuousStates GetContinuousStates get_continuous_states [MODEL_EXCHANGE_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetContinuousStates, x, nx) }
+            }
+            fmi2GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [NOMINALS_READABLE] (c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetNominalsOfContinuousStates, x_nominal, nx) }
+            }
         }
         }
     };
@@ -174,7 +205,7 @@ macro_rules! __fmi2_expand {
         [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
         [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
     ) => {
-        /// Every instance function of the FMI 2.0 common + Co-Simulation API
+        /// Every instance function of the FMI 2.0 common, Co-Simulation and Model Exchange APIs
         /// (`fmi2GetTypesPlatform`, `fmi2GetVersion` and `fmi2Instantiate` have no instance).
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
         pub enum Function { $($function),* }

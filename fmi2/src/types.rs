@@ -49,6 +49,18 @@ pub type fmi2CallbackFreeMemory = Option<unsafe extern "C" fn(obj: *mut c_void)>
 pub type fmi2StepFinished =
     Option<unsafe extern "C" fn(componentEnvironment: fmi2ComponentEnvironment, status: fmi2Status)>;
 
+/// `fmi2EventInfo`, filled by `fmi2NewDiscreteStates`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}
+
 /// `fmi2CallbackFunctions`, passed to `fmi2Instantiate` by pointer.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]

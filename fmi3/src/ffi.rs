@@ -82,6 +82,8 @@ impl Component {
             (InstanceState::Terminated, _) => State::Terminated,
             (InstanceState::StepCanceled | InstanceState::Error, _) => State::Error,
             (InstanceState::Fatal, _) => State::Fatal,
+            // Model Exchange modes: this boundary instantiates Co-Simulation only (for now).
+            (InstanceState::EventMode | InstanceState::ContinuousTimeMode, _) => State::Error,
         }
     }
 
@@ -121,7 +123,7 @@ impl Component {
         }
     }
 
-    fn get_float64(&self, vr: &[u32], values: &mut [f64]) -> FmiResult {
+    fn get_float64(&mut self, vr: &[u32], values: &mut [f64]) -> FmiResult {
         if !vr.contains(&self.time_value_reference) {
             return self.instance.get_float64(vr, values);
         }

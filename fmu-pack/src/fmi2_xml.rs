@@ -30,6 +30,18 @@ const CO_SIMULATION_FLAGS: [(&str, &str); 10] = [
     ("providesDirectionalDerivative", "false"),
 ];
 
+/// The `<ModelExchange>` capability flags, in XSD order. `completedIntegratorStepNotNeeded`
+/// is false: fmi2CompletedIntegratorStep reports a time event that a solver stepped over.
+const MODEL_EXCHANGE_FLAGS: [(&str, &str); 7] = [
+    ("needsExecutionTool", "false"),
+    ("completedIntegratorStepNotNeeded", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
 /// The modelDescription.xml text of `description`. Fails on content XML cannot carry
 /// (control characters, non-finite numbers) or on inconsistent ModelStructure indices.
 pub fn model_description_xml(description: &ModelDescription) -> Result<String, String> {
@@ -63,8 +75,16 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
     push_nonempty(&mut root, "version", info.version);
     root.push_attribute(("generationTool", GENERATION_TOOL));
     root.push_attribute(("variableNamingConvention", "flat"));
-    root.push_attribute(("numberOfEventIndicators", "0"));
+    let event_indicators = d.model_exchange.as_ref().map_or(0, |me| me.number_of_event_indicators).to_string();
+    root.push_attribute(("numberOfEventIndicators", event_indicators.as_str()));
     w.write_event(Event::Start(root))?;
+
+    if d.model_exchange.is_some() {
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", info.model_identifier));
+        me.extend_attributes(MODEL_EXCHANGE_FLAGS);
+        w.write_event(Event::Empty(me))?;
+    }
 
     let mut cs = BytesStart::new("CoSimulation");
     cs.push_attribute(("modelIdentifier", info.model_identifier));
@@ -110,15 +130,28 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
     if !d.outputs.is_empty() {
         start(w, "Outputs")?;
         for (index, inputs) in d.outputs.iter().zip(&d.output_dependencies) {
-            // The inputs an output reads directly (none: it changes only in doStep).
             let index = index.to_string();
-            let dependencies = inputs.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
-            w.write_event(Event::Empty(
-                BytesStart::new("Unknown")
-                    .with_attributes([("index", index.as_str()), ("dependencies", dependencies.as_str())]),
-            ))?;
+            let mut unknown = BytesStart::new("Unknown").with_attributes([("index", index.as_str())]);
+            // Co-Simulation only: the inputs an output reads directly (none: it changes only
+            // in doStep). With Model Exchange an output is a function of the states and the
+            // inputs at the current time: no dependencies attribute (it may depend on all).
+            if d.model_exchange.is_none() {
+                let dependencies = inputs.iter().map(usize::to_string).collect::<Vec<_>>().join(" ");
+                unknown.push_attribute(("dependencies", dependencies.as_str()));
+            }
+            w.write_event(Event::Empty(unknown))?;
         }
         end(w, "Outputs")?;
+    }
+    if let Some(me) = &d.model_exchange {
+        // In state-vector order; no dependencies attribute: each may depend on every state
+        // and input.
+        start(w, "Derivatives")?;
+        for (_, derivative) in &me.states {
+            let index = derivative.to_string();
+            w.write_event(Event::Empty(BytesStart::new("Unknown").with_attributes([("index", index.as_str())])))?;
+        }
+        end(w, "Derivatives")?;
     }
     if !d.initial_unknowns.is_empty() {
         start(w, "InitialUnknowns")?;
@@ -153,6 +186,9 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &VariableDescription) -> io::Resul
         if let Some(value) = value {
             typed.push_attribute((key, value.xml().as_str()));
         }
+    }
+    if let Some(state) = v.derivative {
+        typed.push_attribute(("derivative", state.to_string().as_str()));
     }
     w.write_event(Event::Empty(typed))?;
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AerialManipulator" instantiationToken="{3a2a5163-20a1-5464-9d24-d29b4710fa25}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="AerialManipulator" instantiationToken="{a41326f8-ffa6-5cab-9bb1-8cc2fc71236b}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AerialManipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -43,6 +43,9 @@
     <Unit name="N.m.s">
       <BaseUnit kg="1" m="2" s="-1"/>
     </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
     <Float64Type name="s" unit="s"/>
@@ -58,6 +61,7 @@
     <Float64Type name="rad/s2" unit="rad/s2"/>
     <Float64Type name="N.s" unit="N.s"/>
     <Float64Type name="N.m.s" unit="N.m.s"/>
+    <Float64Type name="1/s" unit="1/s"/>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings"/>
@@ -69,7 +73,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="40.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="141" description="Simulation time" causality="independent" variability="continuous" declaredType="s"/>
+    <Float64 name="time" valueReference="167" description="Simulation time" causality="independent" variability="continuous" declaredType="s"/>
     <Float64 name="m_b" valueReference="0" description="UAV mass m_b" causality="parameter" variability="fixed" initial="exact" declaredType="kg" min="1e-9" start="2.65"/>
     <Float64 name="J_b_xx" valueReference="1" description="UAV inertia J_b about O, body axes, element xx" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" min="0.0" start="0.05"/>
     <Float64 name="J_b_yy" valueReference="2" description="UAV inertia J_b about O, body axes, element yy" causality="parameter" variability="fixed" initial="exact" declaredType="kg.m2" min="0.0" start="0.05"/>
@@ -211,6 +215,32 @@
     <Float64 name="angular_momentum_x" valueReference="138" description="Total angular momentum about the world origin, north" causality="local" variability="continuous" initial="calculated" declaredType="N.m.s"/>
     <Float64 name="angular_momentum_y" valueReference="139" description="Total angular momentum about the world origin, east" causality="local" variability="continuous" initial="calculated" declaredType="N.m.s"/>
     <Float64 name="angular_momentum_z" valueReference="140" description="Total angular momentum about the world origin, down" causality="local" variability="continuous" initial="calculated" declaredType="N.m.s"/>
+    <Float64 name="state_x" valueReference="141" description="ME state: position of O, world north (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="der(state_x)" valueReference="142" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="state_y" valueReference="143" description="ME state: position of O, world east (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="der(state_y)" valueReference="144" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="state_z" valueReference="145" description="ME state: position of O, world down (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="der(state_z)" valueReference="146" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="state_vx" valueReference="147" description="ME state: velocity of O, world north (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_vx)" valueReference="148" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="state_vy" valueReference="149" description="ME state: velocity of O, world east (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_vy)" valueReference="150" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="state_vz" valueReference="151" description="ME state: velocity of O, world down (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_vz)" valueReference="152" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="state_qw" valueReference="153" description="ME state: quaternion world_from_body, scalar part" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="der(state_qw)" valueReference="154" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="state_qx" valueReference="155" description="ME state: quaternion world_from_body, x part" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="der(state_qx)" valueReference="156" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="state_qy" valueReference="157" description="ME state: quaternion world_from_body, y part" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="der(state_qy)" valueReference="158" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="state_qz" valueReference="159" description="ME state: quaternion world_from_body, z part" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="der(state_qz)" valueReference="160" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="state_p" valueReference="161" description="ME state: body roll rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="der(state_p)" valueReference="162" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
+    <Float64 name="state_q" valueReference="163" description="ME state: body pitch rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="der(state_q)" valueReference="164" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
+    <Float64 name="state_r" valueReference="165" description="ME state: body yaw rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
+    <Float64 name="der(state_r)" valueReference="166" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="110" dependencies=""/>
@@ -263,5 +293,31 @@
     <InitialUnknown valueReference="132"/>
     <InitialUnknown valueReference="133"/>
     <InitialUnknown valueReference="134"/>
+    <InitialUnknown valueReference="141"/>
+    <InitialUnknown valueReference="142"/>
+    <InitialUnknown valueReference="143"/>
+    <InitialUnknown valueReference="144"/>
+    <InitialUnknown valueReference="145"/>
+    <InitialUnknown valueReference="146"/>
+    <InitialUnknown valueReference="147"/>
+    <InitialUnknown valueReference="148"/>
+    <InitialUnknown valueReference="149"/>
+    <InitialUnknown valueReference="150"/>
+    <InitialUnknown valueReference="151"/>
+    <InitialUnknown valueReference="152"/>
+    <InitialUnknown valueReference="153"/>
+    <InitialUnknown valueReference="154"/>
+    <InitialUnknown valueReference="155"/>
+    <InitialUnknown valueReference="156"/>
+    <InitialUnknown valueReference="157"/>
+    <InitialUnknown valueReference="158"/>
+    <InitialUnknown valueReference="159"/>
+    <InitialUnknown valueReference="160"/>
+    <InitialUnknown valueReference="161"/>
+    <InitialUnknown valueReference="162"/>
+    <InitialUnknown valueReference="163"/>
+    <InitialUnknown valueReference="164"/>
+    <InitialUnknown valueReference="165"/>
+    <InitialUnknown valueReference="166"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -162,6 +162,8 @@ pub struct AerialManipulatorFmu {
     pub plant: Option<Plant>,
     /// Outputs at the last communication point.
     pub outputs: Outputs,
+    /// Model Exchange states and discrete state ([`crate::fmu_me`]).
+    pub me_state: crate::fmu_me::ModelExchangeState,
 }
 
 impl Default for AerialManipulatorFmu {
@@ -177,6 +179,7 @@ impl Default for AerialManipulatorFmu {
             joint_inputs: JointMotion::nominal(),
             plant: None,
             outputs: Outputs::default(),
+            me_state: Default::default(),
         }
     }
 }
@@ -622,7 +625,12 @@ impl Model for AerialManipulatorFmu {
         local!("angular_momentum_x", "N.m.s", "Total angular momentum about the world origin, north", angular_world, 0);
         local!("angular_momentum_y", "N.m.s", "Total angular momentum about the world origin, east", angular_world, 1);
         local!("angular_momentum_z", "N.m.s", "Total angular momentum about the world origin, down", angular_world, 2);
+        vars.extend(crate::fmu_me::state_variables());
         vars
+    }
+
+    fn model_exchange() -> Option<fmi_core::ModelExchange<Self>> {
+        Some(fmi_core::ModelExchange::of())
     }
 
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError> {

@@ -43,6 +43,12 @@ impl Raw {
     }
 }
 
+/// Attitude kinematics of the raw quaternion state: `qdot = 1/2 q (x) (0, omega_body)`.
+#[inline]
+pub fn quaternion_rate(q: &Quaternion<f64>, omega_body: &Vector3<f64>) -> Quaternion<f64> {
+    q * Quaternion::from_imag(*omega_body) * 0.5
+}
+
 /// One classic RK4 step of size `dt` from time `t`. `accel(t, base)` returns
 /// `(accel_world, omega_dot_body)` at a stage.
 pub fn rk4_step<F>(base: &BaseState, t: f64, dt: f64, mut accel: F) -> BaseState
@@ -51,7 +57,7 @@ where
 {
     let mut deriv = |t: f64, x: &Raw| {
         let (a, wd) = accel(t, &x.base());
-        Raw { p: x.v, v: a, q: x.q * Quaternion::from_imag(x.w) * 0.5, w: wd }
+        Raw { p: x.v, v: a, q: quaternion_rate(&x.q, &x.w), w: wd }
     };
     let x0 = Raw {
         p: base.position_world,

@@ -48,6 +48,7 @@ pub mod attitude;
 pub mod dynamics;
 mod error;
 pub mod fmu;
+pub mod fmu_me;
 pub mod inertia;
 pub mod integrator;
 pub mod joints;
