@@ -72,7 +72,7 @@ unsafe fn boundary(
     let illegal = || {
         if other_interface {
             format!(
-                "Illegal call: {} belongs to the other interface; this instance was instantiated as {interface:?}",
+                "Illegal call sequence: {} belongs to the other interface (this instance is {interface:?})",
                 function.c_name()
             )
         } else {

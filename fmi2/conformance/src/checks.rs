@@ -170,7 +170,7 @@ fn instance_in(fmu: &Fmu, state: State) -> Instance<'_> {
 /// The calling-sequence table of the FMI 2.0.4 standard (section 4.2.4), written out here
 /// independently of the layer's own table, for the states a test can reach.
 /// Columns: Instantiated, InitializationMode, StepComplete, Terminated, Error.
-const STANDARD_TABLE: [(Function, [bool; 5]); 30] = {
+const STANDARD_TABLE: [(Function, [bool; 5]); 40] = {
     const X: bool = true;
     const O: bool = false;
     [
@@ -204,6 +204,17 @@ const STANDARD_TABLE: [(Function, [bool; 5]); 30] = {
         (Function::GetIntegerStatus, [O, O, X, X, O]),
         (Function::GetBooleanStatus, [O, O, X, X, O]),
         (Function::GetStringStatus, [O, O, X, X, O]),
+        // Model Exchange functions: never in a Co-Simulation instance.
+        (Function::EnterEventMode, [O, O, O, O, O]),
+        (Function::NewDiscreteStates, [O, O, O, O, O]),
+        (Function::EnterContinuousTimeMode, [O, O, O, O, O]),
+        (Function::CompletedIntegratorStep, [O, O, O, O, O]),
+        (Function::SetTime, [O, O, O, O, O]),
+        (Function::SetContinuousStates, [O, O, O, O, O]),
+        (Function::GetDerivatives, [O, O, O, O, O]),
+        (Function::GetEventIndicators, [O, O, O, O, O]),
+        (Function::GetContinuousStates, [O, O, O, O, O]),
+        (Function::GetNominalsOfContinuousStates, [O, O, O, O, O]),
     ]
 };
 
@@ -232,13 +243,24 @@ pub fn calling_sequence(fmu: &Fmu) {
     }
 }
 
-/// Wrong GUID, a Model Exchange request or an empty name: NULL and a logged reason.
+/// Wrong GUID, a Model Exchange request to a Co-Simulation-only model (accepted by a model
+/// with Model Exchange), an unknown fmuType or an empty name: NULL and a logged reason.
 pub fn wrong_instantiation(fmu: &Fmu) {
     let (i, log) = fmu.try_instantiate("x", "{00000000-0000-0000-0000-000000000000}", fmi2CoSimulation);
     assert!(i.is_none(), "wrong GUID accepted");
     assert!(log.iter().any(|e| e.status == ERROR && e.message.contains("fmuGUID")), "{log:?}");
     let (i, log) = fmu.try_instantiate("x", &fmu.description.guid, fmi2ModelExchange);
-    assert!(i.is_none(), "fmi2ModelExchange accepted");
+    if fmu.description.model_exchange.is_some() {
+        assert!(i.is_some(), "fmi2ModelExchange refused by a model with <ModelExchange>: {log:?}");
+    } else {
+        assert!(i.is_none(), "fmi2ModelExchange accepted by a Co-Simulation-only model");
+        assert!(
+            log.iter().any(|e| e.message.contains("fmuType") && e.message.contains("Co-Simulation only")),
+            "{log:?}"
+        );
+    }
+    let (i, log) = fmu.try_instantiate("x", &fmu.description.guid, 7);
+    assert!(i.is_none(), "fmuType 7 accepted");
     assert!(log.iter().any(|e| e.message.contains("fmuType")), "{log:?}");
     let (i, log) = fmu.try_instantiate("", &fmu.description.guid, fmi2CoSimulation);
     assert!(i.is_none(), "empty instance name accepted");

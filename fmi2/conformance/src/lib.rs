@@ -72,7 +72,19 @@ extern "C" fn fmi2_conformance_record(
 /// `let _: h::fmi2XTYPE = Some(api.x);` for every instance function of the list.
 macro_rules! check_against_header {
     (($api:ident) $($c_name:ident $field:ident;)*) => {
-        paste::paste! { $(let _: h::[<$c_name TYPE>] = Some($api.$field);)* }
+        $(check_one_against_header!($api $c_name $field);)*
+    };
+}
+
+/// One function; `fmi2NewDiscreteStates` takes the layer's own `#[repr(C)]` fmi2EventInfo,
+/// whose layout is checked against the header's in
+/// [`check_signatures_against_official_headers`].
+macro_rules! check_one_against_header {
+    ($api:ident fmi2NewDiscreteStates $field:ident) => {
+        let _: unsafe extern "C" fn(h::fmi2Component, *mut fmi2EventInfo) -> h::fmi2Status = $api.$field;
+    };
+    ($api:ident $c_name:ident $field:ident) => {
+        paste::paste! { let _: h::[<$c_name TYPE>] = Some($api.$field); }
     };
 }
 
@@ -94,6 +106,16 @@ pub fn check_signatures_against_official_headers(api: &Api) {
         h::fmi2Boolean,
     ) -> h::fmi2Component = api.instantiate;
     assert_eq!(std::mem::size_of::<fmi2CallbackFunctions>(), std::mem::size_of::<h::fmi2CallbackFunctions>());
+    assert_eq!(std::mem::size_of::<fmi2EventInfo>(), std::mem::size_of::<h::fmi2EventInfo>());
+    assert_eq!(
+        std::mem::offset_of!(fmi2EventInfo, nextEventTime),
+        std::mem::offset_of!(h::fmi2EventInfo, nextEventTime)
+    );
+    assert_eq!(
+        std::mem::offset_of!(fmi2EventInfo, nextEventTimeDefined),
+        std::mem::offset_of!(h::fmi2EventInfo, nextEventTimeDefined)
+    );
+    let _: h::fmi2Boolean = fmi2EventInfo::default().valuesOfContinuousStatesChanged;
 }
 
 /// An FMU library under test: its functions and one of its model descriptions.
@@ -378,7 +400,12 @@ pub fn call(instance: &Instance<'_>, function: Function) -> fmi2Status {
     let mut status_value: fmi2Status = 0;
     let mut state: fmi2FMUstate = std::ptr::null_mut();
     let mut size = 0usize;
+    let mut event_info = fmi2EventInfo::default();
+    let (mut enter_event_mode, mut terminate) = (0, 0);
     let no_vr: *const u32 = std::ptr::null();
+    let no_reals: *mut f64 = std::ptr::null_mut();
+    let nx = instance.fmu.description.model_exchange.as_ref().map_or(0, |me| me.states.len());
+    let mut x = vec![0.0; nx];
     // SAFETY: every pointer is NULL with a zero length, or points to a live local.
     unsafe {
         match function {
@@ -425,6 +452,26 @@ pub fn call(instance: &Instance<'_>, function: Function) -> fmi2Status {
             Function::GetIntegerStatus => (api.get_integer_status)(c, fmi2DoStepStatus, &mut int),
             Function::GetBooleanStatus => (api.get_boolean_status)(c, fmi2Terminated, &mut int),
             Function::GetStringStatus => (api.get_string_status)(c, fmi2DoStepStatus, &mut string),
+            Function::EnterEventMode => (api.enter_event_mode)(c),
+            Function::NewDiscreteStates => (api.new_discrete_states)(c, &mut event_info),
+            Function::EnterContinuousTimeMode => (api.enter_continuous_time_mode)(c),
+            Function::CompletedIntegratorStep => {
+                (api.completed_integrator_step)(c, 1, &mut enter_event_mode, &mut terminate)
+            }
+            Function::SetTime => (api.set_time)(c, 0.0),
+            Function::SetContinuousStates => {
+                // The states the instance has (a valid vector: its own).
+                let s = (api.get_continuous_states)(c, x.as_mut_ptr(), nx);
+                instance.clear_log();
+                if s != OK {
+                    x.iter_mut().for_each(|v| *v = 1.0);
+                }
+                (api.set_continuous_states)(c, x.as_ptr(), nx)
+            }
+            Function::GetDerivatives => (api.get_derivatives)(c, x.as_mut_ptr(), nx),
+            Function::GetEventIndicators => (api.get_event_indicators)(c, no_reals, 0),
+            Function::GetContinuousStates => (api.get_continuous_states)(c, x.as_mut_ptr(), nx),
+            Function::GetNominalsOfContinuousStates => (api.get_nominals_of_continuous_states)(c, x.as_mut_ptr(), nx),
         }
     }
 }
@@ -432,6 +479,7 @@ pub fn call(instance: &Instance<'_>, function: Function) -> fmi2Status {
 pub mod alloc_counter;
 pub mod bench;
 pub mod checks;
+pub mod model_exchange;
 
 /// Generates the standard `#[test]`s for an FMU library crate (one set for every model it
 /// exports). `$lib` is the library crate's name, e.g. `fmu_example`.
