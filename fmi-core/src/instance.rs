@@ -726,6 +726,13 @@ impl<M: Model> AnyInstance for Instance<M> {
     fn get_continuous_states(&self, x: &mut [f64]) -> FmiResult {
         let me = self.model_exchange()?;
         self.check_state_count(&me, x.len(), "nx")?;
+        if self.core.state == InstanceState::InitializationMode {
+            // The initial states that leaving Initialization Mode would give.
+            let mut preview = self.readable_model()?.clone();
+            (me.enter_model_exchange)(&mut preview, self.core.start_time)?;
+            (me.continuous_states)(&preview, x);
+            return Ok(());
+        }
         (me.continuous_states)(&self.core.model, x);
         Ok(())
     }

@@ -167,13 +167,13 @@ macro_rules! __fmi2_functions {
             fmi2SetContinuousStates SetContinuousStates set_continuous_states [CONTINUOUS_TIME_MODE] (c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::set_continuous_states(c, x, nx) }
             }
-            fmi2GetDerivatives GetDerivatives get_derivatives [MODEL_EXCHANGE_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+            fmi2GetDerivatives GetDerivatives get_derivatives [DERIVATIVES_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetDerivatives, derivatives, nx) }
             }
-            fmi2GetEventIndicators GetEventIndicators get_event_indicators [MODEL_EXCHANGE_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+            fmi2GetEventIndicators GetEventIndicators get_event_indicators [STATES_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetEventIndicators, eventIndicators, ni) }
             }
-            fmi2GetContinuousStates GetContinuousStates get_continuous_states [MODEL_EXCHANGE_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+            fmi2GetContinuousStates GetContinuousStates get_continuous_states [STATES_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetContinuousStates, x, nx) }
             }
             fmi2GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [NOMINALS_READABLE] (c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {

@@ -112,12 +112,12 @@ const SIMULATING: StateSet = StateSet::of(&[StepComplete, StepFailed, EventMode,
 const EVENT_MODE: StateSet = StateSet::of(&[EventMode]);
 const CONTINUOUS_TIME_MODE: StateSet = StateSet::of(&[ContinuousTimeMode]);
 const EVENT_OR_CONTINUOUS_TIME_MODE: StateSet = StateSet::of(&[EventMode, ContinuousTimeMode]);
-/// fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates.
-const MODEL_EXCHANGE_READABLE: StateSet =
-    StateSet::of(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+/// fmi2GetEventIndicators, fmi2GetContinuousStates.
+const STATES_READABLE: StateSet = StateSet::of(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+/// fmi2GetDerivatives.
+const DERIVATIVES_READABLE: StateSet = StateSet::of(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 /// fmi2GetNominalsOfContinuousStates (the nominals are constants).
-const NOMINALS_READABLE: StateSet =
-    StateSet::of(&[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+const NOMINALS_READABLE: StateSet = StateSet::of(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
 const STATUS_QUERY: StateSet = StateSet::of(&[StepComplete, StepFailed, Terminated]);
 const AFTER_STEPPING_STARTED: StateSet = StateSet::of(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// fmi2CancelStep: only legal in StepInProgress, which a synchronous doStep never enters.

@@ -6,6 +6,8 @@ use std::time::Instant;
 
 use fmi2::types::*;
 
+use fmi2::Function;
+
 use crate::{Fmu, Instance, OK, alloc_counter};
 
 impl Fmu {
@@ -97,7 +99,8 @@ impl Instance<'_> {
     }
 
     /// Explicit Euler over `[t0, t0 + n h]` in Continuous-Time Mode, as the simplest importer
-    /// does (handles no events: the caller keeps clear of them); returns the states at the end.
+    /// does (handles no events: the caller keeps clear of them); returns the states at the end,
+    /// which the instance then holds.
     pub fn euler(&self, t0: f64, h: f64, n: usize) -> Vec<f64> {
         let mut x = self.continuous_states().expect("fmi2GetContinuousStates");
         for k in 0..n {
@@ -110,6 +113,9 @@ impl Instance<'_> {
             }
             assert_eq!(self.completed_integrator_step(), Ok((false, false)));
         }
+        // The instance holds the returned states at the end time.
+        assert_eq!(self.set_time(t0 + n as f64 * h), OK);
+        assert_eq!(self.set_continuous_states(&x), OK);
         x
     }
 }
@@ -201,4 +207,294 @@ pub fn measure_derivatives(instance: &Instance<'_>, h: f64) -> DerivativeCost {
         v[v.len() / 2]
     };
     DerivativeCost { set_time_states_derivatives: median(full), derivatives_only: median(only) }
+}
+
+/// The Model Exchange states a check can reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeState {
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+}
+
+const ME_STATES: [MeState; 6] = [
+    MeState::Instantiated,
+    MeState::InitializationMode,
+    MeState::EventMode,
+    MeState::ContinuousTimeMode,
+    MeState::Terminated,
+    MeState::Error,
+];
+
+/// Drives a fresh Model Exchange instance into `state`.
+pub fn me_instance_in(fmu: &Fmu, state: MeState) -> Instance<'_> {
+    let i = fmu.instantiate_model_exchange("me-sequence");
+    match state {
+        MeState::Instantiated => {}
+        MeState::InitializationMode => {
+            assert_eq!(i.setup(0.0, None), OK);
+            assert_eq!(i.enter_initialization(), OK);
+        }
+        MeState::EventMode => i.initialize_model_exchange(),
+        MeState::ContinuousTimeMode => {
+            i.initialize_model_exchange();
+            i.event_iteration();
+            assert_eq!(i.enter_continuous_time_mode(), OK);
+        }
+        MeState::Terminated => {
+            i.initialize_model_exchange();
+            assert_eq!(i.terminate(), OK);
+        }
+        MeState::Error => {
+            i.initialize_model_exchange();
+            assert_eq!(i.set_time(f64::NAN), crate::ERROR);
+        }
+    }
+    i.clear_log();
+    i
+}
+
+/// The Model Exchange calling-sequence table of the FMI 2.0.4 standard (section 3.2.3),
+/// written out here independently of the layer's table. Columns: Instantiated,
+/// InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error.
+const ME_TABLE: [(Function, [bool; 6]); 40] = {
+    const X: bool = true;
+    const O: bool = false;
+    [
+        (Function::SetDebugLogging, [X, X, X, X, X, X]),
+        (Function::SetupExperiment, [X, O, O, O, O, O]),
+        (Function::EnterInitializationMode, [X, O, O, O, O, O]),
+        (Function::ExitInitializationMode, [O, X, O, O, O, O]),
+        (Function::Terminate, [O, O, X, X, O, O]),
+        (Function::Reset, [X, X, X, X, X, X]),
+        (Function::GetReal, [O, X, X, X, X, X]),
+        (Function::GetInteger, [O, X, X, X, X, X]),
+        (Function::GetBoolean, [O, X, X, X, X, X]),
+        (Function::GetString, [O, X, X, X, X, X]),
+        (Function::SetReal, [X, X, X, X, O, O]),
+        (Function::SetInteger, [X, X, X, O, O, O]),
+        (Function::SetBoolean, [X, X, X, O, O, O]),
+        (Function::SetString, [X, X, X, O, O, O]),
+        (Function::GetFMUstate, [X, X, X, X, X, X]),
+        (Function::SetFMUstate, [X, X, X, X, X, X]),
+        (Function::FreeFMUstate, [X, X, X, X, X, X]),
+        (Function::SerializedFMUstateSize, [X, X, X, X, X, X]),
+        (Function::SerializeFMUstate, [X, X, X, X, X, X]),
+        (Function::DeSerializeFMUstate, [X, X, X, X, X, X]),
+        (Function::GetDirectionalDerivative, [O, X, X, X, X, X]),
+        // Co-Simulation functions: never in a Model Exchange instance.
+        (Function::SetRealInputDerivatives, [O, O, O, O, O, O]),
+        (Function::GetRealOutputDerivatives, [O, O, O, O, O, O]),
+        (Function::DoStep, [O, O, O, O, O, O]),
+        (Function::CancelStep, [O, O, O, O, O, O]),
+        (Function::GetStatus, [O, O, O, O, O, O]),
+        (Function::GetRealStatus, [O, O, O, O, O, O]),
+        (Function::GetIntegerStatus, [O, O, O, O, O, O]),
+        (Function::GetBooleanStatus, [O, O, O, O, O, O]),
+        (Function::GetStringStatus, [O, O, O, O, O, O]),
+        (Function::EnterEventMode, [O, O, X, X, O, O]),
+        (Function::NewDiscreteStates, [O, O, X, O, O, O]),
+        (Function::EnterContinuousTimeMode, [O, O, X, O, O, O]),
+        (Function::CompletedIntegratorStep, [O, O, O, X, O, O]),
+        (Function::SetTime, [O, O, X, X, O, O]),
+        (Function::SetContinuousStates, [O, O, O, X, O, O]),
+        (Function::GetDerivatives, [O, O, X, X, X, X]),
+        (Function::GetEventIndicators, [O, X, X, X, X, X]),
+        (Function::GetContinuousStates, [O, X, X, X, X, X]),
+        (Function::GetNominalsOfContinuousStates, [X, O, X, X, X, X]),
+    ]
+};
+
+/// Every function in every reachable Model Exchange state, against the standard's table:
+/// an illegal call returns fmi2Error and logs "Illegal call sequence"; a legal one does not.
+pub fn me_calling_sequence(fmu: &Fmu) {
+    assert_eq!(ME_TABLE.len(), Function::ALL.len() - 1, "every function but fmi2FreeInstance is listed");
+    for (f, allowed) in ME_TABLE {
+        for (state, legal) in ME_STATES.into_iter().zip(allowed) {
+            let i = me_instance_in(fmu, state);
+            let status = crate::call(&i, f);
+            let illegal = i.logged("Illegal call sequence");
+            if legal {
+                assert!(!illegal, "{} in ME {state:?} is legal but was refused: {:?}", f.c_name(), i.log_entries());
+            } else {
+                assert_eq!(status, crate::ERROR, "{} in ME {state:?}", f.c_name());
+                assert!(illegal, "{} in ME {state:?}: no 'Illegal call sequence': {:?}", f.c_name(), i.log_entries());
+            }
+        }
+    }
+}
+
+/// The whole ME sequence: initial states in Initialization Mode equal those after it,
+/// nominals positive, an Euler integration, FMU state and serialized state in
+/// Continuous-Time Mode continue bit for bit, terminate.
+pub fn me_lifecycle(fmu: &Fmu) {
+    let nx = fmu.number_of_states();
+    assert!(nx > 0, "a model with <ModelExchange> has continuous states");
+    let i = fmu.instantiate_model_exchange("me-lifecycle");
+    let nominals = i.nominals().expect("nominals in Instantiated");
+    assert!(nominals.iter().all(|n| n.is_finite() && *n > 0.0), "{nominals:?}");
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    let initial = i.continuous_states().expect("states in Initialization Mode");
+    assert_eq!(i.exit_initialization(), OK);
+    assert_eq!(i.continuous_states().expect("states in Event Mode"), initial);
+    let info = i.event_iteration();
+    assert_eq!(info.terminateSimulation, fmi2False);
+    let h = 1e-4;
+    // Stay clear of a first time event.
+    let n = if info.nextEventTimeDefined != fmi2False { ((info.nextEventTime / h) as usize).min(500) } else { 500 };
+    assert_eq!(i.enter_continuous_time_mode(), OK);
+    let half = i.euler(0.0, h, n / 2);
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(i.get_state(&mut state), OK);
+    let bytes = i.serialize(state).expect("serialize in Continuous-Time Mode");
+    let t_half = (n / 2) as f64 * h;
+    let end = i.euler(t_half, h, n - n / 2);
+    assert!(end.iter().all(|v| v.is_finite()));
+    assert_ne!(end, half, "the states move");
+    assert_eq!(i.set_state(state), OK);
+    assert_eq!(i.continuous_states().unwrap(), half, "fmi2SetFMUstate restores the states");
+    let again = i.euler(t_half, h, n - n / 2);
+    assert_eq!(crate::bits(&[again]), crate::bits(&[end.clone()]), "continues bit for bit after fmi2SetFMUstate");
+    assert_eq!(i.free_state(&mut state), OK);
+    let mut restored = i.deserialize(&bytes).expect("deserialize in Continuous-Time Mode");
+    assert_eq!(i.set_state(restored), OK);
+    assert_eq!(i.continuous_states().unwrap(), half, "the deserialized state holds the states");
+    let third = i.euler(t_half, h, n - n / 2);
+    assert_eq!(crate::bits(&[third]), crate::bits(&[end]), "continues bit for bit after deserialization");
+    assert_eq!(i.free_state(&mut restored), OK);
+    // Outputs are readable and finite at the current time and states.
+    let outputs = fmu.value_references(fmi_core::BaseType::Float64, Some(fmi_core::Causality::Output));
+    assert!(i.get_real(&outputs).expect("outputs").iter().all(|v| v.is_finite()));
+    assert_eq!(i.enter_event_mode(), OK);
+    assert_eq!(i.terminate(), OK);
+    assert!(i.derivatives().is_ok(), "fmi2GetDerivatives in Terminated");
+}
+
+/// Misuse that an importer must not commit: NULL arrays and wrong lengths, non-finite time
+/// and states, NULL instance, NULL event info, a state of the other interface. Each returns
+/// fmi2Error (the instance goes to Error), none panics.
+pub fn me_misuse(fmu: &Fmu) {
+    let nx = fmu.number_of_states();
+    let api = &fmu.api;
+    let fresh = || continuous_time_instance(fmu);
+    let refused = |i: &Instance<'_>, s: fmi2Status, what: &str| {
+        assert_eq!(s, crate::ERROR, "{what} accepted");
+        assert!(!i.logged("panic"), "{what}: {:?}", i.log_entries());
+        assert!(!i.log_entries().is_empty(), "{what}: no message");
+    };
+    let null: *mut f64 = std::ptr::null_mut();
+    // SAFETY: every call passes NULL arrays with non-zero lengths or wrong lengths of live
+    // buffers no longer than the buffer: the layer must refuse them without reading.
+    unsafe {
+        let i = fresh();
+        refused(&i, (api.get_derivatives)(i.c, null, nx), "fmi2GetDerivatives(NULL, nx)");
+        let i = fresh();
+        refused(&i, (api.set_continuous_states)(i.c, null, nx), "fmi2SetContinuousStates(NULL, nx)");
+        let i = fresh();
+        refused(&i, (api.get_continuous_states)(i.c, null, nx), "fmi2GetContinuousStates(NULL, nx)");
+        let i = fresh();
+        refused(&i, (api.get_nominals_of_continuous_states)(i.c, null, nx), "fmi2GetNominals(NULL, nx)");
+        let mut buffer = vec![0.0; nx + 1];
+        for n in [0, nx - 1, nx + 1] {
+            let i = fresh();
+            refused(&i, (api.get_derivatives)(i.c, buffer.as_mut_ptr(), n), &format!("fmi2GetDerivatives(nx = {n})"));
+            let i = fresh();
+            refused(
+                &i,
+                (api.set_continuous_states)(i.c, buffer.as_ptr(), n),
+                &format!("fmi2SetContinuousStates(nx = {n})"),
+            );
+        }
+        let i = fresh();
+        refused(&i, (api.get_event_indicators)(i.c, buffer.as_mut_ptr(), 1), "fmi2GetEventIndicators(ni = 1)");
+        for bad in [f64::NAN, f64::INFINITY] {
+            let i = fresh();
+            let mut x = i.continuous_states().unwrap();
+            x[0] = bad;
+            refused(&i, i.set_continuous_states(&x), &format!("a state {bad}"));
+            let i = fresh();
+            refused(&i, i.set_time(bad), &format!("fmi2SetTime({bad})"));
+        }
+        let i = fresh();
+        let zeros = vec![0.0; nx];
+        let s = i.set_continuous_states(&zeros);
+        if s != OK {
+            refused(&i, s, "all-zero states");
+        }
+        let i = me_instance_in(fmu, MeState::EventMode);
+        refused(&i, (api.new_discrete_states)(i.c, std::ptr::null_mut()), "fmi2NewDiscreteStates(NULL)");
+        let i = fresh();
+        refused(
+            &i,
+            (api.completed_integrator_step)(i.c, fmi2True, std::ptr::null_mut(), std::ptr::null_mut()),
+            "fmi2CompletedIntegratorStep(NULL, NULL)",
+        );
+        // NULL instance: fmi2Error, nothing else to see.
+        let c = std::ptr::null_mut();
+        assert_eq!((api.enter_event_mode)(c), crate::ERROR);
+        assert_eq!((api.new_discrete_states)(c, &mut fmi2EventInfo::default()), crate::ERROR);
+        assert_eq!((api.enter_continuous_time_mode)(c), crate::ERROR);
+        assert_eq!((api.set_time)(c, 0.0), crate::ERROR);
+        assert_eq!((api.set_continuous_states)(c, buffer.as_ptr(), nx), crate::ERROR);
+        assert_eq!((api.get_derivatives)(c, buffer.as_mut_ptr(), nx), crate::ERROR);
+        assert_eq!((api.get_continuous_states)(c, buffer.as_mut_ptr(), nx), crate::ERROR);
+        assert_eq!((api.get_nominals_of_continuous_states)(c, buffer.as_mut_ptr(), nx), crate::ERROR);
+        assert_eq!((api.get_event_indicators)(c, buffer.as_mut_ptr(), 0), crate::ERROR);
+    }
+    // An FMU state of one interface is refused by an instance of the other.
+    let me = fresh();
+    let mut state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(me.get_state(&mut state), OK);
+    let me_bytes = me.serialize(state).unwrap();
+    let cs = fmu.instantiate("cs");
+    cs.initialize();
+    assert!(cs.deserialize(&me_bytes).is_err(), "a Continuous-Time Mode state accepted by a CS instance");
+    assert!(cs.logged("other interface"), "{:?}", cs.log_entries());
+    let cs = fmu.instantiate("cs");
+    cs.initialize();
+    let mut cs_state: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(cs.get_state(&mut cs_state), OK);
+    let cs_bytes = cs.serialize(cs_state).unwrap();
+    let me = fresh();
+    assert!(me.deserialize(&cs_bytes).is_err(), "a StepComplete state accepted by an ME instance");
+    assert!(me.logged("other interface"), "{:?}", me.log_entries());
+}
+
+/// The Model Exchange `#[test]`s for an FMU library whose models all offer Model Exchange
+/// (`$lib`, e.g. `fmu_plant`).
+#[macro_export]
+macro_rules! model_exchange_tests {
+    ($lib:ident) => {
+        fn model_exchange_fmus() -> Vec<$crate::Fmu> {
+            $lib::fmi2_descriptions()
+                .into_iter()
+                .map(|d| $crate::Fmu::new($lib::fmi2_api(), d.expect("model description")))
+                .filter(|fmu| fmu.description.model_exchange.is_some())
+                .collect()
+        }
+        #[test]
+        fn model_exchange_every_function_in_every_state() {
+            let fmus = model_exchange_fmus();
+            assert!(!fmus.is_empty(), "no model of this library offers Model Exchange");
+            for fmu in fmus {
+                $crate::model_exchange::me_calling_sequence(&fmu);
+            }
+        }
+        #[test]
+        fn model_exchange_lifecycle_states_and_fmu_state() {
+            for fmu in model_exchange_fmus() {
+                $crate::model_exchange::me_lifecycle(&fmu);
+            }
+        }
+        #[test]
+        fn model_exchange_misuse_never_panics() {
+            for fmu in model_exchange_fmus() {
+                $crate::model_exchange::me_misuse(&fmu);
+            }
+        }
+    };
 }
