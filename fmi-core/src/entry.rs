@@ -6,13 +6,16 @@ use std::path::PathBuf;
 use crate::instance::{AnyInstance, Instance};
 use crate::{Logger, Model, ModelDescription, describe};
 
+/// Creates an instance of one model type for the interface the function is for.
+type Create<I> = fn(String, Logger, Option<PathBuf>) -> I;
+
 /// One model a library can instantiate, found by its GUID (FMI 3.0: its instantiationToken,
 /// the same string).
 #[derive(Debug, Clone, Copy)]
 pub struct ModelEntry {
     describe: fn() -> Result<ModelDescription, String>,
-    create: fn(String, Logger, Option<PathBuf>) -> Box<dyn AnyInstance>,
-    create_model_exchange: fn(String, Logger, Option<PathBuf>) -> Option<Box<dyn AnyInstance>>,
+    create: Create<Box<dyn AnyInstance>>,
+    create_model_exchange: Create<Option<Box<dyn AnyInstance>>>,
     provides_model_exchange: fn() -> bool,
 }
 

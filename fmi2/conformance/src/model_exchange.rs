@@ -358,7 +358,11 @@ pub fn me_lifecycle(fmu: &Fmu) {
     assert_eq!(i.set_state(state), OK);
     assert_eq!(i.continuous_states().unwrap(), half, "fmi2SetFMUstate restores the states");
     let again = i.euler(t_half, h, n - n / 2);
-    assert_eq!(crate::bits(&[again]), crate::bits(&[end.clone()]), "continues bit for bit after fmi2SetFMUstate");
+    assert_eq!(
+        crate::bits(&[again]),
+        crate::bits(std::slice::from_ref(&end)),
+        "continues bit for bit after fmi2SetFMUstate"
+    );
     assert_eq!(i.free_state(&mut state), OK);
     let mut restored = i.deserialize(&bytes).expect("deserialize in Continuous-Time Mode");
     assert_eq!(i.set_state(restored), OK);

@@ -248,7 +248,7 @@ impl ContinuousModel for AerialManipulatorFmu {
         let mut states = [0.0; N_STATES];
         states.copy_from_slice(x);
         let q = raw_quaternion(&states);
-        if !(q.norm() > 1e-6) {
+        if q.norm().is_nan() || q.norm() <= 1e-6 {
             return Err(ModelError::new(format!("the quaternion states must not be (near) zero, got {:?}", q.coords)));
         }
         let plant = self.plant_mut()?;
