@@ -8,7 +8,9 @@ use std::ffi::CStr;
 use std::path::PathBuf;
 
 use fmi_abi::{Call, Handle, c_str, fmu_state, guard, slice, slice_mut};
-use fmi_core::{AnyInstance, Fault, FmiResult, InstanceState, LogCategory, LogSink, Logger, ModelEntry, Status};
+use fmi_core::{
+    AnyInstance, Fault, FmiResult, InstanceState, Interface, LogCategory, LogSink, Logger, ModelEntry, Status,
+};
 
 use crate::types::*;
 use crate::{Function, State, time_value_reference};
@@ -82,8 +84,8 @@ impl Component {
             (InstanceState::Terminated, _) => State::Terminated,
             (InstanceState::StepCanceled | InstanceState::Error, _) => State::Error,
             (InstanceState::Fatal, _) => State::Fatal,
-            // Model Exchange modes: this boundary instantiates Co-Simulation only (for now).
-            (InstanceState::EventMode | InstanceState::ContinuousTimeMode, _) => State::Error,
+            (InstanceState::EventMode, _) => State::EventMode,
+            (InstanceState::ContinuousTimeMode, _) => State::ContinuousTimeMode,
         }
     }
 
@@ -165,14 +167,25 @@ unsafe fn boundary(c: fmi3Instance, function: Function, body: impl FnOnce(&mut C
         return fmi3Error;
     };
     let state = component.state();
+    let interface = component.instance.interface();
+    let other_interface = function.interface().is_some_and(|i| i != interface);
     let call = Call {
         c_name: function.c_name(),
         is_do_step: function == Function::DoStep,
-        allowed: function.allowed_states().contains(state),
+        allowed: function.allowed_states().contains(state) && !other_interface,
         fatal: state == State::Fatal,
         recovery: "fmi3Reset or fmi3SetFMUState",
     };
-    let illegal = || format!("Illegal call sequence: {} is not allowed in {state:?}", function.c_name());
+    let illegal = || {
+        if other_interface {
+            format!(
+                "Illegal call sequence: {} belongs to the other interface (this instance is {interface:?})",
+                function.c_name()
+            )
+        } else {
+            format!("Illegal call sequence: {} is not allowed in {state:?}", function.c_name())
+        }
+    };
     status(fmi_abi::call(component, call, illegal, body))
 }
 
@@ -215,26 +228,89 @@ pub unsafe fn instantiate_co_simulation(
                 "{n_required_intermediate_variables} requiredIntermediateVariables: this FMU provides no intermediate update"
             ));
         }
+        let log_for_instance = logger(log_message, instance_environment, &name, logging_on);
         // SAFETY: as above.
-        let Some(token) = (unsafe { c_str(instantiation_token) }) else {
-            return fail("instantiationToken is NULL".into());
-        };
-        let mut known = Vec::new();
-        for entry in models {
-            match entry.describe() {
-                Ok(description) if description.guid == token => {
-                    // SAFETY: as above. FMI 3.0 passes a native path, not a URI.
-                    let resources = unsafe { c_str(resource_path) }.map(|p| PathBuf::from(p.into_owned()));
-                    let time_value_reference = time_value_reference(&description);
-                    let instance = entry.create(description.guid, log, resources);
-                    let component = Component { instance, configuring: false, time_value_reference };
-                    return Handle::into_raw(COMPONENT_TAG, component);
-                }
-                Ok(description) => known.push(description.guid),
-                Err(e) => return fail(format!("model description is inconsistent: {e}")),
+        unsafe { create(models, Interface::CoSimulation, instantiation_token, resource_path, log_for_instance, fail) }
+    })
+}
+
+/// The model whose token matches, instantiated for `interface`.
+///
+/// # Safety
+/// As [`instantiate_co_simulation`].
+unsafe fn create(
+    models: &[ModelEntry],
+    interface: Interface,
+    instantiation_token: fmi3String,
+    resource_path: fmi3String,
+    log: Logger,
+    fail: impl Fn(String) -> fmi3Instance,
+) -> fmi3Instance {
+    // SAFETY: NULL or a NUL-terminated string.
+    let Some(token) = (unsafe { c_str(instantiation_token) }) else {
+        return fail("instantiationToken is NULL".into());
+    };
+    let mut known = Vec::new();
+    for entry in models {
+        match entry.describe() {
+            Ok(description) if description.guid == token => {
+                // SAFETY: as above. FMI 3.0 passes a native path, not a URI.
+                let resources = unsafe { c_str(resource_path) }.map(|p| PathBuf::from(p.into_owned()));
+                let time_value_reference = time_value_reference(&description);
+                let instance = match interface {
+                    Interface::CoSimulation => entry.create(description.guid, log, resources),
+                    Interface::ModelExchange => {
+                        if !entry.provides_model_exchange() {
+                            return fail(format!(
+                                "model {} is Co-Simulation only (use fmi3InstantiateCoSimulation)",
+                                description.info.model_identifier
+                            ));
+                        }
+                        match entry.create_model_exchange(description.guid, log, resources) {
+                            Some(instance) => instance,
+                            None => return std::ptr::null_mut(),
+                        }
+                    }
+                };
+                let component = Component { instance, configuring: false, time_value_reference };
+                return Handle::into_raw(COMPONENT_TAG, component);
             }
+            Ok(description) => known.push(description.guid),
+            Err(e) => return fail(format!("model description is inconsistent: {e}")),
         }
-        fail(format!("instantiationToken {token} does not match this FMU (expected {})", known.join(" or ")))
+    }
+    fail(format!("instantiationToken {token} does not match this FMU (expected {})", known.join(" or ")))
+}
+
+/// `fmi3InstantiateModelExchange`: for a model with Model Exchange; refused (NULL, logged)
+/// for a Co-Simulation-only one.
+///
+/// # Safety
+/// As [`instantiate_co_simulation`].
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_model_exchange(
+    models: &[ModelEntry],
+    instance_name: fmi3String,
+    instantiation_token: fmi3String,
+    resource_path: fmi3String,
+    logging_on: fmi3Boolean,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    guard(std::ptr::null_mut(), || {
+        // SAFETY: NULL or NUL-terminated strings per the standard.
+        let name = unsafe { c_str(instance_name) }.map(|s| s.into_owned()).unwrap_or_default();
+        let log = logger(log_message, instance_environment, if name.is_empty() { "?" } else { &name }, logging_on);
+        let fail = |message: String| {
+            log.log(Status::Error, LogCategory::StatusError, &format!("fmi3InstantiateModelExchange: {message}"));
+            std::ptr::null_mut()
+        };
+        if name.is_empty() {
+            return fail("instanceName must be a non-empty string".into());
+        }
+        let log_for_instance = logger(log_message, instance_environment, &name, logging_on);
+        // SAFETY: as above.
+        unsafe { create(models, Interface::ModelExchange, instantiation_token, resource_path, log_for_instance, fail) }
     })
 }
 
@@ -322,6 +398,8 @@ pub unsafe fn simple(c: fmi3Instance, function: Function) -> fmi3Status {
             Function::Reset => i.reset(),
             Function::EnterConfigurationMode => i.set_configuring(true),
             Function::ExitConfigurationMode => i.set_configuring(false),
+            Function::EnterEventMode => i.instance.enter_event_mode(),
+            Function::EnterContinuousTimeMode => i.instance.enter_continuous_time_mode(),
             _ => Err(Fault::error("internal error: not a simple function")),
         })
     }
@@ -565,6 +643,113 @@ pub unsafe fn do_step(
             *terminate_simulation = false;
             *early_return = false;
             *last_successful_time = reached;
+            Ok(())
+        })
+    }
+}
+
+/// `fmi3UpdateDiscreteStates`: one event iteration; the model never needs a second one (its
+/// discrete state changes only at time events) and never terminates the simulation.
+///
+/// # Safety
+/// As [`boundary`]; every pointer is NULL or writable.
+pub unsafe fn update_discrete_states(
+    c: fmi3Instance,
+    discrete_states_need_update: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    nominals_changed: *mut fmi3Boolean,
+    values_changed: *mut fmi3Boolean,
+    next_event_time_defined: *mut fmi3Boolean,
+    next_event_time: *mut fmi3Float64,
+) -> fmi3Status {
+    unsafe {
+        boundary(c, Function::UpdateDiscreteStates, |i| {
+            let null = |name: &str| Fault::error(format!("argument {name} is NULL"));
+            let need_update = discrete_states_need_update.as_mut().ok_or_else(|| null("discreteStatesNeedUpdate"))?;
+            let terminate = terminate_simulation.as_mut().ok_or_else(|| null("terminateSimulation"))?;
+            let nominals = nominals_changed.as_mut().ok_or_else(|| null("nominalsOfContinuousStatesChanged"))?;
+            let values = values_changed.as_mut().ok_or_else(|| null("valuesOfContinuousStatesChanged"))?;
+            let defined = next_event_time_defined.as_mut().ok_or_else(|| null("nextEventTimeDefined"))?;
+            let time = next_event_time.as_mut().ok_or_else(|| null("nextEventTime"))?;
+            let update = i.instance.new_discrete_states()?;
+            (*need_update, *terminate, *nominals) = (false, false, false);
+            *values = update.continuous_states_changed;
+            *defined = update.next_event_time.is_some();
+            *time = update.next_event_time.unwrap_or(0.0);
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// As [`boundary`]; `enter_event_mode` and `terminate_simulation` are NULL or writable.
+pub unsafe fn completed_integrator_step(
+    c: fmi3Instance,
+    enter_event_mode: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    unsafe {
+        boundary(c, Function::CompletedIntegratorStep, |i| {
+            let enter = enter_event_mode.as_mut().ok_or_else(|| Fault::error("argument enterEventMode is NULL"))?;
+            let terminate =
+                terminate_simulation.as_mut().ok_or_else(|| Fault::error("argument terminateSimulation is NULL"))?;
+            *enter = i.instance.completed_integrator_step()?;
+            *terminate = false;
+            Ok(())
+        })
+    }
+}
+
+/// # Safety
+/// As [`boundary`].
+pub unsafe fn set_time(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    unsafe { boundary(c, Function::SetTime, |i| i.instance.set_time(time)) }
+}
+
+/// # Safety
+/// As [`boundary`]; `x` points to `n` elements when `n > 0`.
+pub unsafe fn set_continuous_states(c: fmi3Instance, x: *const fmi3Float64, n: usize) -> fmi3Status {
+    unsafe {
+        boundary(c, Function::SetContinuousStates, |i| {
+            i.instance.set_continuous_states(slice(x, n, "continuousStates")?)
+        })
+    }
+}
+
+/// The Model Exchange functions that fill an array of `n` Float64: derivatives, event
+/// indicators, states, nominals.
+///
+/// # Safety
+/// As [`boundary`]; `values` points to `n` writable elements when `n > 0`.
+pub unsafe fn get_state_vector(c: fmi3Instance, function: Function, values: *mut fmi3Float64, n: usize) -> fmi3Status {
+    unsafe {
+        boundary(c, function, |i| match function {
+            Function::GetContinuousStateDerivatives => i.instance.get_derivatives(slice_mut(values, n, "derivatives")?),
+            Function::GetEventIndicators => i.instance.get_event_indicators(slice_mut(values, n, "eventIndicators")?),
+            Function::GetContinuousStates => {
+                i.instance.get_continuous_states(slice_mut(values, n, "continuousStates")?)
+            }
+            Function::GetNominalsOfContinuousStates => {
+                i.instance.get_nominals_of_continuous_states(slice_mut(values, n, "nominals")?)
+            }
+            _ => Err(Fault::error("internal error: not a state-vector function")),
+        })
+    }
+}
+
+/// `fmi3GetNumberOfContinuousStates` and `fmi3GetNumberOfEventIndicators` (always 0: time
+/// events only).
+///
+/// # Safety
+/// As [`boundary`]; `n` is NULL or writable.
+pub unsafe fn get_number(c: fmi3Instance, function: Function, n: *mut usize) -> fmi3Status {
+    unsafe {
+        boundary(c, function, |i| {
+            let out = n.as_mut().ok_or_else(|| Fault::error("the output argument is NULL"))?;
+            *out = match function {
+                Function::GetNumberOfContinuousStates => i.instance.number_of_continuous_states(),
+                _ => 0,
+            };
             Ok(())
         })
     }

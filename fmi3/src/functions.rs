@@ -22,8 +22,18 @@ macro_rules! __fmi3_functions {
                 $crate::ffi::get_version()
             }
             fmi3InstantiateModelExchange instantiate_model_exchange(instanceName: fmi3String, instantiationToken: fmi3String, resourcePath: fmi3String, visible: fmi3Boolean, loggingOn: fmi3Boolean, instanceEnvironment: fmi3InstanceEnvironment, logMessage: fmi3LogMessageCallback) -> fmi3Instance {
-                let _ = (instantiationToken, resourcePath, visible, loggingOn);
-                unsafe { $crate::ffi::instantiate_unsupported("fmi3InstantiateModelExchange", instanceName, instanceEnvironment, logMessage) }
+                let _ = visible;
+                unsafe {
+                    $crate::ffi::instantiate_model_exchange(
+                        super::FMI3_MODELS,
+                        instanceName,
+                        instantiationToken,
+                        resourcePath,
+                        loggingOn,
+                        instanceEnvironment,
+                        logMessage,
+                    )
+                }
             }
             fmi3InstantiateCoSimulation instantiate_co_simulation(instanceName: fmi3String, instantiationToken: fmi3String, resourcePath: fmi3String, visible: fmi3Boolean, loggingOn: fmi3Boolean, eventModeUsed: fmi3Boolean, earlyReturnAllowed: fmi3Boolean, requiredIntermediateVariables: *const fmi3ValueReference, nRequiredIntermediateVariables: usize, instanceEnvironment: fmi3InstanceEnvironment, logMessage: fmi3LogMessageCallback, intermediateUpdate: fmi3IntermediateUpdateCallback) -> fmi3Instance {
                 // Never called back (no intermediate update); early return is never taken.
@@ -60,10 +70,10 @@ macro_rules! __fmi3_functions {
             fmi3ExitInitializationMode ExitInitializationMode exit_initialization_mode [StateSet::of(&[InitializationMode])] (instance: fmi3Instance) -> fmi3Status {
                 unsafe { $crate::ffi::simple(instance, $crate::Function::ExitInitializationMode) }
             }
-            fmi3EnterEventMode EnterEventMode enter_event_mode [UNSUPPORTED] (instance: fmi3Instance) -> fmi3Status {
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::EnterEventMode, $crate::ffi::missing::EVENT_MODE) }
+            fmi3EnterEventMode EnterEventMode enter_event_mode [CONTINUOUS_TIME_MODE] (instance: fmi3Instance) -> fmi3Status {
+                unsafe { $crate::ffi::simple(instance, $crate::Function::EnterEventMode) }
             }
-            fmi3Terminate Terminate terminate [StateSet::of(&[StepMode, StepDiscarded])] (instance: fmi3Instance) -> fmi3Status {
+            fmi3Terminate Terminate terminate [SIMULATING] (instance: fmi3Instance) -> fmi3Status {
                 unsafe { $crate::ffi::simple(instance, $crate::Function::Terminate) }
             }
             fmi3Reset Reset reset [ANY_BUT_FATAL] (instance: fmi3Instance) -> fmi3Status {
@@ -116,7 +126,7 @@ macro_rules! __fmi3_functions {
             fmi3SetFloat32 SetFloat32 set_float32 [SETTABLE] (instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, values: *const fmi3Float32, nValues: usize) -> fmi3Status {
                 unsafe { $crate::ffi::no_variables_of_type(instance, $crate::Function::SetFloat32, valueReferences, nValueReferences, !values.is_null(), nValues) }
             }
-            fmi3SetFloat64 SetFloat64 set_float64 [SETTABLE] (instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, values: *const fmi3Float64, nValues: usize) -> fmi3Status {
+            fmi3SetFloat64 SetFloat64 set_float64 [SETTABLE_FLOAT64] (instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, values: *const fmi3Float64, nValues: usize) -> fmi3Status {
                 unsafe { $crate::ffi::set_float64(instance, valueReferences, nValueReferences, values, nValues) }
             }
             fmi3SetInt8 SetInt8 set_int8 [SETTABLE] (instance: fmi3Instance, valueReferences: *const fmi3ValueReference, nValueReferences: usize, values: *const fmi3Int8, nValues: usize) -> fmi3Status {
@@ -233,48 +243,39 @@ macro_rules! __fmi3_functions {
             fmi3EvaluateDiscreteStates EvaluateDiscreteStates evaluate_discrete_states [UNSUPPORTED] (instance: fmi3Instance) -> fmi3Status {
                 unsafe { $crate::ffi::unsupported(instance, $crate::Function::EvaluateDiscreteStates, $crate::ffi::missing::EVENT_MODE) }
             }
-            fmi3UpdateDiscreteStates UpdateDiscreteStates update_discrete_states [UNSUPPORTED] (instance: fmi3Instance, discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean, nominalsOfContinuousStatesChanged: *mut fmi3Boolean, valuesOfContinuousStatesChanged: *mut fmi3Boolean, nextEventTimeDefined: *mut fmi3Boolean, nextEventTime: *mut fmi3Float64) -> fmi3Status {
-                let _ = (discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::UpdateDiscreteStates, $crate::ffi::missing::EVENT_MODE) }
+            fmi3UpdateDiscreteStates UpdateDiscreteStates update_discrete_states [EVENT_MODE] (instance: fmi3Instance, discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean, nominalsOfContinuousStatesChanged: *mut fmi3Boolean, valuesOfContinuousStatesChanged: *mut fmi3Boolean, nextEventTimeDefined: *mut fmi3Boolean, nextEventTime: *mut fmi3Float64) -> fmi3Status {
+                unsafe { $crate::ffi::update_discrete_states(instance, discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime) }
             }
-            fmi3EnterContinuousTimeMode EnterContinuousTimeMode enter_continuous_time_mode [UNSUPPORTED] (instance: fmi3Instance) -> fmi3Status {
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::EnterContinuousTimeMode, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3EnterContinuousTimeMode EnterContinuousTimeMode enter_continuous_time_mode [EVENT_MODE] (instance: fmi3Instance) -> fmi3Status {
+                unsafe { $crate::ffi::simple(instance, $crate::Function::EnterContinuousTimeMode) }
             }
-            fmi3CompletedIntegratorStep CompletedIntegratorStep completed_integrator_step [UNSUPPORTED] (instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status {
-                let _ = (noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::CompletedIntegratorStep, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3CompletedIntegratorStep CompletedIntegratorStep completed_integrator_step [CONTINUOUS_TIME_MODE] (instance: fmi3Instance, noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean) -> fmi3Status {
+                let _ = noSetFMUStatePriorToCurrentPoint;
+                unsafe { $crate::ffi::completed_integrator_step(instance, enterEventMode, terminateSimulation) }
             }
-            fmi3SetTime SetTime set_time [UNSUPPORTED] (instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-                let _ = (time,);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::SetTime, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3SetTime SetTime set_time [EVENT_OR_CONTINUOUS_TIME_MODE] (instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+                unsafe { $crate::ffi::set_time(instance, time) }
             }
-            fmi3SetContinuousStates SetContinuousStates set_continuous_states [UNSUPPORTED] (instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: usize) -> fmi3Status {
-                let _ = (continuousStates, nContinuousStates);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::SetContinuousStates, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3SetContinuousStates SetContinuousStates set_continuous_states [CONTINUOUS_TIME_MODE] (instance: fmi3Instance, continuousStates: *const fmi3Float64, nContinuousStates: usize) -> fmi3Status {
+                unsafe { $crate::ffi::set_continuous_states(instance, continuousStates, nContinuousStates) }
             }
-            fmi3GetContinuousStateDerivatives GetContinuousStateDerivatives get_continuous_state_derivatives [UNSUPPORTED] (instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
-                let _ = (derivatives, nContinuousStates);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetContinuousStateDerivatives, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetContinuousStateDerivatives GetContinuousStateDerivatives get_continuous_state_derivatives [DERIVATIVES_READABLE] (instance: fmi3Instance, derivatives: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_state_vector(instance, $crate::Function::GetContinuousStateDerivatives, derivatives, nContinuousStates) }
             }
-            fmi3GetEventIndicators GetEventIndicators get_event_indicators [UNSUPPORTED] (instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: usize) -> fmi3Status {
-                let _ = (eventIndicators, nEventIndicators);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetEventIndicators, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetEventIndicators GetEventIndicators get_event_indicators [STATES_READABLE] (instance: fmi3Instance, eventIndicators: *mut fmi3Float64, nEventIndicators: usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_state_vector(instance, $crate::Function::GetEventIndicators, eventIndicators, nEventIndicators) }
             }
-            fmi3GetContinuousStates GetContinuousStates get_continuous_states [UNSUPPORTED] (instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
-                let _ = (continuousStates, nContinuousStates);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetContinuousStates, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetContinuousStates GetContinuousStates get_continuous_states [STATES_READABLE] (instance: fmi3Instance, continuousStates: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_state_vector(instance, $crate::Function::GetContinuousStates, continuousStates, nContinuousStates) }
             }
-            fmi3GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [UNSUPPORTED] (instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
-                let _ = (nominals, nContinuousStates);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetNominalsOfContinuousStates, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [CONSTANTS_READABLE] (instance: fmi3Instance, nominals: *mut fmi3Float64, nContinuousStates: usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_state_vector(instance, $crate::Function::GetNominalsOfContinuousStates, nominals, nContinuousStates) }
             }
-            fmi3GetNumberOfEventIndicators GetNumberOfEventIndicators get_number_of_event_indicators [UNSUPPORTED] (instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status {
-                let _ = (nEventIndicators,);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetNumberOfEventIndicators, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetNumberOfEventIndicators GetNumberOfEventIndicators get_number_of_event_indicators [CONSTANTS_READABLE] (instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_number(instance, $crate::Function::GetNumberOfEventIndicators, nEventIndicators) }
             }
-            fmi3GetNumberOfContinuousStates GetNumberOfContinuousStates get_number_of_continuous_states [UNSUPPORTED] (instance: fmi3Instance, nContinuousStates: *mut usize) -> fmi3Status {
-                let _ = (nContinuousStates,);
-                unsafe { $crate::ffi::unsupported(instance, $crate::Function::GetNumberOfContinuousStates, $crate::ffi::missing::MODEL_EXCHANGE) }
+            fmi3GetNumberOfContinuousStates GetNumberOfContinuousStates get_number_of_continuous_states [CONSTANTS_READABLE] (instance: fmi3Instance, nContinuousStates: *mut usize) -> fmi3Status {
+                unsafe { $crate::ffi::get_number(instance, $crate::Function::GetNumberOfContinuousStates, nContinuousStates) }
             }
             fmi3EnterStepMode EnterStepMode enter_step_mode [UNSUPPORTED] (instance: fmi3Instance) -> fmi3Status {
                 unsafe { $crate::ffi::unsupported(instance, $crate::Function::EnterStepMode, $crate::ffi::missing::EVENT_MODE) }

@@ -35,6 +35,21 @@ const CO_SIMULATION_FLAGS: [(&str, &str); 14] = [
     ("providesEvaluateDiscreteStates", "false"),
 ];
 
+/// The `<ModelExchange>` capability flags: FMU state get/set and serialization; no
+/// derivatives, no fmi3EvaluateDiscreteStates; fmi3CompletedIntegratorStep is wanted (it
+/// reports a time event that a solver stepped over).
+const MODEL_EXCHANGE_FLAGS: [(&str, &str); 9] = [
+    ("needsExecutionTool", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canGetAndSetFMUState", "true"),
+    ("canSerializeFMUState", "true"),
+    ("providesDirectionalDerivatives", "false"),
+    ("providesAdjointDerivatives", "false"),
+    ("providesPerElementDependencies", "false"),
+    ("needsCompletedIntegratorStep", "true"),
+    ("providesEvaluateDiscreteStates", "false"),
+];
+
 /// Display units offered with a unit: `(unit, display unit, factor)`, value in the display
 /// unit = factor * value.
 const DISPLAY_UNITS: [(&str, &str, &str); 2] =
@@ -67,6 +82,13 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
     root.push_attribute(("generationTool", GENERATION_TOOL));
     root.push_attribute(("variableNamingConvention", "flat"));
     w.write_event(Event::Start(root))?;
+
+    if d.model_exchange.is_some() {
+        let mut me = BytesStart::new("ModelExchange");
+        me.push_attribute(("modelIdentifier", info.model_identifier));
+        me.extend_attributes(MODEL_EXCHANGE_FLAGS);
+        w.write_event(Event::Empty(me))?;
+    }
 
     let mut cs = BytesStart::new("CoSimulation");
     cs.push_attribute(("modelIdentifier", info.model_identifier));
@@ -127,7 +149,9 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
     ]);
     w.write_event(Event::Empty(time))?;
     for v in &d.variables {
-        write_variable(w, v)?;
+        // `derivative=`: the value reference of the state (FMI 2.0 uses its index).
+        let state_vr = v.derivative.map(|state| d.variables[state - 1].value_reference);
+        write_variable(w, v, state_vr)?;
     }
     end(w, "ModelVariables")?;
 
@@ -135,12 +159,25 @@ fn write_document(w: &mut Writer<Vec<u8>>, d: &ModelDescription) -> io::Result<(
     for (index, inputs) in d.outputs.iter().zip(&d.output_dependencies) {
         // The inputs an output reads directly, by value reference (none: it changes only in
         // doStep).
+        // With Model Exchange an output is a function of the states and inputs at the current
+        // time: no dependencies attribute (it may depend on all).
         let vr = d.variables[index - 1].value_reference.to_string();
-        let dependencies =
-            inputs.iter().map(|i| d.variables[i - 1].value_reference.to_string()).collect::<Vec<_>>().join(" ");
-        let output = BytesStart::new("Output")
-            .with_attributes([("valueReference", vr.as_str()), ("dependencies", dependencies.as_str())]);
+        let mut output = BytesStart::new("Output").with_attributes([("valueReference", vr.as_str())]);
+        if d.model_exchange.is_none() {
+            let dependencies =
+                inputs.iter().map(|i| d.variables[i - 1].value_reference.to_string()).collect::<Vec<_>>().join(" ");
+            output.push_attribute(("dependencies", dependencies.as_str()));
+        }
         w.write_event(Event::Empty(output))?;
+    }
+    if let Some(me) = &d.model_exchange {
+        // In state-vector order.
+        for (_, derivative) in &me.states {
+            let vr = d.variables[derivative - 1].value_reference.to_string();
+            w.write_event(Event::Empty(
+                BytesStart::new("ContinuousStateDerivative").with_attributes([("valueReference", vr.as_str())]),
+            ))?;
+        }
     }
     for index in &d.initial_unknowns {
         // No dependencies attribute: may depend on every parameter and start value.
@@ -166,7 +203,7 @@ fn float64_units(d: &ModelDescription) -> Vec<&'static str> {
     units
 }
 
-fn write_variable(w: &mut Writer<Vec<u8>>, v: &VariableDescription) -> io::Result<()> {
+fn write_variable(w: &mut Writer<Vec<u8>>, v: &VariableDescription, state_vr: Option<u32>) -> io::Result<()> {
     let value_reference = v.value_reference.to_string();
     let mut variable = BytesStart::new(element(v.base_type));
     variable.push_attribute(("name", v.name));
@@ -183,6 +220,9 @@ fn write_variable(w: &mut Writer<Vec<u8>>, v: &VariableDescription) -> io::Resul
         if let Some(value) = value {
             variable.push_attribute((key, value.xml().as_str()));
         }
+    }
+    if let Some(state_vr) = state_vr {
+        variable.push_attribute(("derivative", state_vr.to_string().as_str()));
     }
     w.write_event(Event::Empty(variable))
 }

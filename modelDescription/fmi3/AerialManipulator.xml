@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="AerialManipulator" instantiationToken="{a41326f8-ffa6-5cab-9bb1-8cc2fc71236b}" description="Quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion, coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26); classic RK4 at dt_internal" author="aerial-manipulator-fmu project" version="0.1.0" generationTool="fmu-pack 0.1.0" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="AerialManipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="AerialManipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -216,58 +217,71 @@
     <Float64 name="angular_momentum_y" valueReference="139" description="Total angular momentum about the world origin, east" causality="local" variability="continuous" initial="calculated" declaredType="N.m.s"/>
     <Float64 name="angular_momentum_z" valueReference="140" description="Total angular momentum about the world origin, down" causality="local" variability="continuous" initial="calculated" declaredType="N.m.s"/>
     <Float64 name="state_x" valueReference="141" description="ME state: position of O, world north (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
-    <Float64 name="der(state_x)" valueReference="142" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_x)" valueReference="142" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="141"/>
     <Float64 name="state_y" valueReference="143" description="ME state: position of O, world east (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
-    <Float64 name="der(state_y)" valueReference="144" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_y)" valueReference="144" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="143"/>
     <Float64 name="state_z" valueReference="145" description="ME state: position of O, world down (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m"/>
-    <Float64 name="der(state_z)" valueReference="146" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="der(state_z)" valueReference="146" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s" derivative="145"/>
     <Float64 name="state_vx" valueReference="147" description="ME state: velocity of O, world north (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
-    <Float64 name="der(state_vx)" valueReference="148" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="der(state_vx)" valueReference="148" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="147"/>
     <Float64 name="state_vy" valueReference="149" description="ME state: velocity of O, world east (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
-    <Float64 name="der(state_vy)" valueReference="150" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="der(state_vy)" valueReference="150" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="149"/>
     <Float64 name="state_vz" valueReference="151" description="ME state: velocity of O, world down (NED)" causality="local" variability="continuous" initial="calculated" declaredType="m/s"/>
-    <Float64 name="der(state_vz)" valueReference="152" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2"/>
+    <Float64 name="der(state_vz)" valueReference="152" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="m/s2" derivative="151"/>
     <Float64 name="state_qw" valueReference="153" description="ME state: quaternion world_from_body, scalar part" causality="local" variability="continuous" initial="calculated"/>
-    <Float64 name="der(state_qw)" valueReference="154" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="der(state_qw)" valueReference="154" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s" derivative="153"/>
     <Float64 name="state_qx" valueReference="155" description="ME state: quaternion world_from_body, x part" causality="local" variability="continuous" initial="calculated"/>
-    <Float64 name="der(state_qx)" valueReference="156" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="der(state_qx)" valueReference="156" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s" derivative="155"/>
     <Float64 name="state_qy" valueReference="157" description="ME state: quaternion world_from_body, y part" causality="local" variability="continuous" initial="calculated"/>
-    <Float64 name="der(state_qy)" valueReference="158" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="der(state_qy)" valueReference="158" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s" derivative="157"/>
     <Float64 name="state_qz" valueReference="159" description="ME state: quaternion world_from_body, z part" causality="local" variability="continuous" initial="calculated"/>
-    <Float64 name="der(state_qz)" valueReference="160" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s"/>
+    <Float64 name="der(state_qz)" valueReference="160" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="1/s" derivative="159"/>
     <Float64 name="state_p" valueReference="161" description="ME state: body roll rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
-    <Float64 name="der(state_p)" valueReference="162" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
+    <Float64 name="der(state_p)" valueReference="162" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="161"/>
     <Float64 name="state_q" valueReference="163" description="ME state: body pitch rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
-    <Float64 name="der(state_q)" valueReference="164" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
+    <Float64 name="der(state_q)" valueReference="164" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="163"/>
     <Float64 name="state_r" valueReference="165" description="ME state: body yaw rate (FRD)" causality="local" variability="continuous" initial="calculated" declaredType="rad/s"/>
-    <Float64 name="der(state_r)" valueReference="166" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2"/>
+    <Float64 name="der(state_r)" valueReference="166" description="Time derivative of the ME state" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="165"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="110" dependencies=""/>
-    <Output valueReference="111" dependencies=""/>
-    <Output valueReference="112" dependencies=""/>
-    <Output valueReference="113" dependencies=""/>
-    <Output valueReference="114" dependencies=""/>
-    <Output valueReference="115" dependencies=""/>
-    <Output valueReference="116" dependencies=""/>
-    <Output valueReference="117" dependencies=""/>
-    <Output valueReference="118" dependencies=""/>
-    <Output valueReference="119" dependencies=""/>
-    <Output valueReference="120" dependencies=""/>
-    <Output valueReference="121" dependencies=""/>
-    <Output valueReference="122" dependencies=""/>
-    <Output valueReference="123" dependencies=""/>
-    <Output valueReference="124" dependencies=""/>
-    <Output valueReference="125" dependencies=""/>
-    <Output valueReference="126" dependencies=""/>
-    <Output valueReference="127" dependencies=""/>
-    <Output valueReference="128" dependencies=""/>
-    <Output valueReference="129" dependencies=""/>
-    <Output valueReference="130" dependencies=""/>
-    <Output valueReference="131" dependencies=""/>
-    <Output valueReference="132" dependencies=""/>
-    <Output valueReference="133" dependencies=""/>
-    <Output valueReference="134" dependencies=""/>
+    <Output valueReference="110"/>
+    <Output valueReference="111"/>
+    <Output valueReference="112"/>
+    <Output valueReference="113"/>
+    <Output valueReference="114"/>
+    <Output valueReference="115"/>
+    <Output valueReference="116"/>
+    <Output valueReference="117"/>
+    <Output valueReference="118"/>
+    <Output valueReference="119"/>
+    <Output valueReference="120"/>
+    <Output valueReference="121"/>
+    <Output valueReference="122"/>
+    <Output valueReference="123"/>
+    <Output valueReference="124"/>
+    <Output valueReference="125"/>
+    <Output valueReference="126"/>
+    <Output valueReference="127"/>
+    <Output valueReference="128"/>
+    <Output valueReference="129"/>
+    <Output valueReference="130"/>
+    <Output valueReference="131"/>
+    <Output valueReference="132"/>
+    <Output valueReference="133"/>
+    <Output valueReference="134"/>
+    <ContinuousStateDerivative valueReference="142"/>
+    <ContinuousStateDerivative valueReference="144"/>
+    <ContinuousStateDerivative valueReference="146"/>
+    <ContinuousStateDerivative valueReference="148"/>
+    <ContinuousStateDerivative valueReference="150"/>
+    <ContinuousStateDerivative valueReference="152"/>
+    <ContinuousStateDerivative valueReference="154"/>
+    <ContinuousStateDerivative valueReference="156"/>
+    <ContinuousStateDerivative valueReference="158"/>
+    <ContinuousStateDerivative valueReference="160"/>
+    <ContinuousStateDerivative valueReference="162"/>
+    <ContinuousStateDerivative valueReference="164"/>
+    <ContinuousStateDerivative valueReference="166"/>
     <InitialUnknown valueReference="110"/>
     <InitialUnknown valueReference="111"/>
     <InitialUnknown valueReference="112"/>

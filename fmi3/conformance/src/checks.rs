@@ -52,7 +52,29 @@ fn is_supported(function: Function) -> bool {
         ExitConfigurationMode,
         DoStep,
     ];
-    implemented.contains(&function) || typed_without_variables.contains(&function)
+    implemented.contains(&function) || typed_without_variables.contains(&function) || is_model_exchange(function)
+}
+
+/// The Model Exchange functions (with fmi3EnterEventMode and fmi3UpdateDiscreteStates, which
+/// a Co-Simulation instance without Event Mode never reaches): implemented for a model with
+/// `<ModelExchange>`, and an illegal call in any state of a Co-Simulation instance.
+pub fn is_model_exchange(function: Function) -> bool {
+    use Function::*;
+    matches!(
+        function,
+        EnterEventMode
+            | UpdateDiscreteStates
+            | EnterContinuousTimeMode
+            | CompletedIntegratorStep
+            | SetTime
+            | SetContinuousStates
+            | GetContinuousStateDerivatives
+            | GetEventIndicators
+            | GetContinuousStates
+            | GetNominalsOfContinuousStates
+            | GetNumberOfEventIndicators
+            | GetNumberOfContinuousStates
+    )
 }
 
 /// The calling sequence of FMI 3.0.1 (section 4.3 and the function descriptions), written out
@@ -61,6 +83,9 @@ fn standard_allows(function: Function, state: State) -> bool {
     use Function::*;
     use State::*;
     let name = function.c_name();
+    if is_model_exchange(function) {
+        return false;
+    }
     if !is_supported(function) || matches!(function, SetDebugLogging | Reset) || name.contains("FMUState") {
         return state != Fatal;
     }
@@ -103,7 +128,9 @@ fn instance_in<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
             assert_eq!(unsafe { (api.terminate)(i.c) }, OK);
         }
         State::Error => assert_eq!(i.do_step(0.0, fmu.step_size()).0, ERROR, "doStep before initialization"),
-        State::StepDiscarded | State::Fatal => unreachable!("{state:?} is not reachable with these models"),
+        State::StepDiscarded | State::Fatal | State::EventMode | State::ContinuousTimeMode => {
+            unreachable!("{state:?} is not reachable with a Co-Simulation instance of these models")
+        }
     }
     i.log.0.lock().unwrap().clear();
     i
@@ -315,9 +342,26 @@ pub fn unsupported_functions(fmu: &Fmu) {
             None,
             None,
         );
-        assert!(me.is_null() && se.is_null(), "Model Exchange and Scheduled Execution must be refused");
+        assert!(se.is_null(), "Scheduled Execution must be refused");
+        if fmu.description.model_exchange.is_some() {
+            assert!(
+                !me.is_null(),
+                "Model Exchange refused by a model with <ModelExchange>: {:?}",
+                log.0.lock().unwrap()
+            );
+            (api.free_instance)(me);
+        } else {
+            assert!(me.is_null(), "Model Exchange must be refused by a Co-Simulation-only model");
+        }
     }
-    assert_eq!(log.0.lock().unwrap().iter().filter(|e| e.message.contains("only Co-Simulation")).count(), 2);
+    let entries = log.0.lock().unwrap();
+    let co_simulation_only = |what: &str| entries.iter().any(|e| e.message.contains(what));
+    assert!(co_simulation_only("fmi3InstantiateScheduledExecution: not supported"), "{entries:?}");
+    assert_eq!(
+        co_simulation_only("Co-Simulation only (use fmi3InstantiateCoSimulation)"),
+        fmu.description.model_exchange.is_none(),
+        "{entries:?}"
+    );
 }
 
 /// NULL instance for every function (no crash, fmi3Error); NULL arrays with a length.
