@@ -23,7 +23,7 @@ const REACHABLE: [State; 7] = [
 ];
 
 /// Functions this FMU implements (the others must answer fmi3Error, "not supported").
-fn is_supported(function: Function) -> bool {
+pub fn is_supported(function: Function) -> bool {
     use Function::*;
     let typed_without_variables = [
         GetFloat32, GetInt8, GetUInt8, GetInt16, GetUInt16, GetUInt32, GetInt64, GetUInt64, GetString, GetBinary,

@@ -21,6 +21,7 @@ use fmi3::types::*;
 
 pub mod bench;
 pub mod checks;
+pub mod model_exchange;
 
 pub use fmi3::Api;
 
