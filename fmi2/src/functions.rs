@@ -7,13 +7,18 @@
 //! it may be called, the `Api` field, the C parameters and return type, and the call into
 //! [`ffi`](crate::ffi).
 
-/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api`,
-/// `callback name (args)`; see `fmi_abi`'s `functions.rs`).
+/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api exported`
+/// or `export fmi2_api internal` (whether the Model Exchange functions are exported symbols),
+/// `callback name (args)`; see `fmi_abi`'s `functions.rs`). Three groups: the functions
+/// without an instance, the common and Co-Simulation ones, the Model Exchange ones.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_functions {
-    ($($form:tt)*) => {
-        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
+    (export $api_fn:ident $model_exchange:ident) => {
+        $crate::__fmi2_functions! { @list [@export $api_fn $model_exchange] }
+    };
+    (@list [$($form:tt)*]) => {
+        $crate::__fmi2_route! { [$($form)*]
         without_instance {
             fmi2GetTypesPlatform get_types_platform() -> fmi2String {
                 $crate::ffi::get_types_platform()
@@ -148,6 +153,8 @@ macro_rules! __fmi2_functions {
             fmi2GetStringStatus GetStringStatus get_string_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
                 unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStringStatus, s, value) }
             }
+        }
+        model_exchange {
             fmi2EnterEventMode EnterEventMode enter_event_mode [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::EnterEventMode) }
             }
@@ -180,6 +187,28 @@ macro_rules! __fmi2_functions {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetNominalsOfContinuousStates, x_nominal, nx) }
             }
         }
+        }
+    };
+    ($($form:tt)*) => {
+        $crate::__fmi2_functions! { @list [$($form)*] }
+    };
+}
+
+/// Routes the list's three groups: the `export` form to [`__fmi2_export!`](crate::__fmi2_export)
+/// (FMI 2.0 exports the functions of the interfaces an FMU offers: the Model Exchange group
+/// only for a library with Model Exchange models), every other form to `fmi_abi`'s expansion
+/// with the Model Exchange functions among the instance functions.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_route {
+    ([@export $api_fn:ident $model_exchange:ident] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__fmi2_export! { $api_fn $model_exchange
+            without_instance { $($free)* } with_instance { $($common)* } model_exchange { $($me)* }
+        }
+    };
+    ([$($form:tt)*] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
+            without_instance { $($free)* } with_instance { $($common)* $($me)* }
         }
     };
 }

@@ -25,7 +25,7 @@ from ctypes import byref
 
 import numpy as np
 import pytest
-from fmpy import extract
+from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -162,6 +162,19 @@ FMI3_EXPORTS = [
 ]
 assert len(FMI3_EXPORTS) == 75 and len(set(FMI3_EXPORTS)) == 75
 EXPORTS = FMI2_CS_EXPORTS + FMI3_EXPORTS
+# FMI 2.0 exports per interface: an FMU that declares <ModelExchange> also exports these.
+FMI2_ME_EXPORTS = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+]
 
 
 # ------------------------------------------------------------------------------------------
@@ -229,10 +242,12 @@ def test_exports_exactly_the_fmi2_cs_and_fmi3_functions(dist, fmu_name, tmp_path
         if kind in ("w", "U"):
             continue
         defined[name.split("@")[0]] = kind
-    missing = sorted(set(EXPORTS) - set(defined))
-    extra = sorted(f"{n} ({k})" for n, k in defined.items() if n not in EXPORTS)
+    model_exchange = read_model_description(str(dist / f"{fmu_name}.fmu")).modelExchange is not None
+    exports = EXPORTS + (FMI2_ME_EXPORTS if model_exchange else [])
+    missing = sorted(set(exports) - set(defined))
+    extra = sorted(f"{n} ({k})" for n, k in defined.items() if n not in exports)
     assert not missing, f"{fmu_name}.so does not export {missing}"
-    assert not extra, f"{fmu_name}.so exports more than the FMI 2.0 CS and FMI 3.0 APIs: {extra}"
+    assert not extra, f"{fmu_name}.so exports more than the FMI 2.0 CS (and ME, if declared) and FMI 3.0 APIs: {extra}"
     wrong_kind = {n: k for n, k in defined.items() if k != "T"}
     assert not wrong_kind, f"FMI functions that are not global text symbols: {wrong_kind}"
 

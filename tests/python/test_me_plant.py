@@ -9,15 +9,21 @@
 - The time event at arm_t0 (paper start: the joint rates jump) is announced by
   fmi2NewDiscreteStates and handled by FMPy's event loop; the momentum-consistent start
   (arm_start_mode = 1) makes the states jump there as the CS step does.
-- `fmpy validate` and `fmpy simulate --interface-type ModelExchange` on the packaged FMU.
+- The FMI 3.0 ME FMU gives the FMI 2.0 results bit for bit (same solver, same derivatives).
+- A second ME importer nobody on the team wrote: rust-fmi's `fmi-sim` (explicit Euler),
+  installed from crates.io into target/fmi-sim on first use (a few minutes, once; skipped
+  with the reason if it cannot be installed), on both FMUs against the CS plant.
+- `fmpy validate` and `fmpy simulate --interface-type ModelExchange` on both packaged FMUs.
 """
 
 from __future__ import annotations
 
+import os
 import pathlib
 import shutil
 import subprocess
 import sys
+from ctypes import POINTER, c_double
 
 import numpy as np
 import pytest
@@ -146,11 +152,12 @@ def test_derivatives_match_pinocchio_with_the_arm_moving_as_eq_26(plant, tmp_pat
             q, qd, qdd = pinocchio_check.eq26(t)
             assert np.allclose(case[10:14], q) and np.allclose(case[14:18], qd) and np.allclose(case[18:22], qdd)
             quat, omega, vel = case[0:4], case[4:7], case[7:10]
-            x = np.concatenate([[0.3, -0.2, -1.0], vel, quat, omega])
+            x = np.ascontiguousarray(np.concatenate([[0.3, -0.2, -1.0], vel, quat, omega]))
+            dx = np.zeros_like(x)
             fmu.setTime(t)
-            fmu.setContinuousStates(x.tolist(), len(x))
+            fmu.setContinuousStates(x.ctypes.data_as(POINTER(c_double)), len(x))
             fmu.setReal([vrs["F"], vrs["tau_x"], vrs["tau_y"], vrs["tau_z"]], [case[22], *case[23:26]])
-            dx = np.array(fmu.getDerivatives(len(x)))
+            fmu.getDerivatives(dx.ctypes.data_as(POINTER(c_double)), len(x))
             ref = pinocchio_check.pinocchio_reference(case)
             w, xq, yq, zq = quat
             p, qq, r = omega
@@ -173,7 +180,20 @@ def test_derivatives_match_pinocchio_with_the_arm_moving_as_eq_26(plant, tmp_pat
         fmu.freeInstance()
 
 
-def test_fmpy_validate_and_simulate_model_exchange_on_the_command_line(plant, tmp_path):
+def test_fmi3_model_exchange_gives_the_fmi2_results_bit_for_bit(plant, dist):
+    """The same solver on the same derivatives: the FMI 3.0 ME FMU reproduces the FMI 2.0 one."""
+    fmi3 = dist / "fmi3" / "AerialManipulator.fmu"
+    md = read_model_description(str(fmi3))
+    assert md.modelExchange is not None and len(md.derivatives) == len(STATES)
+    me2 = simulate(plant, "ModelExchange", 1.0, solver="CVode", relative_tolerance=1e-10)
+    me3 = simulate(fmi3, "ModelExchange", 1.0, solver="CVode", relative_tolerance=1e-10)
+    for name in STATES + ["theta"]:
+        assert np.array_equal(me2[name], me3[name]), name
+
+
+@pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
+def test_fmpy_validate_and_simulate_model_exchange_on_the_command_line(dist, tmp_path, standard):
+    plant = dist / "AerialManipulator.fmu" if standard == "fmi2" else dist / "fmi3" / "AerialManipulator.fmu"
     fmpy = shutil.which("fmpy", path=str(pathlib.Path(sys.executable).parent)) or "fmpy"
     validate = subprocess.run([fmpy, "validate", str(plant)], capture_output=True, text=True)
     assert validate.returncode == 0, validate.stdout + validate.stderr
@@ -186,3 +206,50 @@ def test_fmpy_validate_and_simulate_model_exchange_on_the_command_line(plant, tm
     assert run.returncode == 0, run.stdout + run.stderr
     header = out.read_text().splitlines()[0]
     assert '"theta"' in header
+
+
+FMI_SIM_ROOT = REPO / "target" / "fmi-sim"
+
+
+@pytest.fixture(scope="module")
+def fmi_sim() -> pathlib.Path:
+    exe = FMI_SIM_ROOT / "bin" / "fmi-sim"
+    if not exe.is_file():
+        env = {**os.environ, "CARGO_TARGET_DIR": str(REPO / "target" / "fmi-sim-build")}
+        proc = subprocess.run(
+            ["cargo", "install", "fmi-sim", "--version", "0.7.0", "--locked", "--root", str(FMI_SIM_ROOT)],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+            env=env,
+        )
+        if proc.returncode != 0 or not exe.is_file():
+            pytest.skip(f"fmi-sim 0.7.0 could not be installed from crates.io: {proc.stderr[-800:]}")
+    return exe
+
+
+@pytest.mark.parametrize("standard", ["fmi2", "fmi3"])
+def test_fmi_sim_runs_the_model_exchange_fmu(dist, fmi_sim, tmp_path, standard):
+    """rust-fmi's fmi-sim integrates the ME FMU with explicit Euler (its only ME solver) at
+    10 us for 1 s: first order, so it agrees with the CS RK4 to about h times the solution's
+    second derivative (1e-4 relative is asserted; the figure is printed)."""
+    plant = dist / "AerialManipulator.fmu" if standard == "fmi2" else dist / "fmi3" / "AerialManipulator.fmu"
+    out = tmp_path / "fmi_sim.csv"
+    run = subprocess.run(
+        [str(fmi_sim), "--model", str(plant), "-o", str(out), "model-exchange", "-f", "1.0", "--step", "1e-5"],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    me = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    cs = simulate_fmu(str(plant), fmi_type="CoSimulation", stop_time=1.0, output_interval=H)
+    assert me["time"][-1] == pytest.approx(1.0, abs=1e-9)
+    worst, where = 0.0, ""
+    for name in ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r"]:
+        want = np.interp(me["time"], cs["time"], cs[name])
+        err = float(np.max(np.abs(me[name] - want) / np.maximum(1.0, np.abs(want))))
+        if err > worst:
+            worst, where = err, name
+    print(f"fmi-sim ({standard}, Euler 10 us) vs CS RK4 over 1 s: worst {worst:.2e} in {where}")
+    assert worst <= 1e-4, f"fmi-sim ME vs CS: {worst:.2e} in {where}"
+    assert me["theta"][-1] == pytest.approx(-0.88, abs=0.01)
