@@ -27,10 +27,9 @@ from ctypes import POINTER, c_double
 
 import numpy as np
 import pytest
+import test_plant_pinocchio as pinocchio_check
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Model
-
-import test_plant_pinocchio as pinocchio_check
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 STATES = [
@@ -163,7 +162,12 @@ def test_derivatives_match_pinocchio_with_the_arm_moving_as_eq_26(plant, tmp_pat
             p, qq, r = omega
             # qdot = 1/2 q (x) (0, omega)
             quat_rate = 0.5 * np.array(
-                [-xq * p - yq * qq - zq * r, w * p + yq * r - zq * qq, w * qq + zq * p - xq * r, w * r + xq * qq - yq * p]
+                [
+                    -xq * p - yq * qq - zq * r,
+                    w * p + yq * r - zq * qq,
+                    w * qq + zq * p - xq * r,
+                    w * r + xq * qq - yq * p,
+                ]
             )
             for got, want, what in [
                 (dx[0:3], vel, "der(position) = velocity"),
@@ -199,7 +203,17 @@ def test_fmpy_validate_and_simulate_model_exchange_on_the_command_line(dist, tmp
     assert validate.returncode == 0, validate.stdout + validate.stderr
     out = tmp_path / "me.csv"
     run = subprocess.run(
-        [fmpy, "simulate", str(plant), "--interface-type", "ModelExchange", "--stop-time", "1", "--output-file", str(out)],
+        [
+            fmpy,
+            "simulate",
+            str(plant),
+            "--interface-type",
+            "ModelExchange",
+            "--stop-time",
+            "1",
+            "--output-file",
+            str(out),
+        ],
         capture_output=True,
         text=True,
     )
@@ -236,7 +250,19 @@ def test_fmi_sim_runs_the_model_exchange_fmu(dist, fmi_sim, tmp_path, standard):
     plant = dist / "AerialManipulator.fmu" if standard == "fmi2" else dist / "fmi3" / "AerialManipulator.fmu"
     out = tmp_path / "fmi_sim.csv"
     run = subprocess.run(
-        [str(fmi_sim), "--model", str(plant), "-o", str(out), "model-exchange", "-f", "1.0", "--step", "1e-5"],
+        # fmi-sim 0.7's ME loop steps Euler at the output interval (its --step is not used there).
+        [
+            str(fmi_sim),
+            "--model",
+            str(plant),
+            "-o",
+            str(out),
+            "model-exchange",
+            "-f",
+            "1.0",
+            "--output-interval",
+            "1e-5",
+        ],
         capture_output=True,
         text=True,
     )
