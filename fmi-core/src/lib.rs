@@ -13,6 +13,7 @@
 //! step mode); the writers spell them per standard.
 #![forbid(unsafe_code)]
 
+mod continuous;
 pub mod declare;
 pub mod description;
 mod entry;
@@ -24,9 +25,13 @@ mod state;
 mod status;
 mod variables;
 
-pub use description::{DescriptionError, ModelDescription, StartValue, UnitDefinition, VariableDescription, describe};
+pub use continuous::{ContinuousModel, EventUpdate, ModelExchange};
+pub use description::{
+    DescriptionError, ModelDescription, ModelExchangeDescription, StartValue, UnitDefinition, VariableDescription,
+    describe,
+};
 pub use entry::{ModelEntry, panic_message, resource_directory};
-pub use instance::{AnyInstance, StateHandle};
+pub use instance::{AnyInstance, Interface, StateHandle};
 pub use logging::{LOG_CATEGORIES, LogCategory, LogSink, Logger};
 pub use model::{DefaultExperiment, Model, ModelInfo};
 pub use state::InstanceState;

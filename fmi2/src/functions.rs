@@ -7,13 +7,18 @@
 //! it may be called, the `Api` field, the C parameters and return type, and the call into
 //! [`ffi`](crate::ffi).
 
-/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api`,
-/// `callback name (args)`; see `fmi_abi`'s `functions.rs`).
+/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api exported`
+/// or `export fmi2_api internal` (whether the Model Exchange functions are exported symbols),
+/// `callback name (args)`; see `fmi_abi`'s `functions.rs`). Three groups: the functions
+/// without an instance, the common and Co-Simulation ones, the Model Exchange ones.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_functions {
-    ($($form:tt)*) => {
-        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
+    (export $api_fn:ident $model_exchange:ident) => {
+        $crate::__fmi2_functions! { @list [@export $api_fn $model_exchange] }
+    };
+    (@list [$($form:tt)*]) => {
+        $crate::__fmi2_route! { [$($form)*]
         without_instance {
             fmi2GetTypesPlatform get_types_platform() -> fmi2String {
                 $crate::ffi::get_types_platform()
@@ -52,7 +57,7 @@ macro_rules! __fmi2_functions {
             fmi2ExitInitializationMode ExitInitializationMode exit_initialization_mode [StateSet::of(&[InitializationMode])] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::ExitInitializationMode) }
             }
-            fmi2Terminate Terminate terminate [StateSet::of(&[StepComplete, StepFailed])] (c: fmi2Component) -> fmi2Status {
+            fmi2Terminate Terminate terminate [SIMULATING] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::Terminate) }
             }
             fmi2Reset Reset reset [ANY_BUT_FATAL] (c: fmi2Component) -> fmi2Status {
@@ -70,7 +75,7 @@ macro_rules! __fmi2_functions {
             fmi2GetString GetString get_string [AFTER_INITIALIZATION_STARTED] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
                 unsafe { $crate::ffi::get_string(c, vr, nvr, value) }
             }
-            fmi2SetReal SetReal set_real [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+            fmi2SetReal SetReal set_real [SETTABLE_REAL] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
                 unsafe { $crate::ffi::set_real(c, vr, nvr, value) }
             }
             fmi2SetInteger SetInteger set_integer [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
@@ -110,7 +115,7 @@ macro_rules! __fmi2_functions {
                     )
                 }
             }
-            fmi2SetRealInputDerivatives SetRealInputDerivatives set_real_input_derivatives [SETTABLE] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+            fmi2SetRealInputDerivatives SetRealInputDerivatives set_real_input_derivatives [StateSet::of(&[Instantiated, InitializationMode, StepComplete])] (c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
                 let _ = (vr, nvr, order, value);
                 unsafe {
                     $crate::ffi::unsupported(c, $crate::Function::SetRealInputDerivatives, "input derivatives (canInterpolateInputs=false)")
@@ -149,6 +154,61 @@ macro_rules! __fmi2_functions {
                 unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStringStatus, s, value) }
             }
         }
+        model_exchange {
+            fmi2EnterEventMode EnterEventMode enter_event_mode [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::EnterEventMode) }
+            }
+            fmi2NewDiscreteStates NewDiscreteStates new_discrete_states [EVENT_MODE] (c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+                unsafe { $crate::ffi::new_discrete_states(c, fmi2eventInfo) }
+            }
+            fmi2EnterContinuousTimeMode EnterContinuousTimeMode enter_continuous_time_mode [EVENT_MODE] (c: fmi2Component) -> fmi2Status {
+                unsafe { $crate::ffi::simple(c, $crate::Function::EnterContinuousTimeMode) }
+            }
+            fmi2CompletedIntegratorStep CompletedIntegratorStep completed_integrator_step [CONTINUOUS_TIME_MODE] (c: fmi2Component, noSetFMUStatePriorToCurrentPoint: fmi2Boolean, enterEventMode: *mut fmi2Boolean, terminateSimulation: *mut fmi2Boolean) -> fmi2Status {
+                let _ = noSetFMUStatePriorToCurrentPoint;
+                unsafe { $crate::ffi::completed_integrator_step(c, enterEventMode, terminateSimulation) }
+            }
+            fmi2SetTime SetTime set_time [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component, time: fmi2Real) -> fmi2Status {
+                unsafe { $crate::ffi::set_time(c, time) }
+            }
+            fmi2SetContinuousStates SetContinuousStates set_continuous_states [CONTINUOUS_TIME_MODE] (c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::set_continuous_states(c, x, nx) }
+            }
+            fmi2GetDerivatives GetDerivatives get_derivatives [DERIVATIVES_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetDerivatives, derivatives, nx) }
+            }
+            fmi2GetEventIndicators GetEventIndicators get_event_indicators [STATES_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetEventIndicators, eventIndicators, ni) }
+            }
+            fmi2GetContinuousStates GetContinuousStates get_continuous_states [STATES_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetContinuousStates, x, nx) }
+            }
+            fmi2GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [NOMINALS_READABLE] (c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+                unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetNominalsOfContinuousStates, x_nominal, nx) }
+            }
+        }
+        }
+    };
+    ($($form:tt)*) => {
+        $crate::__fmi2_functions! { @list [$($form)*] }
+    };
+}
+
+/// Routes the list's three groups: the `export` form to [`__fmi2_export!`](crate::__fmi2_export)
+/// (FMI 2.0 exports the functions of the interfaces an FMU offers: the Model Exchange group
+/// only for a library with Model Exchange models), every other form to `fmi_abi`'s expansion
+/// with the Model Exchange functions among the instance functions.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_route {
+    ([@export $api_fn:ident $model_exchange:ident] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__fmi2_export! { $api_fn $model_exchange
+            without_instance { $($free)* } with_instance { $($common)* } model_exchange { $($me)* }
+        }
+    };
+    ([$($form:tt)*] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
+            without_instance { $($free)* } with_instance { $($common)* $($me)* }
         }
     };
 }

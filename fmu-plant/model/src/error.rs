@@ -68,6 +68,11 @@ pub enum PlantFmuError {
     Step { t: f64, source: PlantError },
     #[error("restored plant state is not finite")]
     RestoredStateNotFinite,
+    #[error("Model Exchange call before initialization")]
+    ModelExchangeNotInitialized,
+    /// The quaternion's four components in nalgebra's order (i, j, k, then the scalar).
+    #[error("the quaternion states must not be (near) zero, got {0:?}")]
+    ZeroQuaternion(nalgebra::Vector4<f64>),
 }
 
 impl From<PlantError> for fmi_core::ModelError {

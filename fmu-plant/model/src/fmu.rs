@@ -164,6 +164,8 @@ pub struct AerialManipulatorFmu {
     pub plant: Option<Plant>,
     /// Outputs at the last communication point.
     pub outputs: Outputs,
+    /// Model Exchange states and discrete state ([`crate::fmu_me`]).
+    pub me_state: crate::fmu_me::ModelExchangeState,
 }
 
 impl Default for AerialManipulatorFmu {
@@ -179,6 +181,7 @@ impl Default for AerialManipulatorFmu {
             joint_inputs: JointMotion::nominal(),
             plant: None,
             outputs: Outputs::default(),
+            me_state: Default::default(),
         }
     }
 }
@@ -256,7 +259,7 @@ impl Model for AerialManipulatorFmu {
     }
 
     fn variables() -> Vec<Variable<Self>> {
-        variables! { AerialManipulatorFmu;
+        let mut table = variables! { AerialManipulatorFmu;
             // ---- Parameters: UAV (Section 4.1) ----
             parameter m_b: Float64 { unit: "kg", min: MIN_MASS, description: "UAV mass m_b", value: params.base_mass },
             for ($e, $i) in [("xx", 0), ("yy", 1), ("zz", 2)] {
@@ -486,7 +489,14 @@ impl Model for AerialManipulatorFmu {
                     get: |m| m.plant.as_ref().map_or(0.0, |p| p.momentum().angular_world[$i]),
                 },
             },
-        }
+        };
+        // ---- Model Exchange: the continuous states and their derivatives ----
+        table.extend(crate::fmu_me::state_variables());
+        table
+    }
+
+    fn model_exchange() -> Option<fmi_core::ModelExchange<Self>> {
+        Some(fmi_core::ModelExchange::of())
     }
 
     fn exit_initialization_mode(&mut self, start_time: f64, log: &Logger) -> Result<(), ModelError> {
