@@ -30,7 +30,8 @@ start values:
   --set sensors.NAME=VALUE      the Sensors FMU (needs --sensors), e.g. sensors.sigma_position=5e-4
   --config FILE.toml            tables [plant], [controller], [Foftsmc]/[Ftsmc]/[Pid], [sensors], and
                                 [master] (stop_time, step, record_every, algorithm,
-                                connections = ["src.var->dst.var"], auto_connect);
+                                connections = ["src.var->dst.var"], auto_connect,
+                                plant_interface = "cs" | "me", me_tolerance);
                                 the command line overrides the file.
 connections:
   outputs and inputs of the same name are connected automatically (plant.x->controller.x,
@@ -114,6 +115,19 @@ def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | Non
         "--sensors",
         action="store_true",
         help="the Sensors FMU (<dist>/Sensors.fmu) between plant and controller (see below)",
+    )
+    p.add_argument(
+        "--plant-interface",
+        choices=scenario.PLANT_INTERFACES,
+        default=None,
+        help="cs (default: the plant's fmi2DoStep, its own RK4) or me (its Model Exchange interface, "
+        "integrated by FMPy's SUNDIALS CVode between communication points)",
+    )
+    p.add_argument(
+        "--me-tolerance",
+        type=positive_float,
+        default=None,
+        help="CVode's relative tolerance for --plant-interface me (default: 1e-8)",
     )
     p.add_argument(
         "--algorithm",
@@ -247,6 +261,10 @@ def _settings(args) -> scenario.Settings:
         settings.auto_connect = False
     if args.algorithm is not None:
         settings.algorithm = args.algorithm
+    if args.plant_interface is not None:
+        settings.plant_interface = args.plant_interface
+    if args.me_tolerance is not None:
+        settings.me_tolerance = args.me_tolerance
     return settings
 
 
@@ -287,6 +305,8 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
             record,
             sensors=args.sensors,
             extra_record=extra,
+            plant_interface=settings.plant_interface,
+            me_tolerance=settings.me_tolerance,
         )
         for c in args.controllers
     }
@@ -301,7 +321,8 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
         print(
             f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
             f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
-            + (", with Sensors" if args.sensors else ""),
+            + (", with Sensors" if args.sensors else "")
+            + (", ME plant (CVode)" if settings.plant_interface == "me" else ""),
             file=sys.stderr,
         )
     return results

@@ -15,9 +15,10 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from aerialfmu.errors import ConfigError, CosimError
+from aerialfmu.errors import ConfigError, CosimError, unknown_name_message
 from aerialfmu.fmu import STATUS_NAMES, WARNING, load_fmu, unit_of
 
+from .me import DEFAULT_RELATIVE_TOLERANCE, check_model_exchange
 from .plan import (
     ALGORITHMS,
     Loop,
@@ -73,6 +74,10 @@ class CoSimulation:
                    bare variable names when unique, else "unit.var".
     names:         the column names of `record` (one each, unique), in place of those
                    defaults; needs an explicit `record`.
+    model_exchange: {unit name: CVode's relative tolerance or None for the default}: the
+                   units hosted through their Model Exchange interface, integrated between
+                   communication points by CVode (cosim.me); FMI 2.0 units with
+                   <ModelExchange> only.
     """
 
     def __init__(
@@ -85,6 +90,7 @@ class CoSimulation:
         start_values: Mapping[str, Mapping[str, object]] | None = None,
         record: Sequence[str] | None = None,
         names: Sequence[str] | None = None,
+        model_exchange: Mapping[str, float | None] | None = None,
     ):
         if algorithm not in ALGORITHMS:
             raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
@@ -103,6 +109,14 @@ class CoSimulation:
                 raise ConfigError(f"names: one per recorded column ({len(columns)}), got {len(labels)}")
             if len(set(labels)) != len(labels) or "time" in labels:
                 raise ConfigError(f"names: column names must be unique and not 'time': {labels}")
+        me_units: dict[str, float] = {}
+        for unit, rtol in (model_exchange or {}).items():
+            if unit not in files:
+                raise ConfigError(unknown_name_message("unit", unit, "model_exchange", files))
+            check_model_exchange(files[unit], unit)
+            me_units[unit] = DEFAULT_RELATIVE_TOLERANCE if rtol is None else float(rtol)
+            if not 0.0 < me_units[unit] < 1.0:
+                raise ConfigError(f"model_exchange {unit}: the relative tolerance must be in (0, 1), got {rtol}")
         self.setup = Setup(
             files=files,
             order=stepping,
@@ -112,6 +126,7 @@ class CoSimulation:
             names=["time", *labels],
             units=["s"] + [unit_of(files[u].variables[n]) or "1" for u, n in columns],
             algorithm=algorithm,
+            model_exchange=me_units,
         )
 
     def run(
@@ -164,4 +179,6 @@ class CoSimulation:
             "connections": [str(c) for c in setup.connections],
             "start_values": setup.start_values,
         }
+        if setup.model_exchange:
+            info["model_exchange"] = dict(setup.model_exchange)
         return Result(list(setup.names), list(setup.units), data, info)

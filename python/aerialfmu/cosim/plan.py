@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -56,6 +56,7 @@ import numpy as np
 from aerialfmu.errors import ConfigError, unknown_name_message
 from aerialfmu.fmu import WARNING, FmuFile, is_real, new_instance
 
+from .me import new_me_instance
 from .values import Connection, check_settable, coerce_value
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
@@ -84,6 +85,9 @@ class Setup:
     names:        the result's column names, "time" first
     units:        the columns' units ("s" for time, "1" for dimensionless)
     algorithm:    "gauss-seidel" or "jacobi"
+    model_exchange: {unit: CVode's relative tolerance} of the units hosted through their
+                  Model Exchange interface (cosim.me: CVode between communication points);
+                  the others are Co-Simulation units
     """
 
     files: dict[str, FmuFile]
@@ -94,6 +98,7 @@ class Setup:
     names: list[str]
     units: list[str]
     algorithm: str
+    model_exchange: dict[str, float] = field(default_factory=dict)
 
 
 def check_start_values(
@@ -256,7 +261,14 @@ class Loop:
 
     def __init__(self, setup: Setup, mixin: type, **instance_options):
         self.setup = setup
-        self.units = {name: new_instance(name, f, mixin=mixin, **instance_options) for name, f in setup.files.items()}
+        self.units = {
+            name: (
+                new_me_instance(name, f, mixin=mixin, relative_tolerance=setup.model_exchange[name], **instance_options)
+                if name in setup.model_exchange
+                else new_instance(name, f, mixin=mixin, **instance_options)
+            )
+            for name, f in setup.files.items()
+        }
         self.order = [self.units[n] for n in setup.order]
         # Outputs each unit must provide every step: connected ones, then recorded ones.
         for c in setup.connections:

@@ -83,6 +83,8 @@ class Settings:
     auto_connect: bool = True
     algorithm: str = "gauss-seidel"
     master: dict[str, object] = field(default_factory=dict)
+    plant_interface: str = "cs"  # PLANT_INTERFACES
+    me_tolerance: float | None = None  # CVode's relative tolerance of an ME plant (None: default)
 
     def add(self, target: str, name: str, value: object) -> None:
         self.values.setdefault(target, {})[name] = value
@@ -104,7 +106,25 @@ def parse_set(items: Iterable[str], settings: Settings | None = None) -> Setting
     return settings
 
 
-_MASTER_KEYS = {"stop_time", "step", "record_every", "algorithm", "connections", "auto_connect"}
+_MASTER_KEYS = {
+    "stop_time",
+    "step",
+    "record_every",
+    "algorithm",
+    "connections",
+    "auto_connect",
+    "plant_interface",
+    "me_tolerance",
+}
+#: How the plant is hosted: "cs" its Co-Simulation interface (fmi2DoStep: the plant's own RK4),
+#: "me" its Model Exchange interface integrated by CVode between communication points (cosim.me).
+PLANT_INTERFACES = ("cs", "me")
+
+
+def check_plant_interface(interface: str) -> str:
+    if interface not in PLANT_INTERFACES:
+        raise ConfigError(f"unknown plant interface {interface!r}; expected one of {', '.join(PLANT_INTERFACES)}")
+    return interface
 
 
 def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Settings:
@@ -119,7 +139,8 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
     [sensors]              # the Sensors FMU (only with --sensors / sensors=True)
     sigma_position = 5e-4
     [master]               # optional: stop_time, step, record_every, algorithm,
-    step = 1e-3            #   connections = ["src.var->dst.var", ...], auto_connect
+    step = 1e-3            #   connections = ["src.var->dst.var", ...], auto_connect,
+    plant_interface = "me" #   plant_interface ("cs" or "me"), me_tolerance (CVode's rtol)
     """
     settings = settings or Settings()
     path = Path(path)
@@ -143,6 +164,13 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
                 settings.auto_connect = bool(body["auto_connect"])
             if "algorithm" in body:
                 settings.algorithm = str(body["algorithm"])
+            if "plant_interface" in body:
+                settings.plant_interface = check_plant_interface(str(body["plant_interface"]))
+            if "me_tolerance" in body:
+                try:
+                    settings.me_tolerance = float(body["me_tolerance"])
+                except (TypeError, ValueError):
+                    raise ConfigError(f"{path}: [master] me_tolerance must be a number") from None
             continue
         for name, value in body.items():
             if isinstance(value, (dict, list)):
@@ -257,6 +285,8 @@ def build(
     *,
     sensors: bool = False,
     extra_record: Sequence[str] = (),
+    plant_interface: str = "cs",
+    me_tolerance: float | None = None,
 ) -> CoSimulation:
     """The co-simulation of `controller` with the plant, stepped controller first.
 
@@ -269,7 +299,13 @@ def build(
     `sensors`: put the Sensors FMU (paths[SENSORS]) between plant and controller, stepped
     sensors, controller, plant (SENSORS_ORDER) and wired by the naming scheme
     (sensors_connections); then `auto_connect` means those connections, `connections` add to or
-    replace them (by destination), and auto_connect=False keeps only `connections`."""
+    replace them (by destination), and auto_connect=False keeps only `connections`.
+
+    `plant_interface`: "cs" (the plant's fmi2DoStep) or "me" (its Model Exchange interface,
+    integrated by CVode between communication points with relative tolerance `me_tolerance`,
+    default cosim.me.DEFAULT_RELATIVE_TOLERANCE; see cosim.me)."""
+    check_plant_interface(plant_interface)
+    model_exchange = {"plant": me_tolerance} if plant_interface == "me" else None
     if algorithm not in ALGORITHMS:
         raise ConfigError(f"unknown algorithm {algorithm!r}; expected one of {', '.join(ALGORITHMS)}")
     if record is None:
@@ -314,6 +350,7 @@ def build(
             start_values=start_values or {},
             record=record,
             names=names,
+            model_exchange=model_exchange,
         )
     return CoSimulation(
         {"controller": paths[controller], "plant": paths[PLANT]},
@@ -324,6 +361,7 @@ def build(
         start_values=start_values or {},
         record=record,
         names=names,
+        model_exchange=model_exchange,
     )
 
 
@@ -357,6 +395,8 @@ def run(
         record,
         sensors=sensors,
         extra_record=extra_record,
+        plant_interface=settings.plant_interface,
+        me_tolerance=settings.me_tolerance,
     )
     result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{controller}.")
     result.info["controller"] = controller
