@@ -1,6 +1,7 @@
 """aerialfmu-batch: parameter sweeps of the closed loop on dask.distributed (also ``python -m aerialfmu.batch``).
 
     aerialfmu-batch run SWEEP.toml --out DIR [--dist DIR] [--plant-dist DIR]
+                    [--plant-interface cs|me [--me-tolerance RTOL]]
                     [--scheduler tls://HOST:PORT [--tls-ca-file CA --tls-cert CERT --tls-key KEY]
                      | --workers N | --serial]
                     [--traces DIR [--trace-every K] [--trace-format parquet|csv]] [--cold]
@@ -23,7 +24,7 @@ import sys
 from pathlib import Path
 
 from aerialfmu.cosim.cli import positive_float, positive_int
-from aerialfmu.cosim.scenario import PLANT
+from aerialfmu.cosim.scenario import PLANT, PLANT_INTERFACES
 from aerialfmu.errors import ConfigError, run_command
 
 from . import cluster
@@ -57,6 +58,26 @@ def _dist_options(p: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="directory of the plant FMU when not --dist (a mixed pair, e.g. --plant-dist dist/fmi3)",
     )
+    p.add_argument(
+        "--plant-interface",
+        choices=PLANT_INTERFACES,
+        default=None,
+        help="cs: the plant's fmi2DoStep (its RK4); me: its Model Exchange interface under FMPy's "
+        "SUNDIALS CVode between communication points (default: the sweep's [sweep] plant_interface, else cs)",
+    )
+    p.add_argument(
+        "--me-tolerance",
+        type=positive_float,
+        default=None,
+        help="CVode's relative tolerance for an ME plant (default: the sweep's me_tolerance, else 1e-8)",
+    )
+
+
+def _load(args) -> sweep_mod.Sweep:
+    sw = _load(args)
+    if args.plant_interface is not None or args.me_tolerance is not None:
+        sw.set_plant_interface(args.plant_interface or sw.plant_interface, args.me_tolerance)
+    return sw
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -128,7 +149,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _cmd_cases(args) -> int:
-    sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
+    sw = _load(args)
     for c in sw.cases():
         print(json.dumps({"index": c.index, "case_id": c.id, "controller": c.controller, **c.values}))
     problem = sw.warm_start_problem()
@@ -176,7 +197,7 @@ def _cmd_run(args) -> int:
     from . import plot
     from .execute import run_sweep
 
-    sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
+    sw = _load(args)
     o = run_sweep(
         sw,
         args.out,

@@ -104,6 +104,7 @@ def prefix_key(sweep: Sweep, plant_sha: str, ctrl_sha: str, sensors_sha: str | N
         "step": repr(sweep.step),
         "until": repr(sweep.warm_start_until),
         "fixed": {k: repr(v) for k, v in sorted(sweep.fixed.items())},
+        **({"plant_interface": "me", "me_tolerance": repr(sweep.me_rtol)} if sweep.plant_interface == "me" else {}),
     }
     return "warm-" + hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
@@ -207,6 +208,8 @@ def run_sweep(
             "warm": None,
             "trace_every": trace_every if trace_dir else None,
             "controller": c.controller,
+            "plant_interface": sweep.plant_interface,
+            "me_tolerance": sweep.me_tolerance,
         }
         for c in pending
     ]
@@ -223,7 +226,7 @@ def run_sweep(
                 key = prefix_key(sweep, *fmus)
                 s = None
                 try:
-                    s = runner.session(*fmus)
+                    s = runner.session(*fmus, plant_interface=sweep.plant_interface, me_tolerance=sweep.me_tolerance)
                     t0 = time.perf_counter()
                     warm[key] = s.prefix(
                         key,

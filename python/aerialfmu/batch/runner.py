@@ -162,15 +162,30 @@ class Session:
     """The scenario's plan (cosim.scenario.build(...).setup) on `paths` ({role: .fmu}; with a "sensors"
     role plant -> Sensors -> controller), its instances kept between cases and reset.
     `algorithm` and `record` as the scenario's (default: Gauss-Seidel, the plant outputs and
-    the controller's Real outputs)."""
+    the controller's Real outputs). `plant_interface` "me": the plant is hosted through its Model
+    Exchange interface, CVode between communication points with relative tolerance
+    `me_tolerance` (aerialfmu.cosim.me; None: its default)."""
 
-    def __init__(self, paths: dict[str, Path], algorithm: str = "gauss-seidel", record: list[str] | None = None):
+    def __init__(
+        self,
+        paths: dict[str, Path],
+        algorithm: str = "gauss-seidel",
+        record: list[str] | None = None,
+        plant_interface: str = "cs",
+        me_tolerance: float | None = None,
+    ):
         controller = load_fmu(paths["controller"]).model_identifier
         by_model = {PLANT: paths["plant"], controller: paths["controller"]}
         if "sensors" in paths:
             by_model[SENSORS] = paths["sensors"]
         self.setup = scenario.build(
-            controller, by_model, algorithm=algorithm, record=record, sensors="sensors" in paths
+            controller,
+            by_model,
+            algorithm=algorithm,
+            record=record,
+            sensors="sensors" in paths,
+            plant_interface=plant_interface,
+            me_tolerance=me_tolerance,
         ).setup
         self.loop = Loop(self.setup, Unit, log_lines=20)
         self.names = list(self.setup.names)
@@ -253,15 +268,20 @@ def session(
     sensors_sha: str | None = None,
     algorithm: str = "gauss-seidel",
     record: list[str] | None = None,
+    plant_interface: str = "cs",
+    me_tolerance: float | None = None,
 ) -> Session:
     """This process's Session of the FMU files with these hashes (a Sensors FMU if given), the
-    algorithm and the recorded columns (default: the scenario's)."""
-    key = (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
+    algorithm, the recorded columns (default: the scenario's) and the plant's interface ("cs",
+    or "me" with CVode's relative tolerance `me_tolerance`)."""
+    key: tuple = (plant_sha, ctrl_sha, sensors_sha, algorithm, tuple(record) if record is not None else None)
+    if plant_interface != "cs":  # the CS key stays as it was
+        key += (plant_interface, me_tolerance)
     s = _SESSIONS.get(key)
     if s is None:
         shas = {"plant": plant_sha, "controller": ctrl_sha, **({"sensors": sensors_sha} if sensors_sha else {})}
         paths = {role: fmu_path(sha) for role, sha in shas.items()}
-        s = _SESSIONS[key] = Session(paths, algorithm, record)
+        s = _SESSIONS[key] = Session(paths, algorithm, record, plant_interface, me_tolerance)
     return s
 
 
@@ -301,7 +321,8 @@ def run_case(task: dict) -> dict:
 
     task: {id, index, values: {role: {NAME: checked value}}, stop_time, step, plant_sha, ctrl_sha,
     sensors_sha (optional: plant -> Sensors -> controller), warm: key or None, trace_every: k
-    (return every k-th row and the last) or None}"""
+    (return every k-th row and the last) or None, plant_interface: "cs" (default) or "me",
+    me_tolerance (optional)}"""
     t_start = time.perf_counter()
     row = {
         "case_id": task["id"],
@@ -316,7 +337,7 @@ def run_case(task: dict) -> dict:
     try:
         values = task["values"]
         shas = (task["plant_sha"], task["ctrl_sha"], task.get("sensors_sha"))
-        s = session(*shas)
+        s = session(*shas, plant_interface=task.get("plant_interface", "cs"), me_tolerance=task.get("me_tolerance"))
         try:
             if task.get("warm"):
                 ws = _WARM.get(task["warm"])

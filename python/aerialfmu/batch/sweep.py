@@ -11,6 +11,8 @@ File format::
     seed = 1                      # random mode: numpy Generator(PCG64(seed))
     warm_start_until = 9.0        # optional: simulate [0, 9] s once, start every case there
     sensors = true                # optional: plant -> Sensors -> controller (dist/Sensors.fmu)
+    plant_interface = "me"        # optional: "cs" (default) or "me": the plant's Model Exchange
+    me_tolerance = 1e-8           #   interface under CVode (aerialfmu.cosim.me), its rtol
 
     [fixed]                       # optional: values applied to every case (not swept)
     "controller.h1_x" = 0.05
@@ -39,7 +41,8 @@ Enumeration
   ``min/max`` -> ``rng.uniform(min, max)``, normal -> ``rng.normal(mean, std)``.
 
 Case id: the first 16 hex digits of sha256 over the canonical JSON of {controller,
-stop_time, step, fixed, parameters, and sensors: true when set} (floats written with repr, i.e. round-trip exact). It
+stop_time, step, fixed, parameters, and sensors: true when set, plant_interface and
+me_tolerance when the plant is an ME unit} (floats written with repr, i.e. round-trip exact). It
 does not depend on the case's position, the warm start or the FMU build, so a resumed sweep
 recognises its finished cases even when cases are added to the file.
 
@@ -64,14 +67,26 @@ from typing import Any
 
 import numpy as np
 
-from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, ROLES, STEP, STOP_TIME, fmu_paths
+from aerialfmu.cosim.me import DEFAULT_RELATIVE_TOLERANCE, check_model_exchange
+from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, ROLES, STEP, STOP_TIME, check_plant_interface, fmu_paths
 from aerialfmu.cosim.sensors import SENSORS
 from aerialfmu.cosim.values import check_settable, coerce_value
 from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.fmu import load_fmu, value_kind
 
 MODES = ("grid", "random")
-_SWEEP_KEYS = {"controller", "stop_time", "step", "seed", "mode", "samples", "warm_start_until", "sensors"}
+_SWEEP_KEYS = {
+    "controller",
+    "stop_time",
+    "step",
+    "seed",
+    "mode",
+    "samples",
+    "warm_start_until",
+    "sensors",
+    "plant_interface",
+    "me_tolerance",
+}
 _PARAM_KEYS = {"values", "min", "max", "num", "distribution", "mean", "std"}
 
 
@@ -98,6 +113,8 @@ class Sweep:
     dist: Path = Path("dist")
     plant_dist: Path | None = None  # the plant's folder when not `dist` (mixed pairs)
     sensors: bool = False  # plant -> Sensors (dist/Sensors.fmu) -> controller
+    plant_interface: str = "cs"  # "me": the plant's Model Exchange interface under CVode
+    me_tolerance: float | None = None  # CVode's relative tolerance (None: cosim.me's default)
     #: controller -> {"plant.NAME" | "controller.NAME": ScalarVariable} of every fixed or swept name
     variables_of: dict[str, dict[str, Any]] = field(default_factory=dict)
 
@@ -115,6 +132,23 @@ class Sweep:
         return fmu_paths(self.dist, self.controllers, self.plant_dist, self.sensors)
 
     # ---- warm start eligibility ----
+
+    @property
+    def me_rtol(self) -> float:
+        """CVode's relative tolerance of an ME plant (the default when none is given)."""
+        return DEFAULT_RELATIVE_TOLERANCE if self.me_tolerance is None else float(self.me_tolerance)
+
+    def set_plant_interface(self, interface: str, me_tolerance: float | None = None) -> None:
+        """The plant's interface ("cs" or "me", checked against the plant FMU); the case ids
+        follow it (module doc)."""
+        check_plant_interface(interface)
+        if interface == "me":
+            check_model_exchange(load_fmu(self.fmu_paths()[PLANT]), "plant")
+        self.plant_interface = interface
+        if me_tolerance is not None:
+            if not 0.0 < me_tolerance < 1.0:
+                raise ConfigError(f"{self.source}: me_tolerance must be in (0, 1), got {me_tolerance}")
+            self.me_tolerance = me_tolerance
 
     def warm_start_problem(self) -> str | None:
         """None when every case may start from the common prefix state; else the reason why not.
@@ -183,6 +217,7 @@ class Sweep:
             "fixed": {k: _canon(v) for k, v in sorted(self.fixed.items())},
             "parameters": {k: _canon(v) for k, v in sorted(values.items())},
             **({"sensors": True} if self.sensors else {}),  # absent otherwise: earlier ids stay
+            **({"plant_interface": "me", "me_tolerance": repr(self.me_rtol)} if self.plant_interface == "me" else {}),
         }
         text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
@@ -419,6 +454,15 @@ def from_dict(
         sensors=sensors,
         variables_of=variables_of,
     )
+    interface = sw.get("plant_interface", "cs")
+    me_tolerance = sw.get("me_tolerance")
+    if me_tolerance is not None:
+        me_tolerance = _num(p, "[sweep]", "me_tolerance", me_tolerance)
+    if interface != "cs" or me_tolerance is not None:
+        try:
+            sweep.set_plant_interface(str(interface), me_tolerance)
+        except ConfigError as e:
+            raise ConfigError(f"{p}: [sweep] plant_interface: {e}") from None
     for c in controllers:
         check_case_values(sweep, c, {})
     for case in sweep.cases():

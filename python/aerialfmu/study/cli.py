@@ -1,7 +1,7 @@
 """aerialfmu-study: Table 3 as a distribution, a seeded Monte Carlo study (also ``python -m aerialfmu.study``).
 
     aerialfmu-study run --out DIR [--cases N] [--family-cases FAMILY=N] [--seed S]
-                        [--families numerical,model,sensor,cosim]
+                        [--families numerical,model,sensor,cosim[,solver]]
                         [--controllers Foftsmc,Ftsmc,Pid] [--stop-time T] [--window-start A]
                         [--engine native|fmpy] [--workers N | --serial | --scheduler tls://HOST:PORT
                         [--tls-ca-file CA --tls-cert CERT --tls-key KEY]]
@@ -12,7 +12,9 @@
 The default study: 200 cases per controller and family, seed 1, 40 s, metrics over [10 s, T],
 the native engine when installed, on an embedded LocalCluster. DIR/results.csv holds one row
 per run (sorted: independent of the order of completion); the report (default DIR/report) is
-a Markdown file with one box-plot PNG per family.
+a Markdown file with one box-plot PNG per family. The optional family ``solver`` (the plant's
+Model Exchange interface under FMPy's CVode, always on the FMPy engine) runs only when
+``--families`` names it, e.g. ``--families numerical,solver --family-cases solver=20``.
 
 Exit codes: 0 the study ran (cases that diverged are data), 1 every case failed or the run
 stopped, 2 a bad request (unknown family or controller, missing FMU, bad engine or scheduler).
@@ -59,7 +61,7 @@ def nominal_plant(dist: Path) -> dict[str, float]:
 
 
 def plan(args) -> list[families_mod.Case]:
-    fams = _names(args.families, families_mod.FAMILIES, "family")
+    fams = _names(args.families, families_mod.ALL_FAMILIES, "family")
     controllers = _names(args.controllers, CONTROLLERS, "controller")
     dist = Path(args.dist)
     if not (dist / f"{PLANT}.fmu").is_file():
@@ -69,9 +71,10 @@ def plan(args) -> list[families_mod.Case]:
     family_cases = {}
     for item in args.family_cases:
         family, eq, n = item.partition("=")
-        if family not in families_mod.FAMILIES or not eq or not n.isdigit() or int(n) < 1:
+        if family not in families_mod.ALL_FAMILIES or not eq or not n.isdigit() or int(n) < 1:
             raise ConfigError(
-                f"--family-cases {item!r}: expected FAMILY=N (N >= 1), FAMILY one of {', '.join(families_mod.FAMILIES)}"
+                f"--family-cases {item!r}: expected FAMILY=N (N >= 1), "
+                f"FAMILY one of {', '.join(families_mod.ALL_FAMILIES)}"
             )
         family_cases[family] = int(n)
     return families_mod.cases(args.cases, args.seed, fams, controllers, nominal_plant(dist), family_cases)
@@ -95,7 +98,8 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--families",
         default=",".join(families_mod.FAMILIES),
-        help=f"comma-separated (default {','.join(families_mod.FAMILIES)})",
+        help=f"comma-separated (default {','.join(families_mod.FAMILIES)}; also: "
+        f"{','.join(families_mod.OPTIONAL_FAMILIES)}, the ME plant under CVode)",
     )
     p.add_argument("--controllers", default=",".join(CONTROLLERS), help=f"default {','.join(CONTROLLERS)}")
     p.add_argument("--dist", default="dist", help="directory of the FMUs (default: dist)")

@@ -23,6 +23,15 @@ Families (every draw uniform, independent per parameter):
   of case i, so each configuration has a distribution and its cases are paired across
   controllers.
 
+Optional families (run only when asked for, ``--families ...,solver``; the default study and
+its output are unchanged):
+
+* ``solver``: the plant hosted through its Model Exchange interface, integrated between
+  communication points by FMPy's SUNDIALS CVode (aerialfmu.cosim.me, relative tolerance
+  SOLVER_TOLERANCE) in place of its own RK4 (fmi2DoStep); case i carries the numerical
+  family's perturbation of case i, so it pairs with that family. Always on the FMPy engine
+  (CVode is FMPy's).
+
 Each controller also runs the unperturbed ``nominal`` case (the single run of Table 3).
 """
 
@@ -34,9 +43,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aerialfmu.cosim.me import DEFAULT_RELATIVE_TOLERANCE
 from aerialfmu.cosim.scenario import CONTROLLERS
 
+#: The default families (the committed report's).
 FAMILIES = ("numerical", "model", "sensor", "cosim")
+#: Families run only when asked for.
+OPTIONAL_FAMILIES = ("solver",)
+ALL_FAMILIES = FAMILIES + OPTIONAL_FAMILIES
 INITIAL_STATE = ("x0", "y0", "z0", "phi0", "theta0", "psi0")
 NUMERICAL_PERTURBATION = 1e-9  # m, rad
 LINKS = (1, 2, 3, 4)
@@ -61,6 +75,8 @@ SENSOR_PRESET = {
 #: (algorithm, communication step in s) of the cosim family, in case order.
 COSIM_CONFIGURATIONS = tuple((a, h) for a in ("gauss-seidel", "jacobi") for h in (0.5e-3, 1e-3, 2e-3))
 NOMINAL_STEP = 1e-3
+#: CVode's relative tolerance in the solver family (cosim.me's default).
+SOLVER_TOLERANCE = DEFAULT_RELATIVE_TOLERANCE
 
 
 @dataclass(frozen=True)
@@ -72,11 +88,17 @@ class Case:
     step: float = NOMINAL_STEP
     plant: dict = field(default_factory=dict)  # plant parameters {NAME: value}
     sensors: dict | None = None  # Sensors parameters, or None: no Sensors FMU
+    plant_interface: str = "cs"  # "me": the plant's Model Exchange interface under CVode
+    me_tolerance: float | None = None  # CVode's relative tolerance (plant_interface "me")
 
     @property
     def configuration(self) -> str:
-        """The master configuration, e.g. 'gauss-seidel 1 ms'."""
-        return f"{self.algorithm} {self.step * 1e3:g} ms"
+        """The master configuration, e.g. 'gauss-seidel 1 ms' (an ME plant: ', ME plant, CVode
+        rtol 1e-08' appended)."""
+        text = f"{self.algorithm} {self.step * 1e3:g} ms"
+        if self.plant_interface == "me":
+            text += f", ME plant, CVode rtol {self.me_tolerance:g}"
+        return text
 
     @property
     def id(self) -> str:
@@ -90,11 +112,14 @@ class Case:
             "plant": {k: repr(v) for k, v in sorted(self.plant.items())},
             "sensors": None if self.sensors is None else {k: repr(v) for k, v in sorted(self.sensors.items())},
         }
+        if self.plant_interface != "cs":  # absent for CS cases: their ids stay
+            doc["plant_interface"] = self.plant_interface
+            doc["me_tolerance"] = repr(self.me_tolerance)
         return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def case_rng(seed: int, family: str, index: int) -> np.random.Generator:
-    return np.random.Generator(np.random.PCG64(np.random.SeedSequence([seed, FAMILIES.index(family), index])))
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence([seed, ALL_FAMILIES.index(family), index])))
 
 
 def numerical_draw(rng: np.random.Generator) -> dict:
@@ -151,7 +176,10 @@ def cases(
             elif family == "cosim":
                 kw["plant"] = numerical_draw(case_rng(seed, "numerical", i))
                 kw["algorithm"], kw["step"] = COSIM_CONFIGURATIONS[i % len(COSIM_CONFIGURATIONS)]
+            elif family == "solver":
+                kw["plant"] = numerical_draw(case_rng(seed, "numerical", i))
+                kw["plant_interface"], kw["me_tolerance"] = "me", SOLVER_TOLERANCE
             else:
-                raise ValueError(f"unknown family {family!r}; expected one of {', '.join(FAMILIES)}")
+                raise ValueError(f"unknown family {family!r}; expected one of {', '.join(ALL_FAMILIES)}")
             out += [Case(family, i, c, **kw) for c in controllers]
     return out

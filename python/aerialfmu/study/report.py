@@ -22,7 +22,7 @@ import numpy as np
 
 from aerialfmu.cosim.metrics import AXES
 
-from .families import COSIM_CONFIGURATIONS, FAMILIES
+from .families import ALL_FAMILIES, COSIM_CONFIGURATIONS
 
 CONTROLLER_LABELS = {"Foftsmc": "FOFTSMC", "Ftsmc": "FTSMC", "Pid": "PID"}
 #: Axis -> (label, scale, unit of the scaled values) as in docs/table3.md (z in 10^-3 m here:
@@ -56,7 +56,7 @@ def groups(rows: list[dict]) -> list[tuple[str, str, list[dict]]]:
     nominal = [r for r in rows if r["family"] == "nominal"]
     if nominal:
         out.append(("nominal", nominal[0]["configuration"], nominal))
-    for family in FAMILIES:
+    for family in ALL_FAMILIES:
         fam = [r for r in rows if r["family"] == family]
         if not fam:
             continue
@@ -254,6 +254,9 @@ FAMILY_TEXT = {
     "sensor": "Plant -> Sensors -> controller with the motion capture + IMU noise preset (README, 'The "
     "sensors'); a noise seed per case, the same for every controller.",
     "cosim": "Master ordering and communication step, each case with the numerical family's perturbation of its index.",
+    "solver": "The plant through its Model Exchange interface, integrated between communication points by "
+    "FMPy's SUNDIALS CVode (BDF, restarted at each communication point, stopping at the plant's time events) "
+    "in place of its own RK4; each case with the numerical family's perturbation of its index (engine: fmpy).",
 }
 
 
@@ -364,7 +367,7 @@ def write(results: Path, out: Path, command: str = "", wall_time_s: float | None
             *claim_table(all_groups, window),
             "",
         ]
-    for family in ["nominal", *FAMILIES]:
+    for family in ["nominal", *ALL_FAMILIES]:
         for fam, config, sel in [g for g in all_groups if g[0] == family]:
             lines += group_section(fam, config, sel, window, controllers)
         if family in per_family:

@@ -7,6 +7,9 @@ Engines (one per worker process, kept between cases):
 * ``fmpy``: the batch runner's FMPy Session (``aerialfmu.batch.runner``: the scenario's plan
   in the loop of ``aerialfmu.cosim.plan``), instances kept per process and reset between cases.
 
+A case of the ``solver`` family (an ME plant: case.plant_interface "me") runs on the FMPy engine
+whatever the study's engine: CVode between communication points is FMPy's (aerialfmu.cosim.me).
+
 Both run the scenario's plant + controller, controller first; with the Sensors FMU: sensors,
 controller, plant, wired by the Sensors naming scheme (``aerialfmu.cosim.sensors``;
 ``fmu_master::run_with_sensors`` for the native one). Both record only the columns the metrics
@@ -121,7 +124,7 @@ class FmpyEngine:
             case.algorithm,
             RECORD,
         )
-        s = runner.session(*key)
+        s = runner.session(*key, plant_interface=case.plant_interface, me_tolerance=case.me_tolerance)
         values = {"plant": dict(case.plant), **({"sensors": dict(case.sensors)} if case.sensors is not None else {})}
         try:
             return s.cold(check_start_values(s.setup.files, values), stop_time, case.step)
@@ -170,7 +173,7 @@ def run_case(task: dict) -> dict:
         "worker": runner.worker_name(),
     }
     try:
-        engine = engine_for(task["engine"])
+        engine = engine_for("fmpy" if case.plant_interface == "me" else task["engine"])
         row["engine"] = engine.name
         columns = engine.run(case, task["shas"], task["stop_time"])
         if not all(np.all(np.isfinite(columns[n])) for n in ["time", *metrics.AXES]):
