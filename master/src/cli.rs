@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use crate::error::Error;
 use crate::fmu::Fmu;
-use crate::master::{Algorithm, Config, Initialization, Setting};
+use crate::master::{Algorithm, Config, Initialization, PlantInterface, Setting};
 
 pub const HELP: &str = "\
 fmu-master: a native FMI 2.0 / 3.0 Co-Simulation master (fixed step; Gauss-Seidel: controller, then plant; or Jacobi)
@@ -34,6 +34,11 @@ RUN OPTIONS:
     --initialization MODE    exchange: in Initialization Mode, read the outputs and set the inputs
                              (controller, then plant); after-exit: first read after
                              fmi2ExitInitializationMode, as FMPy's simulate_fmu does [default: exchange]
+    --plant-interface IF     cs: the plant's fmi2DoStep (its own RK4); me: its FMI 2.0 Model Exchange
+                             interface, integrated between communication points by DOP853
+                             (differential-equations crate), stopping at its time events [default: cs]
+    --me-tolerance RTOL      DOP853's relative tolerance for --plant-interface me (absolute: RTOL x
+                             each state's nominal) [default: 1e-8]
     --out FILE.csv           write the recorded columns (exact floats)
 
 BENCH OPTIONS:
@@ -92,6 +97,8 @@ struct Options {
     repeat: usize,
     help: bool,
     config: Config,
+    plant_interface: Option<String>,
+    me_tolerance: Option<f64>,
 }
 
 fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
@@ -127,6 +134,8 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
             ("--record-every", _) => o.config.record_every = count(key, &value()?)?,
             ("--algorithm", _) => o.config.algorithm = Algorithm::parse(&value()?)?,
             ("--initialization", _) => o.config.initialization = Initialization::parse(&value()?)?,
+            ("--plant-interface", _) => o.plant_interface = Some(value()?),
+            ("--me-tolerance", _) => o.me_tolerance = Some(number(key, &value()?)?),
             ("--repeat", true) => o.repeat = count(key, &value()?)?,
             ("--do-step-ns", true) => o.do_step_ns = do_step_ns(key, &value()?)?,
             _ => {
@@ -134,6 +143,12 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
                 return Err(Error::config(format!("unknown option '{arg}' for {cmd} (see --help)")));
             }
         }
+    }
+    if o.plant_interface.is_some() || o.me_tolerance.is_some() {
+        if o.plant_interface.as_deref() != Some("me") && o.me_tolerance.is_some() {
+            return Err(Error::config("--me-tolerance needs --plant-interface me"));
+        }
+        o.config.plant_interface = PlantInterface::parse(o.plant_interface.as_deref().unwrap_or("cs"), o.me_tolerance)?;
     }
     Ok(o)
 }
@@ -205,6 +220,12 @@ fn run_cmd(args: &[String]) -> Result<(), Error> {
         o.config.stop_time / sim,
         o.config.stop_time / rec.loop_time.as_secs_f64()
     );
+    if let (Some(stats), PlantInterface::ModelExchange { rtol }) = (rec.me_stats, o.config.plant_interface) {
+        println!(
+            "ME plant (DOP853, rtol {rtol:e}): {} solver steps, {} derivative evaluations, {} events",
+            stats.steps, stats.rhs_evaluations, stats.events
+        );
+    }
     Ok(())
 }
 

@@ -47,6 +47,7 @@ mod tests {
             n_steps: 1,
             init_time: Duration::ZERO,
             loop_time: Duration::ZERO,
+            me_stats: None,
         };
         let mut buf = Vec::new();
         write_csv_to(&rec, &mut buf).unwrap();

@@ -19,7 +19,8 @@ use fmi::traits::FmiImport;
 use quick_xml::events::{BytesStart, Event};
 
 use crate::error::{Error, unknown_name_message};
-use crate::instance::Instance;
+use crate::instance::{Instance, MeUnit};
+use crate::me::MeIntegrator;
 
 /// The base type of a scalar variable (FMI 3.0: Float64 is Real, Int32 is Integer).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -230,6 +231,51 @@ impl Fmu {
             )));
         }
         Ok(instance)
+    }
+}
+
+impl Fmu {
+    /// Whether the FMU declares `<ModelExchange>`.
+    pub fn has_model_exchange(&self) -> bool {
+        match &self.import {
+            Import::Fmi2(i) => i.model_description().model_exchange.is_some(),
+            Import::Fmi3(i) => i.model_description().model_exchange.is_some(),
+        }
+    }
+
+    /// A new FMI 2.0 Model Exchange instance (not visible, logging off) with its solver at
+    /// relative tolerance `rtol` ([`crate::me`]). A configuration error for an FMI 3.0 FMU, an
+    /// FMU without `<ModelExchange>` or one with event indicators (state events: not handled).
+    pub fn instantiate_me(&self, instance_name: &str, rtol: f64) -> Result<Instance, Error> {
+        let Import::Fmi2(import) = &self.import else {
+            return Err(Error::config(format!(
+                "{}: a Model Exchange unit must be an FMI 2.0 FMU here (this one is FMI 3.0)",
+                self.model_name
+            )));
+        };
+        let md = import.model_description();
+        if md.model_exchange.is_none() {
+            return Err(Error::config(format!(
+                "'{}' ({}) declares no <ModelExchange> interface",
+                self.path.display(),
+                self.model_name
+            )));
+        }
+        if md.num_event_indicators() > 0 {
+            return Err(Error::config(format!(
+                "{}: {} event indicators; the master's ME host handles time events only",
+                self.model_name,
+                md.num_event_indicators()
+            )));
+        }
+        let integrator = MeIntegrator::new(md.num_states(), rtol).map_err(Error::config)?;
+        let instance = import.instantiate_me(instance_name, false, false).map_err(|e| {
+            Error::runtime(format!(
+                "fmi2Instantiate (ModelExchange) of '{instance_name}' ({}) failed: {e}",
+                self.model_name
+            ))
+        })?;
+        Ok(Instance::Fmi2Me(Box::new(MeUnit { instance, integrator })))
     }
 }
 

@@ -2,7 +2,9 @@
 //! either; a mixed pair works), on the `fmi` crate (rust-fmi) as importer.
 //!
 //! - [`fmu`]: loading an `.fmu` (unzip, modelDescription, units) and variable lookup by name,
-//! - [`instance`]: one instance of either standard behind the master's calls,
+//! - [`instance`]: one instance of either standard behind the master's calls (a Co-Simulation
+//!   instance, or an FMI 2.0 Model Exchange instance with its solver),
+//! - [`me`]: a Model Exchange unit's integration between communication points (DOP853),
 //! - [`master`]: the fixed-step Gauss-Seidel loop (controller, then plant),
 //! - [`csv`]: exact CSV output,
 //! - [`fmu_log`]: the FMUs' warnings and errors on standard error,
@@ -15,7 +17,10 @@ pub mod fmu;
 pub mod fmu_log;
 pub mod instance;
 pub mod master;
+pub mod me;
 
 pub use error::{Error, ErrorKind};
 pub use fmu::{Fmu, Variable};
-pub use master::{Algorithm, Config, Initialization, Recording, Setting, Target, run, run_files, run_with_sensors};
+pub use master::{
+    Algorithm, Config, Initialization, PlantInterface, Recording, Setting, Target, run, run_files, run_with_sensors,
+};

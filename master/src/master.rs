@@ -130,6 +130,28 @@ impl Algorithm {
     }
 }
 
+/// How the plant is hosted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantInterface {
+    /// Its Co-Simulation interface: `doStep` (the plant's own integrator).
+    CoSimulation,
+    /// Its FMI 2.0 Model Exchange interface, integrated between communication points by DOP853
+    /// at this relative tolerance ([`crate::me`]).
+    ModelExchange { rtol: f64 },
+}
+
+impl PlantInterface {
+    /// `cs` or `me` (`rtol`: the ME relative tolerance, default
+    /// [`crate::me::DEFAULT_RELATIVE_TOLERANCE`]).
+    pub fn parse(s: &str, rtol: Option<f64>) -> Result<Self, Error> {
+        match s {
+            "cs" => Ok(Self::CoSimulation),
+            "me" => Ok(Self::ModelExchange { rtol: rtol.unwrap_or(crate::me::DEFAULT_RELATIVE_TOLERANCE) }),
+            _ => Err(Error::config(format!("unknown plant interface '{s}'; expected cs or me"))),
+        }
+    }
+}
+
 /// One simulation request.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
@@ -146,6 +168,8 @@ pub struct Config {
     /// (a Real output of that FMU); `None`: every Real output of every FMU. A column is named
     /// `NAME` when no other recorded column has that name, else `unit.NAME`.
     pub record: Option<Vec<String>>,
+    /// The plant's interface (default: Co-Simulation).
+    pub plant_interface: PlantInterface,
 }
 
 impl Default for Config {
@@ -158,6 +182,7 @@ impl Default for Config {
             initialization: Initialization::Exchange,
             algorithm: Algorithm::GaussSeidel,
             record: None,
+            plant_interface: PlantInterface::CoSimulation,
         }
     }
 }
@@ -202,6 +227,8 @@ pub struct Recording {
     pub init_time: Duration,
     /// The communication-step loop.
     pub loop_time: Duration,
+    /// The ME plant's solver counts (None: a Co-Simulation plant).
+    pub me_stats: Option<crate::me::MeStats>,
 }
 
 impl Recording {
@@ -484,7 +511,7 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     let t_init = Instant::now();
     let mut loop_units = Vec::with_capacity(units.len());
     for &(role, fmu) in units {
-        loop_units.push(new_unit(role, fmu)?);
+        loop_units.push(new_unit(role, fmu, config.plant_interface)?);
     }
     let mut units = loop_units;
     let mut labels = Vec::with_capacity(connections.len());
@@ -561,11 +588,12 @@ fn run_system(units: &[(Target, &Fmu)], connections: &[Connection], config: &Con
     let loop_time = t_loop.elapsed();
     debug_assert_eq!(data.len(), n_rows * n_cols);
 
+    let me_stats = units.iter().find_map(|u| u.instance.me_stats());
     for u in &mut units {
         let result = u.instance.terminate();
         u.check(result, t)?;
     }
-    Ok(Recording { names, units: units_of_columns, data, connections: labels, n_steps, init_time, loop_time })
+    Ok(Recording { names, units: units_of_columns, data, connections: labels, n_steps, init_time, loop_time, me_stats })
 }
 
 /// The communication steps 0..n_steps (module documentation), appending the recorded rows
@@ -623,8 +651,11 @@ fn step_loop(
     Ok(())
 }
 
-fn new_unit(role: Target, fmu: &Fmu) -> Result<Unit<'_>, Error> {
-    let instance = fmu.instantiate(role.as_str())?;
+fn new_unit(role: Target, fmu: &Fmu, plant_interface: PlantInterface) -> Result<Unit<'_>, Error> {
+    let instance = match (role, plant_interface) {
+        (Target::Plant, PlantInterface::ModelExchange { rtol }) => fmu.instantiate_me(role.as_str(), rtol)?,
+        _ => fmu.instantiate(role.as_str())?,
+    };
     Ok(Unit {
         role,
         fmu,
