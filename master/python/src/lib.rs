@@ -29,7 +29,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 
-use fmu_master::{Algorithm, Config, ErrorKind, Fmu, Setting};
+use fmu_master::{Algorithm, Config, ErrorKind, Fmu, PlantInterface, Setting};
 
 fn to_py_err(e: fmu_master::Error) -> PyErr {
     match e.kind {
@@ -92,9 +92,12 @@ impl Engine {
     /// Runs one case and returns its recorded columns as numpy arrays: `time` and every Real
     /// output, or the columns of `record` (`NAME` or `unit.NAME`); a name two columns share is
     /// prefixed `plant.` / `controller.` / `sensors.`. With `sensors_fmu` (which needs a
-    /// controller) the Sensors FMU sits between plant and controller.
+    /// controller) the Sensors FMU sits between plant and controller. `plant_interface` "me":
+    /// the plant's FMI 2.0 Model Exchange interface under DOP853 at `me_tolerance`
+    /// (`fmu_master::me`).
     #[pyo3(signature = (plant_fmu, controller_fmu, parameters=None, stop_time=40.0, step=1e-3,
-                        algorithm="gauss-seidel", record_every=1, sensors_fmu=None, record=None))]
+                        algorithm="gauss-seidel", record_every=1, sensors_fmu=None, record=None,
+                        plant_interface="cs", me_tolerance=None))]
     #[allow(clippy::too_many_arguments)]
     fn run_case<'py>(
         &mut self,
@@ -108,10 +111,14 @@ impl Engine {
         record_every: usize,
         sensors_fmu: Option<PathBuf>,
         record: Option<Vec<String>>,
+        plant_interface: &str,
+        me_tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let algorithm = Algorithm::parse(algorithm).map_err(to_py_err)?;
+        let plant_interface = PlantInterface::parse(plant_interface, me_tolerance).map_err(to_py_err)?;
         let settings = settings(parameters)?;
-        let config = Config { stop_time, step, record_every, settings, algorithm, record, ..Config::default() };
+        let config =
+            Config { stop_time, step, record_every, settings, algorithm, record, plant_interface, ..Config::default() };
         if sensors_fmu.is_some() && controller_fmu.is_none() {
             return Err(PyValueError::new_err("sensors_fmu needs a controller_fmu"));
         }
