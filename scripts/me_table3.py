@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""Table 3 with the ME plant: the 40 s scenario of each controller with the plant hosted through
+its Model Exchange interface, integrated between communication points by
+
+* FMPy's SUNDIALS CVode (aerialfmu.cosim.me, the FMPy master), and
+* DOP853 of the Rust master (fmu_master::me, through aerialfmu_native),
+
+each figure (RMS and |max| error per axis over [10, 40] s) against the study's numerical-family
+5-95 % range, or the CS figure within 1e-6 relative where that range is narrower
+(aerialfmu.study.solver). Prints one Markdown table per controller; exit 1 if a figure is
+outside.
+
+    .venv/bin/python scripts/me_table3.py [--dist dist] [--controllers Foftsmc,Ftsmc,Pid]
+        [--rtol 1e-10] [--rust-rtol 1e-10] [--no-rust]
+    .venv/bin/python scripts/me_table3.py --write-ranges STUDY/results.csv
+        # the numerical family's ranges (python/aerialfmu/study/numerical_ranges.json) from a
+        # study run with --families numerical (seed 1, 200 cases: the default study's)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from aerialfmu.cosim import scenario
+from aerialfmu.cosim.metrics import window_label
+from aerialfmu.study import report, run, solver
+
+LABELS = {"x": "x (m)", "y": "y (m)", "z": "z (m)", "phi": "φ (rad)", "theta": "θ (rad)", "psi": "ψ (rad)"}
+
+
+def write_ranges(results: Path) -> None:
+    rows = report.read_results(results)
+    window = window_label(10.0, 40.0)
+    ranges = solver.numerical_ranges(rows, window)
+    doc = {
+        "source": "aerialfmu-study run --families numerical (seed 1, 200 cases per controller, "
+        "native engine, window [10, 40] s): the default study's numerical family",
+        "window": window,
+        **ranges,
+    }
+    solver.NUMERICAL_RANGES.write_text(json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {solver.NUMERICAL_RANGES}")
+
+
+def fmpy_run(controller: str, dist: str, rtol: float):
+    settings = scenario.Settings(plant_interface="me", me_tolerance=rtol)
+    t0 = time.perf_counter()
+    r = scenario.run(controller, dist, settings=settings)
+    return solver.figures_of(r), time.perf_counter() - t0
+
+
+def rust_run(controller: str, dist: str, rtol: float):
+    import aerialfmu_native
+
+    t0 = time.perf_counter()
+    columns = aerialfmu_native.Engine().run_case(
+        str(Path(dist) / "AerialManipulator.fmu"),
+        str(Path(dist) / f"{controller}.fmu"),
+        {},
+        record=run.RECORD,
+        plant_interface="me",
+        me_tolerance=rtol,
+    )
+    return solver.figures_of(columns), time.perf_counter() - t0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--dist", default="dist")
+    ap.add_argument("--controllers", default=",".join(scenario.CONTROLLERS))
+    ap.add_argument("--rtol", type=float, default=None, help="CVode's relative tolerance (default: cosim.me's)")
+    ap.add_argument("--rust-rtol", type=float, default=None, help="DOP853's (default: fmu_master::me's)")
+    ap.add_argument("--no-rust", action="store_true", help="FMPy's CVode only")
+    ap.add_argument("--write-ranges", type=Path, default=None, metavar="RESULTS.csv")
+    args = ap.parse_args()
+    if args.write_ranges is not None:
+        write_ranges(args.write_ranges)
+        return 0
+    from aerialfmu.cosim.me import DEFAULT_RELATIVE_TOLERANCE
+
+    rtol = args.rtol or DEFAULT_RELATIVE_TOLERANCE
+    rust_rtol = args.rust_rtol or DEFAULT_RELATIVE_TOLERANCE
+    ranges = solver.load_ranges()
+    failed = 0
+    for c in args.controllers.split(","):
+        fig, wall = fmpy_run(c, args.dist, rtol)
+        checked = solver.check(c, fig, ranges)
+        rust = None
+        if not args.no_rust:
+            rfig, rwall = rust_run(c, args.dist, rust_rtol)
+            rust = {f.metric: f for f in solver.check(c, rfig, ranges)}
+        print(
+            f"\n### {report.CONTROLLER_LABELS[c]}: ME plant, FMPy CVode rtol {rtol:g} ({wall:.1f} s)"
+            + ("" if rust is None else f", Rust DOP853 rtol {rust_rtol:g} ({rwall:.1f} s)")
+            + "\n"
+        )
+        head = "| figure [10, 40] s | CS (nominal) | accepted | criterion | FMPy CVode | in |"
+        sep = "|---|---:|---:|---|---:|:-:|"
+        if rust is not None:
+            head += " Rust DOP853 | in | CVode vs DOP853 (rel.) |"
+            sep += "---:|:-:|---:|"
+        print(head)
+        print(sep)
+        for f in checked:
+            axis, kind = f.metric.split(".")
+            line = (
+                f"| {kind.upper() if kind == 'rms' else '|max|'} {LABELS[axis]} | {f.nominal:.6g} | "
+                f"{f.low:.6g} - {f.high:.6g} | {f.criterion} | {f.value:.6g} | {'yes' if f.ok else 'NO'} |"
+            )
+            failed += not f.ok
+            if rust is not None:
+                g = rust[f.metric]
+                rel = abs(g.value - f.value) / max(abs(f.value), 1e-300)
+                line += f" {g.value:.6g} | {'yes' if g.ok else 'NO'} | {rel:.1e} |"
+                failed += not g.ok
+            print(line)
+    print(f"\n{failed} figure(s) outside their accepted interval", file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
