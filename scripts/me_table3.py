@@ -11,7 +11,7 @@ each figure (RMS and |max| error per axis over [10, 40] s) against the study's n
 outside.
 
     .venv/bin/python scripts/me_table3.py [--dist dist] [--controllers Foftsmc,Ftsmc,Pid]
-        [--rtol 1e-10] [--rust-rtol 1e-10] [--no-rust]
+        [--rtol 1e-12] [--rust-rtol 1e-12] [--no-rust]
     .venv/bin/python scripts/me_table3.py --write-ranges STUDY/results.csv
         # the numerical family's ranges (python/aerialfmu/study/numerical_ranges.json) from a
         # study run with --families numerical (seed 1, 200 cases: the default study's)
@@ -30,6 +30,10 @@ from aerialfmu.cosim.metrics import window_label
 from aerialfmu.study import report, run, solver
 
 LABELS = {"x": "x (m)", "y": "y (m)", "z": "z (m)", "phi": "φ (rad)", "theta": "θ (rad)", "psi": "ψ (rad)"}
+
+
+def _rel(value: float, nominal: float) -> str:
+    return f"{(value - nominal) / nominal:+.1e}"
 
 
 def write_ranges(results: Path) -> None:
@@ -98,24 +102,24 @@ def main() -> int:
             + ("" if rust is None else f", Rust DOP853 rtol {rust_rtol:g} ({rwall:.1f} s)")
             + "\n"
         )
-        head = "| figure [10, 40] s | CS (nominal) | accepted | criterion | FMPy CVode | in |"
-        sep = "|---|---:|---:|---|---:|:-:|"
+        head = "| figure [10, 40] s | CS (nominal) | accepted | criterion | FMPy CVode | vs CS | in |"
+        sep = "|---|---:|---:|---|---:|---:|:-:|"
         if rust is not None:
-            head += " Rust DOP853 | in | CVode vs DOP853 (rel.) |"
-            sep += "---:|:-:|---:|"
+            head += " Rust DOP853 | vs CS | in |"
+            sep += "---:|---:|:-:|"
         print(head)
         print(sep)
         for f in checked:
             axis, kind = f.metric.split(".")
             line = (
                 f"| {kind.upper() if kind == 'rms' else '|max|'} {LABELS[axis]} | {f.nominal:.6g} | "
-                f"{f.low:.6g} - {f.high:.6g} | {f.criterion} | {f.value:.6g} | {'yes' if f.ok else 'NO'} |"
+                f"{f.low:.6g} - {f.high:.6g} | {f.criterion} | {f.value:.6g} | {_rel(f.value, f.nominal)} | "
+                f"{'yes' if f.ok else 'NO'} |"
             )
             failed += not f.ok
             if rust is not None:
                 g = rust[f.metric]
-                rel = abs(g.value - f.value) / max(abs(f.value), 1e-300)
-                line += f" {g.value:.6g} | {'yes' if g.ok else 'NO'} | {rel:.1e} |"
+                line += f" {g.value:.6g} | {_rel(g.value, g.nominal)} | {'yes' if g.ok else 'NO'} |"
                 failed += not g.ok
             print(line)
     print(f"\n{failed} figure(s) outside their accepted interval", file=sys.stderr)

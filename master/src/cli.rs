@@ -38,7 +38,7 @@ RUN OPTIONS:
                              interface, integrated between communication points by DOP853
                              (differential-equations crate), stopping at its time events [default: cs]
     --me-tolerance RTOL      DOP853's relative tolerance for --plant-interface me (absolute: RTOL x
-                             each state's nominal) [default: 1e-8]
+                             each state's nominal) [default: 1e-12]
     --out FILE.csv           write the recorded columns (exact floats)
 
 BENCH OPTIONS:

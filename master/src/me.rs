@@ -27,9 +27,11 @@ use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
 use crate::instance::CallResult;
 
-/// CVode's and DOP853's relative tolerance for an ME unit unless the request gives one: the
-/// same default as the FMPy host (`aerialfmu.cosim.me.DEFAULT_RELATIVE_TOLERANCE`).
-pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-8;
+/// DOP853's relative tolerance for an ME unit unless the request gives one: the same default as
+/// the FMPy host's CVode (`aerialfmu.cosim.me.DEFAULT_RELATIVE_TOLERANCE`). At the scenario's
+/// 1 ms communication step DOP853 takes one step per communication step at any tolerance from
+/// 1e-3 to 1e-13 (its error estimate is far below them), so there the figures do not depend on it.
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-12;
 /// The most internal solver steps per stretch (one communication step or part of one).
 const MAX_STEPS: usize = 100_000;
 /// The most `fmi2NewDiscreteStates` calls in one event iteration.

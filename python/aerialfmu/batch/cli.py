@@ -69,7 +69,7 @@ def _dist_options(p: argparse.ArgumentParser) -> None:
         "--me-tolerance",
         type=positive_float,
         default=None,
-        help="CVode's relative tolerance for an ME plant (default: the sweep's me_tolerance, else 1e-8)",
+        help="CVode's relative tolerance for an ME plant (default: the sweep's me_tolerance, else 1e-12)",
     )
 
 

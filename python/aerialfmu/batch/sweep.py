@@ -12,7 +12,7 @@ File format::
     warm_start_until = 9.0        # optional: simulate [0, 9] s once, start every case there
     sensors = true                # optional: plant -> Sensors -> controller (dist/Sensors.fmu)
     plant_interface = "me"        # optional: "cs" (default) or "me": the plant's Model Exchange
-    me_tolerance = 1e-8           #   interface under CVode (aerialfmu.cosim.me), its rtol
+    me_tolerance = 1e-12          #   interface under CVode (aerialfmu.cosim.me), its rtol
 
     [fixed]                       # optional: values applied to every case (not swept)
     "controller.h1_x" = 0.05

@@ -127,7 +127,7 @@ def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | Non
         "--me-tolerance",
         type=positive_float,
         default=None,
-        help="CVode's relative tolerance for --plant-interface me (default: 1e-8)",
+        help="CVode's relative tolerance for --plant-interface me (default: 1e-12)",
     )
     p.add_argument(
         "--algorithm",

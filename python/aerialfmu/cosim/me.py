@@ -37,9 +37,13 @@ from aerialfmu import fmpy_logging
 from aerialfmu.errors import ConfigError, CosimError
 from aerialfmu.fmu import STATUS_NAMES, TERMINATE_SIMULATION, WARNING, Fmi2Instance, FmuFile, typed_functions
 
-#: CVode's relative tolerance for an ME unit unless the set-up gives one. The scenario's
-#: Table 3 figures with it are within the study's numerical-family ranges (scripts/me_table3.py).
-DEFAULT_RELATIVE_TOLERANCE = 1e-8
+#: CVode's relative tolerance for an ME unit unless the set-up gives one (absolute: this x each
+#: state's nominal). CVode restarts at every communication point (module doc), at order 1, so
+#: its error per step is larger than its tolerance suggests: in the 40 s scenario with PID
+#: (whose Table 3 figures do not move under last-bit perturbations) the figures are within
+#: 1e-6 relative of the CS plant's from rtol 1e-12 on (1e-10: theta's RMS 9e-6 off, 1e-11:
+#: 2e-6); scripts/me_table3.py prints them.
+DEFAULT_RELATIVE_TOLERANCE = 1e-12
 #: The most internal CVode steps in one call (one communication step or part of one).
 MAX_NUM_STEPS = 5000
 ERROR = 3  # fmi2Error

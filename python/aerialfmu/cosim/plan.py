@@ -23,6 +23,10 @@ never accumulated, so t_k carries no round-off drift). Two orderings:
 * ``jacobi``: all inputs are set from the outputs of the previous communication point, then
   every unit steps (the command reaches the plant one step later: a delay of h).
 
+A unit listed in the setup's ``model_exchange`` is an FMI 2.0 Model Exchange instance whose
+``do_step`` integrates its states over [t_k, t_k + h] with CVode (cosim.me); to the loop it is
+one more unit.
+
 Initialization: every unit is set up and enters Initialization Mode; then the outputs of every
 unit are read, the inputs set in stepping order (each unit's initial inputs consistent with
 the others' initial outputs), and every unit exits Initialization Mode and is read again.

@@ -33,8 +33,8 @@ NUMERICAL_RANGES = Path(__file__).with_name("numerical_ranges.json")
 
 
 def numerical_ranges(rows: list[dict], window: str) -> dict[str, dict[str, dict[str, float]]]:
-    """{controller: {"<axis>.<kind>": {"nominal", "q05", "q95", "n"}}} of absolute values from a
-    study's rows (the nominal family and the numerical family)."""
+    """{controller: {"<axis>.<kind>": {"nominal", "q05", "q95", "min", "max", "n"}}} of absolute
+    values from a study's rows (the nominal family and the numerical family)."""
     out: dict[str, dict[str, dict[str, float]]] = {}
     for c in sorted({r["controller"] for r in rows}):
         nominal = next(
@@ -53,6 +53,8 @@ def numerical_ranges(rows: list[dict], window: str) -> dict[str, dict[str, dict[
                     "nominal": abs(float(nominal[col])),
                     "q05": float(q05),
                     "q95": float(q95),
+                    "min": float(v.min()),
+                    "max": float(v.max()),
                     "n": int(len(v)),
                 }
     return out
