@@ -33,6 +33,7 @@ from aerialfmu.batch import sweep as sweep_mod
 from aerialfmu.batch.execute import run_sweep
 from aerialfmu.cosim import cli as cosim_cli
 from aerialfmu.cosim import scenario
+from aerialfmu.cosim.master import CoSimulation
 from aerialfmu.cosim.me import DEFAULT_RELATIVE_TOLERANCE
 from aerialfmu.errors import ConfigError
 from aerialfmu.study import cli as study_cli
@@ -166,7 +167,11 @@ def test_batch_warm_start_from_me_fmu_states_equals_cold_bit_for_bit(dist):
 
 
 def test_default_study_case_ids_are_unchanged_and_solver_cases_pair_with_numerical():
-    default = families.cases(2, 1)
+    nominal = {n: 1.0 for n in ("m_b", "J_b_xx", "J_b_yy", "J_b_zz")}
+    for j in families.LINKS:
+        for part in ("mass", *families.INERTIA_ELEMENTS, *families.COM_AXES):
+            nominal[f"link{j}_{part}"] = 1.0
+    default = families.cases(2, 1, nominal_plant=nominal)
     assert {c.family for c in default} == {"nominal", *families.FAMILIES}
     assert "solver" not in families.FAMILIES
     for c in default:  # the id of before: no interface keys in the hashed document
@@ -217,12 +222,13 @@ def test_scenario_cli_me_plant(dist, tmp_path, capsys):
     assert e.value.code == 2
 
 
-def test_plant_without_model_exchange_is_refused(dist):
-    paths = {scenario.PLANT: dist / "Pid.fmu", "Pid": dist / "Pid.fmu"}  # a CS-only FMU as the plant
+def test_a_unit_without_model_exchange_is_refused(dist):
     with pytest.raises(ConfigError, match="declares no <ModelExchange>"):
-        scenario.build("Pid", paths, plant_interface="me")
+        CoSimulation({"plant": dist / "Pid.fmu"}, model_exchange={"plant": None})  # a CS-only FMU
+    with pytest.raises(ConfigError, match="unknown unit 'plnt'"):
+        CoSimulation({"plant": dist / "AerialManipulator.fmu"}, model_exchange={"plnt": None})
     with pytest.raises(ConfigError, match="unknown plant interface"):
-        scenario.build("Pid", paths, plant_interface="rk4")
+        scenario.check_plant_interface("rk4")
 
 
 def test_rust_master_cli_me_plant(dist, master_bin, tmp_path):
