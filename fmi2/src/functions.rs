@@ -7,13 +7,18 @@
 //! it may be called, the `Api` field, the C parameters and return type, and the call into
 //! [`ffi`](crate::ffi).
 
-/// Expands the function list in one of its forms: `enum`, `api`, `export` or
-/// `callback name (args)` (calls `name! { (args) cname field; ... }` for every instance function).
+/// Expands the function list in one of its forms (`enum`, `api`, `export fmi2_api exported`
+/// or `export fmi2_api internal` (whether the Model Exchange functions are exported symbols),
+/// `callback name (args)`; see `fmi_abi`'s `functions.rs`). Three groups: the functions
+/// without an instance, the common and Co-Simulation ones, the Model Exchange ones.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi2_functions {
-    ($($form:tt)*) => {
-        $crate::__fmi2_expand! { [$($form)*]
+    (export $api_fn:ident $model_exchange:ident) => {
+        $crate::__fmi2_functions! { @list [@export $api_fn $model_exchange] }
+    };
+    (@list [$($form:tt)*]) => {
+        $crate::__fmi2_route! { [$($form)*]
         without_instance {
             fmi2GetTypesPlatform get_types_platform() -> fmi2String {
                 $crate::ffi::get_types_platform()
@@ -148,6 +153,8 @@ macro_rules! __fmi2_functions {
             fmi2GetStringStatus GetStringStatus get_string_status [STATUS_QUERY] (c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
                 unsafe { $crate::ffi::get_other_status(c, $crate::Function::GetStringStatus, s, value) }
             }
+        }
+        model_exchange {
             fmi2EnterEventMode EnterEventMode enter_event_mode [EVENT_OR_CONTINUOUS_TIME_MODE] (c: fmi2Component) -> fmi2Status {
                 unsafe { $crate::ffi::simple(c, $crate::Function::EnterEventMode) }
             }
@@ -167,13 +174,13 @@ macro_rules! __fmi2_functions {
             fmi2SetContinuousStates SetContinuousStates set_continuous_states [CONTINUOUS_TIME_MODE] (c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::set_continuous_states(c, x, nx) }
             }
-            fmi2GetDerivatives GetDerivatives get_derivatives [MODEL_EXCHANGE_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+            fmi2GetDerivatives GetDerivatives get_derivatives [DERIVATIVES_READABLE] (c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetDerivatives, derivatives, nx) }
             }
-            fmi2GetEventIndicators GetEventIndicators get_event_indicators [MODEL_EXCHANGE_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+            fmi2GetEventIndicators GetEventIndicators get_event_indicators [STATES_READABLE] (c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetEventIndicators, eventIndicators, ni) }
             }
-            fmi2GetContinuousStates GetContinuousStates get_continuous_states [MODEL_EXCHANGE_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+            fmi2GetContinuousStates GetContinuousStates get_continuous_states [STATES_READABLE] (c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
                 unsafe { $crate::ffi::get_state_vector(c, $crate::Function::GetContinuousStates, x, nx) }
             }
             fmi2GetNominalsOfContinuousStates GetNominalsOfContinuousStates get_nominals_of_continuous_states [NOMINALS_READABLE] (c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
@@ -182,92 +189,26 @@ macro_rules! __fmi2_functions {
         }
         }
     };
+    ($($form:tt)*) => {
+        $crate::__fmi2_functions! { @list [$($form)*] }
+    };
 }
 
+/// Routes the list's three groups: the `export` form to [`__fmi2_export!`](crate::__fmi2_export)
+/// (FMI 2.0 exports the functions of the interfaces an FMU offers: the Model Exchange group
+/// only for a library with Model Exchange models), every other form to `fmi_abi`'s expansion
+/// with the Model Exchange functions among the instance functions.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __fmi2_expand {
-    (
-        [$($form:tt)*]
-        without_instance {
-            $($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*
-        }
-        with_instance {
-            $($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*
-        }
-    ) => {
-        $crate::__fmi2_expand! { @$($form)*;
-            [$($free_c $free_field ($($free_arg: $free_ty),*) -> $free_ret $free_body)*]
-            [$($c $function $field [$states] ($($arg: $ty),*) -> $ret $body)*]
+macro_rules! __fmi2_route {
+    ([@export $api_fn:ident $model_exchange:ident] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__fmi2_export! { $api_fn $model_exchange
+            without_instance { $($free)* } with_instance { $($common)* } model_exchange { $($me)* }
         }
     };
-    (@enum;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        /// Every instance function of the FMI 2.0 common, Co-Simulation and Model Exchange APIs
-        /// (`fmi2GetTypesPlatform`, `fmi2GetVersion` and `fmi2Instantiate` have no instance).
-        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum Function { $($function),* }
-
-        impl Function {
-            pub const ALL: &[Function] = &[$(Function::$function),*];
-
-            /// The calling-sequence table of the standard (FMI 2.0.4, section 4.2.4).
-            pub const fn allowed_states(self) -> StateSet {
-                match self { $(Function::$function => $states),* }
-            }
-
-            /// The C name, for messages.
-            pub const fn c_name(self) -> &'static str {
-                match self { $(Function::$function => stringify!($c)),* }
-            }
+    ([$($form:tt)*] without_instance { $($free:tt)* } with_instance { $($common:tt)* } model_exchange { $($me:tt)* }) => {
+        $crate::__abi::__expand_functions! { $crate "FMI 2.0" [$($form)*]
+            without_instance { $($free)* } with_instance { $($common)* $($me)* }
         }
-    };
-    (@api;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        /// Function pointers to the `fmi2*` functions of one library (see `export_fmus!`).
-        #[derive(Debug, Clone, Copy)]
-        #[allow(clippy::unused_unit)]
-        pub struct Api {
-            $(pub $free_field: unsafe extern "C" fn($($free_ty),*) -> $free_ret,)*
-            $(pub $field: unsafe extern "C" fn($($ty),*) -> $ret,)*
-        }
-    };
-    (@export;
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        #[allow(unused_imports)]
-        use $crate::types::*;
-
-        $(
-            /// # Safety
-            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
-            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $free_c($($free_arg: $free_ty),*) -> $free_ret $free_body
-        )*
-        $(
-            /// # Safety
-            /// Pointers as the FMI 2.0 standard describes (NULL is handled).
-            #[allow(unsafe_code, non_snake_case, clippy::unused_unit)]
-            #[unsafe(no_mangle)]
-            pub unsafe extern "C" fn $c($($arg: $ty),*) -> $ret $body
-        )*
-
-        /// The exported functions as typed pointers, for in-process tests of this library
-        /// (a Rust item: not in the shared library's dynamic symbol table).
-        pub fn fmi2_api() -> $crate::Api {
-            $crate::Api { $($free_field: $free_c,)* $($field: $c,)* }
-        }
-    };
-    (@callback $callback:ident ($($args:tt)*);
-        [$($free_c:ident $free_field:ident ($($free_arg:ident: $free_ty:ty),*) -> $free_ret:ty $free_body:block)*]
-        [$($c:ident $function:ident $field:ident [$states:expr] ($($arg:ident: $ty:ty),*) -> $ret:ty $body:block)*]
-    ) => {
-        $callback! { ($($args)*) $($c $field;)* }
     };
 }

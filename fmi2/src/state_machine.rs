@@ -52,45 +52,14 @@ impl State {
             InstanceState::ContinuousTimeMode => ContinuousTimeMode,
         }
     }
-
-    const fn bit(self) -> u16 {
-        1 << (self as u16)
-    }
 }
 
-/// A set of states, as a bit mask.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StateSet(u16);
-
-impl StateSet {
-    const fn of(states: &[State]) -> Self {
-        let mut mask = 0;
-        let mut i = 0;
-        while i < states.len() {
-            mask |= states[i].bit();
-            i += 1;
-        }
-        StateSet(mask)
-    }
-    pub const fn contains(self, state: State) -> bool {
-        self.0 & state.bit() != 0
-    }
-}
+fmi_abi::__state_set!(State);
 
 use State::*;
 
 const EVERY_STATE: StateSet = StateSet::of(&State::ALL);
-const ANY_BUT_FATAL: StateSet = StateSet::of(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    EventMode,
-    ContinuousTimeMode,
-]);
+const ANY_BUT_FATAL: StateSet = EVERY_STATE.without(StateSet::of(&[Fatal]));
 const AFTER_INITIALIZATION_STARTED: StateSet = StateSet::of(&[
     InitializationMode,
     StepComplete,
@@ -112,12 +81,12 @@ const SIMULATING: StateSet = StateSet::of(&[StepComplete, StepFailed, EventMode,
 const EVENT_MODE: StateSet = StateSet::of(&[EventMode]);
 const CONTINUOUS_TIME_MODE: StateSet = StateSet::of(&[ContinuousTimeMode]);
 const EVENT_OR_CONTINUOUS_TIME_MODE: StateSet = StateSet::of(&[EventMode, ContinuousTimeMode]);
-/// fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetContinuousStates.
-const MODEL_EXCHANGE_READABLE: StateSet =
-    StateSet::of(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+/// fmi2GetEventIndicators, fmi2GetContinuousStates.
+const STATES_READABLE: StateSet = StateSet::of(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+/// fmi2GetDerivatives.
+const DERIVATIVES_READABLE: StateSet = StateSet::of(&[EventMode, ContinuousTimeMode, Terminated, Error]);
 /// fmi2GetNominalsOfContinuousStates (the nominals are constants).
-const NOMINALS_READABLE: StateSet =
-    StateSet::of(&[Instantiated, InitializationMode, EventMode, ContinuousTimeMode, Terminated, Error]);
+const NOMINALS_READABLE: StateSet = StateSet::of(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error]);
 const STATUS_QUERY: StateSet = StateSet::of(&[StepComplete, StepFailed, Terminated]);
 const AFTER_STEPPING_STARTED: StateSet = StateSet::of(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// fmi2CancelStep: only legal in StepInProgress, which a synchronous doStep never enters.
