@@ -23,6 +23,7 @@ import csv
 import hashlib
 import json
 import os
+import pathlib
 import subprocess
 
 import numpy as np
@@ -41,6 +42,7 @@ from aerialfmu.study import families, solver
 from aerialfmu.study import run as study_run
 
 ME = scenario.Settings(plant_interface="me")
+BATCH = pathlib.Path(__file__).resolve().parents[2] / ".venv" / "bin" / "aerialfmu-batch"
 
 
 def _bad(checked):
@@ -140,10 +142,20 @@ def test_batch_me_cases_equal_the_fmpy_master_and_cs_ids_stay(dist, tmp_path):
     batch = rows[case.id]
     for k, v in direct.items():
         assert float(batch[k]) == v, k  # the same loop and solver: bit for bit
-    # The CLI flag overrides the file's interface.
-    sw = sweep_mod.load(tmp_path / "cs.toml", dist)
-    sw.set_plant_interface("me")
-    assert [c.id for c in sw.cases()] == [c.id for c in me.cases()]
+    # The CLI flag (aerialfmu-batch ... --plant-interface me) overrides the file's interface.
+    listed = [json.loads(line)["case_id"] for line in _cli_cases(tmp_path / "cs.toml", dist, "--plant-interface", "me")]
+    assert listed == [c.id for c in me.cases()]
+    assert [json.loads(line)["case_id"] for line in _cli_cases(tmp_path / "cs.toml", dist)] == [
+        c.id for c in cs.cases()
+    ]
+
+
+def _cli_cases(sweep_file, dist, *flags):
+    p = subprocess.run(
+        [str(BATCH), "cases", str(sweep_file), "--dist", str(dist), *flags], capture_output=True, text=True
+    )
+    assert p.returncode == 0, p.stderr
+    return [line for line in p.stdout.splitlines() if line.startswith("{")]
 
 
 def test_batch_warm_start_from_me_fmu_states_equals_cold_bit_for_bit(dist):

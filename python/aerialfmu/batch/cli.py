@@ -74,7 +74,7 @@ def _dist_options(p: argparse.ArgumentParser) -> None:
 
 
 def _load(args) -> sweep_mod.Sweep:
-    sw = _load(args)
+    sw = sweep_mod.load(args.sweep, args.dist, args.plant_dist)
     if args.plant_interface is not None or args.me_tolerance is not None:
         sw.set_plant_interface(args.plant_interface or sw.plant_interface, args.me_tolerance)
     return sw
