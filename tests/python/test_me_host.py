@@ -257,3 +257,13 @@ def test_rust_master_cli_me_plant(dist, master_bin, tmp_path):
         text=True,
     )
     assert p.returncode == 2 and "declares no <ModelExchange>" in p.stderr, p.stderr
+
+
+def test_scenario_config_file_selects_the_me_plant(tmp_path):
+    p = tmp_path / "me.toml"
+    p.write_text('[master]\nplant_interface = "me"\nme_tolerance = 1e-10\n')
+    s = scenario.load_config(p)
+    assert (s.plant_interface, s.me_tolerance) == ("me", 1e-10)
+    p.write_text('[master]\nplant_interface = "rk4"\n')
+    with pytest.raises(ConfigError, match="unknown plant interface 'rk4'"):
+        scenario.load_config(p)
