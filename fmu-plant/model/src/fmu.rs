@@ -133,7 +133,7 @@ impl Outputs {
     }
 
     /// The outputs of `plant` with its coupling terms taken from `derivatives`.
-    fn of(plant: &Plant, derivatives: &crate::Derivatives) -> Self {
+    pub(crate) fn of(plant: &Plant, derivatives: &crate::Derivatives) -> Self {
         Outputs {
             position_world: plant.position_world(),
             velocity_world: plant.velocity_world(),

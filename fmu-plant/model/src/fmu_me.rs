@@ -190,16 +190,7 @@ impl AerialManipulatorFmu {
         plant.inputs = inputs;
         plant.derivatives = derivatives;
         self.me_state.dx = state_derivative(&x, &derivatives);
-        self.outputs = Outputs {
-            position_world: plant.position_world(),
-            velocity_world: plant.velocity_world(),
-            euler_zyx: plant.euler_zyx(),
-            omega_body: plant.omega_body(),
-            joint_angles: plant.joint_angles(),
-            f_cd_world: derivatives.f_cd_world,
-            tau_cd_body: derivatives.tau_cd_body,
-            r_oc_body: derivatives.inertia.r_oc_body,
-        };
+        self.outputs = Outputs::of(plant, &derivatives);
         Ok(())
     }
 
