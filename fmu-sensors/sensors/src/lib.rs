@@ -25,8 +25,9 @@
 
 pub mod error;
 pub mod fmu;
+pub mod measurement;
 pub mod noise;
 
 pub use error::SensorsError;
-pub use fmu::{GROUPS, Group, GroupSettings, Sensors, motion_capture_imu};
+pub use measurement::{GROUPS, Group, GroupSettings, Sensors, motion_capture_imu};
 pub use noise::NormalStream;
