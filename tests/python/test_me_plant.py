@@ -10,9 +10,11 @@
   fmi2NewDiscreteStates and handled by FMPy's event loop; the momentum-consistent start
   (arm_start_mode = 1) makes the states jump there as the CS step does.
 - The FMI 3.0 ME FMU gives the FMI 2.0 results bit for bit (same solver, same derivatives).
-- A second ME importer nobody on the team wrote: rust-fmi's `fmi-sim` (explicit Euler),
-  installed from crates.io into target/fmi-sim on first use (a few minutes, once; skipped
-  with the reason if it cannot be installed), on both FMUs against the CS plant.
+- A second ME importer nobody on the team wrote: rust-fmi's `fmi-sim` (explicit Euler), on
+  both FMUs against the CS plant. It is built from crates.io (arrow included: about 7 minutes
+  of compiling on 2 cores), so it runs only once installed into target/fmi-sim, which
+  `AERIALFMU_FMI_SIM=install` makes this test do; otherwise it is skipped with that reason
+  (CI stays within its time).
 - `fmpy validate` and `fmpy simulate --interface-type ModelExchange` on both packaged FMUs.
 """
 
@@ -228,6 +230,11 @@ FMI_SIM_ROOT = REPO / "target" / "fmi-sim"
 @pytest.fixture(scope="module")
 def fmi_sim() -> pathlib.Path:
     exe = FMI_SIM_ROOT / "bin" / "fmi-sim"
+    if not exe.is_file() and os.environ.get("AERIALFMU_FMI_SIM") != "install":
+        pytest.skip(
+            "fmi-sim is not installed in target/fmi-sim; AERIALFMU_FMI_SIM=install builds it from crates.io "
+            "(about 7 minutes of compiling)"
+        )
     if not exe.is_file():
         env = {**os.environ, "CARGO_TARGET_DIR": str(REPO / "target" / "fmi-sim-build")}
         proc = subprocess.run(
