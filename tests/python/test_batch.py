@@ -617,9 +617,7 @@ def _interrupt_after_first_row(args, out, timeout=120, env=None):
 
 @pytest.mark.parametrize("mode", ["serial", "local", "scheduler"])
 def test_issue11_ctrl_c_prints_one_clean_line(tmp_path, mode, request):
-    # 200 cases: far more than run before the interrupt arrives, even when a loaded machine
-    # starves this test's polling while the sweep goes on.
-    sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1=str([round(0.01 * i, 2) for i in range(1, 101)]))
+    sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1=str([round(0.05 * i, 2) for i in range(1, 21)]))
     out = tmp_path / "o"
     args = ["run", str(sweep_file), "--out", str(out), "--no-progress"]
     env = None
@@ -634,7 +632,7 @@ def test_issue11_ctrl_c_prints_one_clean_line(tmp_path, mode, request):
     assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
     assert stderr.count("batch: interrupted") == 1 and stderr.strip().splitlines()[-1].startswith("batch: interrupted")
     n = len(rows_by_id(out / "results.csv"))
-    assert 1 <= n < 200
+    assert 1 <= n < 40
 
 
 def test_issue11_progress_line_documented_and_shown_off_terminal(tmp_path):
