@@ -11,21 +11,14 @@ from __future__ import annotations
 import os
 import pathlib
 import threading
-from ctypes import byref, c_double, c_uint
+from ctypes import c_double, c_uint
 from dataclasses import dataclass, field
 
 import numpy as np
 from fmpy import extract, read_model_description
-from fmpy.fmi1 import calloc, free
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    fmi2False,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2False
+
+from aerialfmu import fmpy_logging
 
 STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 
@@ -85,19 +78,17 @@ class Log:
 
 
 def make_callbacks(log: Log) -> fmi2CallbackFunctions:
-    """fmi2CallbackFunctions whose logger records into `log` (through FMPy's C proxy, which
-    formats the variadic message before calling back into Python)."""
+    """fmi2CallbackFunctions whose logger records into `log`.
 
-    def logger(_env, _instance, status, category, message):
+    Through aerialfmu.fmpy_logging: FMPy's C proxy (which formats the variadic message) holds
+    ONE process-global Python callback, so a callback per instance would be freed while other
+    instances still log through the proxy (that crashed a later simulate_fmu in fmi2DoStep)."""
+
+    def sink(status: int, category: str, message: str) -> None:
         with log.lock:
-            log.messages.append((status, (category or b"").decode(), (message or b"").decode(errors="replace")))
+            log.messages.append((status, category, message))
 
-    cb = fmi2CallbackFunctions()
-    cb.logger = fmi2CallbackLoggerTYPE(logger)
-    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(cb))
-    return cb
+    return fmpy_logging.callbacks(sink=sink)
 
 
 class Instance:
