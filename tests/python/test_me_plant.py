@@ -11,10 +11,11 @@
   (arm_start_mode = 1) makes the states jump there as the CS step does.
 - The FMI 3.0 ME FMU gives the FMI 2.0 results bit for bit (same solver, same derivatives).
 - A second ME importer nobody on the team wrote: rust-fmi's `fmi-sim` (explicit Euler), on
-  both FMUs against the CS plant. It is built from crates.io (arrow included: about 7 minutes
-  of compiling on 2 cores), so it runs only once installed into target/fmi-sim, which
-  `AERIALFMU_FMI_SIM=install` makes this test do; otherwise it is skipped with that reason
-  (CI stays within its time).
+  both FMUs against the CS plant. `AERIALFMU_FMI_SIM=install` (set by scripts/test, so CI runs
+  it) builds it from crates.io into target/fmi-sim, unoptimized and without debug info: about
+  2 minutes on 2 cores, against about 7 for a release build (arrow included); its 100 000
+  Euler steps then take about 4 s. Failing to install it then fails the test. Without that
+  variable and without an installed fmi-sim, the test is skipped with that reason.
 - `fmpy validate` and `fmpy simulate --interface-type ModelExchange` on both packaged FMUs.
 """
 
@@ -236,16 +237,21 @@ def fmi_sim() -> pathlib.Path:
             "(about 7 minutes of compiling)"
         )
     if not exe.is_file():
-        env = {**os.environ, "CARGO_TARGET_DIR": str(REPO / "target" / "fmi-sim-build")}
+        # Unoptimized (--debug) and without debug info: the build is 3 times faster than release.
+        env = {
+            **os.environ,
+            "CARGO_TARGET_DIR": str(REPO / "target" / "fmi-sim-build"),
+            "CARGO_PROFILE_DEV_DEBUG": "0",
+        }
         proc = subprocess.run(
-            ["cargo", "install", "fmi-sim", "--version", "0.7.0", "--locked", "--root", str(FMI_SIM_ROOT)],
+            ["cargo", "install", "fmi-sim", "--version", "0.7.0", "--locked", "--debug", "--root", str(FMI_SIM_ROOT)],
             cwd=REPO,
             capture_output=True,
             text=True,
             env=env,
         )
         if proc.returncode != 0 or not exe.is_file():
-            pytest.skip(f"fmi-sim 0.7.0 could not be installed from crates.io: {proc.stderr[-800:]}")
+            pytest.fail(f"AERIALFMU_FMI_SIM=install: fmi-sim 0.7.0 could not be installed: {proc.stderr[-800:]}")
     return exe
 
 
