@@ -12,6 +12,10 @@ outside.
 
     .venv/bin/python scripts/me_table3.py [--dist dist] [--controllers Foftsmc,Ftsmc,Pid]
         [--rtol 1e-12] [--rust-rtol 1e-12] [--no-rust]
+    .venv/bin/python scripts/me_table3.py --family 16 [--controllers Foftsmc,Ftsmc]
+        # DOP853 over the numerical family's first 16 perturbations (case i of the default
+        # study, seed 1): each figure's median against the CS family's 5-95 % range
+        # (aerialfmu.study.solver.check_family)
     .venv/bin/python scripts/me_table3.py --write-ranges STUDY/results.csv
         # the numerical family's ranges (python/aerialfmu/study/numerical_ranges.json) from a
         # study run with --families numerical (seed 1, 200 cases: the default study's)
@@ -27,7 +31,7 @@ from pathlib import Path
 
 from aerialfmu.cosim import scenario
 from aerialfmu.cosim.metrics import window_label
-from aerialfmu.study import report, run, solver
+from aerialfmu.study import families, report, run, solver
 
 LABELS = {"x": "x (m)", "y": "y (m)", "z": "z (m)", "phi": "φ (rad)", "theta": "θ (rad)", "psi": "ψ (rad)"}
 
@@ -57,19 +61,48 @@ def fmpy_run(controller: str, dist: str, rtol: float):
     return solver.figures_of(r), time.perf_counter() - t0
 
 
-def rust_run(controller: str, dist: str, rtol: float):
+def rust_run(controller: str, dist: str, rtol: float, plant: dict[str, float] | None = None):
+    """The Rust master's DOP853 run; `plant`: parameter overrides (a numerical perturbation)."""
     import aerialfmu_native
 
     t0 = time.perf_counter()
     columns = aerialfmu_native.Engine().run_case(
         str(Path(dist) / "AerialManipulator.fmu"),
         str(Path(dist) / f"{controller}.fmu"),
-        {},
+        {f"plant.{k}": v for k, v in (plant or {}).items()},
         record=run.RECORD,
         plant_interface="me",
         me_tolerance=rtol,
     )
     return solver.figures_of(columns), time.perf_counter() - t0
+
+
+def rust_family(controller: str, dist: str, rtol: float, n: int, seed: int = 1) -> int:
+    """DOP853 over the numerical family's perturbations 0..n-1; prints a table, returns the
+    number of figures whose median is outside."""
+    runs, wall = [], 0.0
+    for i in range(n):
+        plant = families.numerical_draw(families.case_rng(seed, "numerical", i))
+        fig, seconds = rust_run(controller, dist, rtol, plant)
+        runs.append(fig)
+        wall += seconds
+    checked = solver.check_family(controller, runs, solver.load_ranges())
+    print(
+        f"\n### {report.CONTROLLER_LABELS[controller]}: ME plant, Rust DOP853 rtol {rtol:g}, "
+        f"the numerical family's perturbations 0-{n - 1} ({wall:.1f} s)\n"
+    )
+    print("| figure [10, 40] s | CS (nominal) | CS family 5-95 % | ME runs: median | single runs outside | in |")
+    print("|---|---:|---:|---:|---:|:-:|")
+    nominal = solver.load_ranges()[controller]
+    for f in checked:
+        axis, kind = f.metric.split(".")
+        print(
+            f"| {kind.upper() if kind == 'rms' else '|max|'} {LABELS[axis]} | {nominal[f.metric]['nominal']:.6g} | "
+            f"{f.low:.6g} - {f.high:.6g} | {f.median:.6g} | {f.outside}/{f.runs} | {'yes' if f.ok else 'NO'} |"
+        )
+    total_outside = sum(f.outside for f in checked)
+    print(f"\nsingle-run figures outside: {total_outside}/{n * len(checked)} (10 % expected of draws of the CS family)")
+    return sum(not f.ok for f in checked)
 
 
 def main() -> int:
@@ -80,6 +113,7 @@ def main() -> int:
     ap.add_argument("--rust-rtol", type=float, default=None, help="DOP853's (default: fmu_master::me's)")
     ap.add_argument("--no-rust", action="store_true", help="FMPy's CVode only")
     ap.add_argument("--write-ranges", type=Path, default=None, metavar="RESULTS.csv")
+    ap.add_argument("--family", type=int, default=0, metavar="N", help="DOP853 over N numerical perturbations")
     args = ap.parse_args()
     if args.write_ranges is not None:
         write_ranges(args.write_ranges)
@@ -88,6 +122,10 @@ def main() -> int:
 
     rtol = args.rtol or DEFAULT_RELATIVE_TOLERANCE
     rust_rtol = args.rust_rtol or DEFAULT_RELATIVE_TOLERANCE
+    if args.family > 0:
+        failed = sum(rust_family(c, args.dist, rust_rtol, args.family) for c in args.controllers.split(","))
+        print(f"\n{failed} median(s) outside their accepted interval", file=sys.stderr)
+        return 1 if failed else 0
     ranges = solver.load_ranges()
     failed = 0
     for c in args.controllers.split(","):

@@ -9,7 +9,9 @@ interface hosted by the FMPy master, the batch runner, the study and the Rust ma
   - the Rust master's DOP853 (fmu_master::me, through aerialfmu_native), all three (~1.5 s
     each): PID to 1e-6 relative; the sliding-mode controllers' figures, which move by up to
     50 % under last-bit perturbations, within the numerical family's [min, max] widened by its
-    own width on each side (a wrong derivative or a missed arm event is far outside).
+    own width on each side (a wrong derivative or a missed arm event is far outside);
+  - DOP853 over 16 of the numerical family's perturbations (FOFTSMC, FTSMC): each figure's
+    median inside the family's 5-95 % range (aerialfmu.study.solver.check_family).
 * the batch runner: an ME sweep case equals the FMPy master's run bit for bit, and a warm
   start from serialized ME FMU states equals the cold run bit for bit;
 * the study: the optional solver family runs (FMPy engine), the report has its section, and
@@ -96,6 +98,39 @@ def test_table3_figures_with_the_rust_master_dop853_me_plant(dist, controller):
         width = ref["max"] - ref["min"]
         assert ref["min"] - width <= value <= ref["max"] + width, (metric, value, ref)
     assert study_run.verdict(_as_metrics(figures)) == "stable"
+
+
+FAMILY_RUNS = 16
+
+
+@pytest.mark.parametrize("controller", ["Foftsmc", "Ftsmc"])
+def test_dop853_me_family_matches_the_numerical_family(dist, controller):
+    """A single sliding-mode run is one draw of figures that last-bit differences move by
+    10-50 %: DOP853 over the numerical family's perturbations 0-15 (the default study's, seed 1;
+    ~11 s). Every figure's median lies inside the CS family's 5-95 % range (a median of 16 draws
+    of the same distribution leaves it with probability 3.5e-7 per side), and the single-run
+    figures outside it are near the 10 % that draws of the CS family give (17/192 and 18/192
+    measured; a quarter is the limit here)."""
+    import aerialfmu_native
+
+    engine = aerialfmu_native.Engine()
+    runs = []
+    for i in range(FAMILY_RUNS):
+        plant = families.numerical_draw(families.case_rng(1, "numerical", i))
+        columns = engine.run_case(
+            str(dist / "AerialManipulator.fmu"),
+            str(dist / f"{controller}.fmu"),
+            {f"plant.{k}": v for k, v in plant.items()},
+            record=study_run.RECORD,
+            plant_interface="me",
+        )
+        runs.append(solver.figures_of(columns))
+    checked = solver.check_family(controller, runs, solver.load_ranges())
+    assert len(checked) == 12
+    bad = [f"{f.metric}: median {f.median:.6g} not in [{f.low:.6g}, {f.high:.6g}]" for f in checked if not f.ok]
+    assert not bad, bad
+    outside = sum(f.outside for f in checked)
+    assert outside <= FAMILY_RUNS * len(checked) // 4, f"{outside} of {FAMILY_RUNS * len(checked)} single figures outside"
 
 
 def _as_metrics(figures):

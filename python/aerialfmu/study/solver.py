@@ -101,3 +101,37 @@ def check(controller: str, figures: dict[str, float], ranges: dict) -> list[Figu
         low, high, criterion = accepted_interval(ref)
         out.append(Figure(controller, metric, value, ref["nominal"], low, high, criterion))
     return out
+
+
+@dataclass(frozen=True)
+class FamilyFigure:
+    """One figure over a family of ME runs (the numerical family's perturbations, one run each)."""
+
+    controller: str
+    metric: str
+    median: float  # of |figure| over the runs
+    low: float  # the numerical family's 5-95 % range (or the 1e-6 relative interval)
+    high: float
+    criterion: str
+    outside: int  # runs whose single figure is outside [low, high]
+    runs: int
+
+    @property
+    def ok(self) -> bool:
+        return self.low <= self.median <= self.high
+
+
+def check_family(controller: str, runs: list[dict[str, float]], ranges: dict) -> list[FamilyFigure]:
+    """A family of ME runs against the CS numerical family, figure by figure: the ME runs'
+    median must lie inside the accepted interval. A single run of a sliding-mode controller is
+    one more draw of a figure that last-bit differences move by 10-50 %, so 10 % of single
+    draws fall outside a 5-95 % range by construction; the median of n draws from the same
+    distribution leaves it with probability P(Binomial(n, 0.05) >= n / 2) per side (3.5e-7 for
+    n = 16), while a systematic shift (a wrong derivative, a missed event) moves it out."""
+    out = []
+    for metric in runs[0]:
+        values = np.array([r[metric] for r in runs])
+        low, high, criterion = accepted_interval(ranges[controller][metric])
+        outside = int(np.count_nonzero((values < low) | (values > high)))
+        out.append(FamilyFigure(controller, metric, float(np.median(values)), low, high, criterion, outside, len(values)))
+    return out
