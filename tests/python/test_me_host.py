@@ -129,8 +129,8 @@ def test_dop853_me_family_matches_the_numerical_family(dist, controller):
     assert len(checked) == 12
     bad = [f"{f.metric}: median {f.median:.6g} not in [{f.low:.6g}, {f.high:.6g}]" for f in checked if not f.ok]
     assert not bad, bad
-    outside = sum(f.outside for f in checked)
-    assert outside <= FAMILY_RUNS * len(checked) // 4, f"{outside} of {FAMILY_RUNS * len(checked)} single figures outside"
+    outside, total = sum(f.outside for f in checked), FAMILY_RUNS * len(checked)
+    assert outside <= total // 4, f"{outside} of {total} single figures outside"
 
 
 def _as_metrics(figures):

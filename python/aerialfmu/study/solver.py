@@ -133,5 +133,6 @@ def check_family(controller: str, runs: list[dict[str, float]], ranges: dict) ->
         values = np.array([r[metric] for r in runs])
         low, high, criterion = accepted_interval(ranges[controller][metric])
         outside = int(np.count_nonzero((values < low) | (values > high)))
-        out.append(FamilyFigure(controller, metric, float(np.median(values)), low, high, criterion, outside, len(values)))
+        median = float(np.median(values))
+        out.append(FamilyFigure(controller, metric, median, low, high, criterion, outside, len(values)))
     return out
