@@ -4,8 +4,9 @@ interface hosted by the FMPy master, the batch runner, the study and the Rust ma
 * Table 3 figures of the 40 s scenario (RMS and |max| error per axis over [10, 40] s) against
   the study's numerical family (aerialfmu.study.solver: its 5-95 % range, or the CS figure
   within 1e-6 relative where that range is narrower, as for PID):
-  - FMPy's CVode (aerialfmu.cosim.me) with PID in CI (~30 s); FOFTSMC and FTSMC too with
-    AERIALFMU_ME_ALL=1 (~30 s each; scripts/me_table3.py prints all three);
+  - FMPy's CVode (aerialfmu.cosim.me) with PID (~30 s); FOFTSMC and FTSMC too with
+    AERIALFMU_ME_ALL=1, which scripts/test sets, so CI runs all three (~30 s each;
+    scripts/me_table3.py prints all three);
   - the Rust master's DOP853 (fmu_master::me, through aerialfmu_native), all three (~1.5 s
     each): PID to 1e-6 relative; the sliding-mode controllers' figures, which move by up to
     50 % under last-bit perturbations, within the numerical family's [min, max] widened by its
