@@ -870,3 +870,38 @@ def test_embedded_workers_allocate_as_in_process(monkeypatch):
     # 50 arrays of 79 pages each: every one faulted in afresh under Dask's defaults.
     assert defaults["faults"] >= 50 * 70, defaults
     assert ours["faults"] < 500, ours
+
+
+def _lost_heartbeat_logged() -> list[str]:
+    """In a worker: what distributed.worker logs for a heartbeat that fails with OSError, and
+    for another error (captured by a handler on the logger itself)."""
+    import logging
+
+    from aerialfmu.batch.embedded_worker import HEARTBEAT_LOST
+
+    seen: list[str] = []
+
+    class Keep(logging.Handler):
+        def emit(self, record):
+            seen.append(record.getMessage())
+
+    log = logging.getLogger("distributed.worker")
+    handler = Keep(logging.ERROR)
+    log.addHandler(handler)
+    try:
+        log.error(HEARTBEAT_LOST + ".")
+        log.error("another worker error")
+    finally:
+        log.removeHandler(handler)
+    return seen
+
+
+def test_embedded_workers_drop_only_the_lost_heartbeat_message():
+    """The embedded cluster's workers preload aerialfmu.batch.embedded_worker: a heartbeat lost
+    while the cluster closes (a traceback on Ctrl-C, 1 run in 5) is not printed; other worker
+    errors are."""
+    from distributed import Client
+
+    with cluster_mod.local_cluster(1) as local, Client(local) as client:
+        (seen,) = client.run(_lost_heartbeat_logged).values()
+    assert seen == ["another worker error"], seen

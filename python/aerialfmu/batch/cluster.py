@@ -19,7 +19,9 @@ required (distributed.comm.require-encryption) and the address must be tls://.
 The embedded cluster's workers run with WORKER_CONFIG (Dask's documented configuration keys),
 so that a case costs in a worker what it costs in-process: no MALLOC_TRIM_THRESHOLD_ in their
 environment, no statistical profiler. Workers of an existing scheduler take these from their
-own Dask configuration (a YAML file in DASK_CONFIG or ~/.config/dask).
+own Dask configuration (a YAML file in DASK_CONFIG or ~/.config/dask). The embedded workers
+also preload aerialfmu.batch.embedded_worker, which drops the one error message a worker logs
+when the closing cluster's scheduler stops before it.
 
 The FMU files (and warm-start states) travel inside a WorkerPlugin (runner.BatchAssets), which
 the scheduler also hands to workers that join or restart later; it is unregistered at the end.
@@ -52,6 +54,8 @@ WORKER_CONFIG: dict[str, Any] = {
     # The statistical profiler (a stack sample every 10 ms, for the dashboard's Profile page):
     # about 2 % of a core per busy worker, taken from the cases when every core runs one.
     "distributed.worker.profile.enabled": False,
+    # A lost heartbeat while the embedded cluster closes is not an error (embedded_worker.py).
+    "distributed.worker.preload": ["aerialfmu.batch.embedded_worker"],
 }
 
 
