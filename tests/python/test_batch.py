@@ -905,3 +905,27 @@ def test_embedded_workers_drop_only_the_lost_heartbeat_message():
     with cluster_mod.local_cluster(1) as local, Client(local) as client:
         (seen,) = client.run(_lost_heartbeat_logged).values()
     assert seen == ["another worker error"], seen
+
+
+def test_the_dask_sync_cancel_name_error_is_dropped_and_nothing_else():
+    """Ctrl-C inside distributed.utils.sync before its future exists: the cancel callback's
+    NameError (a Dask bug) is not logged; any other error of that logger is."""
+    import logging
+    import sys
+
+    def record_of(source: str, filename: str) -> logging.LogRecord:
+        namespace: dict = {}
+        exec(compile(source, filename, "exec"), namespace)
+        try:
+            namespace["cancel"]()
+        except NameError:
+            info = sys.exc_info()
+            return logging.LogRecord("tornado.application", logging.ERROR, "", 0, "Exception in callback", (), info)
+        raise AssertionError("no NameError")
+
+    drop = cluster_mod.SYNC_CANCEL_NAME_ERROR
+    dask_utils = "/site-packages/distributed/utils.py"
+    assert not drop.filter(record_of("def cancel():\n    future\n", dask_utils))
+    assert drop.filter(record_of("def cancel():\n    other\n", dask_utils))
+    assert drop.filter(record_of("def cancel():\n    future\n", "/site-packages/mine.py"))
+    assert drop.filter(logging.LogRecord("tornado.application", logging.ERROR, "", 0, "boom", (), None))

@@ -147,6 +147,25 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
+class _SyncCancelNameError(logging.Filter):
+    """Drops tornado's log of one Dask bug: Ctrl-C inside distributed.utils.sync before its
+    future exists makes the callback that cancels it raise NameError (distributed 2026.11.0
+    declares `future` without assigning it), logged with a traceback on the client's loop."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        exc = record.exc_info[1] if record.exc_info else None
+        if not isinstance(exc, NameError) or "'future'" not in str(exc):
+            return True
+        tb = exc.__traceback__
+        while tb is not None and tb.tb_next is not None:
+            tb = tb.tb_next
+        code = tb.tb_frame.f_code if tb is not None else None
+        return not (code is not None and code.co_name == "cancel" and code.co_filename.endswith("distributed/utils.py"))
+
+
+SYNC_CANCEL_NAME_ERROR = _SyncCancelNameError()
+
+
 @contextlib.contextmanager
 def sigint_ignored() -> Iterator[None]:
     """SIGINT ignored in this block (main thread only): processes started here inherit it,
@@ -240,6 +259,7 @@ def run_tasks(
     `tls`: the client's TLS files for `scheduler` (see `security`)."""
     from distributed import Client, as_completed
 
+    logging.getLogger("tornado.application").addFilter(SYNC_CANCEL_NAME_ERROR)  # once: addFilter is idempotent
     local = None
     if scheduler:
         client = connect(scheduler, connect_timeout, tls)
@@ -271,6 +291,13 @@ def run_tasks(
                 on_failure(t, f"task failed on the cluster: {type(e).__name__}: {e}")
             f.release()
     finally:
+        # An embedded cluster's scheduler runs in this process: a client that leaves mid-event
+        # can make it log "Closed comm ... while trying to write" at CRITICAL, with a
+        # traceback, while it closes (seen on Ctrl-C under load). Its end is ours: not logged.
+        quiet = logging.getLogger("distributed") if local is not None else None
+        level = quiet.level if quiet is not None else logging.NOTSET
+        if quiet is not None:
+            quiet.setLevel(logging.CRITICAL + 1)
         with sigint_ignored():
             if on_lost_worker is not None:
                 with contextlib.suppress(Exception):
@@ -282,3 +309,5 @@ def run_tasks(
             if local is not None:
                 with contextlib.suppress(Exception):
                     local.close()
+        if quiet is not None:
+            quiet.setLevel(level)
