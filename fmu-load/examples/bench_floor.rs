@@ -1,8 +1,9 @@
 //! The FMU-compute floor of the Rust master's loop (issue 23), on the closed loop's own
 //! inputs: each FMU replays the input values it was given at every step of one 40 s closed-loop
-//! run, on a fresh instance, and `fmi2DoStep` is timed in batches of 1000 steps (the same
-//! fmi2SetReal calls timed alone are subtracted). `scripts/bench` passes the figures to
-//! `fmu-master bench --do-step-ns`.
+//! run on fresh instances, 5 times (`load::REPLAYS`); a figure is the fastest replay's total
+//! over the steps, less the same fmi2SetReal calls timed alone (the loop's mean per step: the
+//! step costs about twice as much once the arm moves, at 10 s). `scripts/bench` passes the
+//! figures to `fmu-master bench --do-step-ns`, which takes its fastest of 5 loops.
 //!
 //! ```text
 //! cargo run --release -p fmu-load --example bench_floor

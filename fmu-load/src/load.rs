@@ -347,13 +347,13 @@ pub fn standalone_job(fmu: &Fmu, k: usize, steps: usize) -> Vec<u64> {
 /// One FMU's `fmi2DoStep` cost on the inputs it gets in the closed loop.
 #[derive(Debug, Clone, Copy)]
 pub struct ReplayCost {
-    /// fmi2SetReal of the step's inputs, then fmi2DoStep [ns per step] (median of batches).
+    /// fmi2SetReal of the step's inputs, then fmi2DoStep [ns per step, averaged over the run].
     pub set_and_step_ns: f64,
-    /// fmi2SetReal of the same inputs alone [ns per step] (median of batches).
+    /// fmi2SetReal of the same inputs alone [ns per step, averaged over the run].
     pub set_only_ns: f64,
     /// The difference: fmi2DoStep alone [ns per step].
     pub do_step_ns: f64,
-    /// Whether the replayed instance ended with the closed loop's output bits (so the replay
+    /// Whether every replayed instance ended with the closed loop's output bits (so the replay
     /// computed what the loop computed).
     pub same_bits: bool,
 }
@@ -368,6 +368,10 @@ pub struct DoStepFloor {
     pub plant: ReplayCost,
     pub controller: ReplayCost,
 }
+
+/// How often [`do_step_floor`] replays each FMU's inputs (the master's benchmark takes the best
+/// of 5 loops too).
+pub const REPLAYS: usize = 5;
 
 /// Records `steps` closed-loop steps of plant + `controller`, then replays each FMU's inputs.
 pub fn do_step_floor(plant: &Fmu, controller: &Fmu, steps: usize) -> DoStepFloor {
@@ -391,7 +395,10 @@ pub fn do_step_floor(plant: &Fmu, controller: &Fmu, steps: usize) -> DoStepFloor
 }
 
 /// Replays `inputs[k]` (for the value references `vrs`) before step k on a fresh instance,
-/// in batches of 1000 steps; then times the same fmi2SetReal calls alone on another instance.
+/// [`REPLAYS`] times, and times the same fmi2SetReal calls alone on other instances. A cost
+/// per step is the fastest replay's total over the steps: the whole run, because the step's
+/// cost changes along it (the arm starts moving at 10 s) and the loop's total is what the floor
+/// is compared with; the fastest, as `fmu-master bench` takes its fastest loop.
 fn replay(
     fmu: &Fmu,
     vrs: &[u32],
@@ -400,42 +407,34 @@ fn replay(
     loop_bits: &[u64],
     bits: &dyn Fn(&Instance<'_>) -> Vec<u64>,
 ) -> ReplayCost {
-    const BATCH: usize = 1000;
     let set = |i: &Instance<'_>, values: &[f64]| {
         // SAFETY: live instance; arrays of the stated lengths.
         let status = unsafe { (i.fmu.api.set_real)(i.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
         assert_eq!(status, OK);
     };
-    let median = |mut ns: Vec<f64>| {
-        ns.sort_by(f64::total_cmp);
-        ns[ns.len() / 2]
-    };
-    let stepped = fmu.instantiate("replay");
-    stepped.initialize();
-    let mut t = 0.0;
-    let mut set_and_step = Vec::new();
-    for batch in inputs.chunks(BATCH) {
+    let (mut set_and_step, mut set_only) = (f64::INFINITY, f64::INFINITY);
+    let mut same_bits = true;
+    for _ in 0..REPLAYS {
+        let stepped = fmu.instantiate("replay");
+        stepped.initialize();
+        let mut t = 0.0;
         let start = Instant::now();
-        for values in batch {
+        for values in inputs {
             set(&stepped, values);
             assert_eq!(stepped.do_step(t, h), OK, "replay at t = {t}: {:?}", stepped.log_entries());
             t += h;
         }
-        set_and_step.push(start.elapsed().as_nanos() as f64 / batch.len() as f64);
+        set_and_step = set_and_step.min(start.elapsed().as_nanos() as f64);
+        same_bits &= bits(&stepped) == loop_bits;
+        let set_only_instance = fmu.instantiate("replay.set");
+        set_only_instance.initialize();
+        let start = Instant::now();
+        for values in inputs {
+            set(&set_only_instance, std::hint::black_box(values));
+        }
+        set_only = set_only.min(start.elapsed().as_nanos() as f64);
     }
-    let same_bits = bits(&stepped) == loop_bits;
-    let set_only_instance = fmu.instantiate("replay.set");
-    set_only_instance.initialize();
-    let set_only: Vec<f64> = inputs
-        .chunks(BATCH)
-        .map(|batch| {
-            let start = Instant::now();
-            for values in batch {
-                set(&set_only_instance, std::hint::black_box(values));
-            }
-            start.elapsed().as_nanos() as f64 / batch.len() as f64
-        })
-        .collect();
-    let (set_and_step_ns, set_only_ns) = (median(set_and_step), median(set_only));
+    let n = inputs.len() as f64;
+    let (set_and_step_ns, set_only_ns) = (set_and_step / n, set_only / n);
     ReplayCost { set_and_step_ns, set_only_ns, do_step_ns: set_and_step_ns - set_only_ns, same_bits }
 }
