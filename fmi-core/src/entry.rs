@@ -2,6 +2,7 @@
 //! reading its arguments.
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 use crate::instance::{AnyInstance, Instance};
 use crate::{DescriptionError, Logger, Model, ModelDescription, describe};
@@ -10,13 +11,17 @@ use crate::{DescriptionError, Logger, Model, ModelDescription, describe};
 type Create<I> = fn(String, Logger, Option<PathBuf>) -> I;
 
 /// One model a library can instantiate, found by its GUID (FMI 3.0: its instantiationToken,
-/// the same string).
-#[derive(Debug, Clone, Copy)]
+/// the same string). Held in the library's `static` list of models, so the description that
+/// instantiation compares GUIDs against is built once per process, not once per instance
+/// (0.05-0.14 ms a model, docs/benchmarks.md).
+#[derive(Debug)]
 pub struct ModelEntry {
     describe: fn() -> Result<ModelDescription, DescriptionError>,
     create: Create<Box<dyn AnyInstance>>,
     create_model_exchange: Create<Option<Box<dyn AnyInstance>>>,
     provides_model_exchange: fn() -> bool,
+    /// The description, once built without error.
+    description: OnceLock<ModelDescription>,
 }
 
 impl ModelEntry {
@@ -39,6 +44,7 @@ impl ModelEntry {
             create: create::<M>,
             create_model_exchange: create_model_exchange::<M>,
             provides_model_exchange: provides_model_exchange::<M>,
+            description: OnceLock::new(),
         }
     }
 
@@ -68,8 +74,18 @@ impl ModelEntry {
         (self.create_model_exchange)(guid, logger, resources)
     }
 
-    pub fn guid(&self) -> Result<String, DescriptionError> {
-        self.describe().map(|d| d.guid)
+    /// The model's description, built on the first call and kept (an error is not kept: the
+    /// next call builds it again and reports it again).
+    pub fn description(&self) -> Result<&ModelDescription, DescriptionError> {
+        if let Some(description) = self.description.get() {
+            return Ok(description);
+        }
+        let built = self.describe()?;
+        Ok(self.description.get_or_init(|| built))
+    }
+
+    pub fn guid(&self) -> Result<&str, DescriptionError> {
+        self.description().map(|d| d.guid.as_str())
     }
 }
 

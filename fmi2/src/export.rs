@@ -23,7 +23,10 @@ macro_rules! export_fmus {
         $crate::export_fmus!(@models exported $($model),+);
     };
     (@models $model_exchange:ident $($model:ty),+) => {
-        static FMI2_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
+        // An array, not a reference to one: each entry keeps its description once built
+        // (interior mutability, which a promoted temporary may not have).
+        static FMI2_MODELS: [$crate::__core::ModelEntry; [$(stringify!($model)),+].len()] =
+            [$($crate::__core::ModelEntry::of::<$model>()),+];
 
         $crate::__fmi2_functions!(export fmi2_api $model_exchange);
 

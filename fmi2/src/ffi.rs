@@ -122,6 +122,7 @@ pub unsafe fn instantiate(
                     // SAFETY: as above.
                     let location = unsafe { c_str(fmu_resource_location) };
                     let resources = location.as_deref().and_then(resource_directory);
+                    let g = g.to_owned();
                     if fmu_type == fmi2CoSimulation {
                         let instance = entry.create(g, logger, resources);
                         return Handle::into_raw(COMPONENT_TAG, Component { instance });

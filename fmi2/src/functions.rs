@@ -29,7 +29,7 @@ macro_rules! __fmi2_functions {
             fmi2Instantiate instantiate(instanceName: fmi2String, fmuType: fmi2Type, fmuGUID: fmi2String, fmuResourceLocation: fmi2String, functions: *const fmi2CallbackFunctions, visible: fmi2Boolean, loggingOn: fmi2Boolean) -> fmi2Component {
                 unsafe {
                     $crate::ffi::instantiate(
-                        FMI2_MODELS,
+                        &FMI2_MODELS,
                         instanceName,
                         fmuType,
                         fmuGUID,

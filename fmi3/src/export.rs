@@ -14,7 +14,10 @@
 #[macro_export]
 macro_rules! export_fmus {
     ($($model:ty),+ $(,)?) => {
-        static FMI3_MODELS: &[$crate::__core::ModelEntry] = &[$($crate::__core::ModelEntry::of::<$model>()),+];
+        // An array, not a reference to one: each entry keeps its description once built
+        // (interior mutability, which a promoted temporary may not have).
+        static FMI3_MODELS: [$crate::__core::ModelEntry; [$(stringify!($model)),+].len()] =
+            [$($crate::__core::ModelEntry::of::<$model>()),+];
 
         /// The model descriptions this library serves, for tests.
         pub fn fmi3_descriptions() -> Vec<Result<$crate::__core::ModelDescription, $crate::__core::DescriptionError>> {

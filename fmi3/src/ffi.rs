@@ -252,13 +252,14 @@ unsafe fn create(
     };
     let mut known = Vec::new();
     for entry in models {
-        match entry.describe() {
+        match entry.description() {
             Ok(description) if description.guid == token => {
                 // SAFETY: as above. FMI 3.0 passes a native path, not a URI.
                 let resources = unsafe { c_str(resource_path) }.map(|p| PathBuf::from(p.into_owned()));
-                let time_value_reference = time_value_reference(&description);
+                let time_value_reference = time_value_reference(description);
+                let guid = description.guid.clone();
                 let instance = match interface {
-                    Interface::CoSimulation => entry.create(description.guid, log, resources),
+                    Interface::CoSimulation => entry.create(guid, log, resources),
                     Interface::ModelExchange => {
                         if !entry.provides_model_exchange() {
                             return fail(format!(
@@ -266,7 +267,7 @@ unsafe fn create(
                                 description.info.model_identifier
                             ));
                         }
-                        match entry.create_model_exchange(description.guid, log, resources) {
+                        match entry.create_model_exchange(guid, log, resources) {
                             Some(instance) => instance,
                             None => return std::ptr::null_mut(),
                         }
@@ -275,7 +276,7 @@ unsafe fn create(
                 let component = Component { instance, configuring: false, time_value_reference };
                 return Handle::into_raw(COMPONENT_TAG, component);
             }
-            Ok(description) => known.push(description.guid),
+            Ok(description) => known.push(description.guid.as_str()),
             Err(e) => return fail(format!("model description is inconsistent: {e}")),
         }
     }

@@ -25,7 +25,7 @@ macro_rules! __fmi3_functions {
                 let _ = visible;
                 unsafe {
                     $crate::ffi::instantiate_model_exchange(
-                        super::FMI3_MODELS,
+                        &super::FMI3_MODELS,
                         instanceName,
                         instantiationToken,
                         resourcePath,
@@ -40,7 +40,7 @@ macro_rules! __fmi3_functions {
                 let _ = (visible, earlyReturnAllowed, requiredIntermediateVariables, intermediateUpdate);
                 unsafe {
                     $crate::ffi::instantiate_co_simulation(
-                        super::FMI3_MODELS,
+                        &super::FMI3_MODELS,
                         instanceName,
                         instantiationToken,
                         resourcePath,

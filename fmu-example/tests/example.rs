@@ -117,3 +117,18 @@ fn a_well_formed_state_with_an_out_of_range_parameter_is_rejected() {
         checker.log_entries()
     );
 }
+
+#[test]
+fn a_model_entry_builds_its_description_once_and_keeps_it() {
+    // fmi2Instantiate / fmi3Instantiate* compare the GUID against this kept description.
+    static ENTRY: fmi_core::ModelEntry = fmi_core::ModelEntry::of::<Oscillator>();
+    let first = ENTRY.description().expect("description");
+    let second = ENTRY.description().expect("description");
+    assert!(std::ptr::eq(first, second), "the second call built another description");
+    assert_eq!(first.guid, describe::<Oscillator>().expect("description").guid);
+    assert_eq!(ENTRY.guid().expect("guid"), first.guid);
+    // Many instances: each one is found through the kept description.
+    let fmu = fmu();
+    let instances: Vec<_> = (0..100).map(|k| fmu.instantiate(&format!("kept{k}"))).collect();
+    assert!(instances.iter().all(|i| !i.c.is_null()));
+}

@@ -33,9 +33,9 @@ fn main() {
     assert!(live_memory::installed());
     let fmus = load::fmus();
 
-    // fmi2Instantiate finds the model by describing each listed model until the GUID
-    // matches; this library lists all six, so a model late in the list pays for the
-    // descriptions of the ones before it, which its shipped library does not list.
+    // fmi2Instantiate finds the model by its GUID, in each listed model's description; the
+    // descriptions are built on the first instantiation and kept (ModelEntry::description), so
+    // only the first instance of a process pays for them.
     let describe_us = |describe: fn() -> Result<fmi_core::ModelDescription, fmi_core::DescriptionError>| {
         let start = std::time::Instant::now();
         for _ in 0..100 {
@@ -52,12 +52,9 @@ fn main() {
         ("Sensors", describe_us(describe::<sensors::Sensors>), "fmu-sensors"),
         ("Oscillator", describe_us(describe::<oscillator::Oscillator>), "fmu-example"),
     ];
-    println!("-- one model description (fmi2Instantiate builds one per listed model until the GUID matches)");
-    for (k, (name, us, library)) in describe_costs.iter().enumerate() {
-        let foreign = describe_costs[..k].iter().filter(|(_, _, l)| l != library).fold(0.0, |sum, (_, us, _)| sum + us);
-        println!(
-            "{name:<18} {us:>7.1} us; of this benchmark's instantiate, {foreign:.1} us describe models its own library ({library}) does not list"
-        );
+    println!("-- one model description (built once per process, on the first fmi2Instantiate of its library)");
+    for (name, us, library) in &describe_costs {
+        println!("{name:<18} {us:>7.1} us ({library})");
     }
 
     println!(
