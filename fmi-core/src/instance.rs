@@ -42,7 +42,8 @@ type RealGetter<M> = fn(&M) -> f64;
 /// What `fmi2SetReal` needs of a Real input without a tunable guard, packed for the fast path.
 struct RealInput<M> {
     set: fn(&mut M, f64),
-    /// Declared range (infinite when not declared).
+    /// Declared range, within the finite doubles (`-f64::MAX ..= f64::MAX` when not declared):
+    /// `min <= x && x <= max` also rejects NaN and the infinities.
     min: f64,
     max: f64,
 }
@@ -181,7 +182,11 @@ impl<M: Model> Instance<M> {
                 Accessor::Float64 { min, max, set: Some(set), .. }
                     if v.causality == Causality::Input && v.tunable_guard.is_none() =>
                 {
-                    Some(RealInput { set, min: min.unwrap_or(f64::NEG_INFINITY), max: max.unwrap_or(f64::INFINITY) })
+                    Some(RealInput {
+                        set,
+                        min: min.unwrap_or(f64::NEG_INFINITY).max(-f64::MAX),
+                        max: max.unwrap_or(f64::INFINITY).min(f64::MAX),
+                    })
                 }
                 _ => None,
             })
@@ -325,6 +330,50 @@ impl<M: Model> Instance<M> {
         Fault::error(format!("value reference {vr} is {} variable '{}', not {expected}", v.base_type().xml(), v.name))
     }
 
+    /// `fmi2SetReal` off its fast path: every check, with its message, before anything is
+    /// written. Out of line: the fast path stays small.
+    #[cold]
+    #[inline(never)]
+    fn set_float64_checked(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
+        self.check_settable(vr, values.len())?;
+        for (&r, &value) in vr.iter().zip(values) {
+            let v = &self.variables[r as usize];
+            let Accessor::Float64 { min, max, .. } = v.accessor else { return Err(Self::type_mismatch(v, r, "Real")) };
+            if !value.is_finite() {
+                return Err(Fault::error(format!("value of '{}' must be finite, got {value}", v.name)));
+            }
+            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+                return Err(Fault::error(format!(
+                    "value {value} of '{}' is outside its range [{}, {}]",
+                    v.name,
+                    min.unwrap_or(f64::NEG_INFINITY),
+                    max.unwrap_or(f64::INFINITY)
+                )));
+            }
+        }
+        self.invalidate_preview();
+        for (&r, &value) in vr.iter().zip(values) {
+            if let Accessor::Float64 { set: Some(set), .. } = self.variables[r as usize].accessor {
+                set(&mut self.core.model, value);
+            }
+        }
+        Ok(())
+    }
+
+    /// The fault of an `fmi2GetReal` whose `vr` holds a reference that is unknown or not Real
+    /// (the first one). Out of line: the fast path stays small.
+    #[cold]
+    #[inline(never)]
+    fn get_float64_fault(&self, vr: &[u32]) -> FmiResult {
+        for &r in vr {
+            let v = self.variable(r)?;
+            if !matches!(v.accessor, Accessor::Float64 { .. }) {
+                return Err(Self::type_mismatch(v, r, "Real"));
+            }
+        }
+        Err(Fault::error("internal error: the Real getter table disagrees with the variable table"))
+    }
+
     /// Model Exchange: recomputes the outputs from the current time, states and inputs if any
     /// changed since (the getters read the model's output fields).
     fn refresh_outputs(&mut self) -> FmiResult {
@@ -457,26 +506,13 @@ impl<M: Model> AnyInstance for Instance<M> {
     fn get_float64(&mut self, vr: &[u32], values: &mut [f64]) -> FmiResult {
         self.refresh_outputs()?;
         let model = self.readable_model()?;
-        // Fast path: every reference is a Real variable.
-        if vr.iter().all(|&r| matches!(self.real_getters.get(r as usize), Some(Some(_)))) {
-            for (&r, out) in vr.iter().zip(values.iter_mut()) {
-                if let Some(get) = self.real_getters[r as usize] {
-                    *out = get(model);
-                }
-            }
-            return Ok(());
-        }
-        // Otherwise find and report the first offending reference.
-        for &r in vr {
-            let v = self.variable(r)?;
-            if !matches!(v.accessor, Accessor::Float64 { .. }) {
-                return Err(Self::type_mismatch(v, r, "Real"));
-            }
-        }
+        // Fast path, one pass: every reference is a Real variable. At the first that is not,
+        // the call fails (values already written are undefined, as the standard allows).
         for (&r, out) in vr.iter().zip(values.iter_mut()) {
-            if let Accessor::Float64 { get, .. } = self.variables[r as usize].accessor {
-                *out = get(model);
-            }
+            let Some(Some(get)) = self.real_getters.get(r as usize) else {
+                return self.get_float64_fault(vr);
+            };
+            *out = get(model);
         }
         Ok(())
     }
@@ -517,43 +553,23 @@ impl<M: Model> AnyInstance for Instance<M> {
 
     fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
         // Fast path: only Real inputs without guard, finite values within their ranges (what
-        // a master sets every step). Anything else takes the checks below with their messages.
+        // a master sets every step). Anything else takes the checked path, with its messages.
         let fast = vr.len() == values.len()
-            && vr.iter().zip(values).all(|(&r, &x)| {
-                matches!(self.real_inputs.get(r as usize), Some(Some(i)) if x.is_finite() && i.min <= x && x <= i.max)
-            });
+            && vr
+                .iter()
+                .zip(values)
+                .all(|(&r, &x)| matches!(self.real_inputs.get(r as usize), Some(Some(i)) if i.min <= x && x <= i.max));
         if fast {
             self.invalidate_preview();
+            let (inputs, model) = (&self.real_inputs, &mut self.core.model);
             for (&r, &x) in vr.iter().zip(values) {
-                if let Some(input) = &self.real_inputs[r as usize] {
-                    (input.set)(&mut self.core.model, x);
+                if let Some(Some(input)) = inputs.get(r as usize) {
+                    (input.set)(model, x);
                 }
             }
             return Ok(());
         }
-        self.check_settable(vr, values.len())?;
-        for (&r, &value) in vr.iter().zip(values) {
-            let v = &self.variables[r as usize];
-            let Accessor::Float64 { min, max, .. } = v.accessor else { return Err(Self::type_mismatch(v, r, "Real")) };
-            if !value.is_finite() {
-                return Err(Fault::error(format!("value of '{}' must be finite, got {value}", v.name)));
-            }
-            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                return Err(Fault::error(format!(
-                    "value {value} of '{}' is outside its range [{}, {}]",
-                    v.name,
-                    min.unwrap_or(f64::NEG_INFINITY),
-                    max.unwrap_or(f64::INFINITY)
-                )));
-            }
-        }
-        self.invalidate_preview();
-        for (&r, &value) in vr.iter().zip(values) {
-            if let Accessor::Float64 { set: Some(set), .. } = self.variables[r as usize].accessor {
-                set(&mut self.core.model, value);
-            }
-        }
-        Ok(())
+        self.set_float64_checked(vr, values)
     }
 
     fn set_int32(&mut self, vr: &[u32], values: &[i32]) -> FmiResult {

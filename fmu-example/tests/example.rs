@@ -132,3 +132,30 @@ fn a_model_entry_builds_its_description_once_and_keeps_it() {
     let instances: Vec<_> = (0..100).map(|k| fmu.instantiate(&format!("kept{k}"))).collect();
     assert!(instances.iter().all(|i| !i.c.is_null()));
 }
+
+#[test]
+fn an_input_without_a_range_takes_every_finite_value_and_a_refused_set_writes_nothing() {
+    let fmu = fmu();
+    let force = fmu.vr("force");
+    for x in [f64::MAX, -f64::MAX, f64::MIN_POSITIVE, -0.0] {
+        let i = fmu.instantiate("finite");
+        i.initialize();
+        assert_eq!(i.set_real(&[force], &[x]), OK, "{x}: {:?}", i.log_entries());
+        assert_eq!(i.get_real(&[force]).unwrap()[0].to_bits(), x.to_bits());
+    }
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let i = fmu.instantiate("non-finite");
+        i.initialize();
+        assert_eq!(i.set_real(&[force], &[1.5]), OK);
+        assert_eq!(i.set_real(&[force], &[bad]), ERROR, "{bad} accepted");
+        assert!(i.logged("must be finite"), "{:?}", i.log_entries());
+        assert_eq!(i.get_real(&[force]).unwrap(), [1.5], "a refused set wrote {bad}");
+    }
+    // A call that fails on its second value leaves the first unwritten too.
+    let i = fmu.instantiate("atomic");
+    i.initialize();
+    assert_eq!(i.set_real(&[force], &[1.5]), OK);
+    assert_eq!(i.set_real(&[force, fmu.vr("x")], &[2.0, 0.0]), ERROR);
+    assert!(i.logged("cannot be set"), "{:?}", i.log_entries());
+    assert_eq!(i.get_real(&[force]).unwrap(), [1.5]);
+}

@@ -306,7 +306,7 @@ pub fn bad_set_values(fmu: &Fmu) {
         assert!(i.logged("before fmi2ExitInitializationMode"), "{:?}", i.log_entries());
     }
     if let Some(&input) = fmu.value_references(BaseType::Float64, Some(Causality::Input)).first() {
-        for bad in [f64::NAN, f64::INFINITY] {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             let i = instance_in(fmu, State::StepComplete);
             assert_eq!(i.set_real(&[input], &[bad]), ERROR, "non-finite input {bad} accepted");
             assert!(i.logged("must be finite"), "{:?}", i.log_entries());

@@ -249,6 +249,17 @@ pub fn call(i: &Instance<'_>, function: Function) -> fmi3Status {
     }
 }
 
+/// Every Float64 input refuses NaN and the infinities in Step Mode.
+pub fn non_finite_inputs(fmu: &Fmu) {
+    for input in fmu.value_references(BaseType::Float64, Some(Causality::Input)) {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let i = instance_in(fmu, State::StepMode);
+            assert_eq!(i.set_float64(&[input], &[bad]), ERROR, "non-finite input {bad} accepted (vr {input})");
+            assert!(i.logged("must be finite"), "{:?}", i.log_entries());
+        }
+    }
+}
+
 /// Full lifecycle with every start value set; time reads the instance's time; terminate; a
 /// reset run reproduces the first one bit for bit.
 pub fn lifecycle(fmu: &Fmu) {

@@ -387,6 +387,7 @@ macro_rules! standard_tests {
         $crate::__standard_test!(fmi3_instantiation_refusals, instantiation);
         $crate::__standard_test!(fmi3_do_step_out_arguments_and_time_checks, do_step_out_arguments);
         $crate::__standard_test!(fmi3_n_values_checks, n_values);
+        $crate::__standard_test!(fmi3_non_finite_inputs_refused, non_finite_inputs);
         $crate::__standard_test!(fmi3_configuration_and_reconfiguration_mode, configuration_mode);
         $crate::__standard_test!(fmi3_fmu_state_get_set_round_trip, state_rollback);
         $crate::__standard_test!(fmi3_serialized_state_continues_bit_identically, serialized_state);
