@@ -31,7 +31,7 @@ from pathlib import Path
 
 from aerialfmu.cosim import scenario
 from aerialfmu.cosim.metrics import window_label
-from aerialfmu.study import families, report, run, solver
+from aerialfmu.study import report, run, solver
 
 LABELS = {"x": "x (m)", "y": "y (m)", "z": "z (m)", "phi": "φ (rad)", "theta": "θ (rad)", "psi": "ψ (rad)"}
 
@@ -61,15 +61,15 @@ def fmpy_run(controller: str, dist: str, rtol: float):
     return solver.figures_of(r), time.perf_counter() - t0
 
 
-def rust_run(controller: str, dist: str, rtol: float, plant: dict[str, float] | None = None):
-    """The Rust master's DOP853 run; `plant`: parameter overrides (a numerical perturbation)."""
+def rust_run(controller: str, dist: str, rtol: float):
+    """The Rust master's DOP853 run."""
     import aerialfmu_native
 
     t0 = time.perf_counter()
     columns = aerialfmu_native.Engine().run_case(
         str(Path(dist) / "AerialManipulator.fmu"),
         str(Path(dist) / f"{controller}.fmu"),
-        {f"plant.{k}": v for k, v in (plant or {}).items()},
+        {},
         record=run.RECORD,
         plant_interface="me",
         me_tolerance=rtol,
@@ -80,20 +80,18 @@ def rust_run(controller: str, dist: str, rtol: float, plant: dict[str, float] | 
 def rust_family(controller: str, dist: str, rtol: float, n: int, seed: int = 1) -> int:
     """DOP853 over the numerical family's perturbations 0..n-1; prints a table, returns the
     number of figures whose median is outside."""
-    runs, wall = [], 0.0
-    for i in range(n):
-        plant = families.numerical_draw(families.case_rng(seed, "numerical", i))
-        fig, seconds = rust_run(controller, dist, rtol, plant)
-        runs.append(fig)
-        wall += seconds
-    checked = solver.check_family(controller, runs, solver.load_ranges())
+    t0 = time.perf_counter()
+    runs = solver.dop853_family(Path(dist), controller, n, seed, rtol)
+    wall = time.perf_counter() - t0
+    ranges = solver.load_ranges()
+    checked = solver.check_family(controller, runs, ranges)
     print(
         f"\n### {report.CONTROLLER_LABELS[controller]}: ME plant, Rust DOP853 rtol {rtol:g}, "
         f"the numerical family's perturbations 0-{n - 1} ({wall:.1f} s)\n"
     )
     print("| figure [10, 40] s | CS (nominal) | CS family 5-95 % | ME runs: median | single runs outside | in |")
     print("|---|---:|---:|---:|---:|:-:|")
-    nominal = solver.load_ranges()[controller]
+    nominal = ranges[controller]
     for f in checked:
         axis, kind = f.metric.split(".")
         print(

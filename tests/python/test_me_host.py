@@ -112,20 +112,7 @@ def test_dop853_me_family_matches_the_numerical_family(dist, controller):
     of the same distribution leaves it with probability 3.5e-7 per side), and the single-run
     figures outside it are near the 10 % that draws of the CS family give (17/192 and 18/192
     measured; a quarter is the limit here)."""
-    import aerialfmu_native
-
-    engine = aerialfmu_native.Engine()
-    runs = []
-    for i in range(FAMILY_RUNS):
-        plant = families.numerical_draw(families.case_rng(1, "numerical", i))
-        columns = engine.run_case(
-            str(dist / "AerialManipulator.fmu"),
-            str(dist / f"{controller}.fmu"),
-            {f"plant.{k}": v for k, v in plant.items()},
-            record=study_run.RECORD,
-            plant_interface="me",
-        )
-        runs.append(solver.figures_of(columns))
+    runs = solver.dop853_family(dist, controller, FAMILY_RUNS)
     checked = solver.check_family(controller, runs, solver.load_ranges())
     assert len(checked) == 12
     bad = [f"{f.metric}: median {f.median:.6g} not in [{f.low:.6g}, {f.high:.6g}]" for f in checked if not f.ok]

@@ -136,3 +136,29 @@ def check_family(controller: str, runs: list[dict[str, float]], ranges: dict) ->
         median = float(np.median(values))
         out.append(FamilyFigure(controller, metric, median, low, high, criterion, outside, len(values)))
     return out
+
+
+def dop853_family(
+    dist: Path, controller: str, n: int, seed: int = 1, me_tolerance: float | None = None
+) -> list[dict[str, float]]:
+    """The figures of `n` Rust-master runs (DOP853, ME plant) of `controller`, run i perturbed as
+    case i of the numerical family (seed 1: the default study's), for `check_family`."""
+    import aerialfmu_native
+
+    from . import families
+    from .run import RECORD
+
+    engine = aerialfmu_native.Engine()
+    runs = []
+    for i in range(n):
+        plant = families.numerical_draw(families.case_rng(seed, "numerical", i))
+        columns = engine.run_case(
+            str(Path(dist) / "AerialManipulator.fmu"),
+            str(Path(dist) / f"{controller}.fmu"),
+            {f"plant.{k}": v for k, v in plant.items()},
+            record=RECORD,
+            plant_interface="me",
+            me_tolerance=me_tolerance,
+        )
+        runs.append(figures_of(columns))
+    return runs
