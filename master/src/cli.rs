@@ -4,6 +4,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::error::Error;
+use crate::floor::{FloorNs, ReplayInputs};
 use crate::fmu::Fmu;
 use crate::master::{Algorithm, Config, Initialization, PlantInterface, Setting};
 
@@ -45,10 +46,10 @@ BENCH OPTIONS:
     --plant FILE.fmu         [default: dist/AerialManipulator.fmu]
     --controllers LIST       comma-separated controller FMUs [default: dist/Foftsmc.fmu,dist/Ftsmc.fmu,dist/Pid.fmu]
     --repeat N               runs per controller, the fastest is reported [default: 3]
-    --do-step-ns LIST        the FMU-compute floor: fmi2DoStep ns per step of each FMU measured
-                             in-process, as MODEL=NS (plant=945,Foftsmc=348,...; the plant's
-                             key is `plant` or its model name); adds the floor (plant + controller
-                             ns times the steps) and the share floor / loop, against 85 %
+    --floor                  also measure the FMU-compute floor in this process, interleaved with the
+                             loops (floor::ReplayInputs: each FMU replays the inputs it got at every
+                             step of one run, alone and both in turn); prints the loop's share of
+                             the floor, fastest floor / fastest loop, against 85 %
     --stop-time, --step, --record-every, --record as for run
 
 Gauss-Seidel step k = 0..N-1 at t = k h: controller inputs <- plant outputs; controller.doStep(t, h);
@@ -91,8 +92,8 @@ struct Options {
     controller: Option<PathBuf>,
     sensors: Option<PathBuf>,
     controllers: Option<Vec<PathBuf>>,
-    /// `--do-step-ns`: (model name or `plant`, ns per fmi2DoStep).
-    do_step_ns: Vec<(String, f64)>,
+    /// `--floor`: measure the FMU-compute floor too.
+    floor: bool,
     out: Option<PathBuf>,
     repeat: usize,
     help: bool,
@@ -137,7 +138,12 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
             ("--plant-interface", _) => o.plant_interface = Some(value()?),
             ("--me-tolerance", _) => o.me_tolerance = Some(number(key, &value()?)?),
             ("--repeat", true) => o.repeat = count(key, &value()?)?,
-            ("--do-step-ns", true) => o.do_step_ns = do_step_ns(key, &value()?)?,
+            ("--floor", true) => {
+                if inline.is_some() {
+                    return Err(Error::config("--floor takes no value"));
+                }
+                o.floor = true;
+            }
             _ => {
                 let cmd = if bench { "bench" } else { "run" };
                 return Err(Error::config(format!("unknown option '{arg}' for {cmd} (see --help)")));
@@ -155,19 +161,6 @@ fn parse_options(args: &[String], bench: bool) -> Result<Options, Error> {
 
 fn number(key: &str, s: &str) -> Result<f64, Error> {
     s.trim().parse().map_err(|_| Error::config(format!("{key} expects a number but got '{s}'")))
-}
-
-/// `MODEL=NS,MODEL=NS,...`
-fn do_step_ns(key: &str, s: &str) -> Result<Vec<(String, f64)>, Error> {
-    s.split(',')
-        .filter(|item| !item.trim().is_empty())
-        .map(|item| {
-            let (name, ns) = item
-                .split_once('=')
-                .ok_or_else(|| Error::config(format!("{key} expects MODEL=NS,... but got '{item}'")))?;
-            Ok((name.trim().to_owned(), number(key, ns)?))
-        })
-        .collect()
 }
 
 /// The share of the FMU-compute floor a loop reaches, the target of issue 23.
@@ -250,45 +243,73 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         o.config.record_every,
         o.repeat
     );
-    let ns_of = |name: &str| o.do_step_ns.iter().find(|(n, _)| n == name).map(|&(_, ns)| ns);
-    let plant_ns = ns_of("plant").or_else(|| ns_of(plant.model_name()));
     let record = o.config.record.as_ref().map_or_else(|| "every Real output".to_owned(), |r| r.join(","));
     println!("recorded: {record}");
     println!(
-        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12} {:>10} {:>8}",
-        "controller", "load [s]", "init [s]", "loop [s]", "wall [s]", "RTF [x]", "floor [s]", "share"
+        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12} {:>10} {:>8} {:>10} {:>8}",
+        "controller",
+        "load [s]",
+        "init [s]",
+        "loop [s]",
+        "wall [s]",
+        "RTF [x]",
+        "floor [s]",
+        "share",
+        "alt. [s]",
+        "share"
     );
     for path in &controllers {
         let t_load = Instant::now();
         let controller = Fmu::load(path)?;
         let load = t_load.elapsed().as_secs_f64();
+        let replay = if o.floor { Some(ReplayInputs::record(&plant, &controller, &o.config)?) } else { None };
         let mut best: Option<(f64, f64)> = None;
+        let mut floor: Option<FloorNs> = None;
+        // Loops and floor replays alternate, so that both see the machine in the same state.
         for _ in 0..o.repeat {
             let rec = crate::master::run(&plant, Some(&controller), &o.config)?;
             let (init, lp) = (rec.init_time.as_secs_f64(), rec.loop_time.as_secs_f64());
             if best.is_none_or(|(bi, bl)| init + lp < bi + bl) {
                 best = Some((init, lp));
             }
+            if let Some(replay) = &replay {
+                let round = replay.time()?;
+                floor = Some(floor.map_or(round, |f| f.min(round)));
+            }
         }
         let (init, lp) = best.expect("repeat >= 1");
         let wall = init + lp;
-        // The FMU-compute floor: what the two fmi2DoStep calls of every step cost in-process.
-        let floor = plant_ns.zip(ns_of(controller.model_name())).map(|(p, c)| (p + c) * 1e-9 * n_steps as f64);
-        let (floor_col, share_col) = match floor {
-            Some(f) => (format!("{f:.4}"), format!("{:.0} %", 100.0 * f / lp)),
+        let seconds = |ns: f64| ns * 1e-9 * n_steps as f64;
+        let cells = |ns: Option<f64>| match ns {
+            Some(ns) => (format!("{:.4}", seconds(ns)), format!("{:.1} %", 100.0 * seconds(ns) / lp)),
             None => ("-".to_owned(), "-".to_owned()),
         };
+        let (floor_col, share_col) = cells(floor.map(|f| f.isolated()));
+        let (alt_col, alt_share_col) = cells(floor.map(|f| f.alternating));
         println!(
-            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0} {floor_col:>10} {share_col:>8}",
+            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0} {floor_col:>10} {share_col:>8} {alt_col:>10} {alt_share_col:>8}",
             controller.model_name(),
             o.config.stop_time / wall
         );
+        if let Some(f) = floor {
+            println!(
+                "{:<12} floor per step: plant {:.0} ns + {} {:.0} ns alone = {:.0} ns; alternately {:.0} ns",
+                "",
+                f.plant,
+                controller.model_name(),
+                f.controller,
+                f.isolated(),
+                f.alternating
+            );
+        }
     }
     println!("wall = init + loop (instantiate .. last doStep, in memory); RTF = stop time / wall");
-    if !o.do_step_ns.is_empty() {
+    if o.floor {
         println!(
-            "floor = (plant + controller fmi2DoStep ns, --do-step-ns) x {n_steps} steps; share = floor / loop \
-             (target: {:.0} % or more)",
+            "floor = fmi2DoStep ns per step x {n_steps} steps, the fastest of {} replays of one run's inputs \
+             interleaved with the loops, less the set calls: each FMU alone (floor), or both in turn as in \
+             the loop (alt.); share = floor / fastest loop (target: {:.0} % or more)",
+            o.repeat,
             100.0 * FLOOR_SHARE_TARGET
         );
     }
@@ -323,11 +344,12 @@ mod tests {
 
     #[test]
     fn parses_bench_floor_and_record() {
-        let o = parse_options(&args("--do-step-ns plant=945,Foftsmc=348.5 --record plant.x,x_r"), true).unwrap();
-        assert_eq!(o.do_step_ns, vec![("plant".to_owned(), 945.0), ("Foftsmc".to_owned(), 348.5)]);
+        let o = parse_options(&args("--floor --record plant.x,x_r"), true).unwrap();
+        assert!(o.floor);
         assert_eq!(o.config.record, Some(vec!["plant.x".to_owned(), "x_r".to_owned()]));
-        assert_eq!(parse_options(&args("--do-step-ns plant:945"), true).unwrap_err().exit_code(), 2);
-        assert_eq!(parse_options(&args("--do-step-ns plant=fast"), true).unwrap_err().exit_code(), 2);
+        assert!(!parse_options(&args("--record x"), true).unwrap().floor);
+        assert_eq!(parse_options(&args("--floor=yes"), true).unwrap_err().exit_code(), 2);
+        assert_eq!(parse_options(&args("--floor"), false).unwrap_err().exit_code(), 2);
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //!   instance, or an FMI 2.0 Model Exchange instance with its solver),
 //! - [`me`]: a Model Exchange unit's integration between communication points (DOP853),
 //! - [`master`]: the fixed-step Gauss-Seidel loop (controller, then plant),
+//! - [`floor`]: the FMU-compute floor of a closed loop, replayed in-process (`bench --floor`),
 //! - [`csv`]: exact CSV output,
 //! - [`fmu_log`]: the FMUs' warnings and errors on standard error,
 //! - [`cli`]: the `fmu-master` command line (`run`, `bench`).
@@ -13,6 +14,7 @@
 pub mod cli;
 pub mod csv;
 pub mod error;
+pub mod floor;
 pub mod fmu;
 pub mod fmu_log;
 pub mod instance;

@@ -273,3 +273,18 @@ fn cli_prints_the_fmus_warnings() {
         assert!(quiet.status.success() && quiet.stderr.is_empty(), "{}", String::from_utf8_lossy(&quiet.stderr));
     }
 }
+
+/// The floor's replay (`bench --floor`) feeds each FMU the inputs it got in the loop and ends
+/// with the loop's output bits (`ReplayInputs::time` fails otherwise), alone and alternating.
+#[test]
+fn the_floor_replays_reproduce_the_loop_bit_for_bit() {
+    let Some(plant) = packaged("AerialManipulator.fmu") else { return };
+    let plant = Fmu::load(plant).unwrap();
+    for controller in ["Foftsmc", "Ftsmc", "Pid"] {
+        let controller = Fmu::load(dist(&format!("{controller}.fmu"))).unwrap();
+        // Past 10 s, where the arm starts moving.
+        let replay = fmu_master::floor::ReplayInputs::record(&plant, &controller, &config(10.5, 1e-3, 1)).unwrap();
+        let ns = replay.time().unwrap();
+        assert!(ns.plant.is_finite() && ns.controller.is_finite() && ns.alternating.is_finite());
+    }
+}
