@@ -48,6 +48,17 @@ struct RealInput<M> {
     max: f64,
 }
 
+impl<M> RealInput<M> {
+    /// The entry of a value reference the fast path does not take (not a Real input, or one
+    /// with a tunable guard): its empty range refuses every value.
+    const REFUSED: Self = Self { set: |_, _| {}, min: f64::INFINITY, max: f64::NEG_INFINITY };
+
+    #[inline]
+    fn accepts(&self, x: f64) -> bool {
+        self.min <= x && x <= self.max
+    }
+}
+
 /// The interface an instance was instantiated for (FMI 2.0 `fmuType`, FMI 3.0 the
 /// instantiate function).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,8 +84,9 @@ pub struct Instance<M: Model> {
     /// Per value reference: the getter of a Real variable (fast path of `fmi2GetReal`).
     real_getters: Vec<Option<RealGetter<M>>>,
     /// Per value reference: a Real input without tunable guard (fast path of `fmi2SetReal`;
-    /// inputs may be set in every state that allows `fmi2SetReal`).
-    real_inputs: Vec<Option<RealInput<M>>>,
+    /// inputs may be set in every state that allows `fmi2SetReal`), else
+    /// [`RealInput::REFUSED`].
+    real_inputs: Vec<RealInput<M>>,
     core: Core<M>,
     /// In InitializationMode: the model as fmi2ExitInitializationMode would leave it from the
     /// values set so far (or why it cannot be computed), built on the first read after a
@@ -182,13 +194,13 @@ impl<M: Model> Instance<M> {
                 Accessor::Float64 { min, max, set: Some(set), .. }
                     if v.causality == Causality::Input && v.tunable_guard.is_none() =>
                 {
-                    Some(RealInput {
+                    RealInput {
                         set,
                         min: min.unwrap_or(f64::NEG_INFINITY).max(-f64::MAX),
                         max: max.unwrap_or(f64::INFINITY).min(f64::MAX),
-                    })
+                    }
                 }
-                _ => None,
+                _ => RealInput::REFUSED,
             })
             .collect();
         Self {
@@ -554,16 +566,14 @@ impl<M: Model> AnyInstance for Instance<M> {
     fn set_float64(&mut self, vr: &[u32], values: &[f64]) -> FmiResult {
         // Fast path: only Real inputs without guard, finite values within their ranges (what
         // a master sets every step). Anything else takes the checked path, with its messages.
+        let inputs = &self.real_inputs[..];
         let fast = vr.len() == values.len()
-            && vr
-                .iter()
-                .zip(values)
-                .all(|(&r, &x)| matches!(self.real_inputs.get(r as usize), Some(Some(i)) if i.min <= x && x <= i.max));
+            && vr.iter().zip(values).all(|(&r, &x)| inputs.get(r as usize).is_some_and(|i| i.accepts(x)));
         if fast {
             self.invalidate_preview();
-            let (inputs, model) = (&self.real_inputs, &mut self.core.model);
+            let (inputs, model) = (&self.real_inputs[..], &mut self.core.model);
             for (&r, &x) in vr.iter().zip(values) {
-                if let Some(Some(input)) = inputs.get(r as usize) {
+                if let Some(input) = inputs.get(r as usize) {
                     (input.set)(model, x);
                 }
             }
