@@ -573,9 +573,7 @@ impl<M: Model> AnyInstance for Instance<M> {
             self.invalidate_preview();
             let (inputs, model) = (&self.real_inputs[..], &mut self.core.model);
             for (&r, &x) in vr.iter().zip(values) {
-                if let Some(input) = inputs.get(r as usize) {
-                    (input.set)(model, x);
-                }
+                (inputs[r as usize].set)(model, x);
             }
             return Ok(());
         }
