@@ -3,7 +3,7 @@
 use crate::LogCategory;
 
 /// The status of a call, as a Rust enum. Each boundary converts it to its C value in one place
-/// (`fmi2::ffi::status`, `fmi3::ffi::status`).
+/// (`fmi2::types::status`, `fmi3::types::status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Status {
     Ok,

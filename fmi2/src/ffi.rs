@@ -1,7 +1,7 @@
 //! The FMI 2.0 C boundary. Every entry point has the same three parts: the panic/NULL
 //! boundary, checked arguments, one safe call into the core. Status is converted to
-//! `fmi2Status` in [`status`] only. The `export_fmus!` macro forwards the 34 exported
-//! `fmi2*` symbols to these functions.
+//! `fmi2Status` in [`status`](crate::types::status) only. The `export_fmus!` macro forwards
+//! the 34 exported `fmi2*` symbols to these functions.
 #![allow(unsafe_code)]
 
 use fmi_abi::{Call, Handle, c_str, fmu_state, guard, slice, slice_mut};
@@ -11,18 +11,6 @@ use std::ffi::{c_char, c_int};
 use crate::logging::logger;
 use crate::types::*;
 use crate::{Function, State};
-
-/// `fmi2Status` of a core status: the one conversion.
-pub const fn status(status: Status) -> fmi2Status {
-    match status {
-        Status::Ok => 0,
-        Status::Warning => 1,
-        Status::Discard => 2,
-        Status::Error => 3,
-        Status::Fatal => 4,
-        Status::Pending => 5,
-    }
-}
 
 /// What `fmi2Component` points to, behind the tag of [`Handle`].
 struct Component {

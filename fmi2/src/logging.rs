@@ -4,8 +4,7 @@ use std::ffi::CStr;
 
 use fmi_core::{LogSink, Logger, Status};
 
-use crate::ffi::status;
-use crate::types::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String};
+use crate::types::{fmi2CallbackFunctions, fmi2ComponentEnvironment, fmi2Status, fmi2String, status};
 
 /// The FMI 2.0 `fmi2CallbackLogger` with its componentEnvironment.
 #[derive(Debug)]

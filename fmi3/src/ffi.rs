@@ -1,7 +1,7 @@
 //! The FMI 3.0 C boundary: with the bodies of `functions.rs`, the only `unsafe` of this
 //! crate. Every entry point has the three parts of the FMI 2.0 boundary (panic/NULL boundary,
 //! checked arguments, one safe call into the shared core); status becomes `fmi3Status` in
-//! [`status`] only. The argument and FMU-state helpers are `fmi_abi`'s, shared with FMI 2.0.
+//! [`status`](crate::types::status) only. The argument and FMU-state helpers are `fmi_abi`'s, shared with FMI 2.0.
 #![allow(unsafe_code)]
 
 use std::ffi::CStr;
@@ -14,17 +14,6 @@ use fmi_core::{
 
 use crate::types::*;
 use crate::{Function, State, time_value_reference};
-
-/// `fmi3Status` of a core status: the one conversion (FMI 3.0 has no Pending).
-pub const fn status(status: Status) -> fmi3Status {
-    match status {
-        Status::Ok => fmi3OK,
-        Status::Warning => fmi3Warning,
-        Status::Discard => fmi3Discard,
-        Status::Error | Status::Pending => fmi3Error,
-        Status::Fatal => fmi3Fatal,
-    }
-}
 
 /// The importer's `fmi3LogMessageCallback` with its instanceEnvironment.
 #[derive(Debug)]

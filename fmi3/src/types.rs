@@ -6,6 +6,8 @@
 
 use std::ffi::{c_char, c_uint, c_void};
 
+use fmi_core::Status;
+
 pub type fmi3Instance = *mut c_void;
 pub type fmi3InstanceEnvironment = *mut c_void;
 pub type fmi3FMUState = *mut c_void;
@@ -61,3 +63,14 @@ pub type fmi3IntermediateUpdateCallback = Option<
 >;
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+
+/// `fmi3Status` of a core status: the one conversion (FMI 3.0 has no Pending).
+pub const fn status(status: Status) -> fmi3Status {
+    match status {
+        Status::Ok => fmi3OK,
+        Status::Warning => fmi3Warning,
+        Status::Discard => fmi3Discard,
+        Status::Error | Status::Pending => fmi3Error,
+        Status::Fatal => fmi3Fatal,
+    }
+}

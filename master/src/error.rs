@@ -2,6 +2,9 @@
 
 use std::fmt;
 
+/// A failed FMU call: the C function and the importer's error.
+pub type CallResult = Result<(), (&'static str, String)>;
+
 /// What went wrong, which decides the process exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ErrorKind {

@@ -6,6 +6,7 @@ use fmi::EventFlags;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::{CoSimulation as _, Common as _, GetSet as _};
 
+use crate::error::CallResult;
 use crate::me::{ContinuousSystem, DiscreteStates, MeIntegrator};
 
 /// An instance of an FMI 2.0 or an FMI 3.0 FMU.
@@ -89,9 +90,6 @@ impl std::fmt::Debug for Instance {
         })
     }
 }
-
-/// A failed call: the C function and the importer's error.
-pub type CallResult = Result<(), (&'static str, String)>;
 
 #[inline]
 fn named<T, E: std::fmt::Display>(name: &'static str, r: Result<T, E>) -> CallResult {

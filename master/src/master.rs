@@ -36,9 +36,10 @@
 
 use std::time::{Duration, Instant};
 
+use crate::error::CallResult;
 use crate::error::Error;
 use crate::fmu::{Causality, Fmu, VarType, Variable};
-use crate::instance::{CallResult, Instance};
+use crate::instance::Instance;
 
 /// Which FMU a `--set` applies to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

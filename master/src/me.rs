@@ -25,7 +25,7 @@ use std::cell::RefCell;
 
 use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
-use crate::instance::CallResult;
+use crate::error::CallResult;
 
 /// DOP853's relative tolerance for an ME unit unless the request gives one: the same default as
 /// the FMPy host's CVode (`aerialfmu.cosim.me.DEFAULT_RELATIVE_TOLERANCE`). At the scenario's
