@@ -246,7 +246,7 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
     let record = o.config.record.as_ref().map_or_else(|| "every Real output".to_owned(), |r| r.join(","));
     println!("recorded: {record}");
     println!(
-        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12} {:>10} {:>8} {:>10} {:>8}",
+        "{:<12} {:>10} {:>10} {:>10} {:>12} {:>12} {:>10} {:>8} {:>10} {:>8} {:>10} {:>8}",
         "controller",
         "load [s]",
         "init [s]",
@@ -256,6 +256,8 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         "floor [s]",
         "share",
         "alt. [s]",
+        "share",
+        "calls [s]",
         "share"
     );
     for path in &controllers {
@@ -286,20 +288,24 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         };
         let (floor_col, share_col) = cells(floor.map(|f| f.isolated()));
         let (alt_col, alt_share_col) = cells(floor.map(|f| f.alternating));
+        let (calls_col, calls_share_col) = cells(floor.map(|f| f.all_calls));
         println!(
-            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0} {floor_col:>10} {share_col:>8} {alt_col:>10} {alt_share_col:>8}",
+            "{:<12} {load:>10.4} {init:>10.4} {lp:>10.4} {wall:>12.4} {:>12.0} {floor_col:>10} {share_col:>8} \
+             {alt_col:>10} {alt_share_col:>8} {calls_col:>10} {calls_share_col:>8}",
             controller.model_name(),
             o.config.stop_time / wall
         );
         if let Some(f) = floor {
             println!(
-                "{:<12} floor per step: plant {:.0} ns + {} {:.0} ns alone = {:.0} ns; alternately {:.0} ns",
+                "{:<12} floor per step: plant {:.0} ns + {} {:.0} ns alone = {:.0} ns; alternately {:.0} ns; \
+                 with the loop's set and get calls {:.0} ns",
                 "",
                 f.plant,
                 controller.model_name(),
                 f.controller,
                 f.isolated(),
-                f.alternating
+                f.alternating,
+                f.all_calls
             );
         }
     }
@@ -308,7 +314,8 @@ fn bench_cmd(args: &[String]) -> Result<(), Error> {
         println!(
             "floor = fmi2DoStep ns per step x {n_steps} steps, the fastest of {} replays of one run's inputs \
              interleaved with the loops, less the set calls: each FMU alone (floor), or both in turn as in \
-             the loop (alt.); share = floor / fastest loop (target: {:.0} % or more)",
+             the loop (alt.); calls = both in turn with the loop's set and get calls, nothing subtracted \
+             (the loop without the master's own code); share = floor / fastest loop (target: {:.0} % or more)",
             o.repeat,
             100.0 * FLOOR_SHARE_TARGET
         );

@@ -8,7 +8,9 @@
 //! alone (*isolated*, from its own warm caches, which no master can give it) and both in
 //! turn, controller then plant at each step (*alternating*, as in the loop: the floor of a
 //! master whose data exchange costs nothing). A figure is the replay's time less the same
-//! set calls timed alone, per step. Every replay must end with the loop's output bits.
+//! set calls timed alone, per step. A fourth replay makes all the loop's FMU calls (set,
+//! doStep, get of what the loop reads), nothing subtracted: the loop of a master whose own code
+//! costs nothing. Every replay must end with the loop's output bits.
 
 use std::time::Instant;
 
@@ -28,6 +30,17 @@ struct Track<'f> {
     /// The loop's Real outputs (value references) and their bits at the stop time.
     out_vrs: Vec<u32>,
     final_bits: Vec<u64>,
+    /// The outputs the loop reads every step: the wired ones and the recorded ones.
+    read_vrs: Vec<u32>,
+}
+
+/// What a replay calls at each step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Calls {
+    /// fmi2SetReal and fmi2DoStep, the set calls' time subtracted: doStep alone.
+    DoStep,
+    /// fmi2SetReal, fmi2DoStep and fmi2GetReal of what the loop reads: all the FMUs' work.
+    All,
 }
 
 /// What two FMUs of a closed loop were given at every step of one run.
@@ -45,6 +58,9 @@ pub struct FloorNs {
     pub plant: f64,
     pub controller: f64,
     pub alternating: f64,
+    /// The alternating replay with the loop's set and get calls, nothing subtracted: the loop
+    /// of a master whose own code costs nothing.
+    pub all_calls: f64,
 }
 
 impl FloorNs {
@@ -59,16 +75,34 @@ impl FloorNs {
             plant: self.plant.min(other.plant),
             controller: self.controller.min(other.controller),
             alternating: self.alternating.min(other.alternating),
+            all_calls: self.all_calls.min(other.all_calls),
         }
     }
 }
 
 impl<'f> ReplayInputs<'f> {
-    /// Runs plant + controller once with `config` (recording every output) and keeps each
-    /// FMU's inputs at every step.
+    /// Runs plant + controller once with `config` but recording every output, and keeps each
+    /// FMU's inputs at every step; the outputs the loop reads are those wired and those
+    /// `config` records.
     pub fn record(plant: &'f Fmu, controller: &'f Fmu, config: &Config) -> Result<Self, Error> {
+        let recorded = config.record.clone();
         let config = Config { record: None, record_every: 1, ..config.clone() };
         let rec = run(plant, Some(controller), &config)?;
+        // The loop reads an output of `role` if it is wired or recorded (`role.NAME`, or a
+        // bare NAME that `role` has: the master refuses a bare name both have).
+        let read_by_loop = |fmu: &Fmu, role: &str, name: &str| {
+            let wired = rec
+                .connections
+                .iter()
+                .any(|l| l.split_once(" -> ").is_some_and(|(from, _)| from == format!("{role}.{name}")));
+            let asked = recorded.as_ref().is_none_or(|columns| {
+                columns.iter().any(|c| match c.split_once('.') {
+                    Some((r, n)) if r == "plant" || r == "controller" => r == role && n == name,
+                    _ => c == name && fmu.reals(Causality::Output).any(|v| v.name == *c),
+                })
+            });
+            wired || asked
+        };
         let track = |fmu: &'f Fmu, role: &'static str, source: &str| -> Result<Track<'f>, Error> {
             let (mut in_vrs, mut columns) = (Vec::new(), Vec::new());
             for label in &rec.connections {
@@ -94,6 +128,8 @@ impl<'f> ReplayInputs<'f> {
                 .iter()
                 .map(|v| column(&rec, role, &v.name).map(|c| last[c].to_bits()))
                 .collect::<Result<_, _>>()?;
+            let read_vrs =
+                outputs.iter().filter(|v| read_by_loop(fmu, role, &v.name)).map(|v| v.value_reference).collect();
             Ok(Track {
                 fmu,
                 role,
@@ -101,6 +137,7 @@ impl<'f> ReplayInputs<'f> {
                 inputs,
                 out_vrs: outputs.iter().map(|v| v.value_reference).collect(),
                 final_bits,
+                read_vrs,
             })
         };
         Ok(Self {
@@ -111,18 +148,20 @@ impl<'f> ReplayInputs<'f> {
         })
     }
 
-    /// One round of the three replays (isolated plant, isolated controller, alternating).
+    /// One round of the four replays (isolated plant, isolated controller, alternating, and
+    /// alternating with all the loop's calls).
     pub fn time(&self) -> Result<FloorNs, Error> {
+        let pair = [&self.controller, &self.plant];
         Ok(FloorNs {
-            plant: self.replay(&[&self.plant])?,
-            controller: self.replay(&[&self.controller])?,
-            alternating: self.replay(&[&self.controller, &self.plant])?,
+            plant: self.replay(&[&self.plant], Calls::DoStep)?,
+            controller: self.replay(&[&self.controller], Calls::DoStep)?,
+            alternating: self.replay(&pair, Calls::DoStep)?,
+            all_calls: self.replay(&pair, Calls::All)?,
         })
     }
 
-    /// `tracks` replayed in turn at each step on fresh instances, less their set calls alone
-    /// on other fresh instances: ns per step.
-    fn replay(&self, tracks: &[&Track<'_>]) -> Result<f64, Error> {
+    /// `tracks` replayed in turn at each step on fresh instances, making `calls`: ns per step.
+    fn replay(&self, tracks: &[&Track<'_>], calls: Calls) -> Result<f64, Error> {
         let (steps, h) = (self.steps, self.step);
         let fail = |t: &Track<'_>, (call, e): (&str, String)| {
             Error::runtime(format!("floor replay of the {} ({}): {call} returned {e}", t.role, t.fmu.model_name()))
@@ -140,13 +179,17 @@ impl<'f> ReplayInputs<'f> {
                 .collect()
         };
         let mut stepped = fresh()?;
+        let mut read: Vec<Vec<f64>> = tracks.iter().map(|t| vec![0.0; t.read_vrs.len()]).collect();
         let start = Instant::now();
         for k in 0..steps {
             let t = k as f64 * h;
-            for (track, i) in tracks.iter().zip(stepped.iter_mut()) {
+            for ((track, i), read) in tracks.iter().zip(stepped.iter_mut()).zip(read.iter_mut()) {
                 let n = track.in_vrs.len();
                 i.set_real(&track.in_vrs, &track.inputs[k * n..(k + 1) * n]).map_err(|e| fail(track, e))?;
                 i.do_step(t, h).map_err(|e| fail(track, e))?;
+                if calls == Calls::All {
+                    i.get_real(&track.read_vrs, read).map_err(|e| fail(track, e))?;
+                }
             }
         }
         let set_and_step = start.elapsed().as_secs_f64();
@@ -160,6 +203,9 @@ impl<'f> ReplayInputs<'f> {
                     track.fmu.model_name()
                 )));
             }
+        }
+        if calls == Calls::All {
+            return Ok(set_and_step * 1e9 / steps as f64);
         }
         let mut set_only = fresh()?;
         let start = Instant::now();

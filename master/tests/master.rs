@@ -285,6 +285,6 @@ fn the_floor_replays_reproduce_the_loop_bit_for_bit() {
         // Past 10 s, where the arm starts moving.
         let replay = fmu_master::floor::ReplayInputs::record(&plant, &controller, &config(10.5, 1e-3, 1)).unwrap();
         let ns = replay.time().unwrap();
-        assert!(ns.plant.is_finite() && ns.controller.is_finite() && ns.alternating.is_finite());
+        assert!([ns.plant, ns.controller, ns.alternating, ns.all_calls].iter().all(|x| x.is_finite()));
     }
 }
