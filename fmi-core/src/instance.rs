@@ -157,6 +157,24 @@ pub trait AnyInstance: Send {
     fn get_event_indicators(&self, indicators: &mut [f64]) -> FmiResult;
 }
 
+/// Refuses `value` of the variable `name` outside its declared range (`(min, max)`; an absent
+/// bound is shown as `unbounded`'s).
+fn within_range<T: PartialOrd + Copy + std::fmt::Display>(
+    name: &str,
+    value: T,
+    (min, max): (Option<T>, Option<T>),
+    unbounded: (T, T),
+) -> FmiResult {
+    if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
+        return Err(Fault::error(format!(
+            "value {value} of '{name}' is outside its range [{}, {}]",
+            min.unwrap_or(unbounded.0),
+            max.unwrap_or(unbounded.1)
+        )));
+    }
+    Ok(())
+}
+
 impl<M: Model> Instance<M> {
     /// A Model Exchange instance, if `M` offers the interface.
     pub(crate) fn new_model_exchange(
@@ -354,14 +372,7 @@ impl<M: Model> Instance<M> {
             if !value.is_finite() {
                 return Err(Fault::error(format!("value of '{}' must be finite, got {value}", v.name)));
             }
-            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                return Err(Fault::error(format!(
-                    "value {value} of '{}' is outside its range [{}, {}]",
-                    v.name,
-                    min.unwrap_or(f64::NEG_INFINITY),
-                    max.unwrap_or(f64::INFINITY)
-                )));
-            }
+            within_range(v.name, value, (min, max), (f64::NEG_INFINITY, f64::INFINITY))?;
         }
         self.invalidate_preview();
         for (&r, &value) in vr.iter().zip(values) {
@@ -587,14 +598,7 @@ impl<M: Model> AnyInstance for Instance<M> {
             let Accessor::Int32 { min, max, .. } = v.accessor else {
                 return Err(Self::type_mismatch(v, r, "Integer"));
             };
-            if min.is_some_and(|lo| value < lo) || max.is_some_and(|hi| value > hi) {
-                return Err(Fault::error(format!(
-                    "value {value} of '{}' is outside its range [{}, {}]",
-                    v.name,
-                    min.unwrap_or(i32::MIN),
-                    max.unwrap_or(i32::MAX)
-                )));
-            }
+            within_range(v.name, value, (min, max), (i32::MIN, i32::MAX))?;
         }
         self.invalidate_preview();
         for (&r, &value) in vr.iter().zip(values) {
