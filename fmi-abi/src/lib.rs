@@ -96,27 +96,41 @@ pub struct Call {
 /// The boundary around every instance function of both standards: calling-sequence check,
 /// the call logged, unwinding caught, faults logged and recorded (the instance moves to the
 /// state the standard prescribes). `illegal` is the message of a call the table refuses.
+///
+/// Only the path of a successful call is generic and inlined: it runs at every get, set and
+/// doStep, and two FMUs stepped in turn share the CPU's instruction cache, so it stays a few
+/// cache lines. Refusals, faults and panics go to [`failed`], one copy for all functions.
+#[inline]
 pub fn call<I: Instance>(
     instance: &mut I,
     call: Call,
     illegal: impl FnOnce() -> String,
     body: impl FnOnce(&mut I) -> FmiResult,
 ) -> Status {
-    let outcome = if call.allowed {
-        instance.core().logger().log(Status::Ok, LogCategory::Calls, call.c_name);
-        catch_unwind(AssertUnwindSafe(|| body(&mut *instance))).unwrap_or_else(|payload| {
-            // The instance goes to Error: its model data may be inconsistent, and only a reset
-            // or a restored FMU state (which replace all of it) make it usable again.
-            Err(Fault::error(format!(
-                "panic in model code: {}; the instance needs {}",
-                panic_message(&*payload),
-                call.recovery
-            )))
-        })
-    } else {
-        Err(Fault::error(illegal()))
-    };
-    let Err(fault) = outcome else { return Status::Ok };
+    if !call.allowed {
+        return failed(instance, call, Fault::error(illegal()));
+    }
+    instance.core().logger().log(Status::Ok, LogCategory::Calls, call.c_name);
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *instance))) {
+        Ok(Ok(())) => Status::Ok,
+        Ok(Err(fault)) => failed(instance, call, fault),
+        Err(payload) => failed(instance, call, panicked(&*payload, call)),
+    }
+}
+
+/// The fault of a call whose model code panicked. The instance goes to Error: its model data
+/// may be inconsistent, and only a reset or a restored FMU state (which replace all of it)
+/// make it usable again.
+#[cold]
+#[inline(never)]
+fn panicked(payload: &(dyn std::any::Any + Send), call: Call) -> Fault {
+    Fault::error(format!("panic in model code: {}; the instance needs {}", panic_message(payload), call.recovery))
+}
+
+/// A call that failed: the fault logged and recorded, its status returned.
+#[cold]
+#[inline(never)]
+fn failed(instance: &mut dyn Instance, call: Call, fault: Fault) -> Status {
     instance.on_fault(&fault);
     // Logging goes through the importer's C callback: guard it too.
     guard((), || {
@@ -148,7 +162,7 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, name: &str) -> FmiResult<&'a
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(Fault::error(format!("argument {name} is NULL but its length is {n}")));
+        return Err(null_array(name, n));
     }
     // SAFETY: non-NULL, and the caller guarantees n elements.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
@@ -163,8 +177,16 @@ pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, name: &str) -> FmiResult<&
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(Fault::error(format!("argument {name} is NULL but its length is {n}")));
+        return Err(null_array(name, n));
     }
     // SAFETY: non-NULL, and the caller guarantees n writable elements.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// The fault of a NULL array argument with a non-zero length (out of line: the array readers
+/// are inlined into every get and set).
+#[cold]
+#[inline(never)]
+fn null_array(name: &str, n: usize) -> Fault {
+    Fault::error(format!("argument {name} is NULL but its length is {n}"))
 }
