@@ -38,8 +38,10 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "python"))  # aerialfmu from this checkout when it is not installed
+from aerialfmu.cosim.controllers import NAMES as CONTROLLERS  # noqa: E402
+
 PLANT = "AerialManipulator"
-CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
 STOP_TIME = 40.0
 STEP = 1e-3
 

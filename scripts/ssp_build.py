@@ -74,13 +74,14 @@ from types import SimpleNamespace
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))  # aerialfmu from this checkout when it is not installed
+from aerialfmu.cosim import controllers as registry  # noqa: E402
 from aerialfmu.cosim.sensors import SENSORS, SENSORS_ORDER, sensors_connections  # noqa: E402
 from aerialfmu.cosim.values import check_settable, coerce_value  # noqa: E402
 from aerialfmu.errors import ConfigError  # noqa: E402
 from aerialfmu.fmu import INTEGER_RANGES, is_real, unit_of, value_kind  # noqa: E402
 
 PLANT = "AerialManipulator"
-CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
+CONTROLLERS = registry.NAMES
 #: Component names in the SSD (the same unit names as aerialfmu.cosim).
 PLANT_COMPONENT = "plant"
 CONTROLLER_COMPONENT = "controller"

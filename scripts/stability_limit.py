@@ -33,10 +33,11 @@ import tempfile
 import numpy as np
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
+from aerialfmu.cosim import controllers as registry
 from aerialfmu.cosim import metrics
 from aerialfmu.cosim.result import Result
 
-CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
+CONTROLLERS = registry.NAMES
 STEPS_MS = (0.5, 1.0, 2.0, 3.0, 5.0, 10.0)
 ALGORITHMS = ("gauss-seidel", "jacobi")
 WINDOW_START = 10.0

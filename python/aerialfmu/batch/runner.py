@@ -353,7 +353,8 @@ def run_case(task: dict) -> dict:
             raise CosimError("diverged: non-finite values in the recorded outputs")
         row.update(flat_metrics(result))
         if task.get("trace_every"):
-            trace = result.thinned(task["trace_every"])  # thinned here: less to send back
+            # thinned here (less to send back), with the scenario's reference as columns
+            trace = scenario.with_reference(result).thinned(task["trace_every"])
     except (CosimError, ConfigError) as e:
         row["status"], row["error"] = "error", str(e)
     except Exception as e:  # noqa: BLE001 - failures are data

@@ -3,7 +3,8 @@
 File format::
 
     [sweep]
-    controller = "Foftsmc"        # Foftsmc | Ftsmc | Pid, or a list: a sweep dimension
+    controller = "Foftsmc"        # Foftsmc | Ftsmc | Pid, an FMU path ("my/PdHover.fmu", relative
+                                  # to this file), "LABEL=PATH", or a list: a sweep dimension
     stop_time = 40.0              # s
     step = 1e-3                   # s, communication step
     mode = "grid"                 # "grid" (cartesian product) | "random"
@@ -67,8 +68,9 @@ from typing import Any
 
 import numpy as np
 
+from aerialfmu.cosim import controllers as registry
 from aerialfmu.cosim.me import DEFAULT_RELATIVE_TOLERANCE, check_model_exchange
-from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, ROLES, STEP, STOP_TIME, check_plant_interface, fmu_paths
+from aerialfmu.cosim.scenario import PLANT, ROLES, STEP, STOP_TIME, check_plant_interface, fmu_paths
 from aerialfmu.cosim.sensors import SENSORS
 from aerialfmu.cosim.values import check_settable, coerce_value
 from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
@@ -95,12 +97,12 @@ class Case:
     index: int  # position in the enumeration
     id: str  # stable hash of the values (see module doc)
     values: dict  # {"plant.NAME": value, ...} swept values
-    controller: str  # the controller FMU's modelIdentifier
+    controller: str  # the controller's label (cosim.controllers: a shipped name or a modelIdentifier)
 
 
 @dataclass
 class Sweep:
-    controllers: list[str]  # one, or several: a sweep dimension
+    controllers: list[str]  # labels (cosim.controllers); one, or several: a sweep dimension
     stop_time: float
     step: float
     mode: str
@@ -117,6 +119,8 @@ class Sweep:
     me_tolerance: float | None = None  # CVode's relative tolerance (None: cosim.me's default)
     #: controller -> {"plant.NAME" | "controller.NAME": ScalarVariable} of every fixed or swept name
     variables_of: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: label -> FMU of each controller given by path (the shipped ones are in `dist`)
+    controller_files: dict[str, Path] = field(default_factory=dict)
 
     @property
     def names(self) -> list[str]:
@@ -128,8 +132,12 @@ class Sweep:
         return self.variables_of[self.controllers[0]]
 
     def fmu_paths(self) -> dict[str, Path]:
-        """modelIdentifier -> .fmu path of the plant, of every controller and of the Sensors FMU."""
-        return fmu_paths(self.dist, self.controllers, self.plant_dist, self.sensors)
+        """key -> .fmu path of the plant, of every controller (its label) and of the Sensors FMU."""
+        return fmu_paths(self.dist, self.controller_specs(), self.plant_dist, self.sensors)
+
+    def controller_specs(self) -> list[str]:
+        """The controllers as cosim.controllers specs: shipped names, LABEL=PATH for the others."""
+        return [f"{c}={self.controller_files[c]}" if c in self.controller_files else c for c in self.controllers]
 
     # ---- warm start eligibility ----
 
@@ -298,15 +306,19 @@ def from_dict(
     if unknown:
         k = sorted(unknown)[0]
         raise ConfigError(f"{p}: " + unknown_name_message("key", k, "[sweep]", sorted(_SWEEP_KEYS)))
-    controllers = sw.get("controller", "Foftsmc")
-    controllers = controllers if isinstance(controllers, list) else [controllers]
-    if not controllers or len(set(map(str, controllers))) != len(controllers):
+    specs = sw.get("controller", "Foftsmc")
+    specs = specs if isinstance(specs, list) else [specs]
+    if not specs or not all(isinstance(c, str) for c in specs) or len(set(specs)) != len(specs):
         raise ConfigError(
-            f"{p}: [sweep] controller must be a name or a list of distinct names, got {sw['controller']!r}"
+            f"{p}: [sweep] controller must be a name or FMU path, or a list of distinct ones, got {sw['controller']!r}"
         )
-    for controller in controllers:
-        if controller not in CONTROLLERS:
-            raise ConfigError(f"{p}: " + unknown_name_message("controller", str(controller), "[sweep]", CONTROLLERS))
+    here = Path(source).parent if source != "<dict>" else Path(".")
+    try:
+        chosen = registry.resolve_all([_relative_to(c, here) for c in specs], dist)
+    except ConfigError as e:
+        raise ConfigError(f"{p}: [sweep] controller: {e}") from None
+    controllers = [c.key for c in chosen]
+    controller_files = {c.key: c.path.resolve() for c in chosen if c.shipped is None}
     stop_time = _num(p, "[sweep]", "stop_time", sw.get("stop_time", STOP_TIME))
     step = _num(p, "[sweep]", "step", sw.get("step", STEP))
     if not (step > 0 and stop_time > 0):
@@ -336,7 +348,8 @@ def from_dict(
     dist = Path(dist)
     plant_dist = Path(plant_dist) if plant_dist is not None else None
     files = {}
-    for m, fmu in fmu_paths(dist, controllers, plant_dist, sensors).items():
+    specs = [f"{k}={controller_files[k]}" if k in controller_files else k for k in controllers]
+    for m, fmu in fmu_paths(dist, specs, plant_dist, sensors).items():
         if not fmu.is_file():
             flag = "--plant-dist" if m == PLANT and plant_dist is not None else "--dist"
             raise ConfigError(
@@ -453,6 +466,7 @@ def from_dict(
         plant_dist=plant_dist,
         sensors=sensors,
         variables_of=variables_of,
+        controller_files=controller_files,
     )
     interface = sw.get("plant_interface", "cs")
     me_tolerance = sw.get("me_tolerance")
@@ -474,6 +488,16 @@ def from_dict(
                 f"{', '.join(f'{n} = {v!r}' for n, v in case.values.items())}): {e}"
             ) from None
     return sweep
+
+
+def _relative_to(spec: str, folder: Path) -> str:
+    """A controller spec whose FMU path is relative, taken relative to `folder` (the sweep file's)."""
+    label, eq, path = spec.rpartition("=")
+    if registry.shipped(spec) is not None or not (eq or spec.endswith(".fmu") or "/" in spec):
+        return spec
+    p = Path(path if eq else spec)
+    p = p if p.is_absolute() else folder / p
+    return f"{label}={p}" if eq else str(p)
 
 
 def check_case_values(sweep: Sweep, controller: str, values: dict) -> dict[str, dict[str, object]]:

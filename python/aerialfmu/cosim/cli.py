@@ -10,6 +10,7 @@ Exit codes: 0 success; 1 the co-simulation failed (missing FMU, an FMU call retu
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -26,9 +27,12 @@ EPILOG_SET = """\
 start values:
   --set plant.NAME=VALUE        a plant parameter/input start value (e.g. plant.arm_t0=12)
   --set controller.NAME=VALUE   every selected controller that declares NAME (e.g. controller.h1_x=0.05)
-  --set Foftsmc.NAME=VALUE      one controller only (Foftsmc, Ftsmc, Pid)
+  --set Foftsmc.NAME=VALUE      one controller only (its label: Foftsmc, Ftsmc, Pid, or yours)
   --set sensors.NAME=VALUE      the Sensors FMU (needs --sensors), e.g. sensors.sigma_position=5e-4
-  --config FILE.toml            tables [plant], [controller], [Foftsmc]/[Ftsmc]/[Pid], [sensors], and
+  --set reference.NAME=VALUE    the scenario's reference, which every run is scored against:
+                                target_x, target_y, target_z, target_yaw, start, duration,
+                                sample_period (the shipped controllers follow it)
+  --config FILE.toml            tables [plant], [controller], [LABEL], [sensors], [reference], and
                                 [master] (stop_time, step, record_every, algorithm,
                                 connections = ["src.var->dst.var"], auto_connect,
                                 plant_interface = "cs" | "me", me_tolerance);
@@ -73,12 +77,18 @@ def _controllers(text: str) -> list[str]:
     return names
 
 
+CONTROLLERS_HELP = (
+    "comma-separated controllers: shipped names, FMU paths (FMI 2.0 or 3.0, any exporter; labelled by "
+    f"their modelIdentifier) or LABEL=PATH (default: {','.join(scenario.CONTROLLERS)}; docs/your-controller.md)"
+)
+
+
 def _add_sim_options(p: argparse.ArgumentParser, record_every_default: int | None) -> None:
     p.add_argument(
         "--controllers",
         type=_controllers,
         default=list(scenario.CONTROLLERS),
-        help="comma-separated controller FMUs to run (default: Foftsmc,Ftsmc,Pid)",
+        help=CONTROLLERS_HELP,
     )
     p.add_argument("--stop-time", type=positive_float, default=None, help="stop time in s (default: 40)")
     p.add_argument("--step", type=positive_float, default=None, help="communication step in s (default: 1e-3)")
@@ -196,12 +206,31 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         "report",
-        help="Table 3, Figure 3 and metrics from CSVs written by 'run'",
-        description="Reads <dir>/<controller>.csv and writes table3.md, figure3.png, metrics.json there.",
+        help="Table 3, Figure 3 and metrics from result CSVs (this tool's, fmu-master's or another tool's)",
+        description="Table 3, Figure 3 and metrics.json of runs given as CSV files: each RUN is "
+        "[LABEL=]FILE.csv (the label defaults to the file's stem), with a column 'time' and the plant's "
+        "x, y, z, phi, theta, psi (aerialfmu-scenario run, fmu-master run, or another master's result; "
+        "'component.name' columns are matched by their last part). Without RUN: <out>/<label>.csv of "
+        "--controllers. Every run is scored against the scenario's reference.",
     )
-    p.add_argument("--controllers", type=_controllers, default=list(scenario.CONTROLLERS))
+    p.add_argument("runs", nargs="*", metavar="RUN", help="[LABEL=]FILE.csv (repeatable)")
+    p.add_argument(
+        "--controllers",
+        type=_controllers,
+        default=None,
+        help=f"labels of the CSVs <out>/<label>.csv to read when no RUN is given "
+        f"(default: {','.join(scenario.CONTROLLERS)})",
+    )
     p.add_argument(
         "--out", type=Path, default=Path("out"), help="folder of the CSVs and the outputs (default: %(default)s)"
+    )
+    p.add_argument(
+        "--set",
+        dest="sets",
+        action="append",
+        default=[],
+        metavar="reference.NAME=VALUE",
+        help="the scenario's reference, as for run (repeatable)",
     )
     p.add_argument("--paper", type=Path, default=report.DEFAULT_PAPER, help="the paper's Markdown file")
     p.add_argument("--no-figure", action="store_true", help="do not write figure3.png")
@@ -294,6 +323,7 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
             raise CosimError(f"FMU not found: {p} (build them with: cargo run --release -p fmu-pack -- build)")
     values = scenario.resolve_start_values(settings, paths)
     # Build (and so check) every co-simulation before running the first one.
+    keys = [k for k in paths if k not in (scenario.PLANT, scenario.SENSORS)]
     sims = {
         c: scenario.build(
             c,
@@ -308,7 +338,7 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
             plant_interface=settings.plant_interface,
             me_tolerance=settings.me_tolerance,
         )
-        for c in args.controllers
+        for c in keys
     }
     show = sys.stderr.isatty() if args.progress is None else args.progress
     results = {}
@@ -317,7 +347,7 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
         r = sim.run(stop, step, record_every=record_every, progress=bar, instance_prefix=f"{c}.")
         bar.done()
         r.info["controller"] = c
-        results[c] = r
+        results[c] = scenario.with_reference(r, settings.reference)
         print(
             f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
             f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
@@ -336,8 +366,10 @@ def _paper(path: Path):
         return None
 
 
-def _write_reports(results: dict[str, Result], out: Path, paper_path: Path, figure: bool) -> str:
-    m = metrics_mod.compute_all(results)
+def _write_reports(
+    results: dict[str, Result], out: Path, paper_path: Path, figure: bool, reference=scenario.PAPER
+) -> str:
+    m = metrics_mod.compute_all(results, reference=reference)
     first = next(iter(results.values()))
     info = (
         (
@@ -353,7 +385,9 @@ def _write_reports(results: dict[str, Result], out: Path, paper_path: Path, figu
     runs = {c: r.info for c, r in results.items()}
     doc = {
         "definitions": {
-            "error": "x - x_r, y - y_r, z - z_r, phi - 0, theta - 0, wrap(psi - psi_r)",
+            "error": "x - x_r, y - y_r, z - z_r, phi - 0, theta - 0, wrap(psi - psi_r); x_r, y_r, z_r, psi_r "
+            "the scenario's reference (aerialfmu.cosim.reference)",
+            "reference": dataclasses.asdict(reference),
             "max": "signed error of largest magnitude",
             "rms": "sqrt(mean(e^2)) over the samples",
             "l2": "sqrt(integral e^2 dt), trapezoid",
@@ -376,7 +410,7 @@ def cmd_run(args) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     for c, r in results.items():
         r.write_csv(args.out / f"{c}.csv")
-    table = _write_reports(results, args.out, args.paper, not args.no_figure)
+    table = _write_reports(results, args.out, args.paper, not args.no_figure, settings_probe.reference)
     print(table)
     written = (
         [f"{c}.csv" for c in results] + ["table3.md", "metrics.json"] + ([] if args.no_figure else ["figure3.png"])
@@ -385,18 +419,68 @@ def cmd_run(args) -> int:
     return 0
 
 
-def cmd_report(args) -> int:
-    results = {}
-    for c in args.controllers:
-        if c not in scenario.CONTROLLERS:
-            from aerialfmu.errors import unknown_name_message
+PLANT_AXES = ("x", "y", "z", "phi", "theta", "psi")
 
-            raise ConfigError(unknown_name_message("controller", c, "this scenario", scenario.CONTROLLERS))
-        p = args.out / f"{c}.csv"
-        if not p.is_file():
-            raise CosimError(f"{p} not found: run 'aerialfmu-scenario run --out {args.out}' first")
-        results[c] = Result.read_csv(p)
-    print(_write_reports(results, args.out, args.paper, not args.no_figure))
+
+def read_run(path: Path) -> Result:
+    """A result CSV of any master: this package's (names, units, rows), or a plain CSV with one
+    header line (FMPy, OMSimulator, fmusim: 'time' first; 'a.b.x' columns matched by their
+    last part when that is unambiguous)."""
+    if not path.is_file():
+        raise CosimError(f"{path} not found")
+    try:
+        r = Result.read_csv(path)
+    except (CosimError, ValueError):
+        import numpy as np
+
+        with open(path) as f:
+            names = [n.strip().strip('"') for n in f.readline().split(",")]
+        try:
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        except ValueError as e:
+            raise CosimError(f"{path}: not a CSV of numbers after one header line: {e}") from None
+        if not names or names[0].lower() != "time":
+            raise CosimError(f"{path}: the first column must be 'time', got {names[0]!r}") from None
+        r = Result(["time", *names[1:]], ["s"] + ["1"] * (len(names) - 1), data)
+    missing = [a for a in PLANT_AXES if a not in r]
+    if missing:
+        tails: dict[str, list[int]] = {}
+        for i, n in enumerate(r.names):
+            tails.setdefault(n.rsplit(".", 1)[-1], []).append(i)
+        names = list(r.names)
+        for a in missing:
+            if len(tails.get(a, [])) == 1:
+                names[tails[a][0]] = a
+        r = Result(names, r.units, r.data, r.info)
+        still = [a for a in PLANT_AXES if a not in r]
+        if still:
+            raise CosimError(f"{path}: no column for the plant's {', '.join(still)} (columns: {', '.join(r.names)})")
+    return r
+
+
+def cmd_report(args) -> int:
+    settings = scenario.parse_set(args.sets)
+    unknown = [t for t in settings.values if t != "reference"]
+    if unknown:
+        raise ConfigError(f"report: --set takes only reference.NAME=VALUE, got {unknown[0]}.…")
+    results = {}
+    if args.runs:
+        if args.controllers is not None:
+            raise ConfigError("report: give either RUN files or --controllers, not both")
+        for item in args.runs:
+            label, eq, file = item.rpartition("=")
+            path = Path(file)
+            results[label if eq else path.stem] = read_run(path)
+    else:
+        for c in args.controllers or list(scenario.CONTROLLERS):
+            p = args.out / f"{c}.csv"
+            if not p.is_file():
+                raise CosimError(
+                    f"{p} not found: write it with 'aerialfmu-scenario run --controllers {c} --out {args.out}', "
+                    f"or give any master's CSV as a RUN: 'aerialfmu-scenario report --out {args.out} {c}=FILE.csv'"
+                )
+            results[c] = read_run(p)
+    print(_write_reports(results, args.out, args.paper, not args.no_figure, settings.reference))
     return 0
 
 
@@ -405,9 +489,7 @@ def cmd_reference(args) -> int:
     every = round(scenario.REFERENCE_EVERY / step)
     if every < 1 or abs(every * step - scenario.REFERENCE_EVERY) > 1e-12:
         raise ConfigError(f"the reference grid ({scenario.REFERENCE_EVERY} s) must be a multiple of the step ({step})")
-    record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [
-        f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS + scenario.CONTROLLER_REFERENCE
-    ]
+    record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS]
     results = _simulate(args, every, record)
     for c, r in results.items():
         r.write_csv(args.out / f"{c}.csv")

@@ -1,8 +1,9 @@
 """Tracking-error metrics of one closed-loop run (the quantities of the paper's Table 3).
 
-Errors, per axis, from the recorded columns (measured minus reference):
+Errors, per axis, from the plant's recorded outputs and the scenario's reference
+(cosim.reference: the same for every controller, whatever reference it generates itself):
 
-    e_x = x - x_r,  e_y = y - y_r,  e_z = z - z_r       (the reference the controller tracked)
+    e_x = x - x_r,  e_y = y - y_r,  e_z = z - z_r       (x_r, y_r, z_r, psi_r: the scenario's)
     e_phi = phi - 0,  e_theta = theta - 0                (deviation from the hover attitude:
                                                           Table 3 reports attitude deviation)
     e_psi = wrap(psi - psi_r)                            (wrapped to (-pi, pi])
@@ -24,6 +25,9 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from aerialfmu.errors import ConfigError
+
+from . import controllers
+from .reference import PAPER, TakeoffReference
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
 UNITS = {"x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad"}
@@ -58,14 +62,16 @@ def columns(windows: Sequence[str], kinds: Sequence[str] = KINDS) -> list[str]:
     return [column(axis, kind, w) for w in windows for axis in AXES for kind in kinds]
 
 
-def errors(result) -> dict[str, np.ndarray]:
-    """{axis: e(t)} from a Result (or anything indexable by column name)."""
+def errors(result, reference: TakeoffReference = PAPER) -> dict[str, np.ndarray]:
+    """{axis: e(t)} from a Result (or anything indexable by column name: time, x, y, z, phi,
+    theta, psi), against `reference` (default the paper's scenario)."""
+    refs = reference.columns(result)
     out = {}
     for axis in AXES:
         ref = REFERENCE_OF[axis]
         e = np.asarray(result[axis], dtype=float)
         if ref is not None:
-            e = e - np.asarray(result[ref], dtype=float)
+            e = e - refs[ref]
         if axis == "psi":
             e = (e + math.pi) % (2 * math.pi) - math.pi
             e = np.where(e == -math.pi, math.pi, e)
@@ -82,15 +88,17 @@ def summarize(t: np.ndarray, e: np.ndarray) -> dict[str, float]:
     return {"max": float(e[k]), "rms": float(math.sqrt(np.mean(e * e))), "l2": l2, "t_max": float(t[k])}
 
 
-def compute(result, windows: Sequence[tuple[float, float]] | None = None) -> dict[str, dict[str, dict[str, float]]]:
-    """{window label: {axis: {max, rms, l2, t_max}}} for one run.
+def compute(
+    result, windows: Sequence[tuple[float, float]] | None = None, reference: TakeoffReference = PAPER
+) -> dict[str, dict[str, dict[str, float]]]:
+    """{window label: {axis: {max, rms, l2, t_max}}} for one run, against `reference`.
 
     Default windows: default_windows(t_0, T), T the last recorded time."""
     t = np.asarray(result["time"], dtype=float)
     T = float(t[-1])
     if windows is None:
         windows = default_windows(float(t[0]), T)
-    errs = errors(result)
+    errs = errors(result, reference)
     out: dict[str, dict[str, dict[str, float]]] = {}
     for a, b in windows:
         sel = (t >= a - 1e-12) & (t <= b + 1e-12)
@@ -98,21 +106,21 @@ def compute(result, windows: Sequence[tuple[float, float]] | None = None) -> dic
     return out
 
 
-def compute_all(results: Mapping[str, object], windows=None) -> dict[str, dict]:
+def compute_all(results: Mapping[str, object], windows=None, reference: TakeoffReference = PAPER) -> dict[str, dict]:
     """{controller: compute(result)} for several runs."""
-    return {name: compute(r, windows) for name, r in results.items()}
+    return {name: compute(r, windows, reference) for name, r in results.items()}
 
 
 def ordering(
     metrics: Mapping[str, dict],
     window: str,
     kind: str = "rms",
-    controllers: Sequence[str] = ("Foftsmc", "Ftsmc", "Pid"),
+    order: Sequence[str] = controllers.NAMES,
 ) -> dict[str, bool]:
-    """{axis: True when |metric| strictly increases along `controllers`} (the paper's claim
+    """{axis: True when |metric| strictly increases along `order`} (default the paper's claim
     FOFTSMC < FTSMC < PID)."""
     out = {}
     for axis in AXES:
-        vals = [abs(metrics[c][window][axis][kind]) for c in controllers]
+        vals = [abs(metrics[c][window][axis][kind]) for c in order]
         out[axis] = all(vals[i] < vals[i + 1] for i in range(len(vals) - 1))
     return out

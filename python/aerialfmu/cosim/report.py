@@ -21,14 +21,14 @@ import numpy as np
 
 from aerialfmu.errors import CosimError
 
+from . import controllers as registry
 from .metrics import AXES, REFERENCE_OF, errors, ordering
+from .reference import PAPER
 
 DEFAULT_PAPER = Path(__file__).resolve().parent / "paper_table3.md"  # the table as printed, committed
 
 #: Paper row label -> our controller name.
-PAPER_ROWS = {"PID": "Pid", "FTSMC": "Ftsmc", "FOFTSMC": "Foftsmc"}
-DISPLAY = {"Foftsmc": "FOFTSMC", "Ftsmc": "FTSMC", "Pid": "PID"}
-COLORS = {"Foftsmc": "#e377c2", "Ftsmc": "#1f77b4", "Pid": "#d62728"}  # paper: pink, blue, red
+PAPER_ROWS = {s.label: s.name for s in registry.SHIPPED}
 AXIS_LABEL = {"x": "x", "y": "y", "z": "z", "phi": "φ", "theta": "θ", "psi": "ψ"}
 SI_UNIT = {"x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad"}
 _PAPER_AXES = {
@@ -123,7 +123,7 @@ def table3_markdown(
         k = scale.get(axis, 0)
         unit = SI_UNIT[axis] if k == 0 else f"10^{k} {SI_UNIT[axis]}"
         for c in controllers:
-            row = [f"{AXIS_LABEL[axis]} ({unit})", DISPLAY.get(c, c)]
+            row = [f"{AXIS_LABEL[axis]} ({unit})", registry.label(c)]
             if paper and c in paper["rows"]:
                 pm, pr = paper["rows"][c][axis]
                 row += [f"{pm:g}", f"{pr:g}"]
@@ -136,7 +136,7 @@ def table3_markdown(
             out.append("| " + " | ".join(row) + " |")
     out.append("")
     # The ordering claim.
-    if all(c in controllers for c in ("Foftsmc", "Ftsmc", "Pid")):
+    if all(c in controllers for c in registry.NAMES):
         out += [
             "## Ordering FOFTSMC < FTSMC < PID (|RMS|)",
             "",
@@ -183,15 +183,17 @@ def figure3(
         raise CosimError("no results to plot")
     fig, axs = plt.subplots(4, 3, figsize=(15, 14), constrained_layout=True)
     names = list(results)
+    colors = registry.colors(names)
     ref = results[names[0]]
+    ref_columns = PAPER.columns(ref)
     for i, axis in enumerate(AXES):
         ax = axs[i // 3][i % 3]
         for n in names:
             r = results[n]
-            ax.plot(r["time"], r[axis], color=COLORS.get(n), lw=1.0, label=DISPLAY.get(n, n))
+            ax.plot(r["time"], r[axis], color=colors[n], lw=1.0, label=registry.label(n))
         rc = REFERENCE_OF[axis]
         t = ref["time"]
-        ax.plot(t, ref[rc] if rc else np.zeros_like(t), color="k", lw=0.9, ls="--", label="reference")
+        ax.plot(t, ref_columns[rc] if rc else np.zeros_like(t), color="k", lw=0.9, ls="--", label="reference")
         unit = SI_UNIT[axis]
         ax.set_title(f"({'abcdef'[i]}) {AXIS_LABEL[axis]}")
         ax.set_xlabel("t (s)")
@@ -206,7 +208,7 @@ def figure3(
             t = np.asarray(r["time"])
             sel = t >= t_zoom
             e = np.abs(errors(r)[axis][sel]) * 1e3
-            ax.semilogy(t[sel], np.maximum(e, 1e-9), color=COLORS.get(n), lw=0.8, label=DISPLAY.get(n, n))
+            ax.semilogy(t[sel], np.maximum(e, 1e-9), color=colors[n], lw=0.8, label=registry.label(n))
         u = "mm" if axis in ("x", "y", "z") else "mrad"
         ax.set_title(f"|e_{AXIS_LABEL[axis]}|, t ≥ {t_zoom:g} s (arm motion), log scale")
         ax.set_xlabel("t (s)")

@@ -4,9 +4,18 @@ Take-off from the origin to hover at z = -1 m (the controllers' built-in 5 s C3 
 arm motion by eq. (26) from t = 10 s (the plant's defaults), t in [0, 40] s, h = 1 ms,
 Gauss-Seidel with the controller stepped first (see cosim.plan).
 
+Controllers are chosen by name (the shipped ones) or by FMU path, from any exporter
+(cosim.controllers); each is keyed by its label after that.
+
+The reference every run is scored against is the scenario's (cosim.reference), set with
+``reference.NAME`` (``reference.duration=4``). The shipped controllers carry their own copy of
+it (parameters ``takeoff_*``, ``sample_period``): the scenario sets those from its reference, so
+that they track what they are scored against, unless the user sets them on purpose (a note on
+stderr then names both values).
+
 Start values are addressed by role: ``plant.NAME`` for the plant, ``controller.NAME`` for
 every selected controller that declares NAME (an error if none does), or
-``<modelIdentifier>.NAME`` (``Foftsmc.h1_x``) for one controller only; ``sensors.NAME`` for the
+``<label>.NAME`` (``Foftsmc.h1_x``) for one controller only; ``sensors.NAME`` for the
 Sensors FMU, which is only there when asked for (``sensors=True``, CLI ``--sensors``).
 
 With the Sensors FMU (``<dist>/Sensors.fmu``) the loop is plant -> Sensors -> controller, wired
@@ -23,17 +32,23 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.fmu import is_real, load_fmu
 
+from . import controllers as registry
 from .master import CoSimulation
 from .plan import ALGORITHMS
+from .reference import COLUMNS as REFERENCE_NAMES
+from .reference import PAPER, TakeoffReference
+from .reference import UNITS as REFERENCE_UNITS
 from .result import Result
 from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
 from .values import Connection, check_settable, coerce_value
 
 PLANT = "AerialManipulator"
-CONTROLLERS = ("Foftsmc", "Ftsmc", "Pid")
+CONTROLLERS = registry.NAMES
 ROLES = ("plant", "controller", "sensors")
 STOP_TIME = 40.0
 STEP = 1e-3
@@ -67,7 +82,8 @@ PLANT_OUTPUTS = [
     "r_oc_z",
 ]
 CONTROLLER_COMMANDS = ["F", "tau_x", "tau_y", "tau_z"]
-CONTROLLER_REFERENCE = ["x_r", "y_r", "z_r", "psi_r"]
+#: The scenario's reference (cosim.reference), appended to every run's columns.
+CONTROLLER_REFERENCE = list(REFERENCE_NAMES)
 #: The columns of the committed reference CSVs (tests/reference/<controller>.csv).
 REFERENCE_COLUMNS = PLANT_OUTPUTS + CONTROLLER_COMMANDS + CONTROLLER_REFERENCE
 REFERENCE_EVERY = 0.05  # s
@@ -88,6 +104,11 @@ class Settings:
 
     def add(self, target: str, name: str, value: object) -> None:
         self.values.setdefault(target, {})[name] = value
+
+    @property
+    def reference(self) -> TakeoffReference:
+        """The scenario's reference: the paper's, with the ``reference.NAME`` settings."""
+        return PAPER.with_settings(self.values.get("reference", {}))
 
 
 def parse_set(items: Iterable[str], settings: Settings | None = None) -> Settings:
@@ -134,8 +155,10 @@ def load_config(path: str | os.PathLike, settings: Settings | None = None) -> Se
     arm_t0 = 12.0
     [controller]           # every selected controller that declares the name
     takeoff_duration = 4.0
-    [Foftsmc]              # one controller only
+    [Foftsmc]              # one controller only (its label)
     h1_x = 0.05
+    [reference]            # the scenario's reference (cosim.reference)
+    duration = 4.0
     [sensors]              # the Sensors FMU (only with --sensors / sensors=True)
     sigma_position = 5e-4
     [master]               # optional: stop_time, step, record_every, algorithm,
@@ -185,17 +208,19 @@ def fmu_paths(
     plant_dist: str | os.PathLike | None = None,
     sensors: bool = False,
 ) -> dict[str, Path]:
-    """{modelIdentifier: path} of the plant and the controllers (and, with `sensors`, of the
-    Sensors FMU, key SENSORS): the controllers and the Sensors FMU in `dist`, the plant in
-    `plant_dist` (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI 3.0 ones;
-    a plant folder of the other version makes a mixed pair. An unknown controller name is a
-    ConfigError, a missing file a CosimError (from load_fmu later)."""
+    """{key: path} of the plant (key PLANT), the controllers (key: their label) and, with
+    `sensors`, of the Sensors FMU (key SENSORS). `controllers`: names of shipped controllers
+    (in `dist`) or FMU paths (cosim.controllers.resolve). The plant is in `plant_dist`
+    (default: `dist`). `dist` holds the FMI 2.0 FMUs, `dist/fmi3` the FMI 3.0 ones; a plant
+    folder of the other version makes a mixed pair. An unknown controller is a ConfigError, a
+    missing shipped FMU a CosimError (from load_fmu later)."""
     dist = Path(dist)
     plant = Path(plant_dist) if plant_dist is not None else dist
-    for c in controllers:
-        if c not in CONTROLLERS:
-            raise ConfigError(unknown_name_message("controller", c, "this scenario", CONTROLLERS))
-    paths = {PLANT: plant / f"{PLANT}.fmu", **{c: dist / f"{c}.fmu" for c in controllers}}
+    chosen = registry.resolve_all(controllers, dist)
+    for c in chosen:
+        if c.key in (PLANT, SENSORS, *ROLES, "reference", "master"):
+            raise ConfigError(f"controller label {c.key!r} is reserved: give the FMU with LABEL=PATH")
+    paths = {PLANT: plant / f"{PLANT}.fmu", **{c.key: c.path for c in chosen}}
     if sensors:
         paths[SENSORS] = dist / f"{SENSORS}.fmu"
     return paths
@@ -210,8 +235,11 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
     files = {k: load_fmu(p) for k, p in paths.items()}
     roles = ("plant", "controller", "sensors") if SENSORS in paths else ("plant", "controller")
     runs: dict[str, dict[str, dict[str, object]]] = {c: {r: {} for r in roles} for c in controllers}
-    targets = list(ROLES) + list(CONTROLLERS) + ["master"]
+    targets = list(ROLES) + sorted(set(controllers) | set(CONTROLLERS)) + ["reference", "master"]
+    reference = settings.reference  # checks the reference.NAME settings
     for target, values in settings.values.items():
+        if target == "reference":
+            continue
         if target in ("sensors", SENSORS):
             if SENSORS not in paths:
                 first = next(iter(values), "NAME")
@@ -254,7 +282,7 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
                         f"cosim: note: controller.{name} does not exist in {', '.join(missing)}: not set there",
                         file=sys.stderr,
                     )
-        elif target in CONTROLLERS:
+        elif target in controllers or target in CONTROLLERS:
             if target not in controllers:
                 print(
                     f"cosim: note: settings for {target} ignored: it is not among the selected controllers",
@@ -271,7 +299,29 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
                 runs[target]["controller"][name] = coerce_value(var, value, target)
         else:
             raise ConfigError(unknown_name_message("target", target, "--set/--config", targets))
+    for c in controllers:
+        if registry.shipped(files[c].model_description.coSimulation.modelIdentifier) is not None:
+            _follow_reference(c, files[c], reference, runs[c]["controller"])
     return runs
+
+
+def _follow_reference(key: str, fmu, reference: TakeoffReference, values: dict[str, object]) -> None:
+    """A shipped controller's own copy of the scenario's reference (its takeoff_* and
+    sample_period parameters) set from `reference`; a value the user set on purpose is kept,
+    with a note naming both values when it differs."""
+    for name, want in reference.controller_parameters().items():
+        var = fmu.variables.get(name)
+        if var is None:
+            continue
+        if name in values:
+            if float(values[name]) != want:  # type: ignore[arg-type]
+                print(
+                    f"cosim: note: {key}.{name} = {values[name]} differs from the scenario's reference "
+                    f"({want:g}): the run is scored against the scenario's",
+                    file=sys.stderr,
+                )
+        elif var.start is None or float(var.start) != want:
+            values[name] = want
 
 
 def build(
@@ -312,7 +362,7 @@ def build(
         record = [f"plant.{n}" for n in PLANT_OUTPUTS] + [
             f"controller.{v.name}"
             for v in load_fmu(paths[controller]).model_description.modelVariables
-            if v.causality == "output" and is_real(v)
+            if v.causality == "output" and is_real(v) and v.name not in REFERENCE_NAMES
         ]
     names = None
     if extra_record:
@@ -365,6 +415,17 @@ def build(
     )
 
 
+def with_reference(result: Result, reference: TakeoffReference = PAPER) -> Result:
+    """`result` with the scenario's reference appended as columns x_r, y_r, z_r, psi_r (a column
+    of that name already there is replaced)."""
+    cols = reference.columns(result)
+    keep = [i for i, n in enumerate(result.names) if n not in cols]
+    names = [result.names[i] for i in keep] + list(cols)
+    units = [result.units[i] for i in keep] + [REFERENCE_UNITS[n] for n in cols]
+    data = np.column_stack([result.data[:, keep], *cols.values()])
+    return Result(names, units, data, dict(result.info))
+
+
 def run(
     controller: str,
     dist: str | os.PathLike = "dist",
@@ -378,15 +439,17 @@ def run(
     sensors: bool = False,
     extra_record: Sequence[str] = (),
 ) -> Result:
-    """One run of the scenario (convenience for tests and notebooks). `dist`: the folder of the
-    FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair);
-    `sensors`: with `<dist>/Sensors.fmu` between plant and controller (its start values:
-    ``settings`` target "sensors"); `extra_record`: see build."""
+    """One run of the scenario (convenience for tests and notebooks). `controller`: a shipped
+    name or an FMU path (cosim.controllers); `dist`: the folder of the shipped FMUs (dist/fmi3
+    for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair); `sensors`: with
+    `<dist>/Sensors.fmu` between plant and controller (its start values: ``settings`` target
+    "sensors"); `extra_record`: see build. The result carries the scenario's reference."""
     settings = settings or Settings()
     paths = fmu_paths(dist, [controller], plant_dist, sensors=sensors)
-    values = resolve_start_values(settings, paths)[controller]
+    key = next(k for k in paths if k not in (PLANT, SENSORS))
+    values = resolve_start_values(settings, paths)[key]
     sim = build(
-        controller,
+        key,
         paths,
         values,
         settings.connections,
@@ -398,6 +461,6 @@ def run(
         plant_interface=settings.plant_interface,
         me_tolerance=settings.me_tolerance,
     )
-    result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{controller}.")
-    result.info["controller"] = controller
-    return result
+    result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{key}.")
+    result.info["controller"] = key
+    return with_reference(result, settings.reference)

@@ -30,6 +30,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from aerialfmu.batch import cluster
+from aerialfmu.cosim import controllers as registry
 from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
 from aerialfmu.errors import ConfigError, run_command
@@ -60,9 +61,17 @@ def nominal_plant(dist: Path) -> dict[str, float]:
     }
 
 
+def chosen_controllers(args) -> list[registry.Controller]:
+    """The --controllers specs resolved (shipped names, FMU paths, LABEL=PATH)."""
+    specs = [n.strip() for n in args.controllers.split(",") if n.strip()]
+    if not specs:
+        raise ConfigError(f"--controllers: expected a comma-separated list, e.g. {','.join(CONTROLLERS)}")
+    return registry.resolve_all(specs, Path(args.dist))
+
+
 def plan(args) -> list[families_mod.Case]:
     fams = _names(args.families, families_mod.ALL_FAMILIES, "family")
-    controllers = _names(args.controllers, CONTROLLERS, "controller")
+    controllers = [c.key for c in chosen_controllers(args)]
     dist = Path(args.dist)
     if not (dist / f"{PLANT}.fmu").is_file():
         raise ConfigError(
@@ -101,7 +110,11 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
         help=f"comma-separated (default {','.join(families_mod.FAMILIES)}; also: "
         f"{','.join(families_mod.OPTIONAL_FAMILIES)}, the ME plant under CVode)",
     )
-    p.add_argument("--controllers", default=",".join(CONTROLLERS), help=f"default {','.join(CONTROLLERS)}")
+    p.add_argument(
+        "--controllers",
+        default=",".join(CONTROLLERS),
+        help=f"shipped names, FMU paths or LABEL=PATH, comma-separated (default {','.join(CONTROLLERS)})",
+    )
     p.add_argument("--dist", default="dist", help="directory of the FMUs (default: dist)")
 
 
@@ -168,6 +181,7 @@ def _cmd_run(args, argv) -> int:
         serial=args.serial,
         connect_timeout=args.connect_timeout,
         tls=cluster.tls_of(args),
+        controller_files={c.key: c.path for c in chosen_controllers(args) if c.shipped is None},
     )
     failed = sum(r["status"] == "error" for r in rows)
     print(f"study: {len(rows)} runs ({failed} errors) in {wall:.1f} s, engine {engine}: {path}")

@@ -20,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
+from aerialfmu.cosim import controllers as registry
 from aerialfmu.cosim.metrics import AXES
 
 from .families import ALL_FAMILIES, COSIM_CONFIGURATIONS
 
-CONTROLLER_LABELS = {"Foftsmc": "FOFTSMC", "Ftsmc": "FTSMC", "Pid": "PID"}
 #: Axis -> (label, scale, unit of the scaled values) as in docs/table3.md (z in 10^-3 m here:
 #: these are errors, not the altitude).
 AXIS_UNITS = {
@@ -149,7 +149,7 @@ def stats_table(rows: list[dict], window: str, kind: str, controllers: list[str]
         label, scale, unit = AXIS_UNITS[axis]
         for c in controllers:
             d = describe(values(rows, c, f"{axis}.{kind}@{window}"))
-            lines.append(f"| {label} ({unit}) | {CONTROLLER_LABELS[c]} | " + " | ".join(_stat_cells(d, scale)) + " |")
+            lines.append(f"| {label} ({unit}) | {registry.label(c)} | " + " | ".join(_stat_cells(d, scale)) + " |")
     return lines
 
 
@@ -159,13 +159,23 @@ def _p_cell(d: dict) -> str:
     return f"{d['p']:.2f} [{d['ci_low']:.2f}, {d['ci_high']:.2f}] ({d['k']}/{d['n']})"
 
 
-def paired_table(rows: list[dict], window: str, kind: str) -> list[str]:
-    lines = ["| axis | P(FOFTSMC < FTSMC) | P(FOFTSMC < PID) | P(FTSMC < PID) |", "|---|---:|---:|---:|"]
+def pairs(controllers: list[str]) -> list[tuple[str, str]]:
+    """The paired comparisons: the shipped controllers among themselves in the paper's order
+    (FOFTSMC-FTSMC, FOFTSMC-PID, FTSMC-PID), then each other controller against each shipped one."""
+    shipped = registry.paper_order(controllers)
+    out = [(a, b) for i, a in enumerate(shipped) for b in shipped[i + 1 :]]
+    return out + [(c, s) for c in controllers if registry.shipped(c) is None for s in shipped]
+
+
+def paired_table(rows: list[dict], window: str, kind: str, controllers: list[str]) -> list[str]:
+    ps = pairs(controllers)
+    lines = [
+        "| axis | " + " | ".join(f"P({registry.label(a)} < {registry.label(b)})" for a, b in ps) + " |",
+        "|---|" + "---:|" * len(ps),
+    ]
     for axis in AXES:
         m = f"{axis}.{kind}@{window}"
-        cells = [
-            _p_cell(paired(rows, a, b, m)) for a, b in (("Foftsmc", "Ftsmc"), ("Foftsmc", "Pid"), ("Ftsmc", "Pid"))
-        ]
+        cells = [_p_cell(paired(rows, a, b, m)) for a, b in ps]
         lines.append(f"| {AXIS_UNITS[axis][0]} | " + " | ".join(cells) + " |")
     return lines
 
@@ -191,7 +201,7 @@ def sensitivity_table(rows: list[dict], window: str, controllers: list[str]) -> 
             spread = (q95 - q05) / q50 if q50 > 0 else 0.0
             pct = 100.0 * float(np.mean(v < x) + 0.5 * np.mean(v == x))
             lines.append(
-                f"| {label} ({unit}) | {CONTROLLER_LABELS[c]} | {_g(x * scale)} | "
+                f"| {label} ({unit}) | {registry.label(c)} | {_g(x * scale)} | "
                 f"{_g(q05 * scale)} - {_g(q95 * scale)} | {spread:.1%} | {pct:.0f} |"
             )
     return lines
@@ -205,7 +215,7 @@ def box_plots(rows: list[dict], window: str, controllers: list[str], path: Path,
     import matplotlib.pyplot as plt
 
     configs = list(dict.fromkeys(r["configuration"] for r in rows))
-    colors = {"Foftsmc": "tab:blue", "Ftsmc": "tab:orange", "Pid": "tab:green"}
+    colors = registry.colors(controllers, study=True)
     fig, axs = plt.subplots(2, 3, figsize=(13 if len(configs) > 1 else 10, 6.5), constrained_layout=True)
     for ax, axis in zip(axs.flat, AXES):
         label, scale, unit = AXIS_UNITS[axis]
@@ -240,7 +250,7 @@ def box_plots(rows: list[dict], window: str, controllers: list[str], path: Path,
         ax.set_xticklabels(configs if len(configs) > 1 else [""], rotation=30 if len(configs) > 1 else 0, fontsize=8)
         ax.grid(True, axis="y", alpha=0.3)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colors[c], alpha=0.6) for c in controllers]
-    fig.legend(handles, [CONTROLLER_LABELS[c] for c in controllers], loc="outside right upper")
+    fig.legend(handles, [registry.label(c) for c in controllers], loc="outside right upper")
     fig.suptitle(f"{title} (boxes: quartiles, whiskers: 5-95 %)")
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -270,7 +280,8 @@ def claim_table(all_groups, window: str) -> list[str]:
         cells = []
         for axis in AXES:
             m = f"{axis}.rms@{window}"
-            ft, tp = paired(sel, "Foftsmc", "Ftsmc", m), paired(sel, "Ftsmc", "Pid", m)
+            first, second, third = registry.NAMES  # the paper's order
+            ft, tp = paired(sel, first, second, m), paired(sel, second, third, m)
             cells.append(f"{ft['p']:.2f} / {tp['p']:.2f}" if ft["n"] and tp["n"] else "-")
         lines.append(f"| {family if family != 'cosim' else 'cosim ' + config} | " + " | ".join(cells) + " |")
     return lines
@@ -279,7 +290,7 @@ def claim_table(all_groups, window: str) -> list[str]:
 def nominal_table(sel: list[dict], window: str, controllers: list[str]) -> list[str]:
     lines = [
         "| axis (unit) | "
-        + " | ".join(f"{CONTROLLER_LABELS[c]} RMS | {CONTROLLER_LABELS[c]} max" for c in controllers)
+        + " | ".join(f"{registry.label(c)} RMS | {registry.label(c)} max" for c in controllers)
         + " |",
         "|---|" + "---:|---:|" * len(controllers),
     ]
@@ -300,7 +311,7 @@ def group_section(family: str, config: str, sel: list[dict], window: str, contro
         "",
         FAMILY_TEXT[family] + f" Master: {config}.",
         "",
-        "Verdicts: " + "; ".join(f"{CONTROLLER_LABELS[c]} {_verdicts(sel, c)}" for c in controllers),
+        "Verdicts: " + "; ".join(f"{registry.label(c)} {_verdicts(sel, c)}" for c in controllers),
         "",
     ]
     if family == "nominal":
@@ -308,7 +319,7 @@ def group_section(family: str, config: str, sel: list[dict], window: str, contro
     return lines + [
         "Paired comparison of the RMS error:",
         "",
-        *paired_table(sel, window, "rms"),
+        *paired_table(sel, window, "rms", controllers),
         "",
         "RMS error:",
         "",
@@ -328,7 +339,8 @@ def write(results: Path, out: Path, command: str = "", wall_time_s: float | None
         raise ValueError(f"no results in {results}")
     out.mkdir(parents=True, exist_ok=True)
     window = window_of(rows)
-    controllers = [c for c in CONTROLLER_LABELS if any(r["controller"] == c for r in rows)]
+    present = list(dict.fromkeys(r["controller"] for r in rows))
+    controllers = registry.paper_order(present) + [c for c in present if registry.shipped(c) is None]
     engines = sorted({r["engine"] for r in rows if r["engine"]})
     per_family: dict[str, set[str]] = {}
     for r in rows:
@@ -358,7 +370,7 @@ def write(results: Path, out: Path, command: str = "", wall_time_s: float | None
             "",
         ]
     all_groups = groups(rows)
-    if len(controllers) == 3:
+    if len(registry.paper_order(controllers)) == len(registry.NAMES):
         lines += [
             "## The paper's ordering FOFTSMC < FTSMC < PID, per family and axis",
             "",

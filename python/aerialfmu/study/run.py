@@ -30,6 +30,7 @@ from __future__ import annotations
 import sys
 import tempfile
 import time
+from collections.abc import Mapping
 from dataclasses import asdict
 from pathlib import Path
 
@@ -50,13 +51,9 @@ POSITION_BOUND = 0.5  # m, as scripts/stability_limit.py
 ATTITUDE_BOUND = 0.2  # rad
 #: The metrics reported per axis (of metrics.KINDS).
 REPORTED_KINDS = ("rms", "max")
-#: The recorded columns the metrics need (plant outputs, the reference the controller tracked).
-RECORD = [f"plant.{a}" for a in metrics.AXES] + [
-    "controller.x_r",
-    "controller.y_r",
-    "controller.z_r",
-    "controller.psi_r",
-]
+#: The recorded columns the metrics need: the plant's outputs (the reference is the scenario's,
+#: cosim.reference, whatever the controller publishes).
+RECORD = [f"plant.{a}" for a in metrics.AXES]
 BASE_COLUMNS = [
     "case_id",
     "family",
@@ -196,11 +193,12 @@ def run_case(task: dict) -> dict:
 # ---------------------------------------------------------------------------------------
 
 
-def fmu_assets(dist: Path, controllers) -> tuple[dict[str, str], dict[str, bytes]]:
-    """({modelIdentifier: sha256}, {sha256: bytes}) of the plant, the Sensors FMU and the controllers."""
+def fmu_assets(dist: Path, controllers: Mapping[str, Path]) -> tuple[dict[str, str], dict[str, bytes]]:
+    """({key: sha256}, {sha256: bytes}) of the plant, the Sensors FMU (in `dist`) and the
+    controllers ({label: FMU})."""
     shas, assets = {}, {}
-    for m in (PLANT, SENSORS, *controllers):
-        path = dist / f"{m}.fmu"
+    files = {PLANT: dist / f"{PLANT}.fmu", SENSORS: dist / f"{SENSORS}.fmu", **controllers}
+    for m, path in files.items():
         if not path.is_file():
             raise ConfigError(f"FMU not found: {path} (build them with: cargo run --release -p fmu-pack -- build)")
         data = path.read_bytes()
@@ -222,9 +220,11 @@ def run_study(
     connect_timeout: float = 10.0,
     progress: bool = True,
     tls: cluster.Tls | None = None,
+    controller_files: Mapping[str, Path] | None = None,
 ) -> tuple[Path, list[dict], float]:
     """Runs `cases` and writes `out`/results.csv (rows sorted by family, index, controller, so
-    the file does not depend on the order of completion). Returns (path, rows, wall time)."""
+    the file does not depend on the order of completion). Returns (path, rows, wall time).
+    `controller_files`: {label: FMU} of the controllers not shipped in `dist`."""
     if scheduler and not serial:
         cluster.security(scheduler, tls)  # a bad TLS request fails here, before anything runs
     if engine not in ENGINES:
@@ -234,7 +234,8 @@ def run_study(
     if not stop_time > window_start:
         raise ConfigError(f"stop time {stop_time} must be after the metric window's start {window_start}")
     t_wall = time.perf_counter()
-    controllers = sorted({c.controller for c in cases})
+    files = dict(controller_files or {})
+    controllers = {c: files.get(c, Path(dist) / f"{c}.fmu") for c in sorted({c.controller for c in cases})}
     shas, assets = fmu_assets(Path(dist), controllers)
     runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="study-client-")))
     tasks = [
