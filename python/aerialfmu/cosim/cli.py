@@ -30,8 +30,8 @@ start values:
   --set Foftsmc.NAME=VALUE      one controller only (its label: Foftsmc, Ftsmc, Pid, or yours)
   --set sensors.NAME=VALUE      the Sensors FMU (needs --sensors), e.g. sensors.sigma_position=5e-4
   --set reference.NAME=VALUE    the scenario's reference, which every run is scored against:
-                                target_x, target_y, target_z, target_yaw, start, duration,
-                                sample_period (the shipped controllers follow it)
+                                target_x, target_y, target_z, target_yaw, start, duration
+                                (the shipped controllers follow it)
   --config FILE.toml            tables [plant], [controller], [LABEL], [sensors], [reference], and
                                 [master] (stop_time, step, record_every, algorithm,
                                 connections = ["src.var->dst.var"], auto_connect,

@@ -10,10 +10,7 @@ clamped to [0, 1], whose velocity, acceleration and jerk vanish at both ends:
 
     p_r(t) = p_0 + s(tau) (target - p_0),   psi_r(t) = wrap(psi_0 + s(tau) wrap(target_yaw - psi_0)).
 
-A discrete controller runs at the sample instants t_k = k T (T = ``sample_period``, 1 ms) on
-the inputs held from the step's start, so the command in force at a communication point t was
-computed for the reference at the last sample instant before t. The reference a run is scored
-against at t is that sample, r(t_k) with t_k the last instant before t (r(t_0) at t_0).
+Each recorded row is scored against the reference at its own time, r(t_n).
 
 The shipped controllers generate this reference themselves (their built-in take-off, the
 parameters ``takeoff_*``), with the same arithmetic in the same order: their outputs x_r, y_r,
@@ -33,7 +30,6 @@ from aerialfmu.errors import ConfigError, unknown_name_message
 #: The reference's columns (the names the results, the CSVs and Table 3 use).
 COLUMNS = ("x_r", "y_r", "z_r", "psi_r")
 UNITS = {"x_r": "m", "y_r": "m", "z_r": "m", "psi_r": "rad"}
-SAMPLE_PERIOD = 1e-3  # s: the controllers' sample period and the scenario's step
 
 #: ``reference.NAME`` settings -> (field, the shipped controllers' parameter of the same meaning).
 PARAMETERS = {
@@ -43,7 +39,6 @@ PARAMETERS = {
     "target_yaw": ("target_yaw", "takeoff_yaw"),
     "start": ("start", "takeoff_start"),
     "duration": ("duration", "takeoff_duration"),
-    "sample_period": ("sample_period", "sample_period"),
 }
 
 
@@ -80,7 +75,6 @@ class TakeoffReference:
     target_yaw: float = 0.0
     start: float = 0.0
     duration: float = 5.0
-    sample_period: float = SAMPLE_PERIOD
 
     def __post_init__(self):
         for name in ("target_x", "target_y", "target_z", "target_yaw", "start"):
@@ -88,8 +82,6 @@ class TakeoffReference:
                 raise ConfigError(f"reference.{name} must be finite, got {getattr(self, name)}")
         if not (self.duration > 0 and math.isfinite(self.duration)):
             raise ConfigError(f"reference.duration must be positive, got {self.duration}")
-        if not (self.sample_period > 0 and math.isfinite(self.sample_period)):
-            raise ConfigError(f"reference.sample_period must be positive, got {self.sample_period}")
 
     def with_settings(self, values: Mapping[str, object]) -> TakeoffReference:
         """A copy with ``reference.NAME`` settings applied (ConfigError on unknown names)."""
@@ -119,27 +111,16 @@ class TakeoffReference:
         out["psi_r"] = _wrap(float(start_yaw) + s * dyaw)
         return out
 
-    def sample_instants(self, time: np.ndarray) -> np.ndarray:
-        """The last sample instant k T before each communication point (t_0's own at t_0), as
-        the controllers compute it: float(k) * T."""
-        time = np.asarray(time, dtype=float)
-        T = self.sample_period
-        t0 = float(time[0])
-        tol = np.minimum(1e-9 * np.maximum(np.abs(time), 1.0), 0.01 * T)
-        k0 = math.ceil(t0 / T - 1e-9) if t0 > 0 else 0
-        k = np.maximum(np.ceil((time - tol) / T) - 1.0, k0)
-        return k * T
-
     def columns(self, result) -> dict[str, np.ndarray]:
-        """{x_r, y_r, z_r, psi_r} of a run (a Result, a CSV's columns, a dict): the reference in
-        force at each recorded time, from the plant's pose at the first recorded time."""
+        """{x_r, y_r, z_r, psi_r} of a run (a Result, a CSV's columns, a dict) at its recorded
+        times, from the plant's pose at the first recorded time."""
         try:
             time = np.asarray(result["time"], dtype=float)
             p0 = [float(np.asarray(result[a], dtype=float)[0]) for a in ("x", "y", "z")]
             yaw0 = float(np.asarray(result["psi"], dtype=float)[0])
         except KeyError as e:
             raise ConfigError(f"the run has no column {e}: the reference starts from the plant's pose") from None
-        return self.sample(self.sample_instants(time), p0, yaw0)
+        return self.sample(time, p0, yaw0)
 
 
 #: The paper's scenario.

@@ -9,7 +9,7 @@ Controllers are chosen by name (the shipped ones) or by FMU path, from any expor
 
 The reference every run is scored against is the scenario's (cosim.reference), set with
 ``reference.NAME`` (``reference.duration=4``). The shipped controllers carry their own copy of
-it (parameters ``takeoff_*``, ``sample_period``): the scenario sets those from its reference, so
+it (parameters ``takeoff_*``): the scenario sets those from its reference, so
 that they track what they are scored against, unless the user sets them on purpose (a note on
 stderr then names both values).
 
@@ -306,8 +306,8 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
 
 
 def _follow_reference(key: str, fmu, reference: TakeoffReference, values: dict[str, object]) -> None:
-    """A shipped controller's own copy of the scenario's reference (its takeoff_* and
-    sample_period parameters) set from `reference`; a value the user set on purpose is kept,
+    """A shipped controller's own copy of the scenario's reference (its takeoff_* parameters)
+    set from `reference`; a value the user set on purpose is kept,
     with a note naming both values when it differs."""
     for name, want in reference.controller_parameters().items():
         var = fmu.variables.get(name)
