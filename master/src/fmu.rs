@@ -206,6 +206,22 @@ impl Fmu {
     /// A new Co-Simulation instance (not visible, logging off; FMI 3.0: no Event Mode, no
     /// early return, no intermediate variables).
     pub fn instantiate(&self, instance_name: &str) -> Result<Instance, Error> {
+        match self.instantiate_once(instance_name) {
+            Err(e) if crate::python_host::is_missing_python(&e.message) => {
+                crate::python_host::ensure_libpython().map_err(|why| {
+                    Error::runtime(format!(
+                        "{} leaves the Python C API to its host (a PythonFMU export), and libpython could \
+                         not be loaded: {why}",
+                        self.model_name
+                    ))
+                })?;
+                self.instantiate_once(instance_name)
+            }
+            other => other,
+        }
+    }
+
+    fn instantiate_once(&self, instance_name: &str) -> Result<Instance, Error> {
         let failed = |call: &str, e: fmi::Error| {
             Error::runtime(format!("{call} of '{instance_name}' ({}) failed: {e}", self.model_name))
         };

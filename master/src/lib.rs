@@ -9,6 +9,7 @@
 //! - [`floor`]: the FMU-compute floor of a closed loop, replayed in-process (`bench --floor`),
 //! - [`csv`]: exact CSV output,
 //! - [`fmu_log`]: the FMUs' warnings and errors on standard error,
+//! - [`python_host`]: libpython for FMUs that leave the Python C API to their host (PythonFMU),
 //! - [`cli`]: the `fmu-master` command line (`run`, `bench`).
 
 pub mod cli;
@@ -20,6 +21,7 @@ pub mod fmu_log;
 pub mod instance;
 pub mod master;
 pub mod me;
+pub mod python_host;
 
 pub use error::{Error, ErrorKind};
 pub use fmu::{Fmu, Variable};
