@@ -211,6 +211,16 @@ class _Instance:
         """The FMU's log sink (subclasses may also print)."""
         self.log.append(f"[{self.name}] {STATUS_NAMES.get(status, status)} {category}: {text}")
 
+    #: The FMI log categories of failures: asked for at instantiation when the FMU declares them,
+    #: so that an FMU which logs only what is asked for (PythonFMU) still says why it failed.
+    STATUS_CATEGORIES = ("logStatusError", "logStatusFatal")
+
+    def enable_status_logging(self) -> None:
+        declared = {c.name for c in (self.file.model_description.logCategories or [])}
+        wanted = [c for c in self.STATUS_CATEGORIES if c in declared]
+        if wanted:
+            self.slave.setDebugLogging(True, wanted)
+
     def failure(self, message: str) -> str:
         """`message` with the last lines of the FMU's log."""
         tail = "\n".join(list(self.log)[-5:])
@@ -333,6 +343,8 @@ class Fmi2Instance(_Instance):
             )
             fmpy_logging.register(instance_name, self.log_message)
             self.slave.instantiate(callbacks=fmpy_logging.callbacks(), loggingOn=logging_on)
+            if not logging_on:
+                self.enable_status_logging()
         except Exception as e:  # noqa: BLE001
             raise CosimError(self.failure(f"cannot instantiate {self.file.path.name}: {e}")) from e
         self.component = self.slave.component
@@ -427,6 +439,8 @@ class Fmi3Instance(_Instance):
             )
             # FMU3Slave keeps the ctypes callback (slave.logMessage) as long as the slave lives.
             self.slave.instantiate(loggingOn=logging_on, logMessage=log)
+            if not logging_on:
+                self.enable_status_logging()
         except Exception as e:  # noqa: BLE001
             raise CosimError(self.failure(f"cannot instantiate {self.file.path.name}: {e}")) from e
         self.component = component = self.slave.component

@@ -56,6 +56,10 @@ WORKER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     # A lost heartbeat while the embedded cluster closes is not an error (embedded_worker.py).
     "distributed.worker.preload": ["aerialfmu.batch.embedded_worker"],
+    # A case whose FMU kills its worker process (SIGSEGV, abort) runs once more on a fresh
+    # worker, then is a failed row (KilledWorker); Dask's default, 3, restarts a worker 4 times
+    # for each such case. One lost worker (a machine going away) still costs no case.
+    "distributed.scheduler.allowed-failures": 1,
 }
 
 

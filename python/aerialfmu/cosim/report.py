@@ -110,8 +110,8 @@ def table3_markdown(
     if info:
         out += [info, ""]
     out += [
-        "Errors: e_x = x − x_r, e_y = y − y_r, e_z = z − z_r (the reference each controller tracked), "
-        "e_φ = φ, e_θ = θ (deviation from the hover attitude, as Table 3 reports attitude deviation), "
+        "Errors: e_x = x − x_r, e_y = y − y_r, e_z = z − z_r (the scenario's reference, the same for every "
+        "controller), e_φ = φ, e_θ = θ (deviation from the hover attitude, as Table 3 reports attitude deviation), "
         "e_ψ = ψ − ψ_r. *max* is the signed error of largest magnitude; *RMS* = sqrt(mean e²) over the "
         "samples; *√∫e²* = sqrt(∫e² dt) (trapezoid), in unit·√s. Values in the unit of the axis "
         "column, the paper's scaling.",

@@ -391,7 +391,7 @@ def build(
         }
         scheme = sensors_connections(files["plant"], files["sensors"], files["controller"]) if auto_connect else []
         by_role = {"plant": paths[PLANT], "sensors": paths[SENSORS], "controller": paths[controller]}
-        return CoSimulation(
+        sim = CoSimulation(
             {role: by_role[role] for role in SENSORS_ORDER},
             connections=list(scheme) + list(connections),
             auto_connect=False,
@@ -402,17 +402,53 @@ def build(
             names=names,
             model_exchange=model_exchange,
         )
-    return CoSimulation(
-        {"controller": paths[controller], "plant": paths[PLANT]},
-        connections=connections,
-        auto_connect=auto_connect,
-        algorithm=algorithm,
-        order=["controller", "plant"],
-        start_values=start_values or {},
-        record=record,
-        names=names,
-        model_exchange=model_exchange,
-    )
+    else:
+        sim = CoSimulation(
+            {"controller": paths[controller], "plant": paths[PLANT]},
+            connections=connections,
+            auto_connect=auto_connect,
+            algorithm=algorithm,
+            order=["controller", "plant"],
+            start_values=start_values or {},
+            record=record,
+            names=names,
+            model_exchange=model_exchange,
+        )
+    check_contract(controller, sim)
+    return sim
+
+
+#: The plant inputs a controller must drive (docs/your-controller.md).
+COMMANDS = tuple(CONTROLLER_COMMANDS)
+
+
+def check_contract(label: str, sim: CoSimulation) -> None:
+    """The controller contract on a wired loop (ConfigError before anything runs): every plant
+    command input F, tau_x, tau_y, tau_z fed by the controller, and at least one controller
+    input fed. Unfed inputs of a controller not shipped here are named in a note."""
+    setup = sim.setup
+    fed = {(c.dst_unit, c.dst_var): c for c in setup.connections}
+    missing = [n for n in COMMANDS if ("plant", n) not in fed]
+    if missing:
+        raise ConfigError(
+            f"controller {label} drives no plant input {', '.join(missing)}: the contract wants outputs "
+            f"{', '.join(COMMANDS)} (docs/your-controller.md); declare them, or map yours with "
+            f"--connect controller.NAME->plant.{missing[0]} (a [master] connections entry in a TOML file)"
+        )
+    fmu = setup.files["controller"]
+    inputs = [v.name for v in fmu.model_description.modelVariables if v.causality == "input"]
+    unfed = [n for n in inputs if ("controller", n) not in fed]
+    if inputs and len(unfed) == len(inputs):
+        raise ConfigError(
+            f"controller {label}: none of its inputs ({', '.join(inputs[:6])}{', ...' if len(inputs) > 6 else ''}) "
+            "is fed: their names are not the plant's outputs (docs/your-controller.md); map them with "
+            "--connect plant.NAME->controller.INPUT"
+        )
+    if unfed and registry.shipped(fmu.model_description.coSimulation.modelIdentifier) is None:
+        print(
+            f"cosim: note: controller {label}: inputs not connected (held at their start values): " + ", ".join(unfed),
+            file=sys.stderr,
+        )
 
 
 def with_reference(result: Result, reference: TakeoffReference = PAPER) -> Result:
