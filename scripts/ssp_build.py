@@ -321,20 +321,21 @@ def build_ssp(
     sensors: bool = False,
     sensors_values: dict[str, object] | None = None,
 ) -> Path:
-    """Writes the SSP of `controller` + plant; returns its path (default DIST/<controller>Loop.ssp).
+    """Writes the SSP of `controller` (a shipped name, an FMU path or LABEL=PATH) + plant;
+    returns its path (default DIST/<label>Loop.ssp).
     `dist`: the folder of the FMUs (dist/fmi3 for FMI 3.0); `plant_dist`: the plant's, when not
     `dist` (a mixed pair). `sensors`: plant -> DIST/Sensors.fmu -> controller (default path
     DIST/<controller>SensorsLoop.ssp), `sensors_values` ({name: value}) bound to the sensors
     Component; values without `sensors` are a ConfigError."""
     import fmpy
 
-    if controller not in CONTROLLERS:
-        raise ValueError(f"unknown controller {controller!r}; expected one of {', '.join(CONTROLLERS)}")
     if sensors_values and not sensors:
         raise ConfigError("sensors.NAME values given but no Sensors FMU: add --sensors (sensors=True)")
     dist = Path(dist)
+    chosen = registry.resolve(controller, dist)  # a shipped name, an FMU path or LABEL=PATH
+    controller = chosen.key
     plant_dir = Path(plant_dist) if plant_dist is not None else dist
-    fmus = {PLANT: plant_dir / f"{PLANT}.fmu", controller: dist / f"{controller}.fmu"}
+    fmus = {PLANT: plant_dir / f"{PLANT}.fmu", controller: chosen.path}
     if sensors:
         fmus[SENSORS] = dist / f"{SENSORS}.fmu"
     for p in fmus.values():
@@ -373,7 +374,7 @@ def main(argv=None) -> int:
         nargs="*",
         default=list(CONTROLLERS),
         metavar="CONTROLLER",
-        help=f"one or more of {', '.join(CONTROLLERS)} (default: all)",
+        help=f"shipped names ({', '.join(CONTROLLERS)}; default: all), FMU paths or LABEL=PATH",
     )
     ap.add_argument(
         "--dist",
@@ -401,9 +402,6 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.out and len(args.controllers) != 1:
         ap.error("--out needs exactly one controller")
-    for c in args.controllers:
-        if c not in CONTROLLERS:
-            ap.error(f"unknown controller {c!r}; expected one of {', '.join(CONTROLLERS)}")
     values: dict[str, str] = {}
     for item in args.sets:
         lhs, eq, value = item.partition("=")

@@ -25,8 +25,12 @@ pub fn write_csv_to(rec: &Recording, out: impl Write) -> io::Result<()> {
     w.flush()
 }
 
-/// Writes `rec` to the file `path` (created or truncated; the parent directory must exist).
+/// Writes `rec` to the file `path` (created or truncated, with its parent folders).
 pub fn write_csv(rec: &Recording, path: &Path) -> Result<(), Error> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| Error::runtime(format!("cannot create the folder '{}': {e}", parent.display())))?;
+    }
     let file = std::fs::File::create(path)
         .map_err(|e| Error::runtime(format!("cannot create CSV file '{}': {e}", path.display())))?;
     write_csv_to(rec, file).map_err(|e| Error::runtime(format!("cannot write CSV file '{}': {e}", path.display())))

@@ -31,10 +31,21 @@ def close_matches(word: str, candidates: Iterable[str], n: int = 5) -> list[str]
     return found
 
 
+#: Up to this many candidates, an unknown name's message lists them all.
+LIST_ALL_UP_TO = 12
+
+
 def unknown_name_message(kind: str, name: str, where: str, candidates: Iterable[str]) -> str:
-    """ "unknown variable 'h1_q' in controller (Foftsmc); close matches: 'h1_x', ..."."""
+    """ "unknown variable 'h1_q' in controller (Foftsmc); close matches: 'h1_x', ...", or, for a
+    short list such as the keys of a table, "unknown key 'range' in ...; valid: 'max', ..."."""
+    candidates = list(candidates)
     matches = close_matches(name, candidates)
-    hint = "; close matches: " + ", ".join(f"'{m}'" for m in matches) if matches else "; no close match"
+    if len(candidates) <= LIST_ALL_UP_TO:
+        hint = "; valid: " + ", ".join(f"'{c}'" for c in candidates)
+        if matches:
+            hint += " (close: " + ", ".join(f"'{m}'" for m in matches) + ")"
+    else:
+        hint = "; close matches: " + ", ".join(f"'{m}'" for m in matches) if matches else "; no close match"
     return f"unknown {kind} '{name}' in {where}{hint}"
 
 

@@ -299,10 +299,67 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
                 runs[target]["controller"][name] = coerce_value(var, value, target)
         else:
             raise ConfigError(unknown_name_message("target", target, "--set/--config", targets))
+    plant_values = dict(runs[controllers[0]]["plant"]) if controllers else {}
+    plant_model = plant_knowledge(files[PLANT], plant_values)
     for c in controllers:
         if registry.shipped(files[c].model_description.coSimulation.modelIdentifier) is not None:
             _follow_reference(c, files[c], reference, runs[c]["controller"])
+            _follow_plant(c, files[c], plant_model, runs[c]["controller"])
+        if plant_model.changed and "F" not in runs[c]["plant"]:
+            runs[c]["plant"]["F"] = plant_model.hover_thrust  # the start thrust follows the mass
     return runs
+
+
+@dataclass(frozen=True)
+class PlantKnowledge:
+    """What a model-based controller knows of the plant, from the plant's parameters: the total
+    mass m_UAM (the UAV's m_b and the four link masses), gravity and the UAV's inertia diagonal;
+    `changed` when the user set any of the parameters they come from."""
+
+    values: dict[str, float]
+    hover_thrust: float
+    changed: bool
+
+
+#: Controller parameter -> the plant parameters it is computed from (the shipped controllers).
+PLANT_SOURCES = {
+    "mass": ("m_b", "link1_mass", "link2_mass", "link3_mass", "link4_mass"),
+    "gravity": ("gravity",),
+    "J_xx": ("J_b_xx",),
+    "J_yy": ("J_b_yy",),
+    "J_zz": ("J_b_zz",),
+}
+
+
+def plant_knowledge(plant, values: Mapping[str, object]) -> PlantKnowledge:
+    def get(name: str) -> float:
+        return float(values[name] if name in values else plant.variables[name].start)  # type: ignore[arg-type]
+
+    known = {param: sum(get(n) for n in sources) for param, sources in PLANT_SOURCES.items()}
+    changed = any(n in values for sources in PLANT_SOURCES.values() for n in sources)
+    return PlantKnowledge(known, known["mass"] * known["gravity"], changed)
+
+
+def _follow_plant(key: str, fmu, plant: PlantKnowledge, values: dict[str, object]) -> None:
+    """A shipped controller's model of the plant (mass, gravity, inertia) set from the plant's
+    parameters when the user changed those; a value the user set on purpose is kept (a
+    model-mismatch study), with a note naming both values when they differ."""
+    derived: list[str] = []
+    for name, want in plant.values.items():
+        if name not in fmu.variables:
+            continue
+        if name in values:
+            if float(values[name]) != want:  # type: ignore[arg-type]
+                print(
+                    f"cosim: note: {key}.{name} = {values[name]} differs from the plant's {want:.6g} "
+                    f"({' + '.join(PLANT_SOURCES[name])}): kept as set",
+                    file=sys.stderr,
+                )
+        elif plant.changed and float(fmu.variables[name].start) != want:
+            values[name] = want
+            derived.append(f"{name} = {want:.6g}")
+    if derived:
+        print(f"cosim: note: {key} follows the changed plant: {', '.join(derived)}", file=sys.stderr)
 
 
 def _follow_reference(key: str, fmu, reference: TakeoffReference, values: dict[str, object]) -> None:
