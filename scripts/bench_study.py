@@ -337,8 +337,7 @@ def main() -> int:
         for c in families.cases(args.cases, 1, ["numerical"], nominal_plant=cli.nominal_plant(dist))
         if c.family == "numerical"
     ]
-    names = sorted({c.controller for c in cases} | {"Foftsmc"})
-    shas, assets = run.fmu_assets(dist, {c: dist / f"{c}.fmu" for c in names})
+    shas, assets = run.fmu_assets(dist, sorted({c.controller for c in cases} | {"Foftsmc"}))
     runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="bench-study-")))
     tasks = [{"case": c, "shas": shas, "stop_time": args.stop, "window_start": 10.0} for c in cases]
     load_before = os.getloadavg()[0]

@@ -342,7 +342,7 @@ def test_cold_case_equals_cosim_master():
     from aerialfmu.cosim import scenario
 
     s = _session()
-    mine = scenario.with_reference(s.cold({"plant": {"arm_q1_amplitude": 0.3}}, 11.0, 1e-3))
+    mine = s.cold({"plant": {"arm_q1_amplitude": 0.3}}, 11.0, 1e-3)
     ref = scenario.run(
         "Foftsmc", dist=DIST, stop_time=11.0, settings=scenario.parse_set(["plant.arm_q1_amplitude=0.3"])
     )

@@ -13,6 +13,7 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 from aerialfmu.cosim import metrics, report, scenario
+from aerialfmu.cosim.reference import RECORDED
 from aerialfmu.cosim.result import Result
 from aerialfmu.cosim.values import Connection
 from aerialfmu.errors import ConfigError
@@ -21,7 +22,7 @@ from aerialfmu.errors import ConfigError
 def synthetic(amplitude: float = 1e-3, T: float = 40.0, h: float = 1e-3, psi_offset: float = 0.0) -> Result:
     """e_axis = amplitude * (sin(2 pi t / 5) + 1/4) on every axis (theta: minus that), so the
     signed max is +1.25 amplitude (theta -1.25), the mean square 9/16 amplitude^2; references
-    nonzero for x, y, z, psi."""
+    nonzero for x, y, z, psi, as columns (scored with reference=RECORDED)."""
     t = np.arange(0.0, T + h / 2, h)
     e = amplitude * (np.sin(2 * np.pi * t / 5.0) + 0.25)
     cols = {"time": t}
@@ -38,7 +39,7 @@ def synthetic(amplitude: float = 1e-3, T: float = 40.0, h: float = 1e-3, psi_off
 
 def test_metrics_closed_forms():
     a = 2e-3
-    m = metrics.compute(synthetic(a))
+    m = metrics.compute(synthetic(a), reference=RECORDED)
     assert set(m) == {"0-40", "10-40"}
     for w, duration in (("0-40", 40.0), ("10-40", 30.0)):
         for axis in metrics.AXES:
@@ -54,8 +55,20 @@ def test_psi_error_wraps():
     r = synthetic(1e-3, T=4.0, psi_offset=math.pi - 1e-4)
     # psi = pi - 1e-4 + e; reference pi - 1e-4: the difference is e whatever the wrapping.
     r.data[:, r.names.index("psi")] = (r["psi"] + math.pi) % (2 * math.pi) - math.pi
-    e = metrics.errors(r)["psi"]
+    e = metrics.errors(r, RECORDED)["psi"]
     assert np.max(np.abs(e)) == pytest.approx(1.25e-3, rel=1e-6)
+
+
+def test_the_scenarios_reference_closed_forms():
+    from aerialfmu.cosim.reference import PAPER, min_snap
+
+    assert list(min_snap(np.array([-1.0, 0.0, 0.5, 1.0, 2.0]))) == [0.0, 0.0, 0.5, 1.0, 1.0]
+    t = np.array([0.0, 2.5, 5.0, 7.0])
+    run = {"time": t, "x": np.full(4, 0.2), "y": np.zeros(4), "z": np.zeros(4), "psi": np.full(4, 0.4)}
+    ref = PAPER.columns(run)  # from the run's first pose (0.2, 0, 0), yaw 0.4, to (0, 0, -1), yaw 0
+    assert list(ref["x_r"]) == [0.2, 0.1, 0.0, 0.0]
+    assert list(ref["z_r"]) == [0.0, -0.5, -1.0, -1.0]
+    assert list(ref["psi_r"]) == [0.4, 0.2, 0.0, 0.0]
 
 
 def test_signed_max_keeps_sign():
@@ -65,9 +78,12 @@ def test_signed_max_keeps_sign():
 
 
 def test_ordering():
-    m = {c: metrics.compute(synthetic(a)) for c, a in (("Foftsmc", 1e-4), ("Ftsmc", 1e-3), ("Pid", 1e-2))}
+    m = {
+        c: metrics.compute(synthetic(a), reference=RECORDED)
+        for c, a in (("Foftsmc", 1e-4), ("Ftsmc", 1e-3), ("Pid", 1e-2))
+    }
     assert all(metrics.ordering(m, "10-40").values())
-    m["Ftsmc"] = metrics.compute(synthetic(1e-5))
+    m["Ftsmc"] = metrics.compute(synthetic(1e-5), reference=RECORDED)
     assert not any(metrics.ordering(m, "10-40").values())
 
 
@@ -83,14 +99,14 @@ def test_paper_table3_parsed():
 
 def test_table3_markdown_and_figure(tmp_path):
     results = {c: synthetic(a) for c, a in (("Foftsmc", 1e-4), ("Ftsmc", 1e-3), ("Pid", 1e-2))}
-    m = metrics.compute_all(results)
+    m = metrics.compute_all(results, reference=RECORDED)
     md = report.table3_markdown(m, report.paper_table3(), list(results))
     assert "| x (10^-3 m) | PID | 8.46 | 3.18 | 12.5 | 7.5 |" in md  # 1e-2 m = 10 x 10^-3 m
     assert "| ψ (10^-5 rad) | FOFTSMC | -0.067 | 0.0079 | 12.5 | 7.5 |" in md
     assert "self-inconsistent" in md
     assert "| [10, 40] s | yes | yes | yes | yes | yes | yes |" in md
     png = tmp_path / "f.png"
-    report.figure3(results, png)
+    report.figure3(results, png, reference=RECORDED)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

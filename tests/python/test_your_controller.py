@@ -67,6 +67,7 @@ FAULTS = {
     "NoYawTorque": (ALL_OUTPUTS[:3], "pass"),
     "FailsAtOne": (ALL_OUTPUTS, 'self.log("rotor 3 saturated at t = 1 s", Fmi2Status.error)\n            return False'),
     "AbortsAtOne": (ALL_OUTPUTS, "os.abort()"),
+    "HangsAtOne": (ALL_OUTPUTS, "import time; time.sleep(3600)"),
 }
 
 
@@ -119,22 +120,17 @@ def _scenario(*args: str, cwd=REPO) -> subprocess.CompletedProcess:
 @pytest.mark.parametrize("controller", scenario.CONTROLLERS)
 def test_shipped_controllers_publish_the_scenarios_reference(dist, controller):
     settings = scenario.Settings(values={"plant": {"x0": 1e-9, "y0": -2e-9, "z0": -3e-10, "psi0": 2e-9}})
-    r = scenario.run(
-        controller,
-        dist,
-        stop_time=6.0,
-        settings=settings,
-        extra_record=[f"controller.{n}" for n in reference.COLUMNS],
-    )
-    for n in reference.COLUMNS:
-        np.testing.assert_array_equal(_bits(r[f"controller.{n}"]), _bits(r[n]), err_msg=n)
+    r = scenario.run(controller, dist, stop_time=6.0, settings=settings)
+    ours = reference.PAPER.columns(r)
+    for n in reference.COLUMNS:  # the controller's own outputs against the scenario's reference
+        np.testing.assert_array_equal(_bits(r[n]), _bits(ours[n]), err_msg=n)
     assert np.any(r["z_r"][1:] != r["z_r"][0])  # the take-off is in the window: a real comparison
 
 
 def test_reference_settings_move_the_shipped_controllers_too(dist):
     settings = scenario.parse_set(["reference.duration=3", "reference.target_z=-2"])
-    r = scenario.run("Pid", dist, stop_time=4.0, settings=settings, extra_record=["controller.z_r"])
-    np.testing.assert_array_equal(_bits(r["controller.z_r"]), _bits(r["z_r"]))
+    r = scenario.run("Pid", dist, stop_time=4.0, settings=settings)
+    np.testing.assert_array_equal(_bits(r["z_r"]), _bits(settings.reference.columns(r)["z_r"]))
     assert r["z_r"][-1] == -2.0
 
 
@@ -262,7 +258,7 @@ def _metric_bits(rows: list[dict], label: str) -> dict[str, str]:
 def test_sweep_with_controllers_by_path_and_bad_ones_isolated(dist, user_fmus, tmp_path):
     models = tmp_path / "models"
     models.mkdir()
-    for name in ("PdHover", "FailsAtOne", "AbortsAtOne"):
+    for name in ("PdHover", "FailsAtOne", "AbortsAtOne", "HangsAtOne"):
         shutil.copy(user_fmus[name], models)
     work = tmp_path / "sweeps"
     work.mkdir()  # the FMU paths are relative to the sweep file's folder
@@ -270,13 +266,15 @@ def test_sweep_with_controllers_by_path_and_bad_ones_isolated(dist, user_fmus, t
     assert len(clean) == 20 and all(r["status"] == "ok" for r in clean), clean
     assert {r["controller"] for r in clean} == {"Pid", "PdHover"}
     # Two values, both in the clean sweep (linspace(0.1, 0.5, 10) holds 0.1 and 0.5).
-    controllers = ["Pid", "../models/PdHover.fmu", "../models/FailsAtOne.fmu", "../models/AbortsAtOne.fmu"]
-    mixed = _sweep(work, controllers, 2, "--dist", str(dist), "--retries", "0")
-    by = {c: [r for r in mixed if r["controller"] == c] for c in ("Pid", "PdHover", "FailsAtOne", "AbortsAtOne")}
+    bad = ("FailsAtOne", "AbortsAtOne", "HangsAtOne")
+    controllers = ["Pid", "../models/PdHover.fmu", *(f"../models/{b}.fmu" for b in bad)]
+    mixed = _sweep(work, controllers, 2, "--dist", str(dist), "--retries", "0", "--case-time-limit", "8")
+    by = {c: [r for r in mixed if r["controller"] == c] for c in ("Pid", "PdHover", *bad)}
     assert all(len(rows) == 2 for rows in by.values()), mixed
     assert all(r["status"] == "ok" for c in ("Pid", "PdHover") for r in by[c])
     assert all(r["status"] == "error" and "rotor 3 saturated at t = 1 s" in r["error"] for r in by["FailsAtOne"])
-    assert all(r["status"] == "error" and "KilledWorker" in r["error"] for r in by["AbortsAtOne"])
+    for b in ("AbortsAtOne", "HangsAtOne"):  # a crash, and a hang ended by the time limit
+        assert all(r["status"] == "error" and "KilledWorker" in r["error"] for r in by[b]), by[b]
     for label in ("Pid", "PdHover"):
         ours, reference_rows = _metric_bits(mixed, label), _metric_bits(clean, label)
         assert ours and all(reference_rows[k] == v for k, v in ours.items()), label

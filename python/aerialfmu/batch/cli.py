@@ -27,7 +27,7 @@ from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.scenario import PLANT, PLANT_INTERFACES
 from aerialfmu.errors import ConfigError, run_command
 
-from . import cluster
+from . import cluster, runner
 from . import results as results_mod
 from . import sweep as sweep_mod
 
@@ -124,6 +124,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--retries", type=int, default=2, help="dask retries per task (default 2)")
     r.add_argument(
+        "--case-time-limit",
+        type=float,
+        default=runner.CASE_TIME_LIMIT,
+        metavar="S",
+        help="on Dask, a case running longer than S seconds (a hung FMU) ends its worker and, after "
+        f"one rerun, is a failed row (default {runner.CASE_TIME_LIMIT:g}; 0: no limit)",
+    )
+    r.add_argument(
         "--metric",
         default=None,
         help="metric of the summary plot and table ({T} = stop time; default y.rms@10-{T}, "
@@ -211,6 +219,7 @@ def _cmd_run(args) -> int:
         progress=args.progress,
         retry_errors=args.retry_errors,
         retries=args.retries,
+        case_time_limit=args.case_time_limit or None,
         plot_metric=args.metric,
         connect_timeout=args.connect_timeout,
         tls=cluster.tls_of(args),

@@ -292,7 +292,12 @@ def run_tasks(
             try:
                 on_result(f.result())
             except Exception as e:  # noqa: BLE001 - KilledWorker, lost data, ...: failures are data
-                on_failure(t, f"task failed on the cluster: {type(e).__name__}: {e}")
+                why = (
+                    " (the case ended its worker process twice: an FMU crashed it, or the case ran over its time limit)"
+                    if type(e).__name__ == "KilledWorker"
+                    else ""
+                )
+                on_failure(t, f"task failed on the cluster: {type(e).__name__}: {e}{why}")
             f.release()
     finally:
         # An embedded cluster's scheduler runs in this process: a client that leaves mid-event

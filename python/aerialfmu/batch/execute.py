@@ -126,12 +126,14 @@ def run_sweep(
     connect_timeout: float = 10.0,
     plot: bool = True,
     tls: cluster.Tls | None = None,
+    case_time_limit: float | None = runner.CASE_TIME_LIMIT,
 ) -> Outcome:
     """Runs the pending cases of `sweep` into `out`/results.csv (see the module doc).
 
     plot_metric: the summary plot's metric ('{T}' = the stop time; default
     results.default_metric). traces: a folder for each case's trace, every `trace_every`-th
-    step (and the last), as `trace_format` (parquet or csv)."""
+    step (and the last), as `trace_format` (parquet or csv). case_time_limit: seconds a case may
+    run on a Dask worker before its worker is ended (runner.time_limit; None: no limit)."""
     if trace_format not in TRACE_FORMATS:
         raise ConfigError(f"trace format must be one of {', '.join(TRACE_FORMATS)}, got {trace_format!r}")
     if trace_every < 1:
@@ -210,6 +212,7 @@ def run_sweep(
             "controller": c.controller,
             "plant_interface": sweep.plant_interface,
             "me_tolerance": sweep.me_tolerance,
+            "time_limit": case_time_limit,
         }
         for c in pending
     ]

@@ -18,8 +18,11 @@ sees exactly the communication points of a cold one, which keeps warm == cold bi
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
+import sys
+import threading
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -307,6 +310,44 @@ def flat_metrics(result: Result) -> dict[str, float]:
     return out
 
 
+#: Default limit on one case's wall time on a Dask worker (s): far above any shipped loop's.
+CASE_TIME_LIMIT = 600.0
+
+
+def on_dask_worker() -> bool:
+    try:
+        from distributed import get_worker
+
+        get_worker()
+    except Exception:  # noqa: BLE001 - not in a dask worker
+        return False
+    return True
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float | None):
+    """On a Dask worker, ends the worker's process when the case inside runs longer than
+    `seconds`: a hung FMU cannot be interrupted inside its doStep, so the process goes, and the
+    scheduler reruns the case once on a fresh worker and then reports it failed (KilledWorker;
+    cluster.WORKER_CONFIG's allowed-failures), as for a crash. In-process (serial) no limit."""
+    if not seconds or not on_dask_worker():
+        yield
+        return
+
+    def expire() -> None:
+        print(f"aerialfmu: a case ran over its time limit of {seconds:g} s: ending this worker", file=sys.stderr)
+        sys.stderr.flush()
+        os._exit(70)
+
+    timer = threading.Timer(seconds, expire)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+
+
 def worker_name() -> str:
     try:
         from distributed import get_worker
@@ -322,7 +363,7 @@ def run_case(task: dict) -> dict:
     task: {id, index, values: {role: {NAME: checked value}}, stop_time, step, plant_sha, ctrl_sha,
     sensors_sha (optional: plant -> Sensors -> controller), warm: key or None, trace_every: k
     (return every k-th row and the last) or None, plant_interface: "cs" (default) or "me",
-    me_tolerance (optional)}"""
+    me_tolerance (optional), time_limit: s on a Dask worker (optional, see time_limit)}"""
     t_start = time.perf_counter()
     row = {
         "case_id": task["id"],
@@ -339,13 +380,14 @@ def run_case(task: dict) -> dict:
         shas = (task["plant_sha"], task["ctrl_sha"], task.get("sensors_sha"))
         s = session(*shas, plant_interface=task.get("plant_interface", "cs"), me_tolerance=task.get("me_tolerance"))
         try:
-            if task.get("warm"):
-                ws = _WARM.get(task["warm"])
-                if ws is None:
-                    raise CosimError(f"warm-start state {task['warm']} is not installed in this process")
-                result = s.warm(ws, values, task["stop_time"], task["step"])
-            else:
-                result = s.cold(values, task["stop_time"], task["step"])
+            with time_limit(task.get("time_limit")):
+                if task.get("warm"):
+                    ws = _WARM.get(task["warm"])
+                    if ws is None:
+                        raise CosimError(f"warm-start state {task['warm']} is not installed in this process")
+                    result = s.warm(ws, values, task["stop_time"], task["step"])
+                else:
+                    result = s.cold(values, task["stop_time"], task["step"])
         except Exception:
             drop_session(s)  # instances may be in Error: start afresh
             raise
@@ -353,8 +395,7 @@ def run_case(task: dict) -> dict:
             raise CosimError("diverged: non-finite values in the recorded outputs")
         row.update(flat_metrics(result))
         if task.get("trace_every"):
-            # thinned here (less to send back), with the scenario's reference as columns
-            trace = scenario.with_reference(result).thinned(task["trace_every"])
+            trace = result.thinned(task["trace_every"])  # thinned here: less to send back
     except (CosimError, ConfigError) as e:
         row["status"], row["error"] = "error", str(e)
     except Exception as e:  # noqa: BLE001 - failures are data

@@ -347,7 +347,7 @@ def _simulate(args, record_every: int, record=None) -> dict[str, Result]:
         r = sim.run(stop, step, record_every=record_every, progress=bar, instance_prefix=f"{c}.")
         bar.done()
         r.info["controller"] = c
-        results[c] = scenario.with_reference(r, settings.reference)
+        results[c] = r
         print(
             f"cosim: {c}: {r.info['n_steps']} steps of {step:g} s in {r.info['wall_time_loop_s']:.2f} s "
             f"(+{r.info['wall_time_init_s']:.3f} s set-up), {settings.algorithm}"
@@ -399,7 +399,7 @@ def _write_reports(
     }
     (out / "metrics.json").write_text(json.dumps(doc, indent=2, default=str) + "\n", encoding="utf-8")
     if figure:
-        report.figure3(results, out / "figure3.png")
+        report.figure3(results, out / "figure3.png", reference=reference)
     return table
 
 
@@ -489,7 +489,9 @@ def cmd_reference(args) -> int:
     every = round(scenario.REFERENCE_EVERY / step)
     if every < 1 or abs(every * step - scenario.REFERENCE_EVERY) > 1e-12:
         raise ConfigError(f"the reference grid ({scenario.REFERENCE_EVERY} s) must be a multiple of the step ({step})")
-    record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS]
+    record = [f"plant.{n}" for n in scenario.PLANT_OUTPUTS] + [
+        f"controller.{n}" for n in scenario.CONTROLLER_COMMANDS + scenario.CONTROLLER_REFERENCE
+    ]
     results = _simulate(args, every, record)
     for c, r in results.items():
         r.write_csv(args.out / f"{c}.csv")

@@ -27,7 +27,7 @@ import numpy as np
 from aerialfmu.errors import ConfigError
 
 from . import controllers
-from .reference import PAPER, TakeoffReference
+from .reference import PAPER, Reference
 
 AXES = ("x", "y", "z", "phi", "theta", "psi")
 UNITS = {"x": "m", "y": "m", "z": "m", "phi": "rad", "theta": "rad", "psi": "rad"}
@@ -62,7 +62,7 @@ def columns(windows: Sequence[str], kinds: Sequence[str] = KINDS) -> list[str]:
     return [column(axis, kind, w) for w in windows for axis in AXES for kind in kinds]
 
 
-def errors(result, reference: TakeoffReference = PAPER) -> dict[str, np.ndarray]:
+def errors(result, reference: Reference = PAPER) -> dict[str, np.ndarray]:
     """{axis: e(t)} from a Result (or anything indexable by column name: time, x, y, z, phi,
     theta, psi), against `reference` (default the paper's scenario)."""
     refs = reference.columns(result)
@@ -89,7 +89,7 @@ def summarize(t: np.ndarray, e: np.ndarray) -> dict[str, float]:
 
 
 def compute(
-    result, windows: Sequence[tuple[float, float]] | None = None, reference: TakeoffReference = PAPER
+    result, windows: Sequence[tuple[float, float]] | None = None, reference: Reference = PAPER
 ) -> dict[str, dict[str, dict[str, float]]]:
     """{window label: {axis: {max, rms, l2, t_max}}} for one run, against `reference`.
 
@@ -106,7 +106,7 @@ def compute(
     return out
 
 
-def compute_all(results: Mapping[str, object], windows=None, reference: TakeoffReference = PAPER) -> dict[str, dict]:
+def compute_all(results: Mapping[str, object], windows=None, reference: Reference = PAPER) -> dict[str, dict]:
     """{controller: compute(result)} for several runs."""
     return {name: compute(r, windows, reference) for name, r in results.items()}
 

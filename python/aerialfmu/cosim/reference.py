@@ -123,5 +123,20 @@ class TakeoffReference:
         return self.sample(time, p0, yaw0)
 
 
+class RecordedReference:
+    """The reference a run recorded itself (its x_r, y_r, z_r, psi_r columns, e.g. what a
+    controller published): for a comparison against that, or for synthetic signals."""
+
+    def columns(self, result) -> dict[str, np.ndarray]:
+        try:
+            return {n: np.asarray(result[n], dtype=float) for n in COLUMNS}
+        except KeyError as e:
+            raise ConfigError(f"the run has no reference column {e} (x_r, y_r, z_r, psi_r)") from None
+
+
 #: The paper's scenario.
 PAPER = TakeoffReference()
+#: The run's own reference columns.
+RECORDED = RecordedReference()
+#: What the metrics take a reference from.
+Reference = TakeoffReference | RecordedReference

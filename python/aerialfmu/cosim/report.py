@@ -23,7 +23,7 @@ from aerialfmu.errors import CosimError
 
 from . import controllers as registry
 from .metrics import AXES, REFERENCE_OF, errors, ordering
-from .reference import PAPER
+from .reference import PAPER, Reference
 
 DEFAULT_PAPER = Path(__file__).resolve().parent / "paper_table3.md"  # the table as printed, committed
 
@@ -169,6 +169,7 @@ def figure3(
     path: str | os.PathLike,
     t_zoom: float = 10.0,
     title: str = "Figure 3: closed-loop co-simulation (FMUs through FMPy)",
+    reference: Reference = PAPER,
 ) -> None:
     """PNG: rows 1-2 x, y, z, φ, θ, ψ vs time (each controller + the reference, black dashed;
     φ and θ against 0); rows 3-4 the error magnitudes over t >= t_zoom (the arm-motion
@@ -185,7 +186,7 @@ def figure3(
     names = list(results)
     colors = registry.colors(names)
     ref = results[names[0]]
-    ref_columns = PAPER.columns(ref)
+    ref_columns = reference.columns(ref)
     for i, axis in enumerate(AXES):
         ax = axs[i // 3][i % 3]
         for n in names:
@@ -207,7 +208,7 @@ def figure3(
             r = results[n]
             t = np.asarray(r["time"])
             sel = t >= t_zoom
-            e = np.abs(errors(r)[axis][sel]) * 1e3
+            e = np.abs(errors(r, reference)[axis][sel]) * 1e3
             ax.semilogy(t[sel], np.maximum(e, 1e-9), color=colors[n], lw=0.8, label=registry.label(n))
         u = "mm" if axis in ("x", "y", "z") else "mrad"
         ax.set_title(f"|e_{AXIS_LABEL[axis]}|, t ≥ {t_zoom:g} s (arm motion), log scale")
@@ -216,7 +217,11 @@ def figure3(
         ax.grid(True, which="both", alpha=0.3)
         lo = min(
             max(
-                float(np.percentile(np.abs(errors(results[n])[axis][np.asarray(results[n]["time"]) >= t_zoom]), 5))
+                float(
+                    np.percentile(
+                        np.abs(errors(results[n], reference)[axis][np.asarray(results[n]["time"]) >= t_zoom]), 5
+                    )
+                )
                 * 1e3,
                 1e-9,
             )

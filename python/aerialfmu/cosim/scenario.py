@@ -32,8 +32,6 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
 from aerialfmu.errors import ConfigError, read_toml, unknown_name_message
 from aerialfmu.fmu import is_real, load_fmu
 
@@ -42,7 +40,6 @@ from .master import CoSimulation
 from .plan import ALGORITHMS
 from .reference import COLUMNS as REFERENCE_NAMES
 from .reference import PAPER, TakeoffReference
-from .reference import UNITS as REFERENCE_UNITS
 from .result import Result
 from .sensors import SENSORS, SENSORS_ORDER, sensors_connections
 from .values import Connection, check_settable, coerce_value
@@ -82,7 +79,7 @@ PLANT_OUTPUTS = [
     "r_oc_z",
 ]
 CONTROLLER_COMMANDS = ["F", "tau_x", "tau_y", "tau_z"]
-#: The scenario's reference (cosim.reference), appended to every run's columns.
+#: The reference the shipped controllers publish (their copy of cosim.reference's).
 CONTROLLER_REFERENCE = list(REFERENCE_NAMES)
 #: The columns of the committed reference CSVs (tests/reference/<controller>.csv).
 REFERENCE_COLUMNS = PLANT_OUTPUTS + CONTROLLER_COMMANDS + CONTROLLER_REFERENCE
@@ -419,7 +416,7 @@ def build(
         record = [f"plant.{n}" for n in PLANT_OUTPUTS] + [
             f"controller.{v.name}"
             for v in load_fmu(paths[controller]).model_description.modelVariables
-            if v.causality == "output" and is_real(v) and v.name not in REFERENCE_NAMES
+            if v.causality == "output" and is_real(v)
         ]
     names = None
     if extra_record:
@@ -508,17 +505,6 @@ def check_contract(label: str, sim: CoSimulation) -> None:
         )
 
 
-def with_reference(result: Result, reference: TakeoffReference = PAPER) -> Result:
-    """`result` with the scenario's reference appended as columns x_r, y_r, z_r, psi_r (a column
-    of that name already there is replaced)."""
-    cols = reference.columns(result)
-    keep = [i for i, n in enumerate(result.names) if n not in cols]
-    names = [result.names[i] for i in keep] + list(cols)
-    units = [result.units[i] for i in keep] + [REFERENCE_UNITS[n] for n in cols]
-    data = np.column_stack([result.data[:, keep], *cols.values()])
-    return Result(names, units, data, dict(result.info))
-
-
 def run(
     controller: str,
     dist: str | os.PathLike = "dist",
@@ -536,7 +522,8 @@ def run(
     name or an FMU path (cosim.controllers); `dist`: the folder of the shipped FMUs (dist/fmi3
     for FMI 3.0); `plant_dist`: the plant's, when not `dist` (a mixed pair); `sensors`: with
     `<dist>/Sensors.fmu` between plant and controller (its start values: ``settings`` target
-    "sensors"); `extra_record`: see build. The result carries the scenario's reference."""
+    "sensors"); `extra_record`: see build. Its metrics: cosim.metrics.compute(result,
+    reference=settings.reference)."""
     settings = settings or Settings()
     paths = fmu_paths(dist, [controller], plant_dist, sensors=sensors)
     key = next(k for k in paths if k not in (PLANT, SENSORS))
@@ -556,4 +543,4 @@ def run(
     )
     result = sim.run(stop_time, step, record_every=record_every, progress=progress, instance_prefix=f"{key}.")
     result.info["controller"] = key
-    return with_reference(result, settings.reference)
+    return result

@@ -29,7 +29,7 @@ import sys
 from dataclasses import asdict
 from pathlib import Path
 
-from aerialfmu.batch import cluster
+from aerialfmu.batch import cluster, runner
 from aerialfmu.cosim import controllers as registry
 from aerialfmu.cosim.cli import positive_float, positive_int
 from aerialfmu.cosim.scenario import CONTROLLERS, PLANT, STOP_TIME
@@ -144,6 +144,14 @@ def _parser() -> argparse.ArgumentParser:
     cluster.add_where_arguments(r)
     r.add_argument("--workers", type=positive_int, default=None, help="LocalCluster size (default: the cores)")
     r.add_argument("--connect-timeout", type=positive_float, default=10.0, help="s (default 10)")
+    r.add_argument(
+        "--case-time-limit",
+        type=float,
+        default=runner.CASE_TIME_LIMIT,
+        metavar="S",
+        help="on Dask, a case running longer than S seconds (a hung FMU) ends its worker and, after "
+        f"one rerun, is a failed row (default {runner.CASE_TIME_LIMIT:g}; 0: no limit)",
+    )
     cluster.add_tls_arguments(r)
     rp = r.add_mutually_exclusive_group()
     rp.add_argument("--report", help="report directory (default OUT/report)")
@@ -182,6 +190,7 @@ def _cmd_run(args, argv) -> int:
         connect_timeout=args.connect_timeout,
         tls=cluster.tls_of(args),
         controller_files={c.key: c.path for c in chosen_controllers(args) if c.shipped is None},
+        case_time_limit=args.case_time_limit or None,
     )
     failed = sum(r["status"] == "error" for r in rows)
     print(f"study: {len(rows)} runs ({failed} errors) in {wall:.1f} s, engine {engine}: {path}")

@@ -30,7 +30,7 @@ from __future__ import annotations
 import sys
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
@@ -154,7 +154,8 @@ def verdict(m: dict[str, dict[str, float]]) -> str:
 def run_case(task: dict) -> dict:
     """One case (never raises for a failing simulation: the row carries status and error).
 
-    task: {case: Case, shas: {modelIdentifier: sha256}, engine, stop_time, window_start}"""
+    task: {case: Case, shas: {label: sha256}, engine, stop_time, window_start, time_limit (s on
+    a Dask worker, optional: batch.runner.time_limit)}"""
     t0 = time.perf_counter()
     case: Case = task["case"]
     window = metrics.window_label(task["window_start"], task["stop_time"])
@@ -172,7 +173,8 @@ def run_case(task: dict) -> dict:
     try:
         engine = engine_for("fmpy" if case.plant_interface == "me" else task["engine"])
         row["engine"] = engine.name
-        columns = engine.run(case, task["shas"], task["stop_time"])
+        with runner.time_limit(task.get("time_limit")):
+            columns = engine.run(case, task["shas"], task["stop_time"])
         if not all(np.all(np.isfinite(columns[n])) for n in ["time", *metrics.AXES]):
             raise CosimError("non-finite values in the recorded outputs")
         m = metrics.compute(columns, [(task["window_start"], task["stop_time"])])[window]
@@ -193,10 +195,12 @@ def run_case(task: dict) -> dict:
 # ---------------------------------------------------------------------------------------
 
 
-def fmu_assets(dist: Path, controllers: Mapping[str, Path]) -> tuple[dict[str, str], dict[str, bytes]]:
+def fmu_assets(dist: Path, controllers: Mapping[str, Path] | Sequence[str]) -> tuple[dict[str, str], dict[str, bytes]]:
     """({key: sha256}, {sha256: bytes}) of the plant, the Sensors FMU (in `dist`) and the
-    controllers ({label: FMU})."""
+    controllers: {label: FMU}, or names of FMUs in `dist`."""
     shas, assets = {}, {}
+    if not isinstance(controllers, Mapping):
+        controllers = {c: dist / f"{c}.fmu" for c in controllers}
     files = {PLANT: dist / f"{PLANT}.fmu", SENSORS: dist / f"{SENSORS}.fmu", **controllers}
     for m, path in files.items():
         if not path.is_file():
@@ -221,6 +225,7 @@ def run_study(
     progress: bool = True,
     tls: cluster.Tls | None = None,
     controller_files: Mapping[str, Path] | None = None,
+    case_time_limit: float | None = runner.CASE_TIME_LIMIT,
 ) -> tuple[Path, list[dict], float]:
     """Runs `cases` and writes `out`/results.csv (rows sorted by family, index, controller, so
     the file does not depend on the order of completion). Returns (path, rows, wall time).
@@ -239,7 +244,15 @@ def run_study(
     shas, assets = fmu_assets(Path(dist), controllers)
     runner.install_assets(assets, {}, Path(tempfile.mkdtemp(prefix="study-client-")))
     tasks = [
-        {"case": c, "shas": shas, "engine": engine, "stop_time": stop_time, "window_start": window_start} for c in cases
+        {
+            "case": c,
+            "shas": shas,
+            "engine": engine,
+            "stop_time": stop_time,
+            "window_start": window_start,
+            "time_limit": case_time_limit,
+        }
+        for c in cases
     ]
     rows: list[dict] = []
     report_every = max(1, len(tasks) // 10)
