@@ -46,8 +46,9 @@ Options:
   --target-dir DIR    Cargo target directory (default: CARGO_TARGET_DIR, or what cargo metadata says);
                       foreign platforms build into DIR/cross/<rust target>/
   --platforms LIST    all (default), host, or a comma-separated list of linux64, win64,
-                      aarch64-linux (FMI 3.0 only: FMI 2.0 has no folder for it); the
-                      FMU_PACK_PLATFORMS variable sets the default
+                      aarch64-linux (FMI 3.0 only: FMI 2.0 has no folder for it),
+                      x86_64-darwin, aarch64-darwin (FMI 2.0: one universal darwin64 file);
+                      the FMU_PACK_PLATFORMS variable sets the default. On a Mac: host only
   -h, --help          Print this help";
 
 const DESCRIPTIONS_USAGE: &str = "\
@@ -91,7 +92,8 @@ Usage: fmu-pack cargo --platform NAME -- CARGO_ARGS...
 Example: fmu-pack cargo --platform win64 -- test --release -p fmu-plant --test conformance
 
 Options:
-  --platform NAME   win64 or aarch64-linux
+  --platform NAME   win64, aarch64-linux, or x86_64-darwin, aarch64-darwin (build only: nothing
+                    runs Mach-O here)
   -h, --help        Print this help";
 
 /// Why a command stopped.
@@ -283,8 +285,9 @@ fn build(mut args: Args) -> CommandResult {
     }
     registry::check()?;
     let selected = registry::select(&names).map_err(|e| Failure::Usage(e, CMD))?;
-    let platforms = platforms::parse(selection.as_deref().unwrap_or("all")).map_err(|e| Failure::Usage(e, CMD))?;
-    platforms::check_host()?;
+    let host = platforms::check_host()?;
+    let platforms =
+        platforms::parse(selection.as_deref().unwrap_or("all"), host).map_err(|e| Failure::Usage(e, CMD))?;
     let root = workspace::root()?;
 
     // Describe first: a broken variable table fails before a long build.
@@ -305,7 +308,11 @@ fn build(mut args: Args) -> CommandResult {
     };
     let profile = if debug { "debug" } else { "release" };
     if !no_cargo {
-        workspace::cargo_build(&root, &packages, !debug, Some(&target_dir))?;
+        if host.is_darwin() {
+            workspace::darwin_host_build(&root, &packages, host, !debug, &target_dir)?;
+        } else {
+            workspace::cargo_build(&root, &packages, !debug, Some(&target_dir))?;
+        }
     }
     for platform in platforms.iter().filter(|p| !p.is_host()) {
         if !no_cargo {
@@ -323,8 +330,9 @@ fn build(mut args: Args) -> CommandResult {
     let out = out.unwrap_or_else(|| root.join("dist"));
 
     for (entry, description, text, text3) in fmus {
-        let mut fmi2_binaries = Vec::new();
+        let mut fmi2_binaries: Vec<archive::Binary> = Vec::new();
         let mut fmi3_binaries = Vec::new();
+        let mut darwin64 = Vec::new();
         for platform in &platforms {
             let library_path = library_dir(platform).join(platform.library_file_name(entry.library.package));
             let library = fs::read(&library_path).map_err(|e| {
@@ -338,10 +346,28 @@ fn build(mut args: Args) -> CommandResult {
                 )
             })?;
             let file_name = platform.binary_name(entry.model_identifier());
-            if let Some(folder) = platform.fmi2_folder {
-                fmi2_binaries.push(archive::Binary { folder, file_name: file_name.clone(), contents: library.clone() });
+            match platform.fmi2_folder {
+                Some(platforms::DARWIN64) => darwin64.push(library.clone()),
+                Some(folder) => fmi2_binaries.push(archive::Binary {
+                    folder,
+                    file_name: file_name.clone(),
+                    contents: library.clone(),
+                }),
+                None => {}
             }
             fmi3_binaries.push(archive::Binary { folder: platform.fmi3_folder, file_name, contents: library });
+        }
+        // FMI 2.0's darwin64: one file for both kinds of Mac (a thin one when a Mac builds its own).
+        if !darwin64.is_empty() {
+            let contents = if darwin64.len() == 1 {
+                darwin64.remove(0)
+            } else {
+                let thin: Vec<&[u8]> = darwin64.iter().map(Vec::as_slice).collect();
+                platforms::universal(&thin)
+                    .map_err(|e| format!("the universal library of FMU '{}': {e}", entry.model_identifier()))?
+            };
+            let file_name = platforms::X86_64_DARWIN.binary_name(entry.model_identifier());
+            fmi2_binaries.push(archive::Binary { folder: platforms::DARWIN64, file_name, contents });
         }
         let id = entry.model_identifier();
         for (version, dir, text, binaries) in [
@@ -371,11 +397,12 @@ fn cross_cargo(mut args: Args) -> CommandResult {
         }
     }
     let name = platform.ok_or_else(|| Failure::Usage("--platform NAME is required".into(), CMD))?;
-    let platform = platforms::ALL
-        .iter()
-        .copied()
-        .find(|p| p.name == name && !p.is_host())
-        .ok_or_else(|| Failure::Usage(format!("'{name}' is not a foreign platform (win64, aarch64-linux)"), CMD))?;
+    let platform = platforms::ALL.iter().copied().find(|p| p.name == name && !p.is_host()).ok_or_else(|| {
+        Failure::Usage(
+            format!("'{name}' is not a foreign platform (win64, aarch64-linux, x86_64-darwin, aarch64-darwin)"),
+            CMD,
+        )
+    })?;
     if cargo_args.is_empty() {
         return Err(Failure::Usage("no cargo arguments after --".into(), CMD));
     }
@@ -385,6 +412,9 @@ fn cross_cargo(mut args: Args) -> CommandResult {
     let subcommand = cargo_args.remove(0);
     let mut runner = platforms::cargo_command(&toolchain, platform, &target_dir, &subcommand);
     runner.args(&cargo_args).current_dir(&root);
+    if platform.is_darwin() {
+        runner.envs(platforms::darwin_cross_environment(platform, &workspace::macos_sdk(&root, &target_dir)?));
+    }
     runner.envs(platforms::test_environment(platform, &root));
     eprintln!("running {runner:?}");
     let status = runner.status().map_err(|e| format!("running cargo for {}: {e}", platform.name))?;

@@ -5,18 +5,25 @@
 //! | `linux64`       | `x86_64-unknown-linux-gnu`   | `linux64`      | `x86_64-linux`   |
 //! | `win64`         | `x86_64-pc-windows-gnu`      | `win64`        | `x86_64-windows` |
 //! | `aarch64-linux` | `aarch64-unknown-linux-gnu`  | none           | `aarch64-linux`  |
+//! | `x86_64-darwin` | `x86_64-apple-darwin`        | `darwin64` (1) | `x86_64-darwin`  |
+//! | `aarch64-darwin`| `aarch64-apple-darwin`       | `darwin64` (1) | `aarch64-darwin` |
 //!
 //! FMI 2.0 has no standard folder for aarch64 Linux (FMPy maps it to `linux64`, which already
-//! holds the x86-64 binary), so the FMI 2.0 FMUs carry x86-64 binaries only.
+//! holds the x86-64 binary), so the FMI 2.0 FMUs carry x86-64 Linux binaries only.
+//! (1) FMI 2.0's one macOS folder, `darwin64`, is what FMPy loads on both kinds of Mac, so it
+//! holds one universal file of both architectures ([`universal`]).
 //!
-//! The host (x86-64 Linux) binary is built by the `cargo` that runs the packager. A foreign
-//! target is built by the first toolchain that has its standard library:
+//! The host binary (x86-64 Linux; on a Mac, that Mac's) is built by the `cargo` that runs the
+//! packager. A foreign target is built by the first toolchain that has its standard library:
 //! 1. the same toolchain, when it has the target installed (`rustup target add TARGET`);
 //! 2. Debian's `rustc-web`/`cargo-web` (`/usr/bin/rustc`, `/usr/bin/cargo`) with its standard
 //!    library built from the source in `rust-web-src` (`-Zbuild-std`), where rustup cannot
 //!    download targets.
 //!
-//! The linker of each foreign target (a cross gcc) is named in `.cargo/config.toml`.
+//! The linker of the Linux and Windows targets (a cross gcc) is named in `.cargo/config.toml`.
+//! The macOS targets are linked on Linux by LLVM's Mach-O linker (`ld64.lld-22`, Debian's
+//! `lld-22`) against a stub of libSystem (`scripts/macos_sdk.py`); those settings are passed
+//! as environment variables ([`cargo_command`]), so that a Mac builds natively with its own.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -73,31 +80,74 @@ pub const AARCH64_LINUX: Platform = Platform {
     linker_package: Some("gcc-aarch64-linux-gnu"),
 };
 
-/// Every platform, the host first.
-pub const ALL: [&Platform; 3] = [&LINUX64, &WIN64, &AARCH64_LINUX];
+pub const X86_64_DARWIN: Platform = Platform {
+    name: "x86_64-darwin",
+    rust_target: "x86_64-apple-darwin",
+    fmi2_folder: Some(DARWIN64),
+    fmi3_folder: "x86_64-darwin",
+    library_prefix: "lib",
+    library_suffix: ".dylib",
+    linker: Some(MACHO_LINKER),
+    linker_package: Some("lld-22"),
+};
+
+pub const AARCH64_DARWIN: Platform = Platform {
+    name: "aarch64-darwin",
+    rust_target: "aarch64-apple-darwin",
+    fmi2_folder: Some(DARWIN64),
+    fmi3_folder: "aarch64-darwin",
+    library_prefix: "lib",
+    library_suffix: ".dylib",
+    linker: Some(MACHO_LINKER),
+    linker_package: Some("lld-22"),
+};
+
+/// FMI 2.0's macOS folder: one universal file for both architectures.
+pub const DARWIN64: &str = "darwin64";
+/// LLVM's Mach-O linker, for the macOS targets built on Linux.
+const MACHO_LINKER: &str = "ld64.lld-22";
+/// The oldest macOS the binaries run on (`minos`; arm64 Macs start at 11.0).
+pub const MACOS_DEPLOYMENT_TARGET: &str = "11.0";
+
+/// Every platform, the Linux host first.
+pub const ALL: [&Platform; 5] = [&LINUX64, &WIN64, &AARCH64_LINUX, &X86_64_DARWIN, &AARCH64_DARWIN];
 
 /// The environment variable that restricts a build, as `--platforms` does.
 pub const PLATFORMS_VARIABLE: &str = "FMU_PACK_PLATFORMS";
 
-/// The packager describes the FMUs and builds the linux64 binary on the machine it runs on,
-/// so that machine must be x86-64 Linux; anywhere else its "host" binary would land in the
-/// wrong folder.
-pub fn check_host() -> Result<(), String> {
-    if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
-        Ok(())
-    } else {
-        Err(format!(
-            "fmu-pack build runs on x86-64 Linux (its own build is the linux64 binary); this is {}-{}",
-            std::env::consts::ARCH,
-            std::env::consts::OS
-        ))
+/// The platform of the machine that runs the packager, whose binary its own `cargo` builds:
+/// x86-64 Linux (every platform), or a Mac (its own platform only, `--platforms host`).
+pub fn host() -> Option<&'static Platform> {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") => Some(&LINUX64),
+        ("macos", "x86_64") => Some(&X86_64_DARWIN),
+        ("macos", "aarch64") => Some(&AARCH64_DARWIN),
+        _ => None,
     }
 }
 
+/// The packager describes the FMUs and builds the host binary on the machine it runs on, so
+/// that machine must be one of [`host`]'s; anywhere else its binary would land in the wrong
+/// folder.
+pub fn check_host() -> Result<&'static Platform, String> {
+    host().ok_or_else(|| {
+        format!(
+            "fmu-pack build runs on x86-64 Linux, or on a Mac with --platforms host; this is {}-{}",
+            std::env::consts::ARCH,
+            std::env::consts::OS
+        )
+    })
+}
+
 impl Platform {
-    /// The platform of the machine that runs the packager (checked by [`check_host`]).
+    /// The platform of the machine that runs the packager.
     pub fn is_host(&self) -> bool {
-        self == &LINUX64
+        host() == Some(self)
+    }
+
+    /// A macOS platform (a Mach-O library).
+    pub fn is_darwin(&self) -> bool {
+        self.rust_target.ends_with("-apple-darwin")
     }
 
     /// File name of the shared library of the cdylib package `package`.
@@ -111,11 +161,16 @@ impl Platform {
     }
 }
 
-/// The platforms named by `selection`: `all`, `host`, or a comma-separated list of names.
-pub fn parse(selection: &str) -> Result<Vec<&'static Platform>, String> {
+/// The platforms named by `selection` on the machine `host`: `all`, `host`, or a
+/// comma-separated list of names. Only x86-64 Linux cross-builds; a Mac builds its own.
+pub fn parse(selection: &str, host: &'static Platform) -> Result<Vec<&'static Platform>, String> {
     match selection.trim() {
+        "host" => Ok(vec![host]),
+        _ if host != &LINUX64 => Err(format!(
+            "on {} fmu-pack builds the host platform only: --platforms host or {PLATFORMS_VARIABLE}=host",
+            host.name
+        )),
         "all" => Ok(ALL.to_vec()),
-        "host" => Ok(vec![&LINUX64]),
         list => {
             let mut chosen: Vec<&'static Platform> = Vec::new();
             for name in list.split(',').map(str::trim) {
@@ -134,6 +189,52 @@ pub fn parse(selection: &str) -> Result<Vec<&'static Platform>, String> {
             Ok(chosen)
         }
     }
+}
+
+/// A universal ("fat") Mach-O file of the thin `libraries` (x86-64 and arm64, as `lipo -create`
+/// writes it): a big-endian header, one entry per architecture, each file aligned as its
+/// segments are (4 KiB pages on x86-64, 16 KiB on arm64).
+pub fn universal(libraries: &[&[u8]]) -> Result<Vec<u8>, String> {
+    const FAT_MAGIC: u32 = 0xcafe_babe;
+    const MH_MAGIC_64: u32 = 0xfeed_facf;
+    let mut thin = Vec::new();
+    for library in libraries {
+        let word = |at: usize| library.get(at..at + 4).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        let (Some(MH_MAGIC_64), Some(cputype), Some(cpusubtype)) = (word(0), word(4), word(8)) else {
+            return Err("not a thin 64-bit Mach-O file".into());
+        };
+        let align = match cputype {
+            0x0100_0007 => 12, // CPU_TYPE_X86_64
+            0x0100_000c => 14, // CPU_TYPE_ARM64
+            other => return Err(format!("unexpected Mach-O CPU type {other:#x}")),
+        };
+        thin.push((cputype, cpusubtype, align, *library));
+    }
+    // lipo's order: by alignment, then CPU type (x86-64 first).
+    thin.sort_by_key(|&(cputype, _, align, _)| (align, cputype));
+    let header_size = 8 + 20 * thin.len();
+    let mut out = Vec::new();
+    out.extend(FAT_MAGIC.to_be_bytes());
+    out.extend(u32::try_from(thin.len()).map_err(|e| e.to_string())?.to_be_bytes());
+    let mut offset = header_size;
+    let mut placed = Vec::new();
+    for &(cputype, cpusubtype, align, library) in &thin {
+        offset = offset.next_multiple_of(1 << align);
+        for value in [cputype, cpusubtype, to_u32(offset)?, to_u32(library.len())?, align] {
+            out.extend(value.to_be_bytes());
+        }
+        placed.push((offset, library));
+        offset += library.len();
+    }
+    for (offset, library) in placed {
+        out.resize(offset, 0);
+        out.extend_from_slice(library);
+    }
+    Ok(out)
+}
+
+fn to_u32(value: usize) -> Result<u32, String> {
+    u32::try_from(value).map_err(|_| "a universal Mach-O file holds at most 4 GiB".to_string())
 }
 
 /// How a foreign target's binaries are built.
@@ -222,6 +323,34 @@ pub fn cargo_command(toolchain: &Toolchain, platform: &Platform, target_dir: &Pa
     command
 }
 
+/// What links a macOS library built on Linux: LLVM's Mach-O linker, the stub SDK at `sdk`
+/// (`scripts/macos_sdk.py`), macOS 11.0 as the oldest. As environment variables, not in
+/// `.cargo/config.toml`, so that a Mac's own builds keep Apple's linker. Changing them
+/// rebuilds the standard library (about 2 minutes).
+pub fn darwin_cross_environment(platform: &Platform, sdk: &Path) -> Vec<(String, String)> {
+    let key = platform.rust_target.to_uppercase().replace('-', "_");
+    vec![
+        (format!("CARGO_TARGET_{key}_LINKER"), MACHO_LINKER.to_string()),
+        (format!("CARGO_TARGET_{key}_RUSTFLAGS"), "-C linker-flavor=ld64.lld".to_string()),
+        ("SDKROOT".to_string(), sdk.display().to_string()),
+        ("MACOSX_DEPLOYMENT_TARGET".to_string(), MACOS_DEPLOYMENT_TARGET.to_string()),
+    ]
+}
+
+/// The rustc arguments that link the macOS library of `package`: its install name under
+/// `@rpath` (the linker's default is the absolute path of the build), and no debug map or
+/// local symbols (`-S -x`; the exported functions stay). On Linux they go to `ld64.lld`
+/// directly; on a Mac, through the C compiler (`-Wl,`).
+pub fn darwin_link_args(platform: &Platform, package: &str) -> Vec<String> {
+    let name = format!("@rpath/{}", platform.library_file_name(package));
+    let args = ["-install_name", name.as_str(), "-S", "-x"];
+    if platform.is_host() {
+        vec!["-C".into(), format!("link-arg=-Wl,{}", args.join(","))]
+    } else {
+        args.iter().flat_map(|arg| ["-C".to_string(), format!("link-arg={arg}")]).collect()
+    }
+}
+
 /// The environment a foreign platform's test binaries need: cargo's runner (Wine, qemu) when
 /// none is set, and the include folder of clang's own headers for bindgen (the official FMI
 /// headers are parsed for the mingw target too, and libclang finds `mm_malloc.h` only there).
@@ -269,11 +398,18 @@ mod tests {
 
     #[test]
     fn selections() {
-        assert_eq!(parse("all").unwrap(), ALL.to_vec());
-        assert_eq!(parse("host").unwrap(), vec![&LINUX64]);
-        assert_eq!(parse("win64, linux64,win64").unwrap(), vec![&LINUX64, &WIN64]);
-        assert!(parse("linux64,darwin64").unwrap_err().contains("unknown platform 'darwin64'"));
-        assert!(parse("win64").unwrap_err().contains("must include linux64"));
+        assert_eq!(parse("all", &LINUX64).unwrap(), ALL.to_vec());
+        assert_eq!(parse("host", &LINUX64).unwrap(), vec![&LINUX64]);
+        assert_eq!(parse("win64, linux64,win64", &LINUX64).unwrap(), vec![&LINUX64, &WIN64]);
+        assert_eq!(
+            parse("aarch64-darwin,linux64,x86_64-darwin", &LINUX64).unwrap(),
+            vec![&LINUX64, &X86_64_DARWIN, &AARCH64_DARWIN]
+        );
+        assert!(parse("linux64,darwin64", &LINUX64).unwrap_err().contains("unknown platform 'darwin64'"));
+        assert!(parse("win64", &LINUX64).unwrap_err().contains("must include linux64"));
+        // A Mac builds its own platform only, natively.
+        assert_eq!(parse("host", &AARCH64_DARWIN).unwrap(), vec![&AARCH64_DARWIN]);
+        assert!(parse("all", &AARCH64_DARWIN).unwrap_err().contains("host platform only"));
     }
 
     #[test]
@@ -281,15 +417,65 @@ mod tests {
         assert_eq!(LINUX64.library_file_name("fmu-plant"), "libfmu_plant.so");
         assert_eq!(WIN64.library_file_name("fmu-plant"), "fmu_plant.dll");
         assert_eq!(AARCH64_LINUX.library_file_name("fmu-plant"), "libfmu_plant.so");
+        assert_eq!(AARCH64_DARWIN.library_file_name("fmu-plant"), "libfmu_plant.dylib");
         assert_eq!(WIN64.binary_name("Pid"), "Pid.dll");
+        assert_eq!(X86_64_DARWIN.binary_name("Pid"), "Pid.dylib");
     }
 
     #[test]
-    fn fmi2_has_no_aarch64_folder() {
+    fn platform_folders() {
         assert_eq!(AARCH64_LINUX.fmi2_folder, None);
         let folders: Vec<_> = ALL.iter().filter_map(|p| p.fmi2_folder).collect();
-        assert_eq!(folders, ["linux64", "win64"]);
+        assert_eq!(folders, ["linux64", "win64", "darwin64", "darwin64"]);
         let folders: Vec<_> = ALL.iter().map(|p| p.fmi3_folder).collect();
-        assert_eq!(folders, ["x86_64-linux", "x86_64-windows", "aarch64-linux"]);
+        assert_eq!(folders, ["x86_64-linux", "x86_64-windows", "aarch64-linux", "x86_64-darwin", "aarch64-darwin"]);
+        let darwin: Vec<_> = ALL.iter().filter(|p| p.is_darwin()).map(|p| p.name).collect();
+        assert_eq!(darwin, ["x86_64-darwin", "aarch64-darwin"]);
+    }
+
+    #[test]
+    fn darwin_link_arguments_name_the_library_under_rpath() {
+        let args = darwin_link_args(&AARCH64_DARWIN, "fmu-plant");
+        assert_eq!(
+            args,
+            [
+                "-C",
+                "link-arg=-install_name",
+                "-C",
+                "link-arg=@rpath/libfmu_plant.dylib",
+                "-C",
+                "link-arg=-S",
+                "-C",
+                "link-arg=-x"
+            ]
+        );
+        let env = darwin_cross_environment(&X86_64_DARWIN, Path::new("/sdk"));
+        assert!(env.contains(&("CARGO_TARGET_X86_64_APPLE_DARWIN_LINKER".into(), "ld64.lld-22".into())));
+        assert!(env.contains(&("SDKROOT".into(), "/sdk".into())));
+        assert!(env.contains(&("MACOSX_DEPLOYMENT_TARGET".into(), "11.0".into())));
+    }
+
+    /// A thin 64-bit Mach-O header of `cputype` padded to `len` bytes.
+    fn thin(cputype: u32, len: usize) -> Vec<u8> {
+        let mut file = Vec::new();
+        for word in [0xfeed_facf_u32, cputype, 3] {
+            file.extend(word.to_le_bytes());
+        }
+        file.resize(len, 0xab);
+        file
+    }
+
+    #[test]
+    fn universal_file_layout() {
+        let (x86, arm) = (thin(0x0100_0007, 5000), thin(0x0100_000c, 300));
+        // Given arm64 first, x86-64 still comes first (lipo's order by alignment).
+        let fat = universal(&[&arm, &x86]).unwrap();
+        let be = |at: usize| u32::from_be_bytes(fat[at..at + 4].try_into().unwrap());
+        assert_eq!((be(0), be(4)), (0xcafe_babe, 2));
+        assert_eq!([be(8), be(12), be(16), be(20), be(24)], [0x0100_0007, 3, 4096, 5000, 12]);
+        assert_eq!([be(28), be(32), be(36), be(40), be(44)], [0x0100_000c, 3, 16384, 300, 14]);
+        assert_eq!(&fat[4096..9096], &x86[..]);
+        assert_eq!(&fat[16384..], &arm[..]);
+        assert!(universal(&[b"\x7fELF...."]).unwrap_err().contains("not a thin"));
     }
 }

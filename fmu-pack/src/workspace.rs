@@ -117,7 +117,16 @@ pub fn cross_build(
     release: bool,
     target_dir: &Path,
 ) -> Result<(), String> {
-    let mut command = platforms::cargo_command(toolchain, platform, &target_dir.join("cross"), "build");
+    let cross = target_dir.join("cross");
+    if platform.is_darwin() {
+        let environment = platforms::darwin_cross_environment(platform, &macos_sdk(root, &cross)?);
+        return darwin_build(packages, platform, release, || {
+            let mut command = platforms::cargo_command(toolchain, platform, &cross, "rustc");
+            command.current_dir(root).envs(environment.iter().cloned());
+            command
+        });
+    }
+    let mut command = platforms::cargo_command(toolchain, platform, &cross, "build");
     command.current_dir(root);
     if release {
         command.arg("--release");
@@ -132,6 +141,71 @@ pub fn cross_build(
         return Err(format!("cargo build for {} ({}) failed ({status})", platform.name, platform.rust_target));
     }
     Ok(())
+}
+
+/// Builds the libraries of `packages` on a Mac for that Mac (the host), with its own toolchain,
+/// into `<target_dir>/<profile>/`.
+pub fn darwin_host_build(
+    root: &Path,
+    packages: &[&str],
+    platform: &Platform,
+    release: bool,
+    target_dir: &Path,
+) -> Result<(), String> {
+    darwin_build(packages, platform, release, || {
+        let mut command = Command::new(cargo());
+        command.arg("rustc").arg("--target-dir").arg(target_dir).current_dir(root);
+        if env::var_os("MACOSX_DEPLOYMENT_TARGET").is_none() {
+            command.env("MACOSX_DEPLOYMENT_TARGET", platforms::MACOS_DEPLOYMENT_TARGET);
+        }
+        command
+    })
+}
+
+/// `<cargo rustc> -p <package> --lib [--release] -- <link arguments>` for each package: one
+/// cargo call per library, for each its own install name (the dependencies, the standard
+/// library included, are built once).
+fn darwin_build(
+    packages: &[&str],
+    platform: &Platform,
+    release: bool,
+    cargo_rustc: impl Fn() -> Command,
+) -> Result<(), String> {
+    for package in packages {
+        let mut command = cargo_rustc();
+        command.args(["-p", package, "--lib"]);
+        if release {
+            command.arg("--release");
+        }
+        command.arg("--").args(platforms::darwin_link_args(platform, package));
+        eprintln!("running {command:?} ({} binaries)", platform.name);
+        let status = command.status().map_err(|e| format!("running cargo rustc for {}: {e}", platform.name))?;
+        if !status.success() {
+            return Err(format!(
+                "cargo rustc -p {package} for {} ({}) failed ({status})",
+                platform.name, platform.rust_target
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The stub SDK that links macOS libraries on Linux: `SDKROOT` when set, else
+/// `<cross_dir>/macos-sdk`, made (once) by `scripts/macos_sdk.py` from its pinned package.
+pub fn macos_sdk(root: &Path, cross_dir: &Path) -> Result<PathBuf, String> {
+    if let Some(sdk) = env::var_os("SDKROOT").filter(|s| !s.is_empty()) {
+        return Ok(PathBuf::from(sdk));
+    }
+    let out = cross_dir.join("macos-sdk");
+    let venv = root.join(".venv/bin/python");
+    let python = if venv.is_file() { venv } else { PathBuf::from("python3") };
+    let mut command = Command::new(&python);
+    command.arg(root.join("scripts/macos_sdk.py")).arg("--out").arg(&out).stdout(Stdio::null());
+    let status = command.status().map_err(|e| format!("running {command:?}: {e}"))?;
+    if !status.success() {
+        return Err(format!("making the macOS stub SDK failed ({status}): {command:?}"));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

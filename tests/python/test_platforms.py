@@ -203,15 +203,18 @@ def test_corrupted_state_is_rejected_on_windows(dist, drivers, work):
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_every_fmu_carries_every_platform(dist, fmu_names, fmi):
     expected = ["linux64", "win64"] if fmi == 2 else ["x86_64-linux", "x86_64-windows", "aarch64-linux"]
+    # The macOS libraries (checked statically: scripts/check_macos.py, test_macos.py).
+    darwin = ["darwin64"] if fmi == 2 else ["x86_64-darwin", "aarch64-darwin"]
     if HOST_ONLY:
         pytest.skip("FMUs built for the host only (FMU_PACK_PLATFORMS=host)")
     for name in fmu_names:
         with zipfile.ZipFile(fmu_path(dist, name, fmi)) as z:
             binaries = sorted(n for n in z.namelist() if n.startswith("binaries/"))
-        want = sorted(f"binaries/{p}/{name}{PLATFORMS[p][1]}" for p in expected)
-        assert binaries == want, name
-        if fmi == 2:
-            assert set(fmpy.supported_platforms(str(fmu_path(dist, name, fmi)))) >= {"linux64", "win64"}, name
+        want = [f"binaries/{p}/{name}{PLATFORMS[p][1]}" for p in expected]
+        want += [f"binaries/{p}/{name}.dylib" for p in darwin]
+        assert binaries == sorted(want), name
+        platforms = {"linux64", "win64", "darwin64"}
+        assert set(fmpy.supported_platforms(str(fmu_path(dist, name, fmi)))) >= platforms, name
 
 
 def test_tools_present():
