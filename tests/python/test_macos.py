@@ -7,7 +7,12 @@
 - The static checks of scripts/check_macos.py (run on dist/ by scripts/test) find what they
   are meant to find: each check is shown failing on a library altered to break it.
 
-Skipped when the FMUs are built for the host only (FMU_PACK_PLATFORMS=host).
+- On a Mac only (skipped elsewhere; never run by the team, which has no Mac): FMPy simulates
+  every FMU, and the paper's closed loop through tests/platforms/cosim_driver.c equals the
+  committed Linux references (tests/reference/) bit for bit, on the FMUs of MACOS_FMUS (a
+  folder of FMUs built on Linux, as CI's dist/) or else on those the fixture builds natively.
+
+The Linux checks are skipped when the FMUs are built for the host only (FMU_PACK_PLATFORMS=host).
 """
 
 from __future__ import annotations
@@ -15,7 +20,9 @@ from __future__ import annotations
 import importlib.util
 import os
 import pathlib
+import re
 import struct
+import subprocess
 import sys
 import zipfile
 
@@ -27,7 +34,11 @@ import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 HOST_ONLY = os.environ.get("FMU_PACK_PLATFORMS", "").strip() == "host"
-pytestmark = pytest.mark.skipif(HOST_ONLY, reason="FMUs built for the host only (FMU_PACK_PLATFORMS=host)")
+ON_MAC = sys.platform == "darwin"
+cross_built = pytest.mark.skipif(
+    HOST_ONLY or ON_MAC, reason="checks of the cross-built FMUs (not FMU_PACK_PLATFORMS=host, not on a Mac)"
+)
+on_a_mac = pytest.mark.skipif(not ON_MAC, reason="loads the macOS libraries: on a Mac only")
 
 spec = importlib.util.spec_from_file_location("check_macos", REPO / "scripts" / "check_macos.py")
 assert spec is not None and spec.loader is not None
@@ -40,6 +51,7 @@ def fmu_path(dist: pathlib.Path, name: str, fmi: int) -> pathlib.Path:
     return dist / f"{name}.fmu" if fmi == 2 else dist / "fmi3" / f"{name}.fmu"
 
 
+@cross_built
 @pytest.mark.parametrize("fmi", [2, 3])
 def test_fmpy_lists_darwin64(dist, fmu_names, fmi):
     for name in fmu_names:
@@ -50,6 +62,7 @@ class Asked(Exception):
     """Raised by the stand-in for ctypes' loader: the path FMPy asked for."""
 
 
+@cross_built
 @pytest.mark.parametrize("fmi, arch", [(2, "x86_64"), (2, "arm64"), (3, "x86_64"), (3, "arm64")])
 def test_fmpy_on_a_mac_asks_for_a_library_of_that_mac(dist, fmu_names, fmi, arch, tmp_path, monkeypatch):
     """FMPy 0.3.32 computes, on a Mac, platform 'darwin64' (either kind), platform_tuple
@@ -92,6 +105,7 @@ def arm64_library(dist) -> bytes:
         return z.read(name)
 
 
+@cross_built
 def test_signature_check_recomputes_every_page(arm64_library):
     info = check_macos.load_commands(arm64_library)
     assert check_macos.signature_problems(arm64_library, info["signature"]) == []
@@ -116,6 +130,7 @@ def build_version_offset(macho: bytes) -> int:
     raise AssertionError("no LC_BUILD_VERSION")
 
 
+@cross_built
 def test_library_checks_fail_on_altered_libraries(arm64_library, dist, tmp_path):
     sdk = REPO / "target" / "cross" / "macos-sdk" / "usr" / "lib" / "libSystem.tbd"
     provided = check_macos.libsystem_exports(sdk)["arm64"]
@@ -142,6 +157,7 @@ def write(tmp_path: pathlib.Path, data: bytes) -> pathlib.Path:
     return path
 
 
+@cross_built
 def test_libsystem_stub_is_patched_for_arm64():
     """ld64.lld reads the stub only once the arm64e.x1 targets are gone and arm64 is named."""
     text = (REPO / "target" / "cross" / "macos-sdk" / "usr" / "lib" / "libSystem.tbd").read_text()
@@ -149,3 +165,54 @@ def test_libsystem_stub_is_patched_for_arm64():
     exports = check_macos.libsystem_exports(REPO / "target" / "cross" / "macos-sdk" / "usr" / "lib" / "libSystem.tbd")
     assert {"_malloc", "_pthread_key_create", "_write"} <= exports["arm64"]
     assert {"_malloc", "_pthread_key_create", "_write"} <= exports["x86_64"]
+
+
+@pytest.fixture(scope="module")
+def mac_fmus(request) -> pathlib.Path:
+    """The FMUs a Mac tests: MACOS_FMUS (built on Linux) if set, else the fixture's own."""
+    if os.environ.get("MACOS_FMUS"):
+        return pathlib.Path(os.environ["MACOS_FMUS"]).resolve()
+    return request.getfixturevalue("dist")
+
+
+@on_a_mac
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_fmpy_simulates_every_fmu_on_this_mac(mac_fmus, fmu_names, fmi):
+    import numpy as np
+
+    for name in fmu_names:
+        result = fmpy.simulate_fmu(str(fmu_path(mac_fmus, name, fmi)), stop_time=1.0, output_interval=0.01)
+        assert len(result) >= 100, name
+        for column in result.dtype.names[1:]:
+            assert np.all(np.isfinite(result[column].astype(float))), (name, column)
+
+
+@on_a_mac
+@pytest.mark.parametrize("controller", ["Foftsmc", "Ftsmc", "Pid"])
+@pytest.mark.parametrize("fmi", [2, 3])
+def test_closed_loop_on_this_mac_equals_the_linux_reference(mac_fmus, controller, fmi, tmp_path, monkeypatch):
+    import platform as host
+
+    import test_platforms
+
+    folder = "darwin64" if fmi == 2 else {"arm64": "aarch64", "x86_64": "x86_64"}[host.machine()] + "-darwin"
+    monkeypatch.setitem(test_platforms.PLATFORMS, folder, (fmi, ".dylib", "cc", []))
+    driver = tmp_path / "cosim_driver"
+    subprocess.run(["cc", "-std=c11", "-O2", "-Wall", "-o", str(driver), str(test_platforms.DRIVER_SOURCE)], check=True)
+    out = test_platforms.run_loop(folder, mac_fmus, tmp_path, {folder: driver}, controller)
+    test_platforms.rows_equal_reference(out, test_platforms.plant_output_names(mac_fmus), controller)
+
+
+def test_the_mac_command_pins_what_the_project_pins():
+    """docs/platforms.md's command for a Mac installs the pinned versions of requirements.txt,
+    names crates and test targets that exist, and runs this file."""
+    from helpers.docs import marked_block
+
+    command = marked_block("docs/platforms.md", "mac")
+    pins = set((REPO / "requirements.txt").read_text().split())
+    for pin in re.findall(r"\b[\w.-]+==[\w.]+", command):
+        assert pin in pins, f"{pin} is not what requirements.txt pins"
+    for package in re.findall(r"-p (\S+)", command):
+        for target in re.findall(r"--test (\S+)", command):
+            assert (REPO / package / "tests" / f"{target}.rs").is_file(), (package, target)
+    assert "tests/python/test_macos.py" in command and "MACOS_FMUS=" in command
