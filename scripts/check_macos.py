@@ -4,7 +4,7 @@
 For every FMU, FMI 2.0 binaries/darwin64/<id>.dylib (universal: x86-64 and arm64) and FMI 3.0
 binaries/x86_64-darwin/ and aarch64-darwin/<id>.dylib (thin), each architecture's library:
 - is a Mach-O dylib (MH_DYLIB) of that architecture; the universal file's slices are the
-  FMI 3.0 files byte for byte;
+  FMI 3.0 files byte for byte, and the file is what `llvm-lipo -create` makes of them;
 - exports exactly what the FMU's Linux library exports (symbol table and export trie);
 - links /usr/lib/libSystem.B.dylib and nothing else, and every undefined symbol is one that
   libSystem exports for that architecture (the stub scripts/macos_sdk.py makes);
@@ -220,6 +220,18 @@ def check_library(macho: bytes, linux_exports: set[str], provided: set[str], wor
     return problems
 
 
+def universal_problems(universal: bytes, work: pathlib.Path) -> list[str]:
+    """The universal file must be what `llvm-lipo -create` makes of its two slices."""
+    thin = slices(universal)
+    paths = []
+    for arch, macho in sorted(thin.items()):
+        paths.append(work / f"thin-{arch}.dylib")
+        paths[-1].write_bytes(macho)
+    out = work / "lipo.dylib"
+    subprocess.run([tool("llvm-lipo"), "-create", *map(str, paths), "-output", str(out)], check=True)
+    return [] if out.read_bytes() == universal else ["differs from what llvm-lipo -create makes of its slices"]
+
+
 def check_fmu(
     fmu: pathlib.Path, fmi: int, provided: dict[str, set[str]], work: pathlib.Path
 ) -> tuple[list[str], list[str]]:
@@ -231,12 +243,15 @@ def check_fmu(
         linux.write_bytes(z.read(f"binaries/{LINUX[fmi]}/{model}.so"))
         linux_exports = nm(linux, "--dynamic", "--extern-only", "--defined-only")
         if fmi == 2:
-            folders = {"darwin64": slices(z.read(f"binaries/darwin64/{model}.dylib"))}
+            universal = z.read(f"binaries/darwin64/{model}.dylib")
+            folders = {"darwin64": slices(universal)}
             expected = {"darwin64": {"x86_64", "arm64"}}
         else:
             folders = {f: slices(z.read(f"binaries/{f}/{model}.dylib")) for f in FMI3_FOLDERS}
             expected = {f: {a} for f, a in FMI3_FOLDERS.items()}
     lines, problems = [], []
+    if fmi == 2:
+        problems += [f"{fmu.name} darwin64: {p}" for p in universal_problems(universal, work)]
     for folder, thin in folders.items():
         if set(thin) != expected[folder]:
             problems.append(f"{fmu.name} {folder}: architectures {sorted(thin)}, expected {sorted(expected[folder])}")
