@@ -168,10 +168,19 @@ fn build_without_cargo_packages_the_built_library() {
     let library = b"\x7fELF stand-in for the cdylib".repeat(100);
     let dll = b"MZ stand-in for the Windows DLL".repeat(100);
     let aarch64 = b"\x7fELF stand-in for the aarch64 cdylib".repeat(100);
+    // Thin Mach-O stand-ins: a 64-bit header (magic, CPU type, subtype) and filler.
+    let macho = |cputype: u32, len: usize| {
+        let mut file: Vec<u8> = [0xfeed_facf_u32, cputype, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
+        file.resize(len, 0x5a);
+        file
+    };
+    let (x86_64_darwin, aarch64_darwin) = (macho(0x0100_0007, 3000), macho(0x0100_000c, 2000));
     for (dir, file, bytes) in [
         ("debug", "libfmu_example.so", &library),
         ("cross/x86_64-pc-windows-gnu/debug", "fmu_example.dll", &dll),
         ("cross/aarch64-unknown-linux-gnu/debug", "libfmu_example.so", &aarch64),
+        ("cross/x86_64-apple-darwin/debug", "libfmu_example.dylib", &x86_64_darwin),
+        ("cross/aarch64-apple-darwin/debug", "libfmu_example.dylib", &aarch64_darwin),
     ] {
         fs::create_dir_all(target.join(dir)).unwrap();
         fs::write(target.join(dir).join(file), bytes).unwrap();
@@ -191,8 +200,9 @@ fn build_without_cargo_packages_the_built_library() {
         format!("{}  {size} bytes  {guid}\n{}  {size3} bytes  {guid}\n", fmu.display(), fmu3.display())
     );
 
-    // One library per platform, two archives: FMI 2.0 has folders for x86-64 Linux and
-    // Windows only, FMI 3.0 for aarch64 Linux too.
+    // One library per platform, two archives: FMI 2.0 has folders for x86-64 Linux, Windows
+    // and macOS (one universal file of both architectures), FMI 3.0 for aarch64 Linux too and
+    // for each macOS architecture.
     let binaries = |archive: &Path| -> Vec<(String, Vec<u8>)> {
         let mut zip = zip::ZipArchive::new(fs::File::open(archive).unwrap()).unwrap();
         let mut found = Vec::new();
@@ -211,7 +221,11 @@ fn build_without_cargo_packages_the_built_library() {
         binaries(&fmu),
         [
             ("binaries/linux64/Oscillator.so".to_string(), library.clone()),
-            ("binaries/win64/Oscillator.dll".into(), dll.clone())
+            ("binaries/win64/Oscillator.dll".into(), dll.clone()),
+            (
+                "binaries/darwin64/Oscillator.dylib".into(),
+                fmu_pack::platforms::universal(&[&x86_64_darwin, &aarch64_darwin]).unwrap()
+            ),
         ]
     );
     assert_eq!(
@@ -220,6 +234,8 @@ fn build_without_cargo_packages_the_built_library() {
             ("binaries/x86_64-linux/Oscillator.so".to_string(), library.clone()),
             ("binaries/x86_64-windows/Oscillator.dll".into(), dll.clone()),
             ("binaries/aarch64-linux/Oscillator.so".into(), aarch64.clone()),
+            ("binaries/x86_64-darwin/Oscillator.dylib".into(), x86_64_darwin.clone()),
+            ("binaries/aarch64-darwin/Oscillator.dylib".into(), aarch64_darwin.clone()),
         ]
     );
 
