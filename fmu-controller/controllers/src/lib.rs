@@ -23,6 +23,7 @@ pub mod error;
 pub mod fmu;
 pub mod fractional;
 pub mod laws;
+mod pow;
 pub mod reference;
 
 pub use error::{ControllerFmuError, ParameterError};
@@ -153,6 +154,18 @@ pub fn sig(x: f64, a: f64) -> f64 {
     if x == 0.0 { 0.0 } else { libm::pow(x.abs(), a) * sign(x) }
 }
 
+/// `(sig^a(x), sig^b(x))` with the bits of two [`sig`] calls, `|x|`'s logarithm computed
+/// once ([`pow::pow_pair`]).
+#[inline]
+pub fn sig_pair(x: f64, a: f64, b: f64) -> (f64, f64) {
+    if x == 0.0 {
+        (0.0, 0.0)
+    } else {
+        let (pa, pb) = pow::pow_pair(x.abs(), a, b);
+        (pa * sign(x), pb * sign(x))
+    }
+}
+
 /// Wraps an angle to `(-pi, pi]`, rad.
 #[inline]
 pub fn wrap_angle(a: f64) -> f64 {
@@ -186,6 +199,10 @@ mod tests {
         assert_eq!(sign(-2.0), -1.0);
         assert_eq!(sig(-4.0, 0.5), -2.0);
         assert_eq!(sig(0.0, 0.7), 0.0);
+        for x in [0.0, -0.0, 1e-300, -3e-5, 0.25, -1.0, 7.5, f64::NAN, f64::INFINITY, -f64::INFINITY] {
+            let (a, b) = sig_pair(x, 1.5, 0.7);
+            assert_eq!((a.to_bits(), b.to_bits()), (sig(x, 1.5).to_bits(), sig(x, 0.7).to_bits()), "x = {x}");
+        }
     }
 
     #[test]

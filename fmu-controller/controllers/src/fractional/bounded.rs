@@ -300,8 +300,65 @@ fn window_tail_step(coef: &Coefficients, st: &mut Dynamic, u: f64) -> f64 {
 ///
 /// Not inlined, so that the slices keep their no-alias guarantee: inlined, the state and the
 /// tables are reached through the same structs and LLVM keeps the updates scalar.
+///
+/// On x86-64 CPUs with AVX the update without flushing (every step but the rare flushing
+/// ones) runs as [`modal_update_avx`] instead, chosen at run time: the four chains are the
+/// four lanes of one 256-bit vector. Each element sees the same multiplication and addition
+/// (Rust never fuses them into FMAs), each chain the same additions in the same order and the
+/// chains are summed in the same order, so both give the same bits, here and on the other
+/// platforms.
 #[inline(never)]
 fn modal_update<const FLUSH: bool>(modal: &mut [f64], decay: &[f64], gain: &[f64], leaving: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if !FLUSH && std::arch::is_x86_feature_detected!("avx") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU has AVX (checked just above), the one requirement of the function.
+        return unsafe { modal_update_avx(modal, decay, gain, leaving) };
+    }
+    modal_update_body::<FLUSH>(modal, decay, gain, leaving)
+}
+
+/// [`modal_update_body`] without flushing, in 256-bit AVX vectors: lane c of `chains` is
+/// chain c, `z q + leaving` and `chain + b v` per lane are the same IEEE operations.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(unsafe_code)]
+fn modal_update_avx(modal: &mut [f64], decay: &[f64], gain: &[f64], leaving: f64) -> f64 {
+    use std::arch::x86_64::{
+        _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+    };
+    let n = modal.len().min(decay.len()).min(gain.len());
+    let (modal, decay, gain) = (&mut modal[..n], &decay[..n], &gain[..n]);
+    let full = n - n % 4;
+    let add = _mm256_set1_pd(leaving);
+    let mut chains = _mm256_setzero_pd();
+    let mut k = 0;
+    while k < full {
+        // SAFETY: k + 4 <= full <= n, the length of the three slices.
+        unsafe {
+            let v = _mm256_add_pd(
+                _mm256_mul_pd(_mm256_loadu_pd(decay.as_ptr().add(k)), _mm256_loadu_pd(modal.as_ptr().add(k))),
+                add,
+            );
+            _mm256_storeu_pd(modal.as_mut_ptr().add(k), v);
+            chains = _mm256_add_pd(chains, _mm256_mul_pd(_mm256_loadu_pd(gain.as_ptr().add(k)), v));
+        }
+        k += 4;
+    }
+    let mut c = [0.0f64; 4];
+    // SAFETY: `c` holds the 4 doubles stored.
+    unsafe { _mm256_storeu_pd(c.as_mut_ptr(), chains) };
+    let mut rest = 0.0;
+    for ((z, q), b) in modal[full..].iter_mut().zip(&decay[full..]).zip(&gain[full..]) {
+        *z = q * *z + leaving;
+        rest += b * *z;
+    }
+    ((c[0] + c[2]) + (c[1] + c[3])) + rest
+}
+
+/// The body of [`modal_update`].
+#[inline(always)]
+fn modal_update_body<const FLUSH: bool>(modal: &mut [f64], decay: &[f64], gain: &[f64], leaving: f64) -> f64 {
     let mut chains = [0.0f64; 4];
     let mut z_chunks = modal.chunks_exact_mut(4);
     let mut q_chunks = decay.chunks_exact(4);
@@ -544,5 +601,36 @@ impl TryFrom<BoundedGlState> for BoundedGl {
         }
         op.state = Dynamic { ring, head, modal: s.modal, steps: s.steps };
         Ok(op)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The dispatched update (AVX on x86-64 CPUs that have it) leaves the same modal sums and
+    /// returns the same bits as the portable body, for every remainder length.
+    #[test]
+    fn modal_update_dispatch_equals_portable_body() {
+        let mut state = 0x2545F4914F6CDD1Du64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in 0..=80 {
+            let decay: Vec<f64> = (0..n).map(|_| uniform()).collect();
+            let gain: Vec<f64> = (0..n).map(|_| 1e-3 * (uniform() - 0.5)).collect();
+            let mut a: Vec<f64> = (0..n).map(|_| 100.0 * (uniform() - 0.5)).collect();
+            let mut b = a.clone();
+            for step in 0..50 {
+                let leaving = if step % 7 == 0 { 0.0 } else { uniform() - 0.5 };
+                let ya = modal_update::<false>(&mut a, &decay, &gain, leaving);
+                let yb = modal_update_body::<false>(&mut b, &decay, &gain, leaving);
+                assert_eq!(ya.to_bits(), yb.to_bits(), "n = {n}, step {step}");
+                assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}, step {step}");
+            }
+        }
     }
 }

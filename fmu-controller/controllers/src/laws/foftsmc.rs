@@ -33,9 +33,10 @@ use crate::allocation::{AllocationParams, allocate};
 use crate::attitude::EulerTrig;
 use crate::command_filter::{CommandFilter, CommandFilterParams};
 use crate::fractional::{BoundedGl, Kind, OperatorError};
+use crate::pow::pow_pair;
 use crate::{
     Command, Diagnostics, Disturbance, J_BODY_NOMINAL, Measurement, ParameterError, Reference, check_nonnegative,
-    check_positive, sig, sign, wrap_angle,
+    check_positive, sig_pair, sign, wrap_angle,
 };
 
 /// Reading of the third term of the surface (9)/(21): where the `e^chi = sign(e)` factor sits.
@@ -349,11 +350,20 @@ impl Surface {
 
     /// One sample of the three axes with errors `e` and their rates `edot`.
     fn step(&mut self, g: &SurfaceGains, surface: SurfaceReading, e: [f64; 3], edot: [f64; 3]) -> SurfaceOutput {
-        let g1: [f64; 3] = std::array::from_fn(|i| g.c1[i] * sig(e[i], g.d_exp));
-        let g2: [f64; 3] = std::array::from_fn(|i| match surface {
-            SurfaceReading::SignOutside => g.c2[i] * libm::pow(e[i].abs(), g.i_exp),
-            SurfaceReading::SignInside => g.c2[i] * sig(e[i], g.i_exp),
-        });
+        // sig^D(e) and |e|^I or sig^I(e): one logarithm of |e| for both powers (same bits).
+        let (g1, g2): ([f64; 3], [f64; 3]) = match surface {
+            SurfaceReading::SignOutside => {
+                let p: [(f64, f64); 3] = std::array::from_fn(|i| {
+                    let (d, i_pow) = pow_pair(e[i].abs(), g.d_exp, g.i_exp);
+                    (if e[i] == 0.0 { 0.0 } else { d * sign(e[i]) }, i_pow)
+                });
+                (std::array::from_fn(|i| g.c1[i] * p[i].0), std::array::from_fn(|i| g.c2[i] * p[i].1))
+            }
+            SurfaceReading::SignInside => {
+                let p: [(f64, f64); 3] = std::array::from_fn(|i| sig_pair(e[i], g.d_exp, g.i_exp));
+                (std::array::from_fn(|i| g.c1[i] * p[i].0), std::array::from_fn(|i| g.c2[i] * p[i].1))
+            }
+        };
         let Some(op_g2) = self.int_g2.as_mut() else {
             // Merged: S = edot + I^{gamma2}[g1 + g2] (9), and (12) its backward difference.
             let int = step_axes(&mut self.int_g1, std::array::from_fn(|i| g1[i] + g2[i]));
