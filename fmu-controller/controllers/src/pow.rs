@@ -7,6 +7,9 @@
 //! `pow_pair_equals_libm_pow`). Bases and exponents off the common path (x <= 0, 1, not
 //! finite; y = 0, +-1, 2, 0.5, not finite, |y| > 2^31) go to `libm::pow` itself.
 
+// The constants as e_pow.c (and libm) print them.
+#![allow(clippy::excessive_precision, clippy::approx_constant)]
+
 const BP: [f64; 2] = [1.0, 1.5];
 const DP_H: [f64; 2] = [0.0, 5.84962487220764160156e-01]; /* 0x3fe2b803_40000000 */
 const DP_L: [f64; 2] = [0.0, 1.35003920212974897128e-08]; /* 0x3E4CFDEB, 0x43CFD006 */

@@ -294,7 +294,15 @@ impl Plant {
         // Output evaluation at t_end: its arm configuration is normally the last stage's, so
         // the cache hits (and keeps serving the next step's first stage).
         let derivatives = dynamics_with_arm_terms(params, cache.get(params, &joints_end), &base, inputs);
-        if !(derivatives.accel_world.iter().chain(&derivatives.omega_dot_body)).all(|x| x.is_finite()) {
+        // Straight-line `&` of the six tests (an iterator chain took about 118 instructions).
+        let (a, wd) = (&derivatives.accel_world, &derivatives.omega_dot_body);
+        if !(a.x.is_finite()
+            & a.y.is_finite()
+            & a.z.is_finite()
+            & wd.x.is_finite()
+            & wd.y.is_finite()
+            & wd.z.is_finite())
+        {
             return Err(PlantError::AccelerationsNotFinite { t: t_end });
         }
         self.time = t_end;
