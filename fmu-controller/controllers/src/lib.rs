@@ -155,7 +155,7 @@ pub fn sig(x: f64, a: f64) -> f64 {
 }
 
 /// `(sig^a(x), sig^b(x))` with the bits of two [`sig`] calls, `|x|`'s logarithm computed
-/// once ([`pow::pow_pair`]).
+/// once (`pow::pow_pair`).
 #[inline]
 pub fn sig_pair(x: f64, a: f64, b: f64) -> (f64, f64) {
     if x == 0.0 {
