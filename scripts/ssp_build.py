@@ -15,7 +15,7 @@ The archive holds
 With ``--sensors`` (``build_ssp(..., sensors=True)``) the archive also holds
 ``resources/Sensors.fmu`` (from DIST) and the System three Components, ``sensors``,
 ``controller``, ``plant`` (the stepping order of aerialfmu.cosim.sensors.SENSORS_ORDER), wired by
-the Sensors naming scheme (README, "The sensors"; the connections of
+the Sensors naming scheme (docs/models.md, "The sensors"; the connections of
 ``aerialfmu.cosim.sensors.sensors_connections``): plant.NAME -> sensors.NAME_true and
 sensors.NAME -> controller.NAME for every Sensors input NAME_true, the other controller inputs
 from the plant, the plant inputs from the controller. ``--set sensors.NAME=VALUE`` becomes an

@@ -43,7 +43,7 @@ connections:
   'plant' and 'controller'); --no-auto-connect keeps only the explicit ones.
 sensors:
   --sensors puts <dist>/Sensors.fmu between plant and controller, stepped sensors, controller,
-  plant and wired by its naming scheme (README, "The sensors"): plant.NAME -> sensors.NAME_true,
+  plant and wired by its naming scheme (docs/models.md, "The sensors"): plant.NAME -> sensors.NAME_true,
   sensors.NAME -> controller.NAME for each Sensors input NAME_true, the other controller inputs
   from the plant; these replace the automatic connections (--connect adds to or replaces them,
   unit 'sensors' included). The same loop as 'fmu-master run --sensors', bit for bit.

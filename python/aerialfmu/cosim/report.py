@@ -147,6 +147,21 @@ def table3_markdown(
             o = ordering(metrics, w, "rms")
             out.append(f"| [{w.replace('-', ', ')}] s | " + " | ".join("yes" if o[a] else "no" for a in AXES) + " |")
         out.append("")
+    # The best controller per axis and window, whoever is in the table.
+    if len(controllers) > 1:
+        out += [
+            "## Best per axis (smallest |RMS|)",
+            "",
+            "| window | " + " | ".join(AXIS_LABEL[a] for a in AXES) + " |",
+            "|---|" + "|".join([":---:"] * len(AXES)) + "|",
+        ]
+        for w in windows:
+            best = [
+                registry.label(min(controllers, key=lambda c: abs(metrics[c][w][a]["rms"])))  # noqa: B023
+                for a in AXES
+            ]
+            out.append(f"| [{w.replace('-', ', ')}] s | " + " | ".join(best) + " |")
+        out.append("")
     notes = [
         "## Notes",
         "",

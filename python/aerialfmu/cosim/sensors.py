@@ -1,4 +1,4 @@
-"""The Sensors naming scheme (README, "The sensors"): how plant, Sensors FMU and controller
+"""The Sensors naming scheme (docs/models.md, "The sensors"): how plant, Sensors FMU and controller
 are wired, derived from the three modelDescriptions.
 
 For every Sensors input ``NAME_true``: ``plant.NAME -> sensors.NAME_true`` and

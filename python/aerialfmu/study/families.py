@@ -61,7 +61,7 @@ UAV_MASS_SPREAD = 0.1
 INERTIA_SPREAD = 0.2
 COM_SPREAD = 0.2
 #: Motion capture (200 Hz) + IMU gyroscope (1 kHz): sensors::motion_capture_imu() of the
-#: Sensors FMU, written out (README, "The sensors": the sources of each figure).
+#: Sensors FMU, written out (docs/models.md, "The sensors": the sources of each figure).
 SENSOR_PRESET = {
     "sigma_position": 5e-4,
     "sample_period_position": 5e-3,
