@@ -26,13 +26,13 @@ def test_a_heavier_arm_moves_the_controllers_mass_and_the_start_thrust(dist, cap
     for c in ("Foftsmc", "Pid"):
         assert math.isclose(runs[c]["controller"]["mass"], m_uam, rel_tol=1e-15)
         assert math.isclose(runs[c]["plant"]["F"], m_uam * 9.81, rel_tol=1e-15)
-    assert "Foftsmc follows the changed plant: mass = 3.629" in capsys.readouterr().err
+    assert "Foftsmc follows the plant's parameters: mass = 3.629" in capsys.readouterr().err
 
 
 def test_a_mismatch_on_purpose_is_kept_and_named(dist, capsys):
     runs = _values(dist, "plant.link4_mass=0.5", "controller.mass=3.353")
     assert runs["Foftsmc"]["controller"]["mass"] == 3.353
-    assert "Foftsmc.mass = 3.353 differs from the plant's 3.629" in capsys.readouterr().err
+    assert "Foftsmc.mass = 3.353 differs from the plant's parameters (3.629): kept as set" in capsys.readouterr().err
 
 
 def test_it_matters(dist):

@@ -142,8 +142,9 @@ def test_pythonfmu_controller_on_table3_and_figure3(dist, user_fmus, tmp_path):
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     table = (out / "table3.md").read_text()
-    rows = [line for line in table.splitlines() if line.startswith("| ") and "| PdHover |" in line]
-    assert len(rows) == 6, table  # one row per axis
+    cells = [[c.strip() for c in line.split("|")[1:-1]] for line in table.splitlines() if line.startswith("| ")]
+    assert sum(1 for c in cells if c[1] == "PdHover" and c[0].endswith(")")) == 6, table  # a row per axis
+    assert any(c[0].startswith("[10, 12]") and "PdHover" in c[1:] for c in cells), table  # best on some axis
     doc = json.loads((out / "metrics.json").read_text())
     assert set(doc["metrics"]) == {"Foftsmc", "PdHover"}
     late = doc["metrics"]["PdHover"]["10-12"]

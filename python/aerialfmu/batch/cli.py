@@ -123,14 +123,7 @@ def _parser() -> argparse.ArgumentParser:
         "--retry-errors", action="store_true", help="on resume, run failed cases again (their old rows are replaced)"
     )
     r.add_argument("--retries", type=int, default=2, help="dask retries per task (default 2)")
-    r.add_argument(
-        "--case-time-limit",
-        type=float,
-        default=runner.CASE_TIME_LIMIT,
-        metavar="S",
-        help="on Dask, a case running longer than S seconds (a hung FMU) ends its worker and, after "
-        f"one rerun, is a failed row (default {runner.CASE_TIME_LIMIT:g}; 0: no limit)",
-    )
+    runner.add_time_limit_argument(r)
     r.add_argument(
         "--metric",
         default=None,

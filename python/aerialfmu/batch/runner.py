@@ -324,6 +324,18 @@ def on_dask_worker() -> bool:
     return True
 
 
+def add_time_limit_argument(parser) -> None:
+    """--case-time-limit S (batch and study run): `args.case_time_limit`, 0 for none."""
+    parser.add_argument(
+        "--case-time-limit",
+        type=float,
+        default=CASE_TIME_LIMIT,
+        metavar="S",
+        help="on Dask, a case running longer than S seconds (a hung FMU) ends its worker and, after "
+        f"one rerun, is a failed row (default {CASE_TIME_LIMIT:g}; 0: no limit)",
+    )
+
+
 @contextlib.contextmanager
 def time_limit(seconds: float | None):
     """On a Dask worker, ends the worker's process when the case inside runs longer than

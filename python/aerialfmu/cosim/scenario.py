@@ -300,8 +300,10 @@ def resolve_start_values(settings: Settings, paths: Mapping[str, Path]) -> dict[
     plant_model = plant_knowledge(files[PLANT], plant_values)
     for c in controllers:
         if registry.shipped(files[c].model_description.coSimulation.modelIdentifier) is not None:
-            _follow_reference(c, files[c], reference, runs[c]["controller"])
-            _follow_plant(c, files[c], plant_model, runs[c]["controller"])
+            # Their model of the scenario: its reference (scored against it) and the plant.
+            values = runs[c]["controller"]
+            _follow(c, files[c], reference.controller_parameters(), "the scenario's reference", values, True)
+            _follow(c, files[c], plant_model.values, "the plant's parameters", values, plant_model.changed)
         if plant_model.changed and "F" not in runs[c]["plant"]:
             runs[c]["plant"]["F"] = plant_model.hover_thrust  # the start thrust follows the mass
     return runs
@@ -337,45 +339,27 @@ def plant_knowledge(plant, values: Mapping[str, object]) -> PlantKnowledge:
     return PlantKnowledge(known, known["mass"] * known["gravity"], changed)
 
 
-def _follow_plant(key: str, fmu, plant: PlantKnowledge, values: dict[str, object]) -> None:
-    """A shipped controller's model of the plant (mass, gravity, inertia) set from the plant's
-    parameters when the user changed those; a value the user set on purpose is kept (a
-    model-mismatch study), with a note naming both values when they differ."""
+def _follow(key: str, fmu, wanted: Mapping[str, float], source: str, values: dict[str, object], apply: bool) -> None:
+    """Sets the parameters `wanted` ({name: value}) that the controller `fmu` declares and the
+    user did not set, when `apply`; a value the user set on purpose is kept (a mismatch study),
+    with a one-line note naming both values when they differ. `source` says where the wanted
+    values come from."""
     derived: list[str] = []
-    for name, want in plant.values.items():
-        if name not in fmu.variables:
-            continue
-        if name in values:
-            if float(values[name]) != want:  # type: ignore[arg-type]
-                print(
-                    f"cosim: note: {key}.{name} = {values[name]} differs from the plant's {want:.6g} "
-                    f"({' + '.join(PLANT_SOURCES[name])}): kept as set",
-                    file=sys.stderr,
-                )
-        elif plant.changed and float(fmu.variables[name].start) != want:
-            values[name] = want
-            derived.append(f"{name} = {want:.6g}")
-    if derived:
-        print(f"cosim: note: {key} follows the changed plant: {', '.join(derived)}", file=sys.stderr)
-
-
-def _follow_reference(key: str, fmu, reference: TakeoffReference, values: dict[str, object]) -> None:
-    """A shipped controller's own copy of the scenario's reference (its takeoff_* parameters)
-    set from `reference`; a value the user set on purpose is kept,
-    with a note naming both values when it differs."""
-    for name, want in reference.controller_parameters().items():
+    for name, want in wanted.items():
         var = fmu.variables.get(name)
         if var is None:
             continue
         if name in values:
             if float(values[name]) != want:  # type: ignore[arg-type]
                 print(
-                    f"cosim: note: {key}.{name} = {values[name]} differs from the scenario's reference "
-                    f"({want:g}): the run is scored against the scenario's",
+                    f"cosim: note: {key}.{name} = {values[name]} differs from {source} ({want:.6g}): kept as set",
                     file=sys.stderr,
                 )
-        elif var.start is None or float(var.start) != want:
+        elif apply and (var.start is None or float(var.start) != want):
             values[name] = want
+            derived.append(f"{name} = {want:.6g}")
+    if derived:
+        print(f"cosim: note: {key} follows {source}: {', '.join(derived)}", file=sys.stderr)
 
 
 def build(

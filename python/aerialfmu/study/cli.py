@@ -144,14 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     cluster.add_where_arguments(r)
     r.add_argument("--workers", type=positive_int, default=None, help="LocalCluster size (default: the cores)")
     r.add_argument("--connect-timeout", type=positive_float, default=10.0, help="s (default 10)")
-    r.add_argument(
-        "--case-time-limit",
-        type=float,
-        default=runner.CASE_TIME_LIMIT,
-        metavar="S",
-        help="on Dask, a case running longer than S seconds (a hung FMU) ends its worker and, after "
-        f"one rerun, is a failed row (default {runner.CASE_TIME_LIMIT:g}; 0: no limit)",
-    )
+    runner.add_time_limit_argument(r)
     cluster.add_tls_arguments(r)
     rp = r.add_mutually_exclusive_group()
     rp.add_argument("--report", help="report directory (default OUT/report)")
