@@ -93,7 +93,7 @@ def test_paper_table3_parsed():
     assert p["rows"]["Pid"]["x"] == (8.46, 3.18)
     assert p["rows"]["Foftsmc"]["psi"] == (-0.067, 0.0079)
     assert p["rows"]["Ftsmc"]["theta"] == (-5.30, 0.81)
-    # The self-inconsistent z column (DESIGN 7): root > max in every row.
+    # The self-inconsistent z column (docs/scenario.md): root > max in every row.
     assert all(p["rows"][c]["z"][1] > p["rows"][c]["z"][0] for c in p["rows"])
 
 

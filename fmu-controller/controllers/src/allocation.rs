@@ -1,5 +1,5 @@
 //! From the virtual acceleration of the position loop to collective thrust and desired
-//! roll/pitch (DESIGN.md section 5), in the world NED frame.
+//! roll/pitch (docs/models.md, "The controllers"), in the world NED frame.
 //!
 //! The position loop commands `pddot = u` in the model `pddot = -F R e3 / m + g e3`, so the
 //! thrust vector (body z axis times F, world frame) is `f = m (g e3 - u)`, `F = |f|`, and for a

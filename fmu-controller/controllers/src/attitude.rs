@@ -1,4 +1,4 @@
-//! ZYX Euler-angle kinematics and the exact torque map of the attitude loop (DESIGN.md section 5).
+//! ZYX Euler-angle kinematics and the exact torque map of the attitude loop (docs/models.md, "The controllers").
 //!
 //! `omega_body = W(Phi) Phidot` with `Phi = (phi, theta, psi)` (ZYX), hence
 //! `omegadot_body = W Phiddot + Wdot Phidot`. With the rigid-body law

@@ -1,5 +1,5 @@
 //! Second-order command filter: gives the attitude loop reference angles together with their
-//! first and second derivatives (DESIGN.md section 5, eqs. 21-23 need `Phidot^r`, `Phiddot^r`).
+//! first and second derivatives (docs/models.md, "The controllers", eqs. 21-23 need `Phidot^r`, `Phiddot^r`).
 //!
 //! Continuous model per channel: `xddot = wn^2 (r - x) - 2 zeta wn xdot`. It is discretised
 //! exactly for a zero-order-hold input (`[x, xdot]_{k+1} = Ad [x, xdot]_k + Bd r_k`, with

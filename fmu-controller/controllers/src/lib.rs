@@ -2,7 +2,7 @@
 //! operators they use. Plain Rust, unit-testable; only [`fmu`], the variable tables, uses the
 //! version-neutral `fmi_core` (no FMI-version-specific crate).
 //!
-//! Frames and conventions (DESIGN.md section 4): world frame NED (gravity `+g e3`), body frame
+//! Frames and conventions (docs/models.md, "The plant"): world frame NED (gravity `+g e3`), body frame
 //! FRD at the UAV centre of mass O, Euler angles ZYX `(phi, theta, psi)`, thrust `-F e3` in the
 //! body frame.
 //!
@@ -135,7 +135,7 @@ pub struct Command {
     pub diagnostics: Diagnostics,
 }
 
-/// `sign(x)`: `x/|x|`, 0 at 0 (DESIGN.md section 5).
+/// `sign(x)`: `x/|x|`, 0 at 0 (docs/models.md, "The controllers").
 #[inline]
 pub fn sign(x: f64) -> f64 {
     if x > 0.0 {

@@ -3,7 +3,7 @@
 //!
 //! The take-off is a smooth point-to-point move from the position measured at the first call
 //! (so the tracking error starts at exactly zero and the fractional terms do not spike, see
-//! DESIGN.md section 7) to `target_position_world`, along the 7th-order "minimum snap" profile
+//! docs/scenario.md) to `target_position_world`, along the 7th-order "minimum snap" profile
 //! `s(tau) = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7`, `tau = (t - start_time)/duration`,
 //! whose velocity, acceleration and jerk vanish at both ends (C3 trajectory). Yaw moves the same
 //! way from the measured initial yaw to `target_yaw` (along the shortest arc).

@@ -1,4 +1,4 @@
-//! Exact coupled dynamics of UAV + arm with prescribed joint motion (DESIGN.md section 4),
+//! Exact coupled dynamics of UAV + arm with prescribed joint motion (docs/models.md, "The plant"),
 //! the paper's coupling terms `F_cd`, `tau_cd` (form 8) and the total momentum.
 //!
 //! Unknowns: `R^T pdd` (acceleration of `O`, body axes) and `wdot` (body angular
@@ -13,7 +13,7 @@
 //!      - sum [ m_k rho_k x c_k + I_k^B (wdot_k + w x w_k) + (w + w_k) x I_k^B (w + w_k) ]
 //! ```
 //!
-//! (DESIGN.md omits `- w x J_b w`; it vanishes for the paper's isotropic `J_b` but not in
+//! (`- w x J_b w` is often dropped: it vanishes for the paper's isotropic `J_b`, but not in
 //! general, so it is kept here.) The system is solved exactly by block elimination: the
 //! Schur complement `J + S S / m = J - m(|r_oc|^2 E - r_oc r_oc^T)` is the system inertia
 //! about its centre of mass (SPD), factorised by a 3x3 Cholesky.
@@ -130,7 +130,7 @@ pub struct Momentum {
 /// [`stage_accelerations`]. The terms are a deterministic function of `(params, joints)`, so
 /// a cached value and a recomputed one have the same bits.
 ///
-/// In the notation of the module docs (DESIGN.md section 4) they are: the mutable inertia
+/// In the notation of the module docs (docs/models.md, "The plant") they are: the mutable inertia
 /// parameters `r_oc, I_m^o, dI_m^o/dt, h_int, dh_int/dt` (eqs. 6-7), the first moment
 /// `c = m_UAM r_oc = sum m_k rho_k` and its body-frame derivatives `sum m_k v_k`,
 /// `sum m_k a_k`, `J_o = J_b + I_m^o`, and the Cholesky factor of the Schur complement

@@ -1,4 +1,4 @@
-//! Mutable inertia parameters (paper eqs. 6-7, corrected as in DESIGN.md section 4).
+//! Mutable inertia parameters (paper eqs. 6-7, corrected as in docs/models.md, "The plant").
 //!
 //! All quantities are in body axes and their derivatives are taken in the body frame
 //! (they depend only on the arm's motion relative to the UAV).

@@ -1,6 +1,6 @@
 //! Aerial-manipulator plant: quadrotor (NED/FRD) + 4-DOF arm with prescribed joint motion,
 //! coupled exactly through the mutable inertia parameters (Zheng et al., eqs. 1-8, 26, with
-//! the corrections of DESIGN.md section 4). The physics is plain Rust; only [`fmu`], the
+//! the corrections of docs/models.md, "The plant"). The physics is plain Rust; only [`fmu`], the
 //! variable table, uses the version-neutral `fmi_core` (no FMI-version-specific crate).
 //!
 //! # API
@@ -40,7 +40,7 @@
 //! with the cached factorisation. The arm terms themselves sum over a [`ReducedArm`]: the
 //! links after the last moving joint (q3, q4 in eq. 26) are merged into one rigid body, kept
 //! while the held joint angles do not change. Results equal the per-stage, link-by-link
-//! evaluation up to round-off (same equations, regrouped sums; DESIGN.md section 4).
+//! evaluation up to round-off (same equations, regrouped sums; docs/models.md, "The plant").
 
 #![deny(unsafe_code)]
 
@@ -421,7 +421,7 @@ impl Plant {
 /// `ts + dt`, and the first stage of the step normally hits the plant's cache filled by the
 /// previous step's output evaluation (keyed by the joint motion itself, so a miss is only
 /// slower). Per sub-step that is two [`arm_terms`] and two trajectory evaluations instead of
-/// four of each; every stage still solves the exact 6x6 system (DESIGN.md section 4) with
+/// four of each; every stage still solves the exact 6x6 system (docs/models.md, "The plant") with
 /// its own base state.
 fn integrate(
     params: &Params,

@@ -3,7 +3,7 @@
 //! Frames: world NED (gravity is `+g e3`), body FRD at the UAV centre of mass `O`. The arm's
 //! DH base frame 0 coincides with the body frame (origin `O`, axes FRD): with Table 2 this
 //! makes the arm hang below the UAV and puts the system COM about 4.9 cm below `O` at the
-//! nominal pose `q = (0, 0, -pi/2, 0)` (DESIGN.md section 4).
+//! nominal pose `q = (0, 0, -pi/2, 0)` (docs/models.md, "The plant").
 
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};

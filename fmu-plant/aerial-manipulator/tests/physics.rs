@@ -220,7 +220,7 @@ fn c_hover_torque_is_the_gravity_moment() {
     }
 }
 
-/// (d) Total mass and COM offset at the nominal pose (DESIGN.md section 4).
+/// (d) Total mass and COM offset at the nominal pose (docs/models.md, "The plant").
 #[test]
 fn d_total_mass_and_com_offset() {
     let params = Params::default();
@@ -574,7 +574,7 @@ fn outputs_are_consistent_with_dynamics() {
     assert!((plant.world_from_body().norm() - 1.0).abs() < 1e-15);
 }
 
-/// DESIGN.md section 4: in the paper's scenario the coupling is dominated by the gravity
+/// docs/models.md, "The plant": in the paper's scenario the coupling is dominated by the gravity
 /// moment of the offset COM (up to about 0.93 N m in pitch); the rate-dependent part
 /// (here -dh_int/dt with the base at rest) stays under 0.005 N m. Over t in [10, 40] s the
 /// pitch gravity moment peaks at 0.925 N m (over the full 60 s period of (26) at 1.049 N m).

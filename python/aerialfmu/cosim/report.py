@@ -5,7 +5,7 @@ The paper's Table 3 is read from a Markdown file holding it as printed (default
 columns are x, y (x 10^-3 m), z (m, unscaled), Phi (x 10^-3 rad), psi (x 10^-5 rad),
 theta (x 10^-3 rad), each "max / root". Its z column is self-inconsistent: "root" (1.030 to
 1.040) exceeds "max" (1.005 to 1.006), impossible for an RMS of the same signal, and both are
-close to the 1 m altitude itself (DESIGN.md section 7); it is shown as printed.
+close to the 1 m altitude itself (docs/scenario.md); it is shown as printed.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-//! Grunwald-Letnikov fractional operators of order 0 <= alpha <= 1 (section 6 of DESIGN.md).
+//! Grunwald-Letnikov fractional operators of order 0 <= alpha <= 1 (docs/models.md, "The controllers": fractional memory).
 //!
 //! `y_k = h^{-a} sum_{j=0..k} w_j u_{k-j}`, `w_0 = 1`, `w_j = w_{j-1} (1 - (a + 1)/j)`, with
 //! `a = alpha` for the derivative D^alpha and `a = -alpha` for the integral I^alpha.

@@ -111,7 +111,7 @@ pub struct SurfaceGains {
 }
 
 impl SurfaceGains {
-    /// Position loop defaults: DESIGN.md section 5 starting values and the paper's orders,
+    /// Position loop defaults: docs/models.md, "The controllers" starting values and the paper's orders,
     /// except `h1` (see the comment in the body).
     pub fn position_default() -> Self {
         Self {
@@ -121,7 +121,7 @@ impl SurfaceGains {
             c2: [1.0; 3],
             d_exp: 1.5,
             i_exp: 0.7,
-            // DESIGN.md suggests 0.2; lowered by closed-loop evidence: with sign(S) the
+            // The suggested starting value is 0.2; lowered by closed-loop evidence: with sign(S) the
             // position relay and the inner-loop lag form a limit cycle whose tilt amplitude is
             // about h1/g (0.2 -> 20 mrad square wave in theta_d). 0.02 keeps finite-time
             // reaching and cut the attitude errors 3-7x on both plants.
@@ -133,7 +133,7 @@ impl SurfaceGains {
         }
     }
 
-    /// Attitude loop starting values (DESIGN.md section 5, paper orders).
+    /// Attitude loop starting values (docs/models.md, "The controllers", paper orders).
     pub fn attitude_default() -> Self {
         Self {
             gamma1: 0.2,

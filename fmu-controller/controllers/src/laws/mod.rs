@@ -3,7 +3,7 @@
 //! - [`Foftsmc`] with [`FoftsmcParams::default`]: the paper's fractional-order fast terminal
 //!   sliding mode controller (position loop eqs. 9-14, attitude loop eqs. 21-23);
 //! - [`Foftsmc`] with [`FoftsmcParams::ftsmc`]: FTSMC, the integer-order limit of the same law
-//!   (`gamma1 = 1`, `gamma2 = 0`, same gains), DESIGN.md section 5;
+//!   (`gamma1 = 1`, `gamma2 = 0`, same gains), docs/models.md, "The controllers";
 //! - [`Pid`]: PX4-style cascade with the paper's gains.
 //!
 //! Each is called once per sample period `h` through [`ControlLaw::update`]; all dynamic state

@@ -1,4 +1,4 @@
-//! PX4-style cascade PID (DESIGN.md section 5, paper section 4.1 gains):
+//! PX4-style cascade PID (docs/models.md, "The controllers", paper section 4.1 gains):
 //!
 //! ```text
 //! position P:   v_sp     = v^r + kp_pos (p^r - p)                              (world NED)
@@ -22,7 +22,7 @@ use crate::{
     wrap_angle,
 };
 
-/// Parameters of [`Pid`]. Defaults: the paper's gains (DESIGN.md section 5).
+/// Parameters of [`Pid`]. Defaults: the paper's gains (docs/models.md, "The controllers").
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PidParams {
     /// Position P gains x/y/z, 1/s (paper 4.5, 4.5, 4).

@@ -1,5 +1,5 @@
 //! Test harness: a minimal rigid-body quadrotor with an arm-like disturbance, the scenario
-//! runner and the error metrics (DESIGN.md section 7).
+//! runner and the error metrics (docs/scenario.md).
 #![allow(dead_code)]
 
 pub mod plant;
