@@ -55,6 +55,12 @@ const CONTROLLER_WIRING: &str = "Every input (x, y, z, vx, vy, vz, phi, theta, p
     natural ordering is Gauss-Seidel, controller first: plant outputs at t, controller doStep(t, h), controller \
     outputs, plant doStep(t, h). Outputs change only in doStep (no direct feedthrough).";
 
+const CONTROLLER_PLANT_MODEL: &str = "Parameters that describe the plant and must follow it: mass (the plant's m_UAM = \
+    m_b + link1_mass + ... + link4_mass), gravity, and (FOFTSMC, FTSMC) J_xx, J_yy, J_zz (the plant's J_b_xx, J_b_yy, \
+    J_b_zz); the take-off reference takeoff_* is the scenario's. With the plant's masses changed and these left at \
+    their defaults the controller models another plant. The project's scenario sets them from the plant's \
+    parameters unless they are set on purpose; the plant's start thrust F is m_UAM g.";
+
 const CONTROLLER_INITIALIZATION: &str = "In Initialization Mode every output reads the reference and command of the \
     first sample, computed from the inputs set so far on copies of the law (the fractional memory and the latched \
     take-off pose do not advance); the first doStep computes that sample again from the inputs it is given.";
@@ -100,6 +106,7 @@ pub fn notes(model_identifier: &str) -> Option<&'static Notes> {
                  fractional memory (bounded, fixed size) is FMU state: get/set/serialize FMU state continue the run \
                  bit for bit.",
                 CONTROLLER_WIRING,
+                CONTROLLER_PLANT_MODEL,
                 CONTROLLER_INITIALIZATION,
             ],
             equations: &[
@@ -123,6 +130,7 @@ pub fn notes(model_identifier: &str) -> Option<&'static Notes> {
                 "Reference controller: the fast terminal sliding mode controller, the integer-order limit (gamma1 = 1, \
                  gamma2 = 0) of Foftsmc with the same gains.",
                 CONTROLLER_WIRING,
+                CONTROLLER_PLANT_MODEL,
                 CONTROLLER_INITIALIZATION,
             ],
             equations: &[
@@ -138,6 +146,7 @@ pub fn notes(model_identifier: &str) -> Option<&'static Notes> {
                 "Reference controller: a PX4-style cascade PID (position P, velocity PID, attitude P, rate PID) with \
                  the paper's gains.",
                 CONTROLLER_WIRING,
+                CONTROLLER_PLANT_MODEL,
                 CONTROLLER_INITIALIZATION,
             ],
             equations: &[

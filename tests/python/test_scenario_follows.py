@@ -6,6 +6,7 @@ purpose with a one-line note naming both, and changes nothing by default."""
 from __future__ import annotations
 
 import math
+import re
 
 from aerialfmu.cosim import metrics, scenario
 
@@ -35,13 +36,25 @@ def test_a_mismatch_on_purpose_is_kept_and_named(dist, capsys):
     assert "Foftsmc.mass = 3.353 differs from the plant's parameters (3.629): kept as set" in capsys.readouterr().err
 
 
-def test_it_matters(dist):
-    """FOFTSMC's altitude error over [10, 12] s with the heavier arm: micrometres when its mass
-    follows the plant, millimetres with the nominal mass (the issue's 8.35e-3 m at 20 s)."""
-    follows = scenario.run("Foftsmc", dist, stop_time=12.0, settings=scenario.parse_set(["plant.link4_mass=0.5"]))
-    nominal = scenario.run(
-        "Foftsmc", dist, stop_time=12.0, settings=scenario.parse_set(["plant.link4_mass=0.5", "controller.mass=3.353"])
+def test_it_matters_as_docs_models_says(dist):
+    """FOFTSMC's altitude RMS over [10, 20] s with link4_mass = 0.5: the figures of
+    docs/models.md ("Parameters that must follow the plant"), rerun here."""
+    from helpers.docs import REPO
+
+    text = " ".join((REPO / "docs/models.md").read_text(encoding="utf-8").split())
+    m = re.search(
+        r"over \[10, 20\] s is ([\d.e-]+) m at the nominal 3.353 kg, ([\d.e-]+) m with the plant's 3.629 kg", text
     )
-    z_follows = metrics.compute(follows)["10-12"]["z"]["rms"]
-    z_nominal = metrics.compute(nominal)["10-12"]["z"]["rms"]
-    assert z_follows < 1e-5 < 1e-3 < z_nominal, (z_follows, z_nominal)
+    assert m, "the sentence is gone from docs/models.md: update this test"
+    runs = {
+        "nominal": ["plant.link4_mass=0.5", "controller.mass=3.353"],
+        "follows": ["plant.link4_mass=0.5"],
+    }
+    z = {
+        k: metrics.compute(scenario.run("Foftsmc", dist, stop_time=20.0, settings=scenario.parse_set(v)))["10-20"]["z"][
+            "rms"
+        ]
+        for k, v in runs.items()
+    }
+    assert [float(f"{z[k]:.3g}") for k in ("nominal", "follows")] == [float(g) for g in m.groups()]
+    assert z["follows"] < 1e-3 * z["nominal"]
