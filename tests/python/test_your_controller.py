@@ -8,9 +8,9 @@ examples/your-controller/ sources here, at test time, and each FMU goes through 
 * A controller with other variable names runs through a mapping file, bit for bit as the
   named one.
 * Bad controllers, built here on purpose: one without a command output is refused before
-  anything runs, naming it; one that fails in mid-run fails with its own message, and in a
-  sweep only its cases fail, the others unchanged bit for bit; one that aborts its process
-  loses only its own cases in a sweep on Dask.
+  anything runs, naming it; one that fails in mid-run fails with its own message; in a sweep
+  on Dask one that fails, one that makes the plant diverge, one that aborts its process and
+  one that hangs lose only their own cases, the others unchanged bit for bit.
 """
 
 from __future__ import annotations
@@ -68,6 +68,7 @@ FAULTS = {
     "FailsAtOne": (ALL_OUTPUTS, 'self.log("rotor 3 saturated at t = 1 s", Fmi2Status.error)\n            return False'),
     "AbortsAtOne": (ALL_OUTPUTS, "os.abort()"),
     "HangsAtOne": (ALL_OUTPUTS, "import time; time.sleep(3600)"),
+    "DivergesAtOne": (ALL_OUTPUTS, "self.F, self.tau_x = 1e9, 1e9\n            return True"),
 }
 
 
@@ -259,7 +260,7 @@ def _metric_bits(rows: list[dict], label: str) -> dict[str, str]:
 def test_sweep_with_controllers_by_path_and_bad_ones_isolated(dist, user_fmus, tmp_path):
     models = tmp_path / "models"
     models.mkdir()
-    for name in ("PdHover", "FailsAtOne", "AbortsAtOne", "HangsAtOne"):
+    for name in ("PdHover", "FailsAtOne", "DivergesAtOne", "AbortsAtOne", "HangsAtOne"):
         shutil.copy(user_fmus[name], models)
     work = tmp_path / "sweeps"
     work.mkdir()  # the FMU paths are relative to the sweep file's folder
@@ -267,13 +268,14 @@ def test_sweep_with_controllers_by_path_and_bad_ones_isolated(dist, user_fmus, t
     assert len(clean) == 20 and all(r["status"] == "ok" for r in clean), clean
     assert {r["controller"] for r in clean} == {"Pid", "PdHover"}
     # Two values, both in the clean sweep (linspace(0.1, 0.5, 10) holds 0.1 and 0.5).
-    bad = ("FailsAtOne", "AbortsAtOne", "HangsAtOne")
+    bad = ("FailsAtOne", "DivergesAtOne", "AbortsAtOne", "HangsAtOne")
     controllers = ["Pid", "../models/PdHover.fmu", *(f"../models/{b}.fmu" for b in bad)]
     mixed = _sweep(work, controllers, 2, "--dist", str(dist), "--retries", "0", "--case-time-limit", "8")
     by = {c: [r for r in mixed if r["controller"] == c] for c in ("Pid", "PdHover", *bad)}
     assert all(len(rows) == 2 for rows in by.values()), mixed
     assert all(r["status"] == "ok" for c in ("Pid", "PdHover") for r in by[c])
     assert all(r["status"] == "error" and "rotor 3 saturated at t = 1 s" in r["error"] for r in by["FailsAtOne"])
+    assert all(r["status"] == "error" and "exceeds the divergence limit" in r["error"] for r in by["DivergesAtOne"])
     for b in ("AbortsAtOne", "HangsAtOne"):  # a crash, and a hang ended by the time limit
         assert all(r["status"] == "error" and "KilledWorker" in r["error"] for r in by[b]), by[b]
     for label in ("Pid", "PdHover"):
