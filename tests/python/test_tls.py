@@ -4,9 +4,16 @@ distributed.comm.require-encryption, with a CA and certificates made here by `op
 
 * a TLS sweep (aerialfmu-batch) and a TLS study (aerialfmu-study) complete, with results
   bit-identical to serial runs;
-* a client without a certificate, with one signed by another CA, or through plain tcp:// is
-  refused: one line on stderr, exit 2, no results.csv;
-* a worker with another CA's certificate cannot join the scheduler;
+* the scheduler itself refuses, in the TLS handshake, a client that trusts the cluster's CA
+  (so that it would accept the scheduler) but presents no certificate
+  (TLSV13_ALERT_CERTIFICATE_REQUIRED) or one of another CA (TLSV1_ALERT_UNKNOWN_CA); the
+  scheduler logs why, and its sets of workers and clients are unchanged; a client with the
+  cluster's certificate gets through to Dask's own handshake (the positive control);
+* our CLI: a client without a certificate (refused by the CLI before it connects), with one of
+  another CA (refused by the scheduler: its log says why), or through plain tcp:// is refused:
+  one line on stderr, exit 2, no results.csv;
+* a worker that trusts the cluster's CA but presents another CA's certificate cannot join: the
+  scheduler refuses it in the handshake and its workers are unchanged;
 * a refused connection leaves no header-only results.csv, and a results file of an older
   layout is refused with a message that says what to do.
 """
@@ -14,7 +21,8 @@ distributed.comm.require-encryption, with a CA and certificates made here by `op
 from __future__ import annotations
 
 import csv
-import shutil
+import socket
+import ssl
 import subprocess
 import time
 
@@ -30,7 +38,8 @@ DASK = REPO / ".venv" / "bin" / "dask"
 #: Both ends of every connection encrypted (Dask's configuration, as a user would set it).
 TLS_ENV = {**ENV, "DASK_DISTRIBUTED__COMM__REQUIRE_ENCRYPTION": "True"}
 
-pytestmark = pytest.mark.skipif(shutil.which("openssl") is None, reason="needs the openssl command")
+#: The scheduler's log line for a connection it refused in the TLS handshake (distributed.comm.tcp).
+REFUSED = "TLS handshake failed with remote"
 
 
 @pytest.fixture(scope="module")
@@ -98,7 +107,7 @@ def tls_cluster(tmp_path_factory):
                     raise
                 time.sleep(0.5)
         client.wait_for_workers(2, timeout=60)
-        yield {"address": address, "dir": d, "client": client, "spawn": spawn}
+        yield {"address": address, "port": port, "dir": d, "client": client, "spawn": spawn}
         client.close()
     finally:
         for p in reversed(procs):
@@ -188,6 +197,66 @@ def test_tls_study_equals_serial(tmp_path, tls_cluster):
     assert rows(tmp_path / "tls") == rows(tmp_path / "serial") and len(rows(tmp_path / "serial")) == 2
 
 
+def members(client) -> tuple[list[str], list[str]]:
+    """The scheduler's own sets of workers and clients (asked on the scheduler)."""
+    return client.run_on_scheduler(
+        lambda dask_scheduler: (sorted(dask_scheduler.workers), sorted(dask_scheduler.clients))
+    )
+
+
+def scheduler_refusals(d) -> list[str]:
+    return [line for line in (d / "scheduler.log").read_text().splitlines() if REFUSED in line]
+
+
+def wait_for_refusal(d, before: int, reason: str) -> str:
+    """The first refusal the scheduler logged after the `before` ones; it must name `reason`.
+    Polls the log (an event: the line is written when the handshake fails), at most 600 times."""
+    for _ in range(600):
+        new = scheduler_refusals(d)[before:]
+        if new:
+            assert reason in new[0], new[0]
+            return new[0]
+        time.sleep(0.1)
+    pytest.fail(f"the scheduler logged no refusal ('{REFUSED}'); expected one naming {reason}")
+
+
+def tls_probe(port: int, ca, cert=None, key=None) -> str:
+    """A raw TLS client of the scheduler that trusts `ca` and presents `cert` (or none): 'ok'
+    when the scheduler accepts it (its first bytes of Dask's handshake arrive), else the TLS
+    reason of the refusal (TLS 1.3: the server's alert arrives on the first read)."""
+    ctx = ssl.SSLContext(ssl.PROTOCOL_TLS_CLIENT)  # verifies the scheduler's certificate and name
+    ctx.load_verify_locations(str(ca))
+    if cert:
+        ctx.load_cert_chain(str(cert), str(key))
+    with socket.create_connection(("127.0.0.1", port), timeout=60) as raw:
+        try:
+            with ctx.wrap_socket(raw, server_hostname="127.0.0.1") as s:
+                return "ok" if s.recv(1) else "closed"
+        except ssl.SSLError as e:
+            return str(e.reason)
+
+
+@pytest.mark.parametrize(
+    "who, cert, client_sees, scheduler_logs",
+    [
+        ("no certificate", None, "TLSV13_ALERT_CERTIFICATE_REQUIRED", "PEER_DID_NOT_RETURN_A_CERTIFICATE"),
+        ("another CA's certificate", "rogue", "TLSV1_ALERT_UNKNOWN_CA", "CERTIFICATE_VERIFY_FAILED"),
+    ],
+)
+def test_scheduler_refuses_a_client_without_our_certificate(tls_cluster, who, cert, client_sees, scheduler_logs):
+    """Mutual authentication on the scheduler's side: the client trusts the cluster's CA, so
+    any refusal is the scheduler's."""
+    d, client = tls_cluster["dir"], tls_cluster["client"]
+    before = members(client)
+    n = len(scheduler_refusals(d))
+    key = d / f"{cert}.key" if cert else None
+    assert tls_probe(tls_cluster["port"], d / "ca.pem", cert and d / f"{cert}.pem", key) == client_sees, who
+    wait_for_refusal(d, n, scheduler_logs)
+    assert members(client) == before, who
+    # The positive control: the same probe with the cluster's client certificate is accepted.
+    assert tls_probe(tls_cluster["port"], d / "ca.pem", d / "client.pem", d / "client.key") == "ok"
+
+
 @pytest.mark.parametrize(
     "who", ["no certificate", "another CA's certificate", "plain tcp://", "TLS options to a tcp:// address"]
 )
@@ -195,13 +264,17 @@ def test_refused_clients_write_nothing(tmp_path, tls_cluster, who):
     d = tls_cluster["dir"]
     address = tls_cluster["address"]
     extra = {
+        # Refused by our CLI before it connects (the scheduler's refusal: the test above).
         "no certificate": [],
-        "another CA's certificate": tls_args(d, "other-ca", "rogue"),
+        # Trusts the cluster's CA: the scheduler is the one that refuses.
+        "another CA's certificate": ["--tls-ca-file", str(d / "ca.pem"), *tls_args(d, "other-ca", "rogue")[2:]],
         "plain tcp://": [],
         "TLS options to a tcp:// address": tls_args(d, "ca", "client"),
     }[who]
     if who.startswith(("plain", "TLS options")):
         address = address.replace("tls://", "tcp://")
+    before = members(tls_cluster["client"])
+    n = len(scheduler_refusals(d))
     sweep_file = write_sweep(tmp_path, stop=2.0, warm="")
     out = tmp_path / "out"
     env_args = ["run", str(sweep_file), "--out", str(out), "--scheduler", address, "--connect-timeout", "3", *extra]
@@ -216,12 +289,18 @@ def test_refused_clients_write_nothing(tmp_path, tls_cluster, who):
         "TLS options to a tcp:// address": "need a tls:// scheduler address",
     }[who]
     assert what in lines[0], (who, lines[0])
+    if who == "another CA's certificate":
+        wait_for_refusal(d, n, "CERTIFICATE_VERIFY_FAILED")
+    assert members(tls_cluster["client"]) == before, who
 
 
 def test_worker_with_another_ca_cannot_join(tls_cluster):
+    """The rogue worker trusts the cluster's CA (it would accept the scheduler) and presents a
+    certificate of another CA: the scheduler refuses it in the handshake."""
     d = tls_cluster["dir"]
     client = tls_cluster["client"]
-    before = set(client.scheduler_info()["workers"])
+    before = members(client)
+    n = len(scheduler_refusals(d))
     p = tls_cluster["spawn"](
         [
             str(DASK),
@@ -230,20 +309,21 @@ def test_worker_with_another_ca_cannot_join(tls_cluster):
             "--nthreads",
             "1",
             "--no-nanny",
-            "--death-timeout",
-            "8",
             "--host",
             "127.0.0.1",
-            *tls_args(d, "other-ca", "rogue"),
+            "--tls-ca-file",
+            str(d / "ca.pem"),
+            *tls_args(d, "other-ca", "rogue")[2:],
         ],
         "rogue-worker",
     )
     try:
-        p.wait(timeout=60)  # gives up: it cannot reach the scheduler through TLS
+        wait_for_refusal(d, n, "CERTIFICATE_VERIFY_FAILED")
+        assert p.poll() is None or p.returncode != 0
+        assert members(client) == before
     finally:
         stop_proc(p)
-    assert p.returncode != 0
-    assert set(client.scheduler_info()["workers"]) == before
+    assert members(client) == before
 
 
 def test_old_layout_results_file_is_refused_with_what_to_do(tmp_path):
