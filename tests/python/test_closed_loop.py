@@ -2,15 +2,13 @@
 scenario (take-off to z = -1 m, arm motion by eq. (26) from 10 s, t in [0, 40] s, h = 1 ms,
 Gauss-Seidel controller first), with the master in aerialfmu.cosim.
 
-* Reproduction: the run is compared with tests/reference/<controller>.csv (every 50 ms:
-  plant outputs, command F/tau, tracked reference x_r..psi_r) within 1e-9 absolute +
-  1e-9 relative. The run is deterministic (fixed steps, fixed-step RK4 inside the plant, no
-  threads, no wall-clock input): two builds of the FMUs from different checkouts reproduced
-  the references bit for bit. The tolerance leaves room only for last-digit differences of
-  libm / compiler versions (transcendental functions are not correctly rounded), which the
-  closed loop would carry but, being stable, not blow up. Any real change of the physics,
-  the law, the initialisation or the master's ordering fails it: Jacobi instead of
-  Gauss-Seidel (one step of delay) moves z by 1e-3 m and theta by 1.4e-3 rad. Regenerate after an intended change with
+* Reproduction: the run equals tests/reference/<controller>.csv (every 50 ms: plant outputs,
+  command F/tau, tracked reference x_r..psi_r) bit for bit: the uint64 bit patterns of every
+  value (the CSV holds 17 significant digits, which round-trip a double exactly). The run is
+  deterministic (fixed steps, fixed-step RK4 inside the plant, no threads, no wall-clock input,
+  the FMUs' own libm, the same bits on every platform: test_platforms.py). Any change of the
+  physics, the law, the initialisation or the master's ordering fails it, down to one ulp of
+  one value. Regenerate after an intended change with
       .venv/bin/aerialfmu-scenario reference --dist dist --out tests/reference
 * Error ordering (RMS over the arm-motion window [10, 40] s): the paper's FOFTSMC < FTSMC <
   PID holds on this plant in y, phi and theta, and is asserted there. In x, z and psi both
@@ -27,7 +25,6 @@ Gauss-Seidel controller first), with the master in aerialfmu.cosim.
 
 from __future__ import annotations
 
-import os
 import pathlib
 import subprocess
 import sys
@@ -40,27 +37,15 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 from aerialfmu.cosim import metrics, scenario
 from aerialfmu.cosim.result import Result
 
-DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
 REFERENCE = REPO / "tests" / "reference"
-RTOL = 1e-9
-ATOL = 1e-9
 REF_EVERY = round(scenario.REFERENCE_EVERY / scenario.STEP)
 WINDOW = "10-40"
 
 
-def _require_fmus():
-    missing = [p for p in scenario.fmu_paths(DIST, scenario.CONTROLLERS).values() if not p.is_file()]
-    if missing:
-        pytest.fail(
-            f"FMUs missing: {', '.join(map(str, missing))}; build them: cargo run --release -p fmu-pack -- build"
-        )
-
-
 @pytest.fixture(scope="module")
-def runs() -> dict[str, Result]:
+def runs(dist) -> dict[str, Result]:
     """One full-resolution 40 s run per controller (about 1 s each)."""
-    _require_fmus()
-    return {c: scenario.run(c, DIST) for c in scenario.CONTROLLERS}
+    return {c: scenario.run(c, dist) for c in scenario.CONTROLLERS}
 
 
 @pytest.fixture(scope="module")
@@ -76,12 +61,17 @@ def test_matches_reference(runs, controller):
     assert ours.names == ref.names
     assert ours.units == ref.units
     assert ours.data.shape == ref.data.shape
-    diff = np.abs(ours.data - ref.data) - (ATOL + RTOL * np.abs(ref.data))
-    if (diff > 0).any():
-        i, j = np.unravel_index(np.argmax(diff), diff.shape)
+    assert_same_bits(ours.data, ref.data, ref.names, controller)
+
+
+def assert_same_bits(ours: np.ndarray, ref: np.ndarray, names: list[str], what: str) -> None:
+    """Equal uint64 bit patterns (-0.0 and 0.0 differ, a NaN equals only the same NaN)."""
+    off = ours.view(np.uint64) != ref.view(np.uint64)
+    if off.any():
+        i, j = np.argwhere(off)[0]
         pytest.fail(
-            f"{controller}: {int((diff > 0).sum())} values off; worst {ref.names[j]} at t = {ref.data[i, 0]:g} s: "
-            f"{ours.data[i, j]!r} vs reference {ref.data[i, j]!r} (tolerance {ATOL:g} + {RTOL:g} |ref|)"
+            f"{what}: {int(off.sum())} values differ in their bits; first {names[j]} at t = {ref[i, 0]:g} s: "
+            f"{ours[i, j]!r} vs reference {ref[i, j]!r}"
         )
 
 
@@ -110,9 +100,8 @@ def test_both_smcs_beat_pid(table, axis):
     assert rms["Ftsmc"] * margin < rms["Pid"], rms
 
 
-def test_explicit_mapping_equals_automatic():
-    _require_fmus()
-    paths = scenario.fmu_paths(DIST, ["Foftsmc"])
+def test_explicit_mapping_equals_automatic(dist):
+    paths = scenario.fmu_paths(dist, ["Foftsmc"])
     auto = scenario.build("Foftsmc", paths)
     mapping = [str(c) for c in auto.setup.connections]
     explicit = scenario.build("Foftsmc", paths, connections=mapping, auto_connect=False)
@@ -122,20 +111,18 @@ def test_explicit_mapping_equals_automatic():
     assert np.array_equal(a.data, b.data)
 
 
-def test_jacobi_runs_and_stays_close():
-    _require_fmus()
+def test_jacobi_runs_and_stays_close(dist):
     settings = scenario.Settings(algorithm="jacobi")
-    gs = scenario.run("Foftsmc", DIST, stop_time=6.0, record_every=10)
-    ja = scenario.run("Foftsmc", DIST, stop_time=6.0, record_every=10, settings=settings)
+    gs = scenario.run("Foftsmc", dist, stop_time=6.0, record_every=10)
+    ja = scenario.run("Foftsmc", dist, stop_time=6.0, record_every=10, settings=settings)
     assert ja.info["algorithm"] == "jacobi"
     assert not np.array_equal(gs["z"], ja["z"])  # one step of delay changes the trajectory
     assert np.max(np.abs(gs["z"] - ja["z"])) < 1e-2
 
 
-def test_start_value_reaches_the_fmu():
-    _require_fmus()
+def test_start_value_reaches_the_fmu(dist):
     s = scenario.parse_set(["plant.arm_t0=1.0", "controller.takeoff_duration=2.0"])
-    r = scenario.run("Pid", DIST, stop_time=3.0, record_every=100, settings=s)
+    r = scenario.run("Pid", dist, stop_time=3.0, record_every=100, settings=s)
     assert r.info["start_values"] == {"plant": {"arm_t0": 1.0}, "controller": {"takeoff_duration": 2.0}}
     i = np.searchsorted(r.time, 2.0)
     assert abs(r["z_r"][i] + 1.0) < 1e-12  # 2 s take-off: at the target at t = 2 s
@@ -169,23 +156,21 @@ def cli(*args: str) -> subprocess.CompletedProcess:
         (["--connect", "plant.xx->controller.x"], ["unknown output variable 'xx'", "'x'"]),
     ],
 )
-def test_cli_errors_exit_2(tmp_path, args, expected):
-    _require_fmus()
-    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path), "--no-progress", *args)
+def test_cli_errors_exit_2(tmp_path, args, expected, dist):
+    r = cli("run", "--dist", str(dist), "--out", str(tmp_path), "--no-progress", *args)
     assert r.returncode == 2, r.stderr
     for text in expected:
         assert text in r.stderr, r.stderr
     assert not list(tmp_path.iterdir()), "nothing is written on a bad request"
 
 
-def test_cli_config_errors(tmp_path):
-    _require_fmus()
+def test_cli_config_errors(tmp_path, dist):
     bad = tmp_path / "bad.toml"
     bad.write_text("[plant]\narm_t0 = 'late'\n")
-    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path / "o"), "--config", str(bad))
+    r = cli("run", "--dist", str(dist), "--out", str(tmp_path / "o"), "--config", str(bad))
     assert r.returncode == 2 and "expected a number" in r.stderr, r.stderr
     bad.write_text("[plant\n")
-    r = cli("run", "--dist", str(DIST), "--out", str(tmp_path / "o"), "--config", str(bad))
+    r = cli("run", "--dist", str(dist), "--out", str(tmp_path / "o"), "--config", str(bad))
     assert r.returncode == 2 and "invalid TOML" in r.stderr, r.stderr
 
 
@@ -202,12 +187,11 @@ def test_cli_help():
     assert r.returncode == 2 and "unrecognized arguments" in r.stderr
 
 
-def test_cli_run_writes_everything(tmp_path):
-    _require_fmus()
+def test_cli_run_writes_everything(tmp_path, dist):
     cfg = tmp_path / "c.toml"
     cfg.write_text("[master]\nstop_time = 12.0\nrecord_every = 10\n[plant]\narm_t0 = 10.0\n")
     out = tmp_path / "out"
-    r = cli("run", "--dist", str(DIST), "--out", str(out), "--config", str(cfg), "--no-progress")
+    r = cli("run", "--dist", str(dist), "--out", str(out), "--config", str(cfg), "--no-progress")
     assert r.returncode == 0, r.stderr
     for name in ["Foftsmc.csv", "Ftsmc.csv", "Pid.csv", "table3.md", "figure3.png", "metrics.json"]:
         assert (out / name).is_file(), name
