@@ -24,7 +24,8 @@ Metrics (the closed loop: both files have x..psi and the tracked references x_r,
 psi_r): the quantities of the paper's Table 3, as aerialfmu.cosim.metrics computes them
 (signed max and RMS of the errors of x, y, z, phi, theta, psi over [t0, T] and [10 s, T]),
 of the result at the reference's times and of the reference. Each must agree within a relative band:
-|m - m_ref| <= band * |m_ref| + `--metric-atol` (per unit: m or rad).
+|m - m_ref| <= band * |m_ref| + `--metric-atol` (per unit: m or rad); the slack may be given per
+axis, `--metric-atol x=2e-6,z=5e-4,...` (an axis not named gets 0).
 
 CSVs: line 1 the column names (quotes allowed), first column time; an optional line 2 of
 units (ours); then numbers. Columns named `component.name` (SSP tools, container FMUs) are
@@ -191,8 +192,12 @@ def has_metric_columns(table: Table) -> bool:
     return all(c in table.names for c in METRIC_COLUMNS)
 
 
-def check_metrics(result: Table, reference: Table, bands: dict[str, float], atol: float) -> list[MetricReport]:
-    """Table 3 metrics of the result, sampled at the reference's times, against the reference's."""
+def check_metrics(
+    result: Table, reference: Table, bands: dict[str, float], atol: float | dict[str, float]
+) -> list[MetricReport]:
+    """Table 3 metrics of the result, sampled at the reference's times, against the reference's;
+    `atol`: one slack for every axis, or {axis: slack} (0 for an axis not given)."""
+    slack = atol if isinstance(atol, dict) else dict.fromkeys(table3.AXES, atol)
 
     def columns(table: Table) -> dict[str, np.ndarray]:
         return {"time": table.time, **{c: table.column(c) for c in METRIC_COLUMNS}}
@@ -204,7 +209,7 @@ def check_metrics(result: Table, reference: Table, bands: dict[str, float], atol
         for axis, values in axes.items():
             for kind in METRIC_KINDS:
                 a, b = ours[window][axis][kind], values[kind]
-                ok = abs(a - b) <= bands[kind] * abs(b) + atol
+                ok = abs(a - b) <= bands[kind] * abs(b) + slack.get(axis, 0.0)
                 out.append(MetricReport(window, axis, kind, a, b, bands[kind], ok))
     return out
 
@@ -233,7 +238,7 @@ def compare(
     metrics: bool | None = None,
     rms_band: float = DEFAULT_RMS_BAND,
     max_band: float = DEFAULT_MAX_BAND,
-    metric_atol: float = DEFAULT_METRIC_ATOL,
+    metric_atol: float | dict[str, float] = DEFAULT_METRIC_ATOL,
     resample: bool = True,
 ) -> Comparison:
     """Every reference signal (or `signals`) through the tube, sampled at the reference's times
@@ -303,6 +308,19 @@ def _fraction(text: str) -> float:
     return v
 
 
+def _atol(text: str) -> float | dict[str, float]:
+    """A number >= 0, or AXIS=NUMBER,... (the axes of Table 3)."""
+    if "=" not in text:
+        return _fraction(text)
+    out = {}
+    for item in text.split(","):
+        axis, _, value = item.partition("=")
+        if axis.strip() not in table3.AXES:
+            raise argparse.ArgumentTypeError(f"unknown axis {axis.strip()!r} (axes: {', '.join(table3.AXES)})")
+        out[axis.strip()] = _fraction(value)
+    return out
+
+
 def _positive_int(text: str) -> int:
     v = int(text)
     if v < 1:
@@ -353,9 +371,9 @@ def parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--metric-atol",
-        type=_fraction,
+        type=_atol,
         default=DEFAULT_METRIC_ATOL,
-        help="absolute slack of the metrics, m or rad (default %(default)s)",
+        help="absolute slack of the metrics, m or rad, or per axis: x=2e-6,phi=1e-4,... (default %(default)s)",
     )
     p.add_argument("--json", type=Path, help="also write the report as JSON")
     return p

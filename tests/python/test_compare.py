@@ -15,7 +15,7 @@ Two ways of checking the references:
   controller without the plant's values: 0.43 mm more z error in the take-off).
 
 What was measured (2026-12-17, the references after the initialization fix of main 8d28327;
-fmpy.ssp for all three controllers, in CI for PID only; 'container' is fmucontainer -sequential;
+fmpy.ssp for all three controllers; 'container' is fmucontainer -sequential;
 `dy needed` is the smallest tube
 height, as a fraction of the signal's range, with which the signal has no outlier at dx = 20
 of the reference's 801 samples; the metric figure is the largest |m - m_ref| beyond a relative
@@ -43,9 +43,17 @@ PID passes on every signal and every metric at a few per cent. The sliding-mode 
 last-bit differences into a different relay sequence: their micrometre position errors, the
 attitude and the chattering torques and coupling forces are not reproducible sample by sample
 by any other master (dy of 0.6 to 10: the signals' ranges are micrometres), so for them the tube
-checks the slow signals (SLOW: altitude, thrust, arm kinematics, the tracked references), and
-the metrics agree to an absolute level of a few mrad (FTSMC's growing roll oscillation) on top
-of the relative band. The tolerances below keep a margin of 2.5x or more over those figures.
+checks the slow signals (SLOW: altitude, thrust, arm kinematics, the tracked references). The
+slow tube does not tell the controllers apart (PID's reference passes it); the metrics do, with
+the slack of each axis scaled to that axis's own RMS error (TOLERANCES). The Jacobi ordering's
+one step of delay moves the sliding-mode laws' metrics more than a change of controller does
+(measured 2026-12-25, RMS over [10, 40] s, |m - m_ref| / |m_ref|: FTSMC Jacobi against FTSMC
+Gauss-Seidel x 12.4, theta 2.97; FOFTSMC's Gauss-Seidel run against FTSMC's: x 0.46, theta
+0.59), so the Jacobi runs of the other masters (libcosim, fmpy.ssp) are compared with our
+master's Jacobi run (x 0.02 to 0.56, theta 0.01 to 0.07), and our Jacobi run with the reference
+through the slow tube only. Negative controls: at each tolerance, the other controllers' runs
+of the same ordering fail (test_another_controllers_run_fails_the_stated_tolerance); the worst
+passing run uses 75 % of its tolerance, the closest other controller 218 %.
 """
 
 from __future__ import annotations
@@ -66,22 +74,57 @@ sys.path.insert(0, str(REPO / "scripts"))  # the script scripts/ssp_build.py
 import ssp_build  # noqa: E402
 
 from aerialfmu import compare  # noqa: E402
+from aerialfmu.cosim import metrics as table3  # noqa: E402
 from aerialfmu.cosim import scenario  # noqa: E402
 
-DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+DIST = REPO / "dist"  # replaced by the freshly built `dist` fixture (conftest.py) below
 REFERENCE = REPO / "tests" / "reference"
 PYTHON = sys.executable
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # the installed package, as a user runs it
 
 SLOW = ["z", "vz", "F", "q1", "q2", "q3", "q4", "r_oc_x", "r_oc_y", "r_oc_z", "x_r", "y_r", "z_r", "psi_r"]
-#: controller: (signals (None: every reference column), dy, relative band of max and RMS, absolute slack)
+#: controller: (signals (None: every reference column), dy, relative band of RMS, of max,
+#: slack per axis as a fraction of the reference's RMS error of that axis over [10, 40] s,
+#: slack of z in m). PID: 2 % on everything. The sliding-mode laws: the slow signals' tube,
+#: RMS within 50 % + a quarter of the axis's own RMS, max within 3x (its sign is that of
+#: whichever relay swing is largest), z within 1 mm (the container's take-off: 0.43 mm).
 TOLERANCES = {
-    "Pid": (None, 0.05, 0.02, 0.0),
-    "Foftsmc": (SLOW, 0.1, 0.5, 5e-3),
-    "Ftsmc": (SLOW, 0.3, 0.5, 2e-2),
+    "Pid": (None, 0.05, 0.02, 0.02, 0.0, 0.0),
+    "Foftsmc": (SLOW, 0.1, 0.5, 3.0, 0.25, 1e-3),
+    "Ftsmc": (SLOW, 0.3, 0.5, 3.0, 0.25, 1e-3),
 }
 RUNS = ["jacobi", "step-0.5ms", "libcosim", "fmpy.ssp", "fmucontainer"]
-SSP_CONTROLLERS = ("Pid",)  # fmpy.ssp steps in Python: 15 to 50 s per 40 s run
+#: The runs with the Jacobi ordering (one step of delay): for the sliding-mode laws they are
+#: compared with our master's Jacobi run, whose metrics differ from the Gauss-Seidel
+#: reference's by more than another controller's do (FTSMC: RMS of x 12x, of theta 3x).
+JACOBI_RUNS = ("libcosim", "fmpy.ssp")
+
+
+def tolerance_args(controller: str, reference: pathlib.Path, metrics: bool = True) -> list[str]:
+    """The comparison command's options of the controller's tolerance against `reference`."""
+    signals, dy, rms_band, max_band, fraction, z_slack = TOLERANCES[controller]
+    args = ["--dy", str(dy)]
+    if signals:
+        args += ["--signals", ",".join(signals)]
+    if not metrics:
+        return [*args, "--no-metrics"]
+    ref = compare.read_table(reference)
+    rms = table3.compute({"time": ref.time, **{c: ref.column(c) for c in compare.METRIC_COLUMNS}})["10-40"]
+    slack = {axis: (z_slack if axis == "z" else fraction * rms[axis]["rms"]) for axis in table3.AXES}
+    atol = ",".join(f"{axis}={v:.6g}" for axis, v in slack.items())
+    return [*args, "--metrics", "--rms-band", str(rms_band), "--max-band", str(max_band), "--metric-atol", atol]
+
+
+def reference_of(controller: str, run: str, runs) -> pathlib.Path:
+    if controller != "Pid" and run in JACOBI_RUNS:
+        return runs[controller, "jacobi"]
+    return REFERENCE / f"{controller}.csv"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fresh_dist(dist):
+    global DIST
+    DIST = dist
 
 
 def _require_fmus():
@@ -173,6 +216,7 @@ def test_strip_prefix(tmp_path):
         (["nowhere.csv", REFERENCE / "Pid.csv"], "cannot read nowhere.csv"),
         ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--signals", "x,thetta"], "no column 'thetta'"),
         ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--dy", "-1"], "expected a number >= 0"),
+        ([REFERENCE / "Pid.csv", REFERENCE / "Pid.csv", "--metric-atol", "x=1e-6,q=1"], "unknown axis 'q'"),
         ([REFERENCE / "Pid.csv", REPO / "README.md"], "README.md"),
     ],
 )
@@ -283,40 +327,41 @@ def other_runs(tmp_path_factory) -> dict[tuple[str, str], pathlib.Path]:
         assert proc.returncode == 0, proc.stderr[-3000:]
         out[c, "fmucontainer"] = d / f"{c}_container.csv"
         _write_container_result(c, out[c, "fmucontainer"])
-        if c in SSP_CONTROLLERS:
-            out[c, "fmpy.ssp"] = d / f"{c}_ssp.csv"
-            _write_ssp_result(c, out[c, "fmpy.ssp"])
+        out[c, "fmpy.ssp"] = d / f"{c}_ssp.csv"
+        _write_ssp_result(c, out[c, "fmpy.ssp"])
     return out
 
 
 @pytest.mark.parametrize("run", RUNS)
 @pytest.mark.parametrize("controller", scenario.CONTROLLERS)
 def test_other_runs_pass_the_stated_tolerance(other_runs, controller, run):
-    if (controller, run) not in other_runs:
-        pytest.skip(f"{run} is run for {', '.join(SSP_CONTROLLERS)} only (CI time); measured: see the docstring")
-    signals, dy, band, atol = TOLERANCES[controller]
-    args = [
-        other_runs[controller, run],
-        REFERENCE / f"{controller}.csv",
-        "--dy",
-        dy,
-        "--metrics",
-        "--rms-band",
-        band,
-        "--max-band",
-        band,
-        "--metric-atol",
-        atol,
-    ]
-    if signals:
-        args += ["--signals", ",".join(signals)]
-    assert compare.main(list(map(str, args))) == 0
+    reference = reference_of(controller, run, other_runs)
+    # Our Jacobi run against the Gauss-Seidel reference: for the sliding-mode laws the slow
+    # signals' tube only (the Jacobi runs' metrics are checked against it, above).
+    metrics = controller == "Pid" or run != "jacobi"
+    args = [str(other_runs[controller, run]), str(reference), *tolerance_args(controller, reference, metrics)]
+    assert compare.main(args) == 0
+
+
+@pytest.mark.parametrize("run", ["step-0.5ms", "libcosim"])  # a Gauss-Seidel run, a Jacobi run
+@pytest.mark.parametrize("controller", scenario.CONTROLLERS)
+def test_another_controllers_run_fails_the_stated_tolerance(other_runs, controller, run):
+    """Negative controls: at the controller's tolerance, the same kind of run of each other
+    controller (the committed reference for the Gauss-Seidel runs, our Jacobi run for the
+    Jacobi ones) fails."""
+    reference = reference_of(controller, run, other_runs)
+    for other in scenario.CONTROLLERS:
+        if other == controller:
+            continue
+        theirs = reference_of(other, run, other_runs) if controller != "Pid" else REFERENCE / f"{other}.csv"
+        args = [str(theirs), str(reference), *tolerance_args(controller, reference)]
+        assert compare.main(args) == 1, f"{other}'s run passes {controller}'s tolerance"
 
 
 @pytest.mark.parametrize("controller", scenario.CONTROLLERS)
 def test_jacobi_differs_from_the_reference(other_runs, controller):
-    """The check is not vacuous: the Jacobi run fails a tube 100x thinner than its tolerance."""
-    signals, dy, _, _ = TOLERANCES[controller]
+    """The tube is not vacuous: the Jacobi run fails a tube 100x thinner than its tolerance."""
+    signals, dy = TOLERANCES[controller][:2]
     args = [other_runs[controller, "jacobi"], REFERENCE / f"{controller}.csv", "--dy", dy / 100, "--no-metrics"]
     if signals:
         args += ["--signals", ",".join(signals)]

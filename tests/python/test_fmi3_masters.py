@@ -35,6 +35,7 @@ from aerialfmu.cosim import cli as cosim_cli
 from aerialfmu.cosim import scenario
 from aerialfmu.cosim.master import CoSimulation
 from aerialfmu.cosim.result import Result
+from aerialfmu.errors import CosimError
 from aerialfmu.fmu import Fmi2Instance, Fmi3Instance, is_real, load_fmu, new_instance, unit_of
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
@@ -130,7 +131,10 @@ def test_fmi3_failures_are_named_by_their_fmi3_functions(dist, tmp_path):
     batch runner's error row name fmi3DoStep and carry the FMU's log."""
     plant, pid = dist / "fmi3" / "AerialManipulator.fmu", dist / "fmi3" / "Pid.fmu"
     bad = {"arm_q2_omega": 1e200, "arm_t0": 0.1}
-    with pytest.raises(Exception, match=r"(?s)fmi3DoStep returned Error at t = 0\.099.*non-finite"):
+    with pytest.raises(
+        CosimError,
+        match=r"(?s)^plant \(AerialManipulator\): fmi3DoStep returned Error at t = 0\.099\n.*became non-finite",
+    ):
         CoSimulation({"controller": pid, "plant": plant}, start_values={"plant": bad}).run(1.0, 1e-3)
     sw = sweep_mod.from_dict(
         {
@@ -255,8 +259,9 @@ def test_ssp_writer_with_fmi3_fmus(dist, tmp_path):
     # fmpy.ssp (0.3.32) opens every FMU with FMU2Slave: it cannot run FMI 3.0 components
     from fmpy.ssp.simulation import simulate_ssp
 
-    with pytest.raises(Exception, match="linux64"):
+    with pytest.raises(Exception, match=r"^Cannot find shared library .*/binaries/linux64/Pid\.so\.$") as e:
         simulate_ssp(str(paths[3]), stop_time=0.01, step_size=1e-3)
+    assert e.type is Exception  # fmpy raises a bare Exception: the message is what names the cause
 
 
 def test_libcosim_loop_refuses_fmi3_fmus(dist):

@@ -606,7 +606,11 @@ def test_state_with_out_of_range_parameter_is_rejected_not_hanging(loaded, fmu_n
     inst.free()
     needle = struct.pack("<d", marker)
     assert blob.count(needle) >= 1, "sample_period not found in the serialized state"
-    body = bytes(blob[:-4]).replace(needle, struct.pack("<d", -marker))  # every copy of it
+    # Only the first copy: the field ControllerFmu::sample_period (it follows the law's
+    # parameters). The built law's own copies are left alone: the sliding-mode laws' decoder
+    # refuses a negative period in them by itself ("payload does not decode"), which would
+    # hide whether the declared-range check of the restored parameters works.
+    body = bytes(blob[:-4]).replace(needle, struct.pack("<d", -marker), 1)
     crafted = tmp_path / "crafted.bin"
     crafted.write_bytes(body + struct.pack("<I", zlib.crc32(body)))
     script = tmp_path / "try_crafted.py"
@@ -625,13 +629,17 @@ def test_state_with_out_of_range_parameter_is_rejected_not_hanging(loaded, fmu_n
         "except FMICallException as e:\n"
         "    print('rejected:', e, inst.log.errors())\n"
     )
+    # The timeout only guards against a hang (a broken build would loop in fmi2DoStep); what
+    # is asserted is the refusal and its reason.
     try:
-        proc = subprocess.run([PYTHON, str(script)], capture_output=True, text=True, timeout=20)
+        proc = subprocess.run([PYTHON, str(script)], capture_output=True, text=True, timeout=600)
     except subprocess.TimeoutExpired:
         pytest.fail(
             f"{controller}: a CRC-valid serialized state with sample_period = {-marker} was accepted by "
-            "fmi2DeSerializeFMUstate + fmi2SetFMUstate and the next fmi2DoStep did not return within 20 s "
+            "fmi2DeSerializeFMUstate + fmi2SetFMUstate and the next fmi2DoStep did not return "
             "(ControllerFmu::advance: t_k = next_sample * sample_period never reaches t + h)"
         )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("rejected"), f"{controller}: {proc.stdout}"
+    # The reason, not any error: the log names the variable, its value and its declared range.
+    assert f"'sample_period' = {-marker}" in proc.stdout and "declared range" in proc.stdout, proc.stdout

@@ -495,8 +495,12 @@ def test_ssp_with_sensors_archive(tmp_path):
     broken = xml.replace(b'<ssv:ParameterSet version="1.0" ', b"<ssv:ParameterSet ")
     assert broken != xml
     validate_tree(etree.fromstring(broken), "SystemStructureDescription.xsd")
-    with pytest.raises(Exception, match="version"):
+    with pytest.raises(
+        Exception,
+        match=r"^Failed to validate SystemStructure\.ssd:\n.*ParameterSet': The attribute 'version' is required",
+    ) as e:
         ssp_build.validate_ssd(broken)
+    assert e.type is Exception  # fmpy's validate_tree raises a bare Exception: the message names the cause
 
 
 def test_ssp_build_cli_sensors(tmp_path, capsys):
