@@ -219,7 +219,8 @@ const STANDARD_TABLE: [(Function, [bool; 5]); 40] = {
 };
 
 /// Every function in every reachable state, against the standard's table: an illegal call
-/// returns fmi2Error and logs "Illegal call sequence"; a legal one does not.
+/// returns fmi2Error and logs "Illegal call sequence"; a legal one does not, and returns the
+/// status its benign arguments call for ([`legal_call_status`]).
 pub fn calling_sequence(fmu: &Fmu) {
     let states = [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
     assert_eq!(STANDARD_TABLE.len(), Function::ALL.len() - 1, "every function but fmi2FreeInstance is listed");
@@ -230,6 +231,7 @@ pub fn calling_sequence(fmu: &Fmu) {
             let illegal = i.logged("Illegal call sequence");
             if legal {
                 assert!(!illegal, "{} in {state:?} is legal but was refused: {:?}", f.c_name(), i.log_entries());
+                legal_call_status(&i, f, status, &format!("{state:?}"));
             } else {
                 assert_eq!(status, ERROR, "{} in {state:?}", f.c_name());
                 assert!(
@@ -240,6 +242,34 @@ pub fn calling_sequence(fmu: &Fmu) {
                 );
             }
         }
+    }
+}
+
+/// The status of a legal call with [`call`]'s benign arguments: fmi2OK, except where those
+/// arguments are not valid for the function (an FMU state this instance did not make, an
+/// empty serialized state: fmi2Error with the reason), where the FMU lacks the capability
+/// (fmi2Error, "not supported"), and for the asynchronous step's status (fmi2DoStepStatus,
+/// fmi2PendingStatus: fmi2Discard, as the standard says when no step is pending).
+fn legal_call_status(i: &Instance<'_>, f: Function, status: fmi2Status, state: &str) {
+    let name = f.c_name();
+    let reason = |text: &str| {
+        assert_eq!(status, ERROR, "{name} in {state}: {:?}", i.log_entries());
+        assert!(i.logged(text), "{name} in {state}: no '{text}' logged: {:?}", i.log_entries());
+    };
+    match f {
+        Function::SetFMUstate | Function::SerializedFMUstateSize | Function::SerializeFMUstate => {
+            reason("was not created by this instance")
+        }
+        Function::DeSerializeFMUstate => reason("shorter than the smallest valid state"),
+        Function::GetDirectionalDerivative | Function::SetRealInputDerivatives | Function::GetRealOutputDerivatives
+            if status != OK =>
+        {
+            reason("not supported")
+        }
+        Function::GetStatus | Function::GetIntegerStatus | Function::GetStringStatus if status != OK => {
+            assert_eq!(status, DISCARD, "{name} in {state}: {:?}", i.log_entries())
+        }
+        _ => assert_eq!(status, OK, "{name} in {state} with valid arguments: {:?}", i.log_entries()),
     }
 }
 

@@ -304,11 +304,32 @@ pub fn calling_sequence(fmu: &Fmu) {
             let illegal = i.logged("Illegal call sequence");
             if standard_allows(function, state) {
                 assert!(!illegal, "{} in {state:?} is legal: {:?}", function.c_name(), i.log_entries());
+                legal_call_status(&i, function, status, &format!("{state:?}"));
             } else {
                 assert_eq!(status, ERROR, "{} in {state:?} must fail", function.c_name());
                 assert!(illegal, "{} in {state:?}: no 'Illegal call sequence' logged", function.c_name());
             }
         }
+    }
+}
+
+/// The status of a legal call with [`call`]'s benign arguments: fmi3OK, except for a function
+/// of a missing capability (fmi3Error, "not supported": [`is_supported`]) and where those
+/// arguments are not valid for the function (an FMU state this instance did not make, an empty
+/// serialized state: fmi3Error with the reason).
+fn legal_call_status(i: &Instance<'_>, f: Function, status: fmi3Status, state: &str) {
+    let name = f.c_name();
+    let reason = |text: &str| {
+        assert_eq!(status, ERROR, "{name} in {state}: {:?}", i.log_entries());
+        assert!(i.logged(text), "{name} in {state}: no '{text}' logged: {:?}", i.log_entries());
+    };
+    match f {
+        _ if !is_supported(f) => reason("not supported"),
+        Function::SetFMUState | Function::SerializedFMUStateSize | Function::SerializeFMUState => {
+            reason("was not created by this instance")
+        }
+        Function::DeserializeFMUState => reason("shorter than the smallest valid state"),
+        _ => assert_eq!(status, OK, "{name} in {state} with valid arguments: {:?}", i.log_entries()),
     }
 }
 
