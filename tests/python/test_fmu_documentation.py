@@ -4,7 +4,8 @@ Each FMU of a fresh `fmu-pack build` carries documentation/index.html and
 documentation/licenses/LICENSE-MIT, LICENSE-APACHE (the repository's files, byte for byte);
 the page's variable table lists exactly the variables of the FMU's own modelDescription.xml,
 in its order, with the same value reference, causality, variability, initial, type, unit, min,
-max, start and description; its step-size section gives the DefaultExperiment's stepSize; its
+max, start and description; its equations section states the model's equations (text with an
+'='); its step-size section gives the DefaultExperiment's stepSize; its
 links resolve inside the archive.
 """
 
@@ -150,11 +151,15 @@ def test_every_fmu_carries_its_documentation(dist, fmu_name, folder):
     assert [r[0] for r in page.rows] == [r[0] for r in expected], "the variables, in the description's order"
     assert page.rows == expected
 
-    assert {"model", "step-size", "variables", "license"} <= set(page.sections)
+    assert {"model", "equations", "step-size", "variables", "license"} <= set(page.sections)
     step = root.find("DefaultExperiment").get("stepSize")
     assert f"stepSize {step} s" in page.sections["step-size"]
     assert "Zheng" in page.sections["model"]  # the paper
-    assert page.sections.get("equations", "").strip() != "Equations"  # the model's equations, not a bare heading
+    # The model's equations: a heading and real text (every FMU's has an equation, an '=').
+    equations = page.sections["equations"].strip()
+    assert equations.startswith("Equations"), equations[:80]
+    body = equations.removeprefix("Equations").strip()
+    assert len(body) >= 60 and "=" in body, f"{fmu_name}: equations section without equations: {body!r}"
     for link in page.links:
         assert posixpath.normpath(posixpath.join("documentation", link)) in names, link
     assert len(page.links) == len(LICENSES)
