@@ -371,3 +371,92 @@ fn interface_guid(description: &ModelDescription) -> String {
     }
     format!("{{{}}}", uuid::Uuid::new_v5(&GUID_NAMESPACE, canonical.as_bytes()))
 }
+
+#[cfg(test)]
+mod guid_tests {
+    use super::*;
+    use crate::DefaultExperiment;
+
+    fn variable(name: &'static str, value_reference: u32) -> VariableDescription {
+        VariableDescription {
+            name,
+            value_reference,
+            description: "a parameter",
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            base_type: BaseType::Float64,
+            unit: "m",
+            min: Some(StartValue::Float64(0.0)),
+            max: Some(StartValue::Float64(2.0)),
+            start: Some(StartValue::Float64(1.0)),
+            derivative: None,
+        }
+    }
+
+    fn description() -> ModelDescription {
+        let mut output = variable("y", 2);
+        (output.causality, output.variability, output.initial) =
+            (Causality::Output, Variability::Continuous, Some(Initial::Calculated));
+        (output.min, output.max, output.start) = (None, None, None);
+        let mut d = ModelDescription {
+            info: ModelInfo {
+                model_identifier: "M",
+                model_name: "M",
+                description: "a model",
+                author: "us",
+                version: "1",
+                default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 1e-3 },
+            },
+            guid: String::new(),
+            variables: vec![variable("p", 1), output],
+            units: vec![KNOWN_UNITS[3]],
+            log_categories: &LOG_CATEGORIES,
+            outputs: vec![2],
+            output_dependencies: vec![vec![]],
+            initial_unknowns: vec![2],
+            model_exchange: None,
+        };
+        d.guid = interface_guid(&d);
+        d
+    }
+
+    /// "The GUID changes exactly when the interface changes": every attribute of a variable
+    /// that modelDescription.xml writes, and the model's own fields, change it, one at a time;
+    /// what is not interface text (the GUID field itself, a rebuilt equal description) does not.
+    #[test]
+    fn the_guid_changes_exactly_when_the_interface_changes() {
+        let base = description();
+        type Edit = fn(&mut ModelDescription);
+        let interface_changes: [(&str, Edit); 17] = [
+            ("name", |d| d.variables[0].name = "q"),
+            ("valueReference", |d| d.variables[0].value_reference = 7),
+            ("description", |d| d.variables[0].description = "another"),
+            ("causality", |d| d.variables[0].causality = Causality::Input),
+            ("variability", |d| d.variables[0].variability = Variability::Tunable),
+            ("initial", |d| d.variables[0].initial = None),
+            ("type", |d| d.variables[0].base_type = BaseType::Int32),
+            ("unit", |d| d.variables[0].unit = "rad"),
+            ("min", |d| d.variables[0].min = Some(StartValue::Float64(-0.0))),
+            ("max", |d| d.variables[0].max = Some(StartValue::Float64(2.0000000000000004))),
+            ("start", |d| d.variables[0].start = Some(StartValue::Float64(1.0000000000000002))),
+            ("a variable more", |d| d.variables.push(variable("r", 3))),
+            ("modelIdentifier", |d| d.info.model_identifier = "N"),
+            ("stepSize", |d| d.info.default_experiment.step_size = 2e-3),
+            ("a feedthrough", |d| d.output_dependencies[0] = vec![1]),
+            ("Model Exchange", |d| {
+                d.model_exchange = Some(ModelExchangeDescription { states: vec![], number_of_event_indicators: 0 })
+            }),
+            ("log categories", |d| d.log_categories = &[("logAll", "everything")]),
+        ];
+        for (what, edit) in interface_changes {
+            let mut d = base.clone();
+            edit(&mut d);
+            assert_ne!(interface_guid(&d), base.guid, "changing {what} left the GUID unchanged");
+        }
+        let mut d = base.clone();
+        d.guid = "{00000000-0000-0000-0000-000000000000}".into();
+        assert_eq!(interface_guid(&d), base.guid, "the GUID field is not interface text");
+        assert_eq!(interface_guid(&description()), base.guid, "the same interface, rebuilt");
+    }
+}
