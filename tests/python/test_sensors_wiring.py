@@ -28,7 +28,15 @@ REPO = pathlib.Path(__file__).resolve().parents[2]
 from aerialfmu.cosim import scenario
 from aerialfmu.cosim.result import Result
 
-DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+DIST = REPO / "dist"  # replaced by the freshly built `dist` fixture (conftest.py) below
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fresh_dist(dist):
+    global DIST
+    DIST = dist
+
+
 T = "5"
 CONTROLLER = "Ftsmc"
 #: Motion capture + IMU (docs/models.md, "The sensors"), a bias on the velocities, a seed.

@@ -30,7 +30,6 @@ controller and window, set from those measurements.
 
 from __future__ import annotations
 
-import os
 import pathlib
 import subprocess
 import sys
@@ -47,7 +46,15 @@ from aerialfmu.cosim.result import Result
 sys.path.insert(0, str(REPO / "scripts"))  # the script scripts/ssp_build.py
 import ssp_build  # noqa: E402
 
-DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+DIST = REPO / "dist"  # replaced by the freshly built `dist` fixture (conftest.py) below
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fresh_dist(dist):
+    global DIST
+    DIST = dist
+
+
 PYTHON = sys.executable
 T = 12.0  # s: the arm motion starts at 10 s
 H = 1e-3
