@@ -30,7 +30,11 @@ fn outputs_change_only_in_do_step(identifier: &str) {
         let before = i.get_real(&outputs).unwrap();
         assert_eq!(i.set_real(&inputs, &values), OK, "{:?}", i.log_entries());
         let after_set = i.get_real(&outputs).unwrap();
-        assert_eq!(bits(&[after_set]), bits(&[before.clone()]), "{identifier}: an output moved in fmi2SetReal");
+        assert_eq!(
+            bits(&[after_set]),
+            bits(std::slice::from_ref(&before)),
+            "{identifier}: an output moved in fmi2SetReal"
+        );
         assert_eq!(i.do_step(t, h), OK, "{:?}", i.log_entries());
         t += h;
         let after_step = i.get_real(&outputs).unwrap();
