@@ -75,8 +75,8 @@ fn paper_scenario_all_three_controllers() {
     // the paper's ordering holds on this plant; elsewhere both sliding-mode laws beat PID 5x.
     let rms = |law: usize, i: usize| results[law].2.rms[i];
     let order = |i: usize| rms(0, i) < rms(1, i) && rms(1, i) < rms(2, i);
-    for i in 0..6 {
-        eprintln!("ordering FOFTSMC < FTSMC < PID in rms[10,T] of {:<5}: {}", AXES[i], order(i));
+    for (i, axis) in AXES.iter().enumerate() {
+        eprintln!("ordering FOFTSMC < FTSMC < PID in rms[10,T] of {axis:<5}: {}", order(i));
     }
     for i in [1, 3, 4] {
         assert!(order(i), "{}: FOFTSMC < FTSMC < PID fails: {} {} {}", AXES[i], rms(0, i), rms(1, i), rms(2, i));
