@@ -8,7 +8,8 @@
   with the arm moving as in eq. (26) from its start at t0 = 10 s (after the time event).
 - The time event at arm_t0 (paper start: the joint rates jump) is announced by
   fmi2NewDiscreteStates and handled by FMPy's event loop; the momentum-consistent start
-  (arm_start_mode = 1) makes the states jump there as the CS step does.
+  (arm_start_mode = 1) makes the states jump there as the CS step does; the blended start
+  (arm_start_mode = 2) agrees too.
 - The FMI 3.0 ME FMU gives the FMI 2.0 results bit for bit (same solver, same derivatives).
 - A second ME importer nobody on the team wrote: rust-fmi's `fmi-sim` (explicit Euler), on
   both FMUs against the CS plant. `AERIALFMU_FMI_SIM=install` (set by scripts/test, so CI runs
@@ -100,10 +101,11 @@ def test_open_loop_first_second_cvode_matches_the_cs_rk4(plant):
     assert me["theta"][-1] == pytest.approx(-0.88, abs=0.01), "the UAV tips over from the arm's gravity moment"
 
 
-@pytest.mark.parametrize("start_mode", [0, 1])
+@pytest.mark.parametrize("start_mode", [0, 1, 2])
 def test_across_the_arm_start_cvode_matches_the_cs_rk4(plant, start_mode):
     """The eq. (26) start moved to arm_t0 = 0.5 s: a time event in ME (paper start: the joint
-    rates jump; impulse start: the base velocity and rates jump too), a step boundary in CS."""
+    rates jump; 1, impulse start: the base velocity and rates jump too; 2, blended start), a
+    step boundary in CS. Every arm_start_mode the plant accepts."""
     start = {"arm_t0": 0.5, "arm_start_mode": start_mode}
     cs = simulate(plant, "CoSimulation", 1.0, start_values=start)
     me = simulate(plant, "ModelExchange", 1.0, start_values=start, solver="CVode", relative_tolerance=1e-10)
