@@ -9,8 +9,10 @@ interface hosted by the FMPy master, the batch runner, the study and the Rust ma
     scripts/me_table3.py prints all three);
   - the Rust master's DOP853 (fmu_master::me, through aerialfmu_native), all three (~1.5 s
     each): PID to 1e-6 relative; the sliding-mode controllers' figures, which move by up to
-    50 % under last-bit perturbations, within the numerical family's [min, max] widened by its
-    own width on each side (a wrong derivative or a missed arm event is far outside);
+    50 % under last-bit perturbations, within the numerical family's [min, max] widened by a
+    quarter of its width on each side (measured: FTSMC's roll RMS is 0.064 widths beyond the
+    family's max, its y RMS 0.002; every other figure inside; a wrong derivative or a missed
+    arm event is far outside);
   - DOP853 over 16 of the numerical family's perturbations (FOFTSMC, FTSMC): each figure's
     median inside the family's 5-95 % range (aerialfmu.study.solver.check_family).
 * the batch runner: an ME sweep case equals the FMPy master's run bit for bit, and a warm
@@ -77,6 +79,10 @@ def test_table3_figures_with_the_cvode_me_plant(dist, controller):
         assert all(f.criterion == "1e-06 relative" for f in checked)
 
 
+#: How far beyond the numerical family's [min, max], in its width, a single DOP853 run may lie.
+WIDENING = 0.25
+
+
 @pytest.mark.parametrize("controller", scenario.CONTROLLERS)
 def test_table3_figures_with_the_rust_master_dop853_me_plant(dist, controller):
     import aerialfmu_native
@@ -97,7 +103,9 @@ def test_table3_figures_with_the_rust_master_dop853_me_plant(dist, controller):
     for metric, value in figures.items():
         ref = ranges[controller][metric]
         width = ref["max"] - ref["min"]
-        assert ref["min"] - width <= value <= ref["max"] + width, (metric, value, ref)
+        low, high = ref["min"] - WIDENING * width, ref["max"] + WIDENING * width
+        assert low > 0 and high < 20 * low, (metric, low, high)  # widest: FOFTSMC phi max, 13x
+        assert low <= value <= high, (metric, value, ref)
     assert study_run.verdict(_as_metrics(figures)) == "stable"
 
 
