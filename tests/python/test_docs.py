@@ -4,8 +4,10 @@
   the repository, and every #anchor to a heading of its target page (GitHub's anchor rules,
   `helpers.docs.slug`).
 - Every block marked `<!-- tested: NAME -->` is read by some test under tests/ through
-  `marked_block(PAGE, NAME)` (two string literals), and every such call names a marked block. Unmarked blocks
-  are not checked.
+  `marked_block(PAGE, NAME)` (two string literals), and every such call names a marked block:
+  calls found in the syntax tree of each test module (inside a function that pytest collects,
+  a test or a fixture), so a call in a comment, a string or unused code does not count.
+  Unmarked blocks are not checked.
 - The README's FMPy and Python API blocks, and the generic master's of docs/masters.md, run as
   written (in a folder whose dist/ is a fresh `fmu-pack build` and whose examples/ is the
   repository's).
@@ -13,6 +15,7 @@
 
 from __future__ import annotations
 
+import ast
 import csv
 import os
 import pathlib
@@ -24,7 +27,6 @@ import pytest
 from helpers.docs import REPO, anchors, blocks, links, marked_block, pages, slug
 
 TESTS = REPO / "tests"
-MARKED_BLOCK_CALL = re.compile(r"""marked_block\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
 README_MAX_LINES = 250
 
 
@@ -99,14 +101,54 @@ def test_broken_links_and_anchors_are_found(tmp_path):
     ]
 
 
+def marked_block_calls_in(source: str) -> set[tuple[str, str]]:
+    """(page, name) of the marked_block(PAGE, NAME) calls with two string literals in `source`,
+    from its syntax tree, inside functions named test_* or decorated (fixtures, parametrized
+    tests) and the helpers they call by name in the same module."""
+    tree = ast.parse(source)
+    functions = {f.name: f for f in ast.walk(tree) if isinstance(f, ast.FunctionDef)}
+    reached, todo = set(), [n for n, f in functions.items() if n.startswith("test_") or f.decorator_list]
+    while todo:
+        name = todo.pop()
+        if name in reached:
+            continue
+        reached.add(name)
+        for node in ast.walk(functions[name]):
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in functions:
+                todo.append(node.func.id)
+    calls = set()
+    for name in reached:
+        for node in ast.walk(functions[name]):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "marked_block"
+                and len(node.args) == 2
+                and all(isinstance(a, ast.Constant) and isinstance(a.value, str) for a in node.args)
+            ):
+                calls.add((node.args[0].value, node.args[1].value))
+    return calls
+
+
 def marked_block_calls() -> set[tuple[str, str]]:
-    """(page, name) of every marked_block(PAGE, NAME) call with two string literals in the tests."""
+    """(page, name) of every marked_block(PAGE, NAME) call of the tests (marked_block_calls_in)."""
     calls = set()
     for path in TESTS.rglob("*.py"):
         if path.name == "docs.py" and path.parent.name == "helpers":
             continue
-        calls.update(MARKED_BLOCK_CALL.findall(path.read_text()))
+        calls.update(marked_block_calls_in(path.read_text()))
     return calls
+
+
+def test_a_call_in_a_comment_or_unused_code_does_not_count():
+    source = (
+        "# marked_block('README.md', 'in-a-comment')\n"
+        "TEXT = \"marked_block('README.md', 'in-a-string')\"\n"
+        "def unused():\n    return marked_block('README.md', 'unused')\n"
+        "def helper():\n    return marked_block('README.md', 'helper')\n"
+        "def test_x():\n    helper()\n    marked_block('docs/batch.md', 'direct')\n"
+    )
+    assert marked_block_calls_in(source) == {("README.md", "helper"), ("docs/batch.md", "direct")}
 
 
 def marked_blocks() -> set[tuple[str, str]]:
