@@ -198,3 +198,14 @@ def test_cli_run_writes_everything(tmp_path, dist):
     assert "| x (10^-3 m) | FOFTSMC | 0.97 | 0.39 |" in r.stdout
     res = Result.read_csv(out / "Pid.csv")
     assert res.time[-1] == 12.0 and len(res.time) == 1201
+
+
+def test_docs_table3_is_what_the_runs_give(runs, tmp_path):
+    """docs/table3.md, a generated page, equals the report of this build's runs, character for
+    character (regenerate: `aerialfmu-scenario run --dist dist --out out`, then copy
+    out/table3.md to docs/)."""
+    from aerialfmu.cosim import cli as cosim_cli
+    from aerialfmu.cosim import report
+
+    cosim_cli._write_reports(runs, tmp_path, report.DEFAULT_PAPER, figure=False)
+    assert (tmp_path / "table3.md").read_text() == (REPO / "docs" / "table3.md").read_text()
