@@ -259,9 +259,11 @@ def test_ssp_writer_with_fmi3_fmus(dist, tmp_path):
     # fmpy.ssp (0.3.32) opens every FMU with FMU2Slave: it cannot run FMI 3.0 components
     from fmpy.ssp.simulation import simulate_ssp
 
-    with pytest.raises(Exception, match=r"^Cannot find shared library .*/binaries/linux64/Pid\.so\.$") as e:
+    with pytest.raises(Exception, match=r"^Cannot find shared library .*/binaries/linux64/Foftsmc\.so\.$") as e:
         simulate_ssp(str(paths[3]), stop_time=0.01, step_size=1e-3)
-    assert e.type is Exception  # fmpy raises a bare Exception: the message is what names the cause
+    # fmpy raises a bare Exception; its message names the FMI 2.0 binary it looked for (the
+    # first component, the controller): the FMI 3.0 FMU has binaries/x86_64-linux instead.
+    assert e.type is Exception
 
 
 def test_libcosim_loop_refuses_fmi3_fmus(dist):
