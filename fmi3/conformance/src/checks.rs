@@ -645,22 +645,19 @@ pub fn same_numbers_as_fmi2(fmu: &Fmu) {
     assert_eq!(bits(&fmi3_trace), bits(&fmi2_trace), "FMI 3.0 and FMI 2.0 runs differ");
 }
 
-/// The longest a single doStep may take in [`huge_and_non_finite_steps`]: far above any step
-/// the FMUs accept (the largest bounded work, the plant's 10^8 sub-steps, is refused up front).
-pub const BOUNDED_CALL: std::time::Duration = std::time::Duration::from_secs(10);
-
-/// fmi3DoStep with a huge (1e300) or infinite communicationStepSize, or NaN, returns promptly:
-/// refused (fmi3Error or fmi3Discard) with a short message that prints the step in a short
-/// form, or done in bounded time (fmi3OK). Non-finite steps are always refused.
+/// fmi3DoStep with a huge (1e300) or infinite communicationStepSize, or NaN, runs no unbounded
+/// loop: refused (fmi3Error or fmi3Discard) with a short message that prints the step in a
+/// short form and, for a finite step, names the count it would exceed ("more than 1e6 sample
+/// periods", "more than 1e8 sub-steps"), or done (fmi3OK: the Sensors' work does not grow with
+/// the step). Non-finite steps are always refused. No wall-clock limit: this runs under Wine
+/// and qemu as well.
 pub fn huge_and_non_finite_steps(fmu: &Fmu) {
     for h in [1e300, f64::INFINITY, f64::NAN] {
         let i = instance_in(fmu, State::StepMode);
-        let started = std::time::Instant::now();
         let (status, _) = i.do_step(0.0, h);
-        let elapsed = started.elapsed();
-        assert!(elapsed < BOUNDED_CALL, "fmi3DoStep(0, {h:e}) took {elapsed:?}");
         if h.is_finite() {
             assert!([OK, fmi3Discard, ERROR].contains(&status), "fmi3DoStep(0, {h:e}) returned {status}");
+            assert!(status == OK || i.logged("more than"), "no count bound named: {:?}", i.log_entries());
         } else {
             assert_eq!(status, ERROR, "fmi3DoStep(0, {h}) accepted");
         }
