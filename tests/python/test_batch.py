@@ -262,6 +262,10 @@ def test_worker_killed_mid_sweep(tmp_path, cluster):
     sweep_file = write_sweep(tmp_path, stop=12.0, warm="", q1="[0.1, 0.3, 0.5, 0.7, 0.9]")
     ref = run_sweep(sweep_mod.load(sweep_file, DIST), tmp_path / "serial", serial=True, progress=False)
     out = tmp_path / "killed"
+    from distributed import Client
+
+    client = Client(cluster["address"], security=cluster["security"], timeout=30)  # connected before the sweep
+    pids = client.run(os.getpid)  # {worker address: its process}
     p = subprocess.Popen(
         [str(BATCH), "run", str(sweep_file), "--out", str(out), "--scheduler", cluster["address"], "--no-progress"]
         + cluster["client_args"],
@@ -273,19 +277,24 @@ def test_worker_killed_mid_sweep(tmp_path, cluster):
         start_new_session=True,
     )
     try:
-        victim = next(
-            c for c in psutil.Process(cluster["worker"].pid).children() if "spawn_main" in " ".join(c.cmdline())
-        )  # a worker process under its nanny
         deadline = time.monotonic() + 60
         results = out / "results.csv"
         while not (results.is_file() and len(results.read_text().splitlines()) >= 3):  # header + 2 rows
             assert p.poll() is None, p.communicate()
             assert time.monotonic() < deadline, "no result within 60 s"
             time.sleep(0.02)
+        # The victim: a worker process that is running a case now (the scheduler says so), not
+        # one that may be idle.
+        busy = client.run_on_scheduler(
+            lambda dask_scheduler: sorted(w for w, ws in dask_scheduler.workers.items() if ws.processing)
+        )
+        assert busy, "no worker is running a case after 2 of 10 rows"
+        victim = psutil.Process(pids[busy[0]])
         victim.send_signal(signal.SIGKILL)
         stdout, stderr = p.communicate(timeout=120)
     finally:
         stop_proc(p)
+        client.close()
     assert p.returncode == 0, stderr
     got = rows_by_id(out / "results.csv")
     assert len(got) == 10 and len(got) == len((out / "results.csv").read_text().splitlines()) - 1
