@@ -30,7 +30,6 @@ controller and window, set from those measurements.
 
 from __future__ import annotations
 
-import os
 import pathlib
 import subprocess
 import sys
@@ -47,7 +46,15 @@ from aerialfmu.cosim.result import Result
 sys.path.insert(0, str(REPO / "scripts"))  # the script scripts/ssp_build.py
 import ssp_build  # noqa: E402
 
-DIST = pathlib.Path(os.environ.get("COSIM_DIST", REPO / "dist"))
+DIST = REPO / "dist"  # replaced by the freshly built `dist` fixture (conftest.py) below
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _fresh_dist(dist):
+    global DIST
+    DIST = dist
+
+
 PYTHON = sys.executable
 T = 12.0  # s: the arm motion starts at 10 s
 H = 1e-3
@@ -495,8 +502,12 @@ def test_ssp_with_sensors_archive(tmp_path):
     broken = xml.replace(b'<ssv:ParameterSet version="1.0" ', b"<ssv:ParameterSet ")
     assert broken != xml
     validate_tree(etree.fromstring(broken), "SystemStructureDescription.xsd")
-    with pytest.raises(Exception, match="version"):
+    with pytest.raises(
+        Exception,
+        match=r"^Failed to validate SystemStructure\.ssd:\n.*ParameterSet': The attribute 'version' is required",
+    ) as e:
         ssp_build.validate_ssd(broken)
+    assert e.type is Exception  # fmpy's validate_tree raises a bare Exception: the message names the cause
 
 
 def test_ssp_build_cli_sensors(tmp_path, capsys):
