@@ -6,7 +6,7 @@ The same law and names as pd_hover_fmi2.py.
 """
 
 from pd_law import PdHoverLaw
-from pythonfmu3 import Fmi3Causality, Fmi3Slave, Fmi3Variability, Float64
+from pythonfmu3 import Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
 
 INPUTS = ("x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r", "tau_cd_x", "tau_cd_y", "tau_cd_z")
 OUTPUTS = ("F", "tau_x", "tau_y", "tau_z")
@@ -20,7 +20,9 @@ class PdHover3(Fmi3Slave):
         super().__init__(**kwargs)
         self.law = PdHoverLaw()
         self.time = 0.0
-        self.register_variable(Float64("time", causality=Fmi3Causality.independent, variability=Fmi3Variability.continuous))
+        self.register_variable(
+            Float64("time", causality=Fmi3Causality.independent, variability=Fmi3Variability.continuous)
+        )
         for name in INPUTS:
             setattr(self, name, 0.0)
             self.register_variable(Float64(name, causality=Fmi3Causality.input, start=0.0))
