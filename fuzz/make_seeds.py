@@ -16,9 +16,10 @@ QUARTER = [13, 4]  # selector 13, then (4 as i8) * 0.25 = 1.0
 STEP = [1]  # Input::step_size selector 1: 0.01
 
 
-def vrs(n: int) -> list[int]:
-    """n value references of the call's type, the model's first ones (selector 4, index)."""
-    return [n] + [b for i in range(n) for b in (4, i)]
+def vrs(n: int, selector: int = 4) -> list[int]:
+    """n value references: the first inputs of the call's type (selector 4, index), or the
+    first variables of the type (selector 10)."""
+    return [n] + [b for i in range(n) for b in (selector, i)]
 
 
 def v2(model: int, me: bool) -> list[int]:
@@ -38,7 +39,7 @@ def v2(model: int, me: bool) -> list[int]:
     b += [7, 0, *vrs(2), 0, 1, *QUARTER, *QUARTER]  # fmi2SetReal
     for _ in range(3):
         b += [8, 1, *STEP, 0]  # fmi2DoStep(t, 0.01)
-        b += [6, 0, *vrs(3), 0, 1]  # fmi2GetReal
+        b += [6, 0, *vrs(3, 10), 0, 1]  # fmi2GetReal
     b += [9, 1, 1]  # fmi2GetFMUstate
     b += [12, 2, 0, 1, 2]  # fmi2SerializedFMUstateSize + fmi2SerializeFMUstate
     b += [8, 1, *STEP, 0, 10, 2, 0]  # a step, then fmi2SetFMUstate back
@@ -50,7 +51,8 @@ def v2(model: int, me: bool) -> list[int]:
 
 def v3(model: int, me: bool) -> list[int]:
     """FMI 3.0: the same sequences."""
-    b = [0, model, int(me), 0, 7]  # valid strings, model, ME or CS, logging off, Co-Simulation
+    # valid strings, model, ME or CS, logging off, then (Co-Simulation) earlyReturnAllowed
+    b = [0, model, int(me), 0, 7] + ([] if me else [0])
     b += [1, 0, *ZERO, 1, 0, *ZERO, 2]  # fmi3EnterInitializationMode, fmi3ExitInitializationMode
     if me:
         b += [18, 1, 19]  # fmi3UpdateDiscreteStates, fmi3EnterContinuousTimeMode
@@ -63,7 +65,7 @@ def v3(model: int, me: bool) -> list[int]:
     b += [6, 1, *vrs(2), 2, *QUARTER, *QUARTER, 1, 0, 0]  # fmi3SetFloat64
     for _ in range(3):
         b += [7, 1, *STEP, 1, 0]  # fmi3DoStep(t, 0.01)
-        b += [5, 1, *vrs(3), 2, 1, 0]  # fmi3GetFloat64
+        b += [5, 1, *vrs(3, 10), 2, 1, 0]  # fmi3GetFloat64
     b += [8, 1, 1, 11, 2, 0, 1, 2]  # fmi3GetFMUState, serialize
     b += [7, 1, *STEP, 1, 0, 9, 2, 0]  # a step, then fmi3SetFMUState back
     b += [13, 1, 2, 0, 0, 0, 1, 13, 0, 1]  # deserialize a damaged and an unchanged state

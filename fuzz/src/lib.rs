@@ -170,10 +170,19 @@ pub unsafe fn check_logged(strings: &[*const c_char]) {
         }
         // SAFETY: the FMU's contract, checked by AddressSanitizer.
         let text = unsafe { std::ffi::CStr::from_ptr(s) }.to_bytes();
+        if tracing() {
+            eprintln!("  logged: {}", String::from_utf8_lossy(text));
+        }
         if text.windows(19).any(|w| w == b"panic in model code") {
             PANICKED.with(|p| p.set(true));
         }
     }
+}
+
+/// Whether `FUZZ_TRACE` is set: every call and its status is printed (to read an input).
+pub fn tracing() -> bool {
+    static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *TRACE.get_or_init(|| std::env::var_os("FUZZ_TRACE").is_some())
 }
 
 /// Fails the input if model code panicked since the last check (the boundary caught it).

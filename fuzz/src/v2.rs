@@ -2,7 +2,7 @@
 
 use std::ffi::{CStr, CString, c_char};
 
-use fmi_core::{BaseType, ModelDescription};
+use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi2::Api;
 use fmi2::types::*;
 
@@ -59,6 +59,8 @@ struct Session<'a> {
     model: usize,
     /// Value references by type: Real, Integer, Boolean, String (none).
     vrs: [Vec<u32>; 3],
+    /// The inputs among them.
+    inputs: [Vec<u32>; 3],
     states: Vec<fmi2FMUstate>,
     time: f64,
 }
@@ -79,6 +81,7 @@ impl<'a> Session<'a> {
             c: std::ptr::null_mut(),
             model: 0,
             vrs: Default::default(),
+            inputs: Default::default(),
             states: Vec::new(),
             time: 0.0,
         }
@@ -90,6 +93,9 @@ impl<'a> Session<'a> {
 
     /// Checks a status and that no panic was caught.
     fn checked(&self, status: fmi2Status, function: &str) -> fmi2Status {
+        if crate::tracing() {
+            eprintln!("{function} -> {status}");
+        }
         assert!(status <= 5, "{function} returned status {status}");
         assert_no_panic(function);
         status
@@ -115,6 +121,12 @@ impl<'a> Session<'a> {
         for (i, base) in [BaseType::Float64, BaseType::Int32, BaseType::Boolean].into_iter().enumerate() {
             self.vrs[i] =
                 description.variables.iter().filter(|v| v.base_type == base).map(|v| v.value_reference).collect();
+            self.inputs[i] = description
+                .variables
+                .iter()
+                .filter(|v| v.base_type == base && v.causality == Causality::Input)
+                .map(|v| v.value_reference)
+                .collect();
         }
         let guid = CString::new(description.guid.clone()).expect("GUID without NUL");
         let me = input.bool() && description.model_exchange.is_some();
@@ -162,6 +174,9 @@ impl<'a> Session<'a> {
             (self.api.instantiate)(ptr(&name), fmu_type, ptr(&guid), ptr(&resources), functions, 0, logging_on)
         };
         assert_no_panic("fmi2Instantiate");
+        if crate::tracing() {
+            eprintln!("fmi2Instantiate(model {}) -> {:?}", self.model, self.c);
+        }
         self.time = 0.0;
     }
 
@@ -172,8 +187,9 @@ impl<'a> Session<'a> {
             1 => n + (input.u8() % 4) as u32,
             2 => u32::MAX,
             3 => input.u8() as u32 % (n + 1),
-            _ => {
-                let of_type = &self.vrs[base.min(2)];
+            b => {
+                let inputs = &self.inputs[base.min(2)];
+                let of_type = if b < 10 && !inputs.is_empty() { inputs } else { &self.vrs[base.min(2)] };
                 if of_type.is_empty() { input.u32() % (n + 2) } else { of_type[input.u8() as usize % of_type.len()] }
             }
         }
@@ -202,6 +218,9 @@ impl<'a> Session<'a> {
         let api = self.api;
         let c = self.c;
         let op = input.u8() % 32;
+        if crate::tracing() {
+            eprintln!("op {op}");
+        }
         unsafe {
             match op {
                 0 => self.instantiate_with(input, true),

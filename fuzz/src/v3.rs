@@ -2,7 +2,7 @@
 
 use std::ffi::CString;
 
-use fmi_core::{BaseType, ModelDescription};
+use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi3::Api;
 use fmi3::types::*;
 
@@ -48,6 +48,8 @@ struct Session<'a> {
     model: usize,
     /// Value references by type: Float64 (with `time`), Int32, Boolean.
     vrs: [Vec<u32>; 3],
+    /// The inputs among them.
+    inputs: [Vec<u32>; 3],
     states: Vec<fmi3FMUState>,
     time: f64,
 }
@@ -102,6 +104,7 @@ impl<'a> Session<'a> {
             c: std::ptr::null_mut(),
             model: 0,
             vrs: Default::default(),
+            inputs: Default::default(),
             states: Vec::new(),
             time: 0.0,
         }
@@ -112,6 +115,9 @@ impl<'a> Session<'a> {
     }
 
     fn checked(&self, status: fmi3Status, function: &str) -> fmi3Status {
+        if crate::tracing() {
+            eprintln!("{function} -> {status}");
+        }
         assert!(status <= fmi3Fatal, "{function} returned status {status}");
         assert_no_panic(function);
         status
@@ -131,6 +137,12 @@ impl<'a> Session<'a> {
         for (i, base) in [BaseType::Float64, BaseType::Int32, BaseType::Boolean].into_iter().enumerate() {
             self.vrs[i] =
                 description.variables.iter().filter(|v| v.base_type == base).map(|v| v.value_reference).collect();
+            self.inputs[i] = description
+                .variables
+                .iter()
+                .filter(|v| v.base_type == base && v.causality == Causality::Input)
+                .map(|v| v.value_reference)
+                .collect();
         }
         self.vrs[0].push(fmi3::time_value_reference(description));
         let token = CString::new(description.guid.clone()).expect("token without NUL");
@@ -233,6 +245,9 @@ impl<'a> Session<'a> {
             }
         };
         assert_no_panic("fmi3Instantiate");
+        if crate::tracing() {
+            eprintln!("fmi3Instantiate(model {}) -> {:?}", self.model, self.c);
+        }
         self.time = 0.0;
     }
 
@@ -243,8 +258,9 @@ impl<'a> Session<'a> {
             1 => n + (input.u8() % 4) as u32,
             2 => u32::MAX,
             3 => input.u8() as u32 % (n + 2),
-            _ => {
-                let of_type = &self.vrs[base.min(2)];
+            b => {
+                let inputs = &self.inputs[base.min(2)];
+                let of_type = if b < 10 && !inputs.is_empty() { inputs } else { &self.vrs[base.min(2)] };
                 if of_type.is_empty() { input.u32() % (n + 2) } else { of_type[input.u8() as usize % of_type.len()] }
             }
         }
@@ -390,6 +406,9 @@ impl<'a> Session<'a> {
         let api = self.api;
         let c = self.c;
         let op = input.u8() % 32;
+        if crate::tracing() {
+            eprintln!("op {op}");
+        }
         unsafe {
             match op {
                 0 => self.instantiate(input, true),
