@@ -67,7 +67,9 @@ pub fn null_arguments(fmu: &Fmu) {
             assert_eq!(call(&null, f), ERROR, "{} with a NULL component", f.c_name());
         }
     }
-    std::mem::forget(null); // its Drop would free NULL, which is legal, but keep this explicit:
+    // Its Drop frees NULL, which must be a no-op (and frees the logger and callbacks; forgetting
+    // it leaked them, which LeakSanitizer reports in the ASan conformance run).
+    drop(null);
     // SAFETY: freeing NULL must be a no-op.
     unsafe { (fmu.api.free_instance)(std::ptr::null_mut()) };
 
