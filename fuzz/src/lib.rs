@@ -7,13 +7,13 @@
 //! then calls chosen by the following bytes, with value-reference arrays, values, times, step
 //! sizes, FMU-state handles and serialized states taken from the input, until it is
 //! exhausted (at most [`MAX_CALLS`] calls). What counts as a finding, besides a crash or an
-//! AddressSanitizer/LeakSanitizer report: a panic in model code (the boundary catches it and
-//! logs "panic in model code"), a status outside the standard's range, an invalid string
-//! returned or logged, and a state that was accepted but leaves doStep or a getter failing.
+//! AddressSanitizer/LeakSanitizer report: any panic in model code, even one that the boundary
+//! catches (libfuzzer-sys's panic hook aborts the process at every panic), a status outside
+//! the standard's range, a string returned or logged that is not readable up to its NUL, and
+//! a doStep or getter after an accepted state that crashes or panics.
 #![feature(c_variadic)]
 #![allow(unsafe_code, clippy::missing_safety_doc)]
 
-use std::cell::Cell;
 use std::ffi::{CString, c_char};
 
 pub mod v2;
@@ -107,26 +107,30 @@ impl<'a> Input<'a> {
         }
     }
 
-    /// A communication step size: mostly a usual one, else any double.
+    /// A communication step size: mostly a usual one, else any double, with one exception: a
+    /// finite step between 0.1 s and 10^12 s becomes 0.1 s. Such a step is legitimate, but
+    /// at the smallest internal step a model accepts (the plant's dt_internal 10^-6 s, the
+    /// controllers' sample_period 10^-5 s) it runs up to each model's bound of internal steps
+    /// (10^6 to 10^8): minutes under ASan, which libFuzzer would report as a hang. Steps beyond
+    /// 10^12 s exceed every bound and reach the refusal.
     pub fn step_size(&mut self) -> f64 {
-        match self.u8() % 8 {
+        let h = match self.u8() % 8 {
             0 => 1e-3,
             1 => 1e-2,
             2 => 0.1,
             3 => 5e-4,
-            4 => 1.0,
+            4 => 2e-3,
             _ => self.f64(),
-        }
+        };
+        if h > 0.1 && h < 1e12 { 0.1 } else { h }
     }
 
     /// A C string from the input (any bytes but NUL; sometimes very long).
     pub fn c_string(&mut self) -> CString {
         let mut bytes: Vec<u8> = self.short_bytes().iter().copied().filter(|&b| b != 0).collect();
         if self.u8() == 0xff {
-            let unit = if bytes.is_empty() { b"x".to_vec() } else { bytes.clone() };
-            while bytes.len() < 70_000 {
-                bytes.extend_from_slice(&unit);
-            }
+            let unit = if bytes.is_empty() { b"x".to_vec() } else { bytes };
+            bytes = unit.repeat(70_000 / unit.len() + 1);
         }
         CString::new(bytes).expect("NULs removed")
     }
@@ -153,13 +157,8 @@ pub fn ptr(s: &Option<CString>) -> *const c_char {
     s.as_ref().map_or(std::ptr::null(), |s| s.as_ptr())
 }
 
-thread_local! {
-    /// Set by the logger callbacks when the boundary reports a panic in model code.
-    static PANICKED: Cell<bool> = const { Cell::new(false) };
-}
-
-/// Checks one logged message (as an importer's logger reads it): every string readable and
-/// NUL-terminated (AddressSanitizer checks the reads); a caught panic is recorded.
+/// Reads every string the FMU passes to the importer (AddressSanitizer checks the reads
+/// and that each is NUL-terminated); with `FUZZ_TRACE`, prints it.
 ///
 /// # Safety
 /// As the FMU passes them: NULL or NUL-terminated strings.
@@ -169,12 +168,9 @@ pub unsafe fn check_logged(strings: &[*const c_char]) {
             continue;
         }
         // SAFETY: the FMU's contract, checked by AddressSanitizer.
-        let text = unsafe { std::ffi::CStr::from_ptr(s) }.to_bytes();
+        let text = unsafe { std::ffi::CStr::from_ptr(s) };
         if tracing() {
-            eprintln!("  logged: {}", String::from_utf8_lossy(text));
-        }
-        if text.windows(19).any(|w| w == b"panic in model code") {
-            PANICKED.with(|p| p.set(true));
+            eprintln!("  logged: {}", text.to_string_lossy());
         }
     }
 }
@@ -183,13 +179,6 @@ pub unsafe fn check_logged(strings: &[*const c_char]) {
 pub fn tracing() -> bool {
     static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *TRACE.get_or_init(|| std::env::var_os("FUZZ_TRACE").is_some())
-}
-
-/// Fails the input if model code panicked since the last check (the boundary caught it).
-pub fn assert_no_panic(after: &str) {
-    if PANICKED.with(|p| p.replace(false)) {
-        panic!("model code panicked (caught at the boundary) in {after}");
-    }
 }
 
 /// Re-frames a serialized FMU state around a changed payload: the declared lengths and the

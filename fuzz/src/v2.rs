@@ -6,7 +6,7 @@ use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi2::Api;
 use fmi2::types::*;
 
-use crate::{Input, MAX_CALLS, assert_no_panic, buffer, check_logged, mutate_state, ptr};
+use crate::{Input, MAX_CALLS, buffer, check_logged, mutate_state, ptr};
 
 const OK: fmi2Status = 0;
 
@@ -91,19 +91,17 @@ impl<'a> Session<'a> {
         &self.descriptions[self.model]
     }
 
-    /// Checks a status and that no panic was caught.
+    /// Checks a status (and prints it with `FUZZ_TRACE`).
     fn checked(&self, status: fmi2Status, function: &str) -> fmi2Status {
         if crate::tracing() {
             eprintln!("{function} -> {status}");
         }
         assert!(status <= 5, "{function} returned status {status}");
-        assert_no_panic(function);
         status
     }
 
     unsafe fn free(&mut self) {
         unsafe { (self.api.free_instance)(self.c) };
-        assert_no_panic("fmi2FreeInstance");
         self.c = std::ptr::null_mut();
         self.states.clear();
     }
@@ -173,7 +171,6 @@ impl<'a> Session<'a> {
         self.c = unsafe {
             (self.api.instantiate)(ptr(&name), fmu_type, ptr(&guid), ptr(&resources), functions, 0, logging_on)
         };
-        assert_no_panic("fmi2Instantiate");
         if crate::tracing() {
             eprintln!("fmi2Instantiate(model {}) -> {:?}", self.model, self.c);
         }

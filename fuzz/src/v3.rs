@@ -6,7 +6,7 @@ use fmi_core::{BaseType, Causality, ModelDescription};
 use fmi3::Api;
 use fmi3::types::*;
 
-use crate::{Input, MAX_CALLS, assert_no_panic, buffer, check_logged, mutate_state, ptr};
+use crate::{Input, MAX_CALLS, buffer, check_logged, mutate_state, ptr};
 
 const OK: fmi3Status = fmi3OK;
 
@@ -119,13 +119,11 @@ impl<'a> Session<'a> {
             eprintln!("{function} -> {status}");
         }
         assert!(status <= fmi3Fatal, "{function} returned status {status}");
-        assert_no_panic(function);
         status
     }
 
     unsafe fn free(&mut self) {
         unsafe { (self.api.free_instance)(self.c) };
-        assert_no_panic("fmi3FreeInstance");
         self.c = std::ptr::null_mut();
         self.states.clear();
     }
@@ -244,7 +242,6 @@ impl<'a> Session<'a> {
                 ),
             }
         };
-        assert_no_panic("fmi3Instantiate");
         if crate::tracing() {
             eprintln!("fmi3Instantiate(model {}) -> {:?}", self.model, self.c);
         }
