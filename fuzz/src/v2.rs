@@ -241,7 +241,7 @@ impl<'a> Session<'a> {
                 6 | 30 => self.get(input),
                 7 | 31 => self.set(input),
                 8 => {
-                    let t = if input.u8() % 4 != 0 { self.time } else { input.f64() };
+                    let t = if !input.u8().is_multiple_of(4) { self.time } else { input.f64() };
                     let h = input.step_size();
                     self.do_step(t, h, input.u8() as i32 % 3);
                 }
@@ -449,7 +449,7 @@ impl<'a> Session<'a> {
     /// The model's number of continuous states, or any length.
     fn states_length(&self, input: &mut Input) -> usize {
         let nx = self.description().model_exchange.as_ref().map_or(0, |me| me.states.len());
-        if input.u8() % 4 != 0 { nx } else { input.len() }
+        if !input.u8().is_multiple_of(4) { nx } else { input.len() }
     }
 
     unsafe fn do_step(&mut self, t: f64, h: f64, no_set_prior: i32) -> fmi2Status {
@@ -524,14 +524,16 @@ impl<'a> Session<'a> {
                     _ = self.checked((api.set_integer)(c, p, n, values), "fmi2SetInteger");
                 }
                 2 => {
-                    let v: Vec<i32> =
-                        (0..n).map(|_| if input.u8() % 4 == 0 { int(input) } else { input.u8() as i32 % 2 }).collect();
+                    let v: Vec<i32> = (0..n)
+                        .map(|_| if input.u8().is_multiple_of(4) { int(input) } else { input.u8() as i32 % 2 })
+                        .collect();
                     let values = if null_values { std::ptr::null() } else { v.as_ptr() };
                     _ = self.checked((api.set_boolean)(c, p, n, values), "fmi2SetBoolean");
                 }
                 _ => {
-                    let strings: Vec<Option<CString>> =
-                        (0..n).map(|_| if input.u8() % 4 == 0 { None } else { Some(input.c_string()) }).collect();
+                    let strings: Vec<Option<CString>> = (0..n)
+                        .map(|_| if input.u8().is_multiple_of(4) { None } else { Some(input.c_string()) })
+                        .collect();
                     let v: Vec<fmi2String> = strings.iter().map(ptr).collect();
                     let values = if null_values { std::ptr::null() } else { v.as_ptr() };
                     _ = self.checked((api.set_string)(c, p, n, values), "fmi2SetString");
@@ -564,7 +566,7 @@ impl<'a> Session<'a> {
     /// Deserializes `bytes`; an accepted state is set, and the instance must still behave.
     unsafe fn deserialize(&mut self, input: &mut Input, bytes: &[u8]) {
         let (api, c) = (self.api, self.c);
-        let mut slot = if input.u8() % 4 == 0 { self.state_handle(input) } else { std::ptr::null_mut() };
+        let mut slot = if input.u8().is_multiple_of(4) { self.state_handle(input) } else { std::ptr::null_mut() };
         let reused = !slot.is_null();
         let p = if bytes.is_empty() && input.bool() { std::ptr::null() } else { bytes.as_ptr() as *const c_char };
         unsafe {

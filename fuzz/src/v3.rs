@@ -170,7 +170,7 @@ impl<'a> Session<'a> {
             };
             // FMI 3.0 passes a native path (or NULL), which may be any string.
             let resources = if input.bool() { input.resource_uri() } else { Some(input.c_string()) };
-            (name, token, resources, if input.u8() % 3 == 0 { None } else { callback }, input.bool())
+            (name, token, resources, if input.u8().is_multiple_of(3) { None } else { callback }, input.bool())
         } else {
             let resources = CString::new("/tmp/fmu-fuzz/resources/").ok();
             (Some(CString::from(c"fuzz")), Some(token), resources, callback, input.bool())
@@ -374,7 +374,7 @@ impl<'a> Session<'a> {
                     match input.u8() % 3 {
                         0 => {
                             let strings: Vec<Option<CString>> = (0..n)
-                                .map(|_| if input.u8() % 4 == 0 { None } else { Some(input.c_string()) })
+                                .map(|_| if input.u8().is_multiple_of(4) { None } else { Some(input.c_string()) })
                                 .collect();
                             let v: Vec<fmi3String> = strings.iter().map(ptr).collect();
                             self.checked((api.set_string)(self.c, p, vr.len(), v.as_ptr(), n), "fmi3SetString");
@@ -428,13 +428,14 @@ impl<'a> Session<'a> {
                 5 | 28 => self.get(input),
                 6 | 29 => self.set(input),
                 7 => {
-                    let t = if input.u8() % 4 != 0 { self.time } else { input.f64() };
+                    let t = if !input.u8().is_multiple_of(4) { self.time } else { input.f64() };
                     let h = input.step_size();
                     let null = input.u8() == 0;
                     self.do_step(t, h, input.bool(), null);
                 }
                 8 => {
-                    let mut slot = if input.u8() % 4 == 0 { self.state_handle(input) } else { std::ptr::null_mut() };
+                    let mut slot =
+                        if input.u8().is_multiple_of(4) { self.state_handle(input) } else { std::ptr::null_mut() };
                     let reused = !slot.is_null();
                     let s = (api.get_fmu_state)(c, if input.u8() == 0 { std::ptr::null_mut() } else { &mut slot });
                     if self.checked(s, "fmi3GetFMUState") == OK && !reused {
@@ -592,7 +593,7 @@ impl<'a> Session<'a> {
 
     fn states_length(&self, input: &mut Input) -> usize {
         let nx = self.description().model_exchange.as_ref().map_or(0, |me| me.states.len());
-        if input.u8() % 4 != 0 { nx } else { input.len() }
+        if !input.u8().is_multiple_of(4) { nx } else { input.len() }
     }
 
     unsafe fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool, null_outputs: bool) -> fmi3Status {
@@ -634,7 +635,7 @@ impl<'a> Session<'a> {
 
     unsafe fn deserialize(&mut self, input: &mut Input, bytes: &[u8]) {
         let (api, c) = (self.api, self.c);
-        let mut slot = if input.u8() % 4 == 0 { self.state_handle(input) } else { std::ptr::null_mut() };
+        let mut slot = if input.u8().is_multiple_of(4) { self.state_handle(input) } else { std::ptr::null_mut() };
         let reused = !slot.is_null();
         let p = if bytes.is_empty() && input.bool() { std::ptr::null() } else { bytes.as_ptr() };
         unsafe {
