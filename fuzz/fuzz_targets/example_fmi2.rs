@@ -6,4 +6,7 @@ use std::sync::LazyLock;
 static DESCRIPTIONS: LazyLock<Vec<fmi_core::ModelDescription>> =
     LazyLock::new(|| fmu_example::fmi2_descriptions().into_iter().map(|d| d.expect("a valid description")).collect());
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| fmu_fuzz::v2::run(&fmu_example::fmi2_api(), &DESCRIPTIONS, data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    fmu_fuzz::allow_injected_panics();
+    fmu_fuzz::v2::run(&fmu_example::fmi2_api(), &DESCRIPTIONS, data)
+});

@@ -175,6 +175,22 @@ pub unsafe fn check_logged(strings: &[*const c_char]) {
     }
 }
 
+/// Lets the example FMU's deliberate panics through: its `fault` parameter (1 = Panic) makes
+/// doStep panic with "injected panic at t = ...", so that the conformance suite can check
+/// that the boundary catches it. Every other panic still reaches libfuzzer-sys's hook, which
+/// aborts: a finding.
+pub fn allow_injected_panics() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !info.payload_as_str().is_some_and(|m| m.starts_with("injected panic at t = ")) {
+                previous(info);
+            }
+        }));
+    });
+}
+
 /// Whether `FUZZ_TRACE` is set: every call and its status is printed (to read an input).
 pub fn tracing() -> bool {
     static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
