@@ -258,7 +258,14 @@ def test_scheduler_refuses_a_client_without_our_certificate(tls_cluster, who, ce
 
 
 @pytest.mark.parametrize(
-    "who", ["no certificate", "another CA's certificate", "plain tcp://", "TLS options to a tcp:// address"]
+    "who",
+    [
+        "no certificate",
+        "only the CA file",
+        "another CA's certificate",
+        "plain tcp://",
+        "TLS options to a tcp:// address",
+    ],
 )
 def test_refused_clients_write_nothing(tmp_path, tls_cluster, who):
     d = tls_cluster["dir"]
@@ -266,6 +273,7 @@ def test_refused_clients_write_nothing(tmp_path, tls_cluster, who):
     extra = {
         # Refused by our CLI before it connects (the scheduler's refusal: the test above).
         "no certificate": [],
+        "only the CA file": ["--tls-ca-file", str(d / "ca.pem")],  # was a TypeError at connect time
         # Trusts the cluster's CA: the scheduler is the one that refuses.
         "another CA's certificate": ["--tls-ca-file", str(d / "ca.pem"), *tls_args(d, "other-ca", "rogue")[2:]],
         "plain tcp://": [],
@@ -284,6 +292,7 @@ def test_refused_clients_write_nothing(tmp_path, tls_cluster, who):
     assert not (out / "results.csv").exists(), who
     what = {
         "no certificate": "--tls-cert",
+        "only the CA file": "give this client's certificate with --tls-cert",
         "another CA's certificate": "cannot connect",
         "plain tcp://": "cannot connect",
         "TLS options to a tcp:// address": "need a tls:// scheduler address",

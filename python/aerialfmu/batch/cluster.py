@@ -140,6 +140,14 @@ def security(scheduler: str, tls: Tls | None):
             raise ConfigError(f"{option} {path}: no such file")
     from distributed import Security
 
+    # Without a client certificate (given, or in Dask's configuration) Dask builds no client
+    # context: a TypeError when connecting.
+    if tls.cert is None and not getattr(Security(), "tls_client_cert", None):
+        raise ConfigError(
+            f"the scheduler {scheduler} authenticates its clients (mutual TLS): give this client's certificate "
+            "with --tls-cert (and --tls-key) beside --tls-ca-file"
+        )
+
     return Security(tls_ca_file=tls.ca_file, tls_client_cert=tls.cert, tls_client_key=tls.key, require_encryption=True)
 
 
